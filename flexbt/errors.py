@@ -1,0 +1,41 @@
+"""One exception root for everything a user can get wrong.
+
+Every message names what was wrong and, where there is a closed set, the valid choices.
+The CLI turns a :class:`FlexbtError` into a one-line message and exit code 2.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+
+class FlexbtError(Exception):
+    """Root of flexbt's user-facing errors (bad input or configuration)."""
+
+
+class ConfigError(FlexbtError):
+    """A robot, scene or settings file is missing, malformed or inconsistent."""
+
+
+class ModelError(FlexbtError):
+    """A model file (MJCF or URDF) that MuJoCo or Pinocchio could not load."""
+
+
+class UnknownNameError(FlexbtError):
+    """A name (robot, scene, camera, joint, location, ...) that is not defined."""
+
+    def __init__(self, kind: str, name: str, valid: Iterable[str], where: str = "") -> None:
+        self.kind = kind
+        self.name = name
+        self.valid = sorted(valid)
+        prefix = f"{where}: " if where else ""
+        listed = ", ".join(self.valid) if self.valid else "(none)"
+        super().__init__(f"{prefix}unknown {kind} '{name}'; {kind}s are: {listed}")
+
+
+def check_name(kind: str, name: str, valid: Iterable[str], where: str = "") -> str:
+    """Return ``name`` if it is in ``valid``, else raise :class:`UnknownNameError`."""
+    valid = list(valid)
+    if name not in valid:
+        raise UnknownNameError(kind, name, valid, where)
+    return name

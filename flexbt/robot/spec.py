@@ -1,0 +1,363 @@
+"""RobotSpec: what a robot is, read from its YAML config beside the model file.
+
+The YAML names the parts (base, arm, gripper, head, cameras, TCP frame), the motion limits that a
+model file cannot carry (velocity, acceleration, jerk) and named poses. Joint position limits come
+from the model file itself, so they are written once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from flexbt import yamlio
+from flexbt.config import Section
+from flexbt.errors import ConfigError, UnknownNameError
+from flexbt.paths import robots_dir
+from flexbt.robot.model_file import compile_spec, load_mjspec, model_format
+
+_TOP_KEYS = ("name", "description", "model", "root_body", "package_dirs", "srdf", "base", "arm",
+             "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo")
+
+
+@dataclass(frozen=True)
+class BaseSpec:
+    """Holonomic planar base: x, y, yaw joints driven by velocity actuators."""
+
+    joints: tuple[str, str, str]
+    actuators: tuple[str, str, str]
+    velocity_limits: tuple[float, float, float]
+    acceleration_limits: tuple[float, float, float]
+    footprint: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class ArmSpec:
+    joints: tuple[str, ...]
+    actuators: tuple[str, ...] | None  # None: the world adds position servos
+    velocity_limits: tuple[float, ...]
+    acceleration_limits: tuple[float, ...]
+    jerk_limits: tuple[float, ...]
+    lower: tuple[float, ...] = ()
+    upper: tuple[float, ...] = ()
+
+    @property
+    def dof(self) -> int:
+        return len(self.joints)
+
+
+@dataclass(frozen=True)
+class GripperSpec:
+    joints: tuple[str, ...]
+    actuator: str
+    open_width: float
+    max_force: float
+    pads: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class HeadSpec:
+    joints: tuple[str, ...]
+    actuators: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class CameraSpec:
+    role: str
+    name: str
+    width: int
+    height: int
+    depth: bool
+
+
+@dataclass(frozen=True)
+class ServoSpec:
+    """Gains of the position servos added for a model that has no actuators (URDF)."""
+
+    kp: float = 400.0
+    kv: float = 40.0
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    name: str
+    description: str
+    config_path: Path
+    model_path: Path
+    root_body: str
+    arm: ArmSpec
+    tcp: str
+    base: BaseSpec | None = None
+    gripper: GripperSpec | None = None
+    head: HeadSpec | None = None
+    cameras: dict[str, CameraSpec] = field(default_factory=dict)
+    named_poses: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    head_poses: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    package_dirs: tuple[Path, ...] = ()
+    srdf_path: Path | None = None
+    servo: ServoSpec = ServoSpec()
+
+    @property
+    def model_format(self) -> str:
+        return model_format(self.model_path)
+
+    def camera(self, role_or_name: str) -> CameraSpec:
+        for cam in self.cameras.values():
+            if role_or_name in (cam.role, cam.name):
+                return cam
+        raise UnknownNameError("camera", role_or_name, self.cameras, str(self.config_path))
+
+    def named_pose(self, name: str) -> np.ndarray:
+        if name not in self.named_poses:
+            raise UnknownNameError("named pose", name, self.named_poses, str(self.config_path))
+        return np.array(self.named_poses[name])
+
+    def summary(self) -> dict[str, object]:
+        dof = self.arm.dof + (3 if self.base else 0) + (len(self.head.joints) if self.head else 0)
+        return {
+            "name": self.name,
+            "description": self.description,
+            "dof": dof,
+            "arm_dof": self.arm.dof,
+            "mobile": self.base is not None,
+            "gripper": self.gripper is not None,
+            "cameras": sorted(self.cameras),
+            "named_poses": sorted(self.named_poses),
+        }
+
+
+def available_robots() -> dict[str, Path]:
+    """Built-in robots: ``robots/<name>/<name>.yaml``."""
+    found = {}
+    for cfg in sorted(robots_dir().glob("*/*.yaml")):
+        if cfg.stem == cfg.parent.name:
+            found[cfg.stem] = cfg
+    return found
+
+
+def resolve_robot(name_or_path: str) -> Path:
+    """A built-in robot's name, or the path of a robot config YAML."""
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml"):
+        if not path.is_file():
+            raise ConfigError(f"{path}: robot config not found")
+        return path
+    robots = available_robots()
+    if name_or_path not in robots:
+        raise UnknownNameError("robot", name_or_path, robots)
+    return robots[name_or_path]
+
+
+def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
+    """Read and validate a robot config against its model file."""
+    path = resolve_robot(str(name_or_path))
+    data = yamlio.load(path)
+    top = Section(data, "robot", str(path))
+    top.check_keys(_TOP_KEYS)
+    model_path = (path.parent / top.str("model")).resolve()
+    package_dirs = tuple((path.parent / p).resolve() for p in top.strs("package_dirs", ()))
+    model = compile_spec(load_mjspec(model_path, package_dirs or (model_path.parent,)), model_path)
+    names = _ModelNames(model, str(path))
+    arm = _read_arm(top, names)
+    spec = RobotSpec(
+        name=top.str("name"),
+        description=top.str("description", ""),
+        config_path=path,
+        model_path=model_path,
+        root_body=names.body(top, "root_body", top.str("root_body", names.first_body())),
+        arm=arm,
+        tcp=names.frame(top, "tcp", top.str("tcp")),
+        base=_read_base(top, names),
+        gripper=_read_gripper(top, names),
+        head=_read_head(top, names),
+        cameras=_read_cameras(top, names),
+        named_poses=_read_poses(top, "named_poses", arm.lower, arm.upper),
+        head_poses=_read_poses(top, "head_poses", *names.limits(top, "head")),
+        package_dirs=package_dirs or (model_path.parent,),
+        srdf_path=(path.parent / top.str("srdf")).resolve() if top.has("srdf") else None,
+        servo=_read_servo(top),
+    )
+    return spec
+
+
+class _ModelNames:
+    """Names defined in the compiled model, for checking the config against it."""
+
+    def __init__(self, model: mujoco.MjModel, source: str) -> None:
+        self.model = model
+        self.source = source
+        obj = mujoco.mjtObj
+        self.joints = [model.joint(i).name for i in range(model.njnt)]
+        self.actuators = [model.actuator(i).name for i in range(model.nu)]
+        self.cameras = [model.camera(i).name for i in range(model.ncam)]
+        self.bodies = [model.body(i).name for i in range(1, model.nbody)]
+        self.sites = [model.site(i).name for i in range(model.nsite)]
+        self.geoms = [model.geom(i).name for i in range(model.ngeom)]
+        self._obj = obj
+
+    def first_body(self) -> str:
+        return self.bodies[0]
+
+    def _check(self, sec: Section, key: str, kind: str, name: str, valid: list[str]) -> str:
+        if name not in valid:
+            raise ConfigError(f"{sec._pos(None, key)}{UnknownNameError(kind, name, valid)}")
+        return name
+
+    def joint(self, sec: Section, key: str, name: str) -> str:
+        return self._check(sec, key, "joint", name, self.joints)
+
+    def actuator(self, sec: Section, key: str, name: str) -> str:
+        return self._check(sec, key, "actuator", name, self.actuators)
+
+    def camera(self, sec: Section, key: str, name: str) -> str:
+        return self._check(sec, key, "camera", name, self.cameras)
+
+    def body(self, sec: Section, key: str, name: str) -> str:
+        return self._check(sec, key, "body", name, self.bodies)
+
+    def geom(self, sec: Section, key: str, name: str) -> str:
+        return self._check(sec, key, "geom", name, self.geoms)
+
+    def frame(self, sec: Section, key: str, name: str) -> str:
+        return self._check(sec, key, "frame (site or body)", name, self.sites + self.bodies)
+
+    def joint_range(self, name: str) -> tuple[float, float]:
+        jid = self.model.joint(name).id
+        if not self.model.jnt_limited[jid]:
+            return (-np.inf, np.inf)
+        lo, hi = self.model.jnt_range[jid]
+        return float(lo), float(hi)
+
+    def limits(self, top: Section, part: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        sec = top.section(part, required=False)
+        if sec is None:
+            return (), ()
+        ranges = [self.joint_range(j) for j in sec.strs("joints") if j in self.joints]
+        return tuple(r[0] for r in ranges), tuple(r[1] for r in ranges)
+
+
+def _joint_list(sec: Section, key: str, names: _ModelNames, length: int | None = None
+                ) -> tuple[str, ...]:
+    joints = sec.strs(key)
+    if length is not None and len(joints) != length:
+        raise sec.error(key, f"expected {length} joints, got {len(joints)}")
+    for j in joints:
+        names.joint(sec, key, j)
+    return joints
+
+
+def _read_arm(top: Section, names: _ModelNames) -> ArmSpec:
+    sec = top.section("arm")
+    assert sec is not None
+    sec.check_keys(("joints", "actuators", "velocity_limits", "acceleration_limits",
+                    "jerk_limits"))
+    joints = _joint_list(sec, "joints", names)
+    n = len(joints)
+    actuators = None
+    if sec.has("actuators"):
+        actuators = sec.strs("actuators")
+        if len(actuators) != n:
+            raise sec.error("actuators", f"expected {n} actuators (one per arm joint)")
+        for a in actuators:
+            names.actuator(sec, "actuators", a)
+    ranges = [names.joint_range(j) for j in joints]
+    return ArmSpec(
+        joints=joints,
+        actuators=actuators,
+        velocity_limits=sec.numbers("velocity_limits", n, positive=True),
+        acceleration_limits=sec.numbers("acceleration_limits", n, positive=True),
+        jerk_limits=sec.numbers("jerk_limits", n, positive=True),
+        lower=tuple(r[0] for r in ranges),
+        upper=tuple(r[1] for r in ranges),
+    )
+
+
+def _read_base(top: Section, names: _ModelNames) -> BaseSpec | None:
+    sec = top.section("base", required=False)
+    if sec is None:
+        return None
+    sec.check_keys(("joints", "actuators", "velocity_limits", "acceleration_limits", "footprint"))
+    joints = _joint_list(sec, "joints", names, 3)
+    actuators = sec.strs("actuators")
+    if len(actuators) != 3:
+        raise sec.error("actuators", "expected 3 actuators (x, y, yaw)")
+    for a in actuators:
+        names.actuator(sec, "actuators", a)
+    return BaseSpec(
+        joints=joints,  # type: ignore[arg-type]
+        actuators=actuators,  # type: ignore[arg-type]
+        velocity_limits=sec.numbers("velocity_limits", 3, positive=True),  # type: ignore[arg-type]
+        acceleration_limits=sec.numbers("acceleration_limits", 3,  # type: ignore[arg-type]
+                                        positive=True),
+        footprint=sec.numbers("footprint", 2, positive=True),  # type: ignore[arg-type]
+    )
+
+
+def _read_gripper(top: Section, names: _ModelNames) -> GripperSpec | None:
+    sec = top.section("gripper", required=False)
+    if sec is None:
+        return None
+    sec.check_keys(("joints", "actuator", "open_width", "max_force", "pads"))
+    pads = sec.strs("pads", ())
+    for p in pads:
+        names.geom(sec, "pads", p)
+    return GripperSpec(
+        joints=_joint_list(sec, "joints", names),
+        actuator=names.actuator(sec, "actuator", sec.str("actuator")),
+        open_width=sec.number("open_width", positive=True),
+        max_force=sec.number("max_force", positive=True),
+        pads=pads,
+    )
+
+
+def _read_head(top: Section, names: _ModelNames) -> HeadSpec | None:
+    sec = top.section("head", required=False)
+    if sec is None:
+        return None
+    sec.check_keys(("joints", "actuators"))
+    joints = _joint_list(sec, "joints", names)
+    actuators = sec.strs("actuators")
+    if len(actuators) != len(joints):
+        raise sec.error("actuators", f"expected {len(joints)} actuators (one per head joint)")
+    for a in actuators:
+        names.actuator(sec, "actuators", a)
+    return HeadSpec(joints=joints, actuators=actuators)
+
+
+def _read_cameras(top: Section, names: _ModelNames) -> dict[str, CameraSpec]:
+    cams = {}
+    for role, data in top.mapping("cameras", {}).items():
+        sec = Section(data, f"robot.cameras.{role}", top.source)
+        sec.check_keys(("name", "width", "height", "depth"))
+        cams[role] = CameraSpec(
+            role=role,
+            name=names.camera(sec, "name", sec.str("name")),
+            width=sec.int("width", 640),
+            height=sec.int("height", 480),
+            depth=sec.bool("depth", True),
+        )
+    return cams
+
+
+def _read_poses(top: Section, key: str, lower: tuple[float, ...], upper: tuple[float, ...]
+                ) -> dict[str, tuple[float, ...]]:
+    poses = {}
+    sec = Section(top.mapping(key, {}), f"robot.{key}", top.source)
+    for name in sec.data:
+        q = sec.numbers(name, len(lower))
+        for i, (v, lo, hi) in enumerate(zip(q, lower, upper, strict=True)):
+            if not lo <= v <= hi:
+                raise sec.error(name, f"value {i} ({v}) is outside the joint range [{lo}, {hi}]")
+        poses[name] = q
+    return poses
+
+
+def _read_servo(top: Section) -> ServoSpec:
+    sec = top.section("servo", required=False)
+    if sec is None:
+        return ServoSpec()
+    sec.check_keys(("kp", "kv"))
+    return ServoSpec(kp=sec.number("kp", positive=True), kv=sec.number("kv", positive=True))

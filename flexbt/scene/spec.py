@@ -1,0 +1,158 @@
+"""SceneSpec: a scene's fixtures file, named locations, spawn regions and objects."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from flexbt import yamlio
+from flexbt.config import Section
+from flexbt.errors import ConfigError, UnknownNameError
+from flexbt.paths import scenes_dir
+from flexbt.scene.objects import ObjectDatabase, load_object_database
+
+LOCATION_KINDS = ("surface", "container", "place")
+
+
+@dataclass(frozen=True)
+class Location:
+    """A named place: where things stand (surface / container) and where the robot works."""
+
+    name: str
+    kind: str = "place"
+    center: tuple[float, float, float] | None = None    # top face centre of the surface
+    half_extents: tuple[float, float] | None = None
+    base_pose: tuple[float, float, float] | None = None  # x, y, yaw where the robot stands
+
+    def contains_xy(self, xy: np.ndarray, margin: float = 0.0) -> bool:
+        if self.center is None or self.half_extents is None:
+            return False
+        d = np.abs(np.asarray(xy[:2]) - np.asarray(self.center[:2]))
+        return bool(np.all(d <= np.asarray(self.half_extents) + margin))
+
+
+@dataclass(frozen=True)
+class SpawnRegion:
+    name: str
+    location: str
+    center: tuple[float, float, float]
+    half_extents: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class SceneSpec:
+    name: str
+    description: str
+    config_path: Path
+    model_path: Path
+    robot_mount: str
+    robot_start: tuple[float, float, float]
+    locations: dict[str, Location]
+    spawn_regions: dict[str, SpawnRegion] = field(default_factory=dict)
+    spawn: dict[str, str] = field(default_factory=dict)
+    objects: ObjectDatabase | None = None
+
+    def location(self, name: str) -> Location:
+        if name not in self.locations:
+            raise UnknownNameError("location", name, self.locations, str(self.config_path))
+        return self.locations[name]
+
+    def summary(self) -> dict[str, object]:
+        return {
+            "name": self.name,
+            "description": self.description,
+            "objects": sorted(self.spawn),
+            "locations": sorted(self.locations),
+        }
+
+
+def available_scenes() -> dict[str, Path]:
+    found = {}
+    for cfg in sorted(scenes_dir().glob("*/*.yaml")):
+        if cfg.stem == cfg.parent.name:
+            found[cfg.stem] = cfg
+    return found
+
+
+def resolve_scene(name_or_path: str) -> Path:
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml"):
+        if not path.is_file():
+            raise ConfigError(f"{path}: scene config not found")
+        return path
+    scenes = available_scenes()
+    if name_or_path not in scenes:
+        raise UnknownNameError("scene", name_or_path, scenes)
+    return scenes[name_or_path]
+
+
+def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
+    path = resolve_scene(str(name_or_path))
+    top = Section(yamlio.load(path), "scene", str(path))
+    top.check_keys(("name", "description", "model", "objects", "robot_mount", "robot_start",
+                    "locations", "spawn_regions", "spawn"))
+    model_path = (path.parent / top.str("model")).resolve()
+    if not model_path.is_file():
+        raise ConfigError(f"{top.data.where('model') if hasattr(top.data, 'where') else path}: "
+                          f"scene model '{model_path}' not found")
+    locations = {str(n): _read_location(str(n), Section(d, f"locations.{n}", str(path)))
+                 for n, d in top.mapping("locations", {}).items()}
+    objects = None
+    if top.has("objects"):
+        objects = load_object_database((path.parent / top.str("objects")).resolve())
+    regions = {str(n): _read_region(str(n), Section(d, f"spawn_regions.{n}", str(path)), locations)
+               for n, d in top.mapping("spawn_regions", {}).items()}
+    spawn_sec = Section(top.mapping("spawn", {}), "spawn", str(path))
+    spawn = {}
+    for obj_name in spawn_sec.data:
+        region = spawn_sec.str(obj_name)
+        if objects is None or obj_name not in objects.objects:
+            known = objects.objects if objects else []
+            raise spawn_sec.error(obj_name, str(UnknownNameError("object", obj_name, known)))
+        if region not in regions:
+            raise spawn_sec.error(obj_name, str(UnknownNameError("spawn region", region, regions)))
+        spawn[str(obj_name)] = region
+    return SceneSpec(
+        name=top.str("name"),
+        description=top.str("description", ""),
+        config_path=path,
+        model_path=model_path,
+        robot_mount=top.str("robot_mount", "robot_mount"),
+        robot_start=top.numbers("robot_start", 3, (0.0, 0.0, 0.0)),  # type: ignore[arg-type]
+        locations=locations,
+        spawn_regions=regions,
+        spawn=spawn,
+        objects=objects,
+    )
+
+
+def _read_location(name: str, sec: Section) -> Location:
+    sec.check_keys(("kind", "surface", "base_pose"))
+    kind = sec.str("kind", "place")
+    if kind not in LOCATION_KINDS:
+        raise sec.error("kind", str(UnknownNameError("location kind", kind, LOCATION_KINDS)))
+    center = half = None
+    if sec.has("surface"):
+        surf = Section(sec.mapping("surface"), f"{sec.what}.surface", sec.source)
+        surf.check_keys(("center", "half_extents"))
+        center = surf.numbers("center", 3)
+        half = surf.numbers("half_extents", 2, positive=True)
+    base_pose = sec.numbers("base_pose", 3) if sec.has("base_pose") else None
+    return Location(name=name, kind=kind, center=center, half_extents=half,  # type: ignore[arg-type]
+                    base_pose=base_pose)  # type: ignore[arg-type]
+
+
+def _read_region(name: str, sec: Section, locations: dict[str, Location]) -> SpawnRegion:
+    sec.check_keys(("location", "half_extents", "center_offset"))
+    loc_name = sec.str("location")
+    if loc_name not in locations:
+        raise sec.error("location", str(UnknownNameError("location", loc_name, locations)))
+    loc = locations[loc_name]
+    if loc.center is None:
+        raise sec.error("location", f"location '{loc_name}' has no surface to spawn on")
+    off = sec.numbers("center_offset", 2, (0.0, 0.0))
+    center = (loc.center[0] + off[0], loc.center[1] + off[1], loc.center[2])
+    return SpawnRegion(name=name, location=loc_name, center=center,
+                       half_extents=sec.numbers("half_extents", 2, positive=True))  # type: ignore

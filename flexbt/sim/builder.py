@@ -1,0 +1,118 @@
+"""Build one MuJoCo model from a scene, its robots and its objects.
+
+The scene file holds the fixtures; each robot is attached at the scene's mount frame under the
+prefix ``<instance>/`` (so a second robot is one more attach); objects from the object database get
+a free joint, a collision primitive and an AprilTag plate on their top face.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import mujoco
+import numpy as np
+
+from flexbt.errors import ConfigError
+from flexbt.robot.model_file import compile_spec, load_mjspec
+from flexbt.robot.spec import RobotSpec
+from flexbt.scene.objects import ObjectSpec
+from flexbt.scene.spec import SceneSpec
+
+_TAG_CELL_PX = 16  # texture pixels per tag cell
+_GEOM = mujoco.mjtGeom
+
+
+@dataclass(frozen=True)
+class RobotPlacement:
+    instance: str
+    spec: RobotSpec
+
+    @property
+    def prefix(self) -> str:
+        return f"{self.instance}/"
+
+
+def build_model(scene: SceneSpec, robots: list[RobotPlacement]) -> mujoco.MjModel:
+    world = load_mjspec(scene.model_path)
+    for placement in robots:
+        _attach_robot(world, scene, placement)
+    if scene.objects is not None:
+        for name in scene.spawn:
+            _add_object(world, scene.objects.get(name), scene.objects.colours)
+    return compile_spec(world, scene.model_path)
+
+
+def _attach_robot(world: mujoco.MjSpec, scene: SceneSpec, placement: RobotPlacement) -> None:
+    spec = placement.spec
+    robot = load_mjspec(spec.model_path, spec.package_dirs)
+    _add_missing_servos(robot, spec)
+    root = robot.body(spec.root_body)
+    if root is None:
+        raise ConfigError(f"{spec.config_path}: root body '{spec.root_body}' not in the model")
+    frame = world.frame(scene.robot_mount)
+    if frame is None:
+        frames = [f.name for f in world.frames]
+        raise ConfigError(f"{scene.config_path}: robot mount frame '{scene.robot_mount}' not in "
+                          f"{scene.model_path.name}; frames are: {', '.join(frames) or '(none)'}")
+    frame.attach_body(root, placement.prefix, "")
+
+
+def _add_missing_servos(robot: mujoco.MjSpec, spec: RobotSpec) -> None:
+    """A model without arm actuators (a URDF) gets PD position servos from the config gains."""
+    if spec.arm.actuators is not None:
+        return
+    for joint in spec.arm.joints:
+        act = robot.add_actuator(name=joint, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_position(kp=spec.servo.kp, kv=spec.servo.kv)
+
+
+def tag_texture(tag_id: int) -> np.ndarray:
+    """RGB image of an AprilTag 36h11 marker with a one-cell white quiet zone."""
+    dictionary = cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_APRILTAG_36h11)
+    marker = cv2.aruco.generateImageMarker(dictionary, tag_id, 8 * _TAG_CELL_PX)
+    marker = cv2.copyMakeBorder(marker, *([_TAG_CELL_PX] * 4), cv2.BORDER_CONSTANT, value=255)
+    # MuJoCo's texture rows run bottom-up; flip so the tag reads as printed from above.
+    return np.ascontiguousarray(np.repeat(marker[::-1, :, None], 3, axis=2))
+
+
+def _add_object(world: mujoco.MjSpec, obj: ObjectSpec, colours: dict) -> None:
+    rgba = [*colours[obj.colour], 1.0]
+    body = world.worldbody.add_body(name=obj.name)
+    body.add_freejoint(name=obj.name)
+    common = dict(rgba=rgba, mass=obj.mass, friction=[1.0, 0.01, 0.001], condim=4,
+                  solref=[0.004, 1.0], solimp=[0.95, 0.99, 0.001, 0.5, 2.0])
+    if obj.shape == "box":
+        half = [s / 2 for s in obj.size]
+        body.add_geom(name=obj.name, type=_GEOM.mjGEOM_BOX, size=half, **common)
+        top = half[2]
+        room = min(half[0], half[1])
+    else:
+        radius, height = obj.size[0] / 2, obj.size[1]
+        body.add_geom(name=obj.name, type=_GEOM.mjGEOM_CYLINDER, size=[radius, height / 2, 0],
+                      **common)
+        top = height / 2
+        room = radius / np.sqrt(2.0)
+        if obj.shape == "cup":  # a handle, for the eye only
+            body.add_geom(name=f"{obj.name}_handle", type=_GEOM.mjGEOM_CAPSULE,
+                          fromto=[radius, 0, height * 0.25, radius + 0.012, 0, -height * 0.25],
+                          size=[0.006, 0, 0], rgba=rgba, contype=0, conaffinity=0, mass=0,
+                          group=1)
+    if obj.tag is not None:
+        tex_name = f"tag36h11_{obj.tag}"
+        if world.texture(tex_name) is None:
+            img = tag_texture(obj.tag)
+            tex = world.add_texture(name=tex_name, type=mujoco.mjtTexture.mjTEXTURE_2D,
+                                    width=img.shape[1], height=img.shape[0], nchannel=3)
+            tex.data = img.tobytes()
+            mat = world.add_material(name=tex_name)
+            mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = tex_name
+        # The black square is 8 of the 10 cells: the plate is sized so that it matches tag_size.
+        plate_half = obj.tag_size * 10 / 8 / 2
+        if plate_half > room + 1e-9:
+            raise ConfigError(f"object '{obj.name}': a tag of {obj.tag_size} m (plate "
+                              f"{2 * plate_half:.3f} m) does not fit its top face; largest tag_size "
+                              f"is {2 * room * 8 / 10:.4f}")
+        body.add_geom(name=f"{obj.name}_tag", type=_GEOM.mjGEOM_BOX,
+                      size=[plate_half, plate_half, 0.0005], pos=[0, 0, top + 0.0005],
+                      material=tex_name, contype=0, conaffinity=0, mass=0, group=1)

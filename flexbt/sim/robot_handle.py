@@ -1,0 +1,184 @@
+"""RobotHandle: one robot in the world, driven only through its actuators.
+
+Commands set actuator controls; a per-step controller turns base velocity or pose targets into the
+base's velocity servos, ramped within the base's acceleration limits (what a base controller does).
+Joint positions are written only by :meth:`reset_to`, which the world calls from ``reset``.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from flexbt.errors import FlexbtError
+from flexbt.robot.spec import RobotSpec
+from flexbt.sim.state import RobotState
+
+
+class RobotHandle:
+    def __init__(self, instance: str, spec: RobotSpec, model: mujoco.MjModel,
+                 data: mujoco.MjData) -> None:
+        self.instance = instance
+        self.spec = spec
+        self.prefix = f"{instance}/"
+        self._m = model
+        self._d = data
+        arm = spec.arm
+        self.arm_qadr = self._qadr(arm.joints)
+        self.arm_dadr = self._dadr(arm.joints)
+        self.arm_act = self._actuators(arm.actuators or arm.joints)
+        self.arm_lower = np.array(arm.lower)
+        self.arm_upper = np.array(arm.upper)
+        # ctrl = q + kv/kp * dq turns a PD servo into one that tracks a velocity reference too.
+        self._arm_ff = np.array([-model.actuator_biasprm[a, 2] / model.actuator_gainprm[a, 0]
+                                 for a in self.arm_act])
+        self.base_qadr = self._qadr(spec.base.joints) if spec.base else np.zeros(0, int)
+        self.base_dadr = self._dadr(spec.base.joints) if spec.base else np.zeros(0, int)
+        self.base_act = self._actuators(spec.base.actuators) if spec.base else np.zeros(0, int)
+        self.head_qadr = self._qadr(spec.head.joints) if spec.head else np.zeros(0, int)
+        self.head_act = self._actuators(spec.head.actuators) if spec.head else np.zeros(0, int)
+        self.grip_qadr = self._qadr(spec.gripper.joints) if spec.gripper else np.zeros(0, int)
+        self.grip_act = (self._actuators((spec.gripper.actuator,))[0] if spec.gripper else -1)
+        self._tcp_site, self._tcp_body = self._frame(spec.tcp)
+        self._base_mode = "velocity"
+        self._base_cmd = np.zeros(3)      # body-frame twist target, or world pose target
+        self._base_vel = np.zeros(3)      # the ramped world-frame velocity being commanded
+
+    # --- name lookup -------------------------------------------------------------------------
+    def _id(self, obj: mujoco.mjtObj, name: str) -> int:
+        i = mujoco.mj_name2id(self._m, obj, self.prefix + name)
+        if i < 0:
+            raise FlexbtError(f"robot '{self.instance}': no {obj.name[5:].lower()} '{name}'")
+        return i
+
+    def _qadr(self, joints: tuple[str, ...]) -> np.ndarray:
+        return np.array([self._m.jnt_qposadr[self._id(mujoco.mjtObj.mjOBJ_JOINT, j)]
+                         for j in joints])
+
+    def _dadr(self, joints: tuple[str, ...]) -> np.ndarray:
+        return np.array([self._m.jnt_dofadr[self._id(mujoco.mjtObj.mjOBJ_JOINT, j)]
+                         for j in joints])
+
+    def _actuators(self, names: tuple[str, ...]) -> np.ndarray:
+        return np.array([self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in names])
+
+    def _frame(self, name: str) -> tuple[int, int]:
+        site = mujoco.mj_name2id(self._m, mujoco.mjtObj.mjOBJ_SITE, self.prefix + name)
+        if site >= 0:
+            return site, -1
+        return -1, self._id(mujoco.mjtObj.mjOBJ_BODY, name)
+
+    def mj_name(self, name: str) -> str:
+        """The MuJoCo name of one of this robot's elements."""
+        return self.prefix + name
+
+    # --- commands ----------------------------------------------------------------------------
+    def set_arm_target(self, q: np.ndarray, dq: np.ndarray | None = None) -> None:
+        """Position target (clamped to the joint ranges), with an optional velocity reference."""
+        q = np.clip(np.asarray(q, float), self.arm_lower, self.arm_upper)
+        ctrl = q if dq is None else q + self._arm_ff * np.asarray(dq, float)
+        self._d.ctrl[self.arm_act] = ctrl
+
+    def arm_target(self) -> np.ndarray:
+        return self._d.ctrl[self.arm_act].copy()
+
+    def set_base_velocity(self, vx: float, vy: float, wz: float, frame: str = "base") -> None:
+        """Twist target, in the base frame (like ``cmd_vel``) or the world frame."""
+        if frame not in ("base", "world"):
+            raise FlexbtError(f"unknown frame '{frame}'; frames are: base, world")
+        cmd = np.array([vx, vy, wz], float)
+        if frame == "world":
+            cmd[:2] = _rot2(-self.base_pose()[2]) @ cmd[:2]
+        self._base_mode, self._base_cmd = "velocity", cmd
+
+    def set_base_target(self, x: float, y: float, yaw: float) -> None:
+        """World pose target, reached by a limited P controller on the velocity servos."""
+        self._base_mode, self._base_cmd = "pose", np.array([x, y, yaw], float)
+
+    def set_gripper(self, width: float, force: float | None = None) -> None:
+        """Jaw gap target (m); closing on an object squeezes with at most ``force`` (N)."""
+        g = self.spec.gripper
+        if g is None:
+            raise FlexbtError(f"robot '{self.instance}' has no gripper")
+        force = g.max_force if force is None else float(np.clip(force, 0.0, g.max_force))
+        self._m.actuator_forcerange[self.grip_act] = (-force, force)
+        self._d.ctrl[self.grip_act] = np.clip(width, 0.0, g.open_width) / 2
+
+    def set_head(self, pan: float, tilt: float) -> None:
+        if self.spec.head is None:
+            raise FlexbtError(f"robot '{self.instance}' has no head")
+        self._d.ctrl[self.head_act] = (pan, tilt)
+
+    # --- per-step control --------------------------------------------------------------------
+    def pre_step(self) -> None:
+        if self.spec.base is None:
+            return
+        base = self.spec.base
+        pose = self.base_pose()
+        if self._base_mode == "pose":
+            err = self._base_cmd - pose
+            err[2] = (err[2] + np.pi) % (2 * np.pi) - np.pi
+            want = 2.0 * err  # world frame
+        else:
+            want = self._base_cmd.copy()
+            want[:2] = _rot2(pose[2]) @ want[:2]
+        vmax = np.array(base.velocity_limits)
+        want = np.clip(want, -vmax, vmax)
+        dv = np.array(base.acceleration_limits) * self._m.opt.timestep
+        self._base_vel = self._base_vel + np.clip(want - self._base_vel, -dv, dv)
+        self._d.ctrl[self.base_act] = self._base_vel
+
+    # --- state -------------------------------------------------------------------------------
+    def base_pose(self) -> np.ndarray:
+        if self.spec.base is None:
+            return np.zeros(3)
+        return self._d.qpos[self.base_qadr].copy()
+
+    def gripper_width(self) -> float:
+        if self.spec.gripper is None:
+            return 0.0
+        return float(np.sum(self._d.qpos[self.grip_qadr]))
+
+    def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._tcp_site >= 0:
+            return (self._d.site_xpos[self._tcp_site].copy(),
+                    self._d.site_xmat[self._tcp_site].reshape(3, 3).copy())
+        return (self._d.xpos[self._tcp_body].copy(),
+                self._d.xmat[self._tcp_body].reshape(3, 3).copy())
+
+    def state(self) -> RobotState:
+        pos, rot = self.tcp_pose()
+        return RobotState(
+            time=float(self._d.time),
+            q_arm=self._d.qpos[self.arm_qadr].copy(),
+            dq_arm=self._d.qvel[self.arm_dadr].copy(),
+            base_pose=self.base_pose(),
+            base_velocity=self._d.qvel[self.base_dadr].copy() if self.spec.base else np.zeros(3),
+            gripper_width=self.gripper_width(),
+            q_head=self._d.qpos[self.head_qadr].copy(),
+            tcp_position=pos,
+            tcp_rotation=rot,
+        )
+
+    # --- reset (called by World.reset only) --------------------------------------------------
+    def reset_to(self, base_pose: np.ndarray, q_arm: np.ndarray,
+                 q_head: np.ndarray | None = None) -> None:
+        d = self._d
+        if self.spec.base is not None:
+            d.qpos[self.base_qadr] = base_pose
+        d.qpos[self.arm_qadr] = q_arm
+        if q_head is not None and self.spec.head is not None:
+            d.qpos[self.head_qadr] = q_head
+            d.ctrl[self.head_act] = q_head
+        self.set_arm_target(q_arm)
+        if self.spec.gripper is not None:
+            d.qpos[self.grip_qadr] = self.spec.gripper.open_width / 2
+            self.set_gripper(self.spec.gripper.open_width)
+        self._base_mode, self._base_cmd, self._base_vel = "velocity", np.zeros(3), np.zeros(3)
+        if self.spec.base is not None:
+            d.ctrl[self.base_act] = 0.0
+
+
+def _rot2(theta: float) -> np.ndarray:
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s], [s, c]])

@@ -1,0 +1,178 @@
+"""World: one MuJoCo simulation of a scene, its robots and its objects.
+
+``reset(seed)`` is the only place that writes joint or object positions; afterwards everything moves
+through actuators and physics. Ground truth lives in :mod:`flexbt.sim.truth`, for scoring only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+
+from flexbt.errors import FlexbtError, UnknownNameError
+from flexbt.robot.spec import RobotSpec, load_robot_spec
+from flexbt.scene.spec import SceneSpec, load_scene_spec
+from flexbt.sim.builder import RobotPlacement, build_model
+from flexbt.sim.robot_handle import RobotHandle
+from flexbt.sim.state import CameraImage, Intrinsics
+
+Controller = Callable[[], None]
+_SPAWN_MARGIN = 0.02   # free space kept between spawned objects (m)
+_SPAWN_TRIES = 2000
+
+
+class World:
+    """A scene with one robot (more later: ``robots`` is keyed by instance name)."""
+
+    def __init__(self, robot: str | RobotSpec = "flexmm", scene: str | SceneSpec = "cell",
+                 instance: str | None = None) -> None:
+        robot_spec = robot if isinstance(robot, RobotSpec) else load_robot_spec(robot)
+        self.scene = scene if isinstance(scene, SceneSpec) else load_scene_spec(scene)
+        placement = RobotPlacement(instance or robot_spec.name, robot_spec)
+        self.model = build_model(self.scene, [placement])
+        self.data = mujoco.MjData(self.model)
+        self.robots = {placement.instance: RobotHandle(placement.instance, robot_spec,
+                                                       self.model, self.data)}
+        self._controllers: list[Controller] = []
+        self._renderers: dict[tuple[int, int], mujoco.Renderer] = {}
+        self.seed = 0
+        self.reset(0)
+
+    # --- structure ---------------------------------------------------------------------------
+    @property
+    def robot(self) -> RobotHandle:
+        """The robot, when there is one."""
+        if len(self.robots) != 1:
+            raise FlexbtError(f"this world has {len(self.robots)} robots; name one of: "
+                              f"{', '.join(self.robots)}")
+        return next(iter(self.robots.values()))
+
+    @property
+    def timestep(self) -> float:
+        return float(self.model.opt.timestep)
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def camera_names(self) -> list[str]:
+        """Every camera: the robots' by role (``head``) and MuJoCo name, and the scene's."""
+        names = [self.model.camera(i).name for i in range(self.model.ncam)]
+        for handle in self.robots.values():
+            names += list(handle.spec.cameras)
+        return sorted(set(names))
+
+    def _camera_id(self, camera: str) -> int:
+        for handle in self.robots.values():
+            if camera in handle.spec.cameras:
+                camera = handle.mj_name(handle.spec.cameras[camera].name)
+        cid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
+        if cid < 0:
+            raise UnknownNameError("camera", camera, self.camera_names())
+        return cid
+
+    # --- reset and stepping ------------------------------------------------------------------
+    def reset(self, seed: int = 0) -> None:
+        """Put the robots at their start and home pose and spawn objects (seeded)."""
+        self.seed = int(seed)
+        mujoco.mj_resetData(self.model, self.data)
+        for handle in self.robots.values():
+            spec = handle.spec
+            home = spec.named_poses.get("home")
+            q_arm = np.array(home) if home is not None else np.clip(
+                np.zeros(spec.arm.dof), spec.arm.lower, spec.arm.upper)
+            head = next(iter(spec.head_poses.values()), None) if spec.head else None
+            handle.reset_to(np.array(self.scene.robot_start), q_arm,
+                            None if head is None else np.array(head))
+        self._spawn_objects(np.random.default_rng(self.seed))
+        mujoco.mj_forward(self.model, self.data)
+
+    def _spawn_objects(self, rng: np.random.Generator) -> None:
+        db = self.scene.objects
+        if db is None:
+            return
+        placed: list[tuple[np.ndarray, float]] = []
+        for name, region_name in self.scene.spawn.items():
+            obj, region = db.get(name), self.scene.spawn_regions[region_name]
+            xy = self._free_spot(rng, region.center, region.half_extents,
+                                 obj.footprint_radius, placed, name)
+            placed.append((xy, obj.footprint_radius))
+            yaw = rng.uniform(-np.pi, np.pi)
+            adr = self.model.jnt_qposadr[self.model.joint(name).id]
+            z = region.center[2] + obj.height / 2 + 1e-4
+            self.data.qpos[adr:adr + 7] = [xy[0], xy[1], z, np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]
+
+    @staticmethod
+    def _free_spot(rng: np.random.Generator, center: tuple[float, ...], half: tuple[float, ...],
+                   radius: float, placed: list[tuple[np.ndarray, float]], name: str) -> np.ndarray:
+        lo = np.array(center[:2]) - np.array(half) + radius
+        hi = np.array(center[:2]) + np.array(half) - radius
+        for _ in range(_SPAWN_TRIES):
+            xy = rng.uniform(lo, hi)
+            if all(np.linalg.norm(xy - p) >= radius + r + _SPAWN_MARGIN for p, r in placed):
+                return xy
+        raise FlexbtError(f"no free spot for '{name}' in its spawn region; make the region larger")
+
+    def add_controller(self, controller: Controller) -> None:
+        """Run ``controller()`` before every physics step (trajectory samplers, monitors)."""
+        self._controllers.append(controller)
+
+    def remove_controller(self, controller: Controller) -> None:
+        if controller in self._controllers:
+            self._controllers.remove(controller)
+
+    def step(self, n: int = 1) -> None:
+        m, d = self.model, self.data
+        handles = list(self.robots.values())
+        for _ in range(n):
+            for handle in handles:
+                handle.pre_step()
+            for controller in self._controllers:
+                controller()
+            mujoco.mj_step(m, d)
+
+    def step_for(self, seconds: float) -> None:
+        self.step(max(1, round(seconds / self.timestep)))
+
+    # --- rendering ---------------------------------------------------------------------------
+    def intrinsics(self, camera: str, width: int, height: int) -> Intrinsics:
+        cid = self._camera_id(camera)
+        return Intrinsics.from_fovy(width, height, float(self.model.cam_fovy[cid]))
+
+    def render(self, camera: str, width: int | None = None, height: int | None = None,
+               depth: bool | None = None) -> CameraImage:
+        """RGB (and metric depth) from one camera, headless."""
+        cid = self._camera_id(camera)
+        cam_spec = next((h.spec.cameras[camera] for h in self.robots.values()
+                         if camera in h.spec.cameras), None)
+        width = width or (cam_spec.width if cam_spec else 640)
+        height = height or (cam_spec.height if cam_spec else 480)
+        depth = (cam_spec.depth if cam_spec else False) if depth is None else depth
+        renderer = self._renderer(width, height)
+        renderer.update_scene(self.data, camera=cid)
+        rgb = renderer.render().copy()
+        depth_img = None
+        if depth:
+            renderer.enable_depth_rendering()
+            renderer.update_scene(self.data, camera=cid)
+            depth_img = renderer.render().astype(np.float32)
+            renderer.disable_depth_rendering()
+        return CameraImage(camera=camera, time=self.time, rgb=rgb, depth=depth_img,
+                           intrinsics=self.intrinsics(camera, width, height))
+
+    def _renderer(self, width: int, height: int) -> mujoco.Renderer:
+        key = (width, height)
+        if key not in self._renderers:
+            vis = self.model.vis.global_
+            if width > vis.offwidth or height > vis.offheight:
+                raise FlexbtError(f"image {width}x{height} is larger than the scene's offscreen "
+                                  f"buffer {vis.offwidth}x{vis.offheight}")
+            self._renderers[key] = mujoco.Renderer(self.model, height, width)
+        return self._renderers[key]
+
+    def close(self) -> None:
+        for renderer in self._renderers.values():
+            renderer.close()
+        self._renderers.clear()

@@ -1,0 +1,108 @@
+<!--
+  The factory cell: two work stations, a tray, a shelf, a sorting table with two bins.
+  Fixtures only: the robot is attached at the frame named in cell.yaml, and the graspable objects
+  are added from objects.yaml (each with its AprilTag) when the world is built.
+-->
+<mujoco model="cell">
+  <compiler angle="radian" autolimits="true"/>
+  <!-- Elliptic cones, high impratio and noslip iterations: friction grasps that do not creep. -->
+  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10"
+          noslip_iterations="2"/>
+  <size memory="20M"/>
+  <visual>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
+    <quality shadowsize="2048"/>
+    <global offwidth="1920" offheight="1080" azimuth="135" elevation="-30"/>
+  </visual>
+
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.75 0.8 0.88" rgb2="0.35 0.38 0.45"
+             width="256" height="256"/>
+    <texture name="floor_grid" type="2d" builtin="checker" width="256" height="256"
+             rgb1="0.62 0.62 0.60" rgb2="0.55 0.55 0.53"/>
+    <material name="floor" texture="floor_grid" texrepeat="10 10"/>
+    <material name="table_top" rgba="0.78 0.68 0.52 1"/>
+    <material name="steel" rgba="0.45 0.47 0.5 1"/>
+    <material name="tray" rgba="0.15 0.45 0.35 1"/>
+    <material name="bin_a" rgba="0.75 0.2 0.2 1"/>
+    <material name="bin_b" rgba="0.2 0.3 0.75 1"/>
+    <material name="shelf" rgba="0.35 0.36 0.4 1"/>
+  </asset>
+
+  <default>
+    <default class="fixture">
+      <geom type="box" contype="1" conaffinity="1" friction="0.8 0.02 0.001" material="steel"/>
+    </default>
+    <default class="leg">
+      <geom type="box" size="0.025 0.025 0.3625" contype="1" conaffinity="1" material="steel"/>
+    </default>
+  </default>
+
+  <worldbody>
+    <light name="key" pos="1.5 -1.5 3.2" dir="-0.3 0.4 -1" diffuse="0.55 0.55 0.55" castshadow="true"/>
+    <light name="fill" pos="-1.5 1.0 3.0" dir="0.3 -0.2 -1" diffuse="0.35 0.35 0.35" castshadow="false"/>
+    <geom name="floor" type="plane" size="4 4 0.05" material="floor" contype="1" conaffinity="1"/>
+    <camera name="overview" pos="2.6 -2.4 2.3" xyaxes="0.68 0.73 0 -0.36 0.34 0.87" fovy="58"/>
+    <camera name="top" pos="0.3 -0.2 5.2" xyaxes="1 0 0 0 1 0" fovy="60"/>
+
+    <!-- The robot is attached here (see cell.yaml: robot_start). -->
+    <frame name="robot_mount" pos="0 0 0"/>
+
+    <!-- station_a: table top surface at z = 0.75 -->
+    <body name="station_a" pos="1.25 0.55 0">
+      <geom name="station_a_top" class="fixture" size="0.35 0.5 0.02" pos="0 0 0.73" material="table_top"/>
+      <geom class="leg" pos="0.3 0.45 0.3625"/>
+      <geom class="leg" pos="0.3 -0.45 0.3625"/>
+      <geom class="leg" pos="-0.3 0.45 0.3625"/>
+      <geom class="leg" pos="-0.3 -0.45 0.3625"/>
+    </body>
+
+    <!-- station_b: the same table, carrying the tray -->
+    <body name="station_b" pos="1.25 -0.9 0">
+      <geom name="station_b_top" class="fixture" size="0.35 0.5 0.02" pos="0 0 0.73" material="table_top"/>
+      <geom class="leg" pos="0.3 0.45 0.3625"/>
+      <geom class="leg" pos="0.3 -0.45 0.3625"/>
+      <geom class="leg" pos="-0.3 0.45 0.3625"/>
+      <geom class="leg" pos="-0.3 -0.45 0.3625"/>
+    </body>
+
+    <!-- tray on station_b: floor at z = 0.755, walls 4 cm high -->
+    <body name="tray" pos="1.2 -1.1 0.75">
+      <geom name="tray_floor" class="fixture" size="0.16 0.2 0.005" pos="0 0 0.005" material="tray"/>
+      <geom name="tray_wall_px" class="fixture" size="0.005 0.2 0.02" pos="0.155 0 0.03" material="tray"/>
+      <geom name="tray_wall_nx" class="fixture" size="0.005 0.2 0.02" pos="-0.155 0 0.03" material="tray"/>
+      <geom name="tray_wall_py" class="fixture" size="0.16 0.005 0.02" pos="0 0.195 0.03" material="tray"/>
+      <geom name="tray_wall_ny" class="fixture" size="0.16 0.005 0.02" pos="0 -0.195 0.03" material="tray"/>
+    </body>
+
+    <!-- shelf: two boards (z = 0.55 and 0.95), open towards -y -->
+    <body name="shelf" pos="-0.35 1.75 0">
+      <geom name="shelf_board_low" class="fixture" size="0.45 0.2 0.015" pos="0 0 0.535" material="shelf"/>
+      <geom name="shelf_board_high" class="fixture" size="0.45 0.2 0.015" pos="0 0 0.935" material="shelf"/>
+      <geom name="shelf_side_l" class="fixture" size="0.015 0.2 0.6" pos="-0.465 0 0.6" material="shelf"/>
+      <geom name="shelf_side_r" class="fixture" size="0.015 0.2 0.6" pos="0.465 0 0.6" material="shelf"/>
+      <geom name="shelf_back" class="fixture" size="0.48 0.01 0.6" pos="0 0.21 0.6" material="shelf"/>
+      <geom name="shelf_base" class="fixture" size="0.45 0.2 0.26" pos="0 0 0.26" material="shelf"/>
+    </body>
+
+    <!-- sorting table with two bins: table top at z = 0.6 -->
+    <body name="sort_table" pos="-0.35 -1.75 0">
+      <geom name="sort_table_top" class="fixture" size="0.5 0.3 0.02" pos="0 0 0.58" material="table_top"/>
+      <geom name="sort_table_body" class="fixture" size="0.47 0.27 0.28" pos="0 0 0.28"/>
+    </body>
+    <body name="bin_a" pos="-0.6 -1.75 0.6">
+      <geom name="bin_a_floor" class="fixture" size="0.14 0.14 0.005" pos="0 0 0.005" material="bin_a"/>
+      <geom name="bin_a_wall_px" class="fixture" size="0.005 0.14 0.04" pos="0.135 0 0.05" material="bin_a"/>
+      <geom name="bin_a_wall_nx" class="fixture" size="0.005 0.14 0.04" pos="-0.135 0 0.05" material="bin_a"/>
+      <geom name="bin_a_wall_py" class="fixture" size="0.14 0.005 0.04" pos="0 0.135 0.05" material="bin_a"/>
+      <geom name="bin_a_wall_ny" class="fixture" size="0.14 0.005 0.04" pos="0 -0.135 0.05" material="bin_a"/>
+    </body>
+    <body name="bin_b" pos="-0.1 -1.75 0.6">
+      <geom name="bin_b_floor" class="fixture" size="0.14 0.14 0.005" pos="0 0 0.005" material="bin_b"/>
+      <geom name="bin_b_wall_px" class="fixture" size="0.005 0.14 0.04" pos="0.135 0 0.05" material="bin_b"/>
+      <geom name="bin_b_wall_nx" class="fixture" size="0.005 0.14 0.04" pos="-0.135 0 0.05" material="bin_b"/>
+      <geom name="bin_b_wall_py" class="fixture" size="0.14 0.005 0.04" pos="0 0.135 0.05" material="bin_b"/>
+      <geom name="bin_b_wall_ny" class="fixture" size="0.14 0.005 0.04" pos="0 -0.135 0.05" material="bin_b"/>
+    </body>
+  </worldbody>
+</mujoco>
