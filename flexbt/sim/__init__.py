@@ -7,8 +7,8 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from flexbt.sim.robot_handle import RobotHandle  # noqa: E402
-from flexbt.sim.state import CameraImage, Intrinsics, RobotState  # noqa: E402
-from flexbt.sim.world import World  # noqa: E402
+from flexbt.sim.robot_handle import RobotHandle
+from flexbt.sim.state import CameraImage, Intrinsics, RobotState
+from flexbt.sim.world import World
 
 __all__ = ["CameraImage", "Intrinsics", "RobotHandle", "RobotState", "World"]

@@ -59,9 +59,12 @@ def _attach_robot(world: mujoco.MjSpec, scene: SceneSpec, placement: RobotPlacem
 
 
 def _add_missing_servos(robot: mujoco.MjSpec, spec: RobotSpec) -> None:
-    """A model without arm actuators (a URDF) gets PD position servos from the config gains."""
+    """A model without arm actuators (a URDF) gets PD position servos from the config gains,
+    with gravity compensated as a torque-controlled arm's firmware does."""
     if spec.arm.actuators is not None:
         return
+    for body in robot.bodies:
+        body.gravcomp = 1.0
     for joint in spec.arm.joints:
         act = robot.add_actuator(name=joint, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.set_to_position(kp=spec.servo.kp, kv=spec.servo.kv)
@@ -111,8 +114,8 @@ def _add_object(world: mujoco.MjSpec, obj: ObjectSpec, colours: dict) -> None:
         plate_half = obj.tag_size * 10 / 8 / 2
         if plate_half > room + 1e-9:
             raise ConfigError(f"object '{obj.name}': a tag of {obj.tag_size} m (plate "
-                              f"{2 * plate_half:.3f} m) does not fit its top face; largest tag_size "
-                              f"is {2 * room * 8 / 10:.4f}")
+                              f"{2 * plate_half:.3f} m) does not fit its top face; the largest "
+                              f"tag_size is {2 * room * 8 / 10:.4f}")
         body.add_geom(name=f"{obj.name}_tag", type=_GEOM.mjGEOM_BOX,
                       size=[plate_half, plate_half, 0.0005], pos=[0, 0, top + 0.0005],
                       material=tex_name, contype=0, conaffinity=0, mass=0, group=1)

@@ -1,0 +1,5 @@
+import sys
+
+from flexbt.cli import main
+
+sys.exit(main())

@@ -1,0 +1,163 @@
+"""The ``flexbt`` command line: thin wrappers over the library.
+
+Exit codes: 0 success, 1 a run failed, 2 bad input (unknown names, malformed files).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from rich.console import Console
+from rich.table import Table
+
+from flexbt import __version__
+from flexbt.errors import FlexbtError
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+console = Console()
+err_console = Console(stderr=True)
+
+
+def _add_world_args(p: argparse.ArgumentParser, camera: bool = False) -> None:
+    p.add_argument("--robot", default="flexmm",
+                   help="built-in robot name or a robot config YAML (default: flexmm)")
+    p.add_argument("--scene", default="cell", help="built-in scene name or a scene YAML "
+                   "(default: cell)")
+    p.add_argument("--seed", type=int, default=0, help="seed for object spawn poses (default: 0)")
+    if camera:
+        p.add_argument("--camera", default="overview",
+                       help="camera: a robot camera (head, wrist) or a scene camera (default: "
+                       "overview)")
+
+
+def _print_json(obj: object) -> None:
+    print(json.dumps(obj, indent=2, sort_keys=False))
+
+
+# --- robots ----------------------------------------------------------------------------------
+def cmd_robots(args: argparse.Namespace) -> int:
+    from flexbt.robot.spec import available_robots, load_robot_spec
+    from flexbt.scene.spec import available_scenes, load_scene_spec
+
+    robot_names = [args.robot] if args.robot else list(available_robots())
+    robots = [load_robot_spec(r).summary() for r in robot_names]
+    scenes = [load_scene_spec(s).summary() for s in available_scenes()]
+    if args.json:
+        _print_json({"robots": robots, "scenes": scenes})
+        return EXIT_OK
+    table = Table(title="Robots", title_justify="left")
+    for col in ("name", "DoF", "arm", "base", "cameras", "named poses", "description"):
+        table.add_column(col)
+    for r in robots:
+        table.add_row(r["name"], str(r["dof"]), f"{r['arm_dof']}-DoF",
+                      "mobile" if r["mobile"] else "fixed", ", ".join(r["cameras"]) or "-",
+                      ", ".join(r["named_poses"]), r["description"])
+    console.print(table)
+    table = Table(title="Scenes", title_justify="left")
+    for col in ("name", "objects", "locations", "description"):
+        table.add_column(col)
+    for s in scenes:
+        table.add_row(s["name"], ", ".join(s["objects"]) or "-", ", ".join(s["locations"]),
+                      s["description"])
+    console.print(table)
+    return EXIT_OK
+
+
+# --- snapshot --------------------------------------------------------------------------------
+def cmd_snapshot(args: argparse.Namespace) -> int:
+    import cv2
+
+    from flexbt.sim import World
+
+    out = Path(args.out)
+    if out.suffix.lower() != ".png":
+        raise FlexbtError(f"--out {out}: the snapshot is a PNG; give a name ending in .png")
+    world = World(args.robot, args.scene)
+    world.reset(args.seed)
+    world.step_for(args.settle)
+    image = world.render(args.camera, args.width, args.height, depth=False)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if not cv2.imwrite(str(out), image.rgb[:, :, ::-1]):
+        raise FlexbtError(f"--out {out}: could not write the image")
+    world.close()
+    print(f"wrote {out} ({image.intrinsics.width}x{image.intrinsics.height}, camera "
+          f"'{args.camera}', scene '{world.scene.name}', seed {args.seed})")
+    return EXIT_OK
+
+
+# --- bench -----------------------------------------------------------------------------------
+def cmd_bench_sim(args: argparse.Namespace) -> int:
+    from flexbt.bench.sim import bench_sim
+
+    result = bench_sim(args.robot, args.scene, args.seconds, args.seed)
+    if args.json:
+        _print_json(result)
+    else:
+        print(f"{result['steps_per_s']:.0f} steps/s, real-time factor {result['rtf']:.1f} "
+              f"({result['sim_seconds']:.1f} s simulated in {result['wall_seconds']:.2f} s, "
+              f"timestep {result['timestep'] * 1000:.1f} ms)")
+    return EXIT_OK
+
+
+# --- parser ----------------------------------------------------------------------------------
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="flexbt", description="Behavior-tree task executive for factory robots.")
+    parser.add_argument("--version", action="version", version=f"flexbt {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    p = sub.add_parser("robots", help="list robots and scenes with a summary")
+    p.add_argument("--robot", help="summarize this robot (a name or a config YAML) only")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_robots)
+
+    p = sub.add_parser("snapshot", help="render a picture of a scene to a PNG")
+    _add_world_args(p, camera=True)
+    p.add_argument("--out", required=True, help="PNG file to write")
+    p.add_argument("--width", type=int, default=1280, help="image width (default: 1280)")
+    p.add_argument("--height", type=int, default=960, help="image height (default: 960)")
+    p.add_argument("--settle", type=float, default=0.2,
+                   help="simulated seconds to step before rendering (default: 0.2)")
+    p.set_defaults(func=cmd_snapshot)
+
+    bench = sub.add_parser("bench", help="benchmarks (speed figures)")
+    bench_sub = bench.add_subparsers(dest="bench", metavar="BENCHMARK")
+    p = bench_sub.add_parser("sim", help="headless stepping speed and real-time factor")
+    _add_world_args(p)
+    p.add_argument("--seconds", type=float, default=20.0,
+                   help="simulated seconds to run (default: 20)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_sim)
+    bench.set_defaults(func=lambda a: _usage(bench))
+    return parser
+
+
+def _usage(parser: argparse.ArgumentParser) -> int:
+    parser.print_help(sys.stderr)
+    return EXIT_BAD_INPUT
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    func: Callable[[argparse.Namespace], int] | None = getattr(args, "func", None)
+    if func is None:
+        return _usage(parser)
+    try:
+        return func(args)
+    except FlexbtError as exc:
+        err_console.print(f"[bold red]error:[/] {exc}", highlight=False, markup=True,
+                          soft_wrap=True)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        err_console.print("interrupted")
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

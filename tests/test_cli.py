@@ -1,0 +1,84 @@
+"""The flexbt command line: exit codes, JSON fields, messages without tracebacks."""
+
+import json
+import subprocess
+import sys
+
+import cv2
+import numpy as np
+import pytest
+
+from flexbt import __version__
+from flexbt.cli import main
+
+
+def run(*args):
+    """Run the CLI in a subprocess, as a user would."""
+    return subprocess.run([sys.executable, "-m", "flexbt", *args], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["--version"])
+    assert exc.value.code == 0
+    assert __version__ in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args", [["--help"], ["robots", "--help"], ["snapshot", "--help"],
+                                  ["bench", "sim", "--help"]])
+def test_help_everywhere(args, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(args)
+    assert exc.value.code == 0
+    assert "usage: flexbt" in capsys.readouterr().out
+
+
+def test_robots_json(capsys):
+    assert main(["robots", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    flexmm = next(r for r in out["robots"] if r["name"] == "flexmm")
+    assert flexmm["dof"] == 12 and flexmm["cameras"] == ["head", "wrist"]
+    cell = next(s for s in out["scenes"] if s["name"] == "cell")
+    assert "station_a" in cell["locations"] and "red_cup" in cell["objects"]
+
+
+def test_snapshot_writes_a_picture(tmp_path):
+    out = tmp_path / "cell.png"
+    assert main(["snapshot", "--out", str(out), "--width", "640", "--height", "480"]) == 0
+    img = cv2.imread(str(out))
+    assert img.shape == (480, 640, 3)
+    assert img.std() > 20
+
+
+def test_snapshot_from_the_head_camera(tmp_path):
+    out = tmp_path / "head.png"
+    assert main(["snapshot", "--camera", "head", "--out", str(out), "--width", "320",
+                 "--height", "240", "--seed", "4"]) == 0
+    assert cv2.imread(str(out)).shape == (240, 320, 3)
+
+
+@pytest.mark.parametrize("flag,value,kind", [("--scene", "moon", "scene"),
+                                             ("--robot", "r2d2", "robot"),
+                                             ("--camera", "tail", "camera")])
+def test_unknown_name_exits_2_with_the_list(tmp_path, flag, value, kind):
+    res = run("snapshot", flag, value, "--out", str(tmp_path / "x.png"))
+    assert res.returncode == 2
+    assert f"unknown {kind} '{value}'; {kind}s are:" in res.stderr
+    assert "Traceback" not in res.stderr
+
+
+def test_broken_model_exits_2_without_traceback(robot_dir, tmp_path):
+    model = robot_dir / "flexmm.xml"
+    model.write_text(model.read_text().replace("</mujoco>", ""))
+    res = run("robots", "--robot", str(robot_dir / "flexmm.yaml"))
+    assert res.returncode == 2
+    assert str(model) in res.stderr and "MuJoCo" in res.stderr
+    assert "Traceback" not in res.stderr
+
+
+def test_bench_sim_json(capsys):
+    assert main(["bench", "sim", "--json", "--seconds", "0.5"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert {"steps_per_s", "rtf"} <= set(out)
+    assert out["steps_per_s"] > 0 and np.isfinite(out["rtf"])
