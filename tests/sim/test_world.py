@@ -161,3 +161,16 @@ def test_depth_is_metric_and_intrinsics_project(world):
 def test_unknown_camera_lists_cameras(world):
     with pytest.raises(UnknownNameError, match="unknown camera 'tail'; cameras are: .*head"):
         world.render("tail")
+
+
+def test_gripper_force_is_limited(world):
+    robot = world.robot
+    act = robot.grip_act
+    robot.set_gripper(0.0, force=20.0)
+    peak = 0.0
+    for _ in range(500):
+        world.step()
+        peak = max(peak, abs(world.data.actuator_force[act]))
+    assert peak <= 20.0 + 1e-9
+    robot.set_gripper(0.0, force=1e6)  # clamped to the gripper's rating
+    assert world.model.actuator_forcerange[act][1] == robot.spec.gripper.max_force
