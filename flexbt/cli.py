@@ -104,6 +104,29 @@ def cmd_bench_sim(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_bench_plan(args: argparse.Namespace) -> int:
+    from flexbt.bench.plan import bench_mbm
+    from flexbt.motion.planner import PlannerOptions
+
+    options = PlannerOptions(planner=args.planner, time_limit=args.time_limit, seed=args.seed)
+    scenes = args.scenes.split(",") if args.scenes else None
+    result = bench_mbm(args.mbm_dir, options, scenes, args.limit)
+    if args.json:
+        _print_json(result)
+        return EXIT_OK
+    table = Table(title=f"MotionBenchMaker Panda, {args.planner}, {args.time_limit:g} s each",
+                  title_justify="left")
+    for col in ("scene", "solved", "median ms", "p95 ms", "simplify ms", "path length"):
+        table.add_column(col, justify="right")
+    rows = [*result["scenes"].items(), ("all", result)]  # type: ignore[union-attr]
+    for name, r in rows:
+        table.add_row(name, f"{r['solved']}/{r['total']}", f"{r['median_ms']:.1f}",
+                      f"{r['p95_ms']:.1f}", f"{r['median_simplify_ms']:.1f}",
+                      f"{r['median_path_length']:.2f}")
+    console.print(table)
+    return EXIT_OK
+
+
 # --- parser ----------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
@@ -133,6 +156,18 @@ def build_parser() -> argparse.ArgumentParser:
                    help="simulated seconds to run (default: 20)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_sim)
+    p = bench_sub.add_parser("plan", help="arm planning: solved, times, path length")
+    p.add_argument("--suite", choices=["mbm"], default="mbm",
+                   help="mbm: the 700 MotionBenchMaker Panda problems")
+    p.add_argument("--mbm-dir", type=Path, default=None,
+                   help="folder holding panda/ (default: ../shared/benchmarks/motionbenchmaker)")
+    p.add_argument("--planner", default="RRTConnect", help="OMPL planner (default: RRTConnect)")
+    p.add_argument("--time-limit", type=float, default=1.0, help="seconds per problem (default: 1)")
+    p.add_argument("--scenes", help="comma-separated MBM scenes (default: all seven)")
+    p.add_argument("--limit", type=int, help="at most this many problems per scene")
+    p.add_argument("--seed", type=int, default=0, help="planner seed (default: 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_plan)
     bench.set_defaults(func=lambda a: _usage(bench))
     return parser
 

@@ -1,0 +1,1 @@
+"""Motion: collision checking, planning (and, next, IK, trajectories, execution, navigation)."""

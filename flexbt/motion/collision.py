@@ -1,0 +1,156 @@
+"""CollisionChecker: Pinocchio + coal collision model of a robot among fixed obstacles.
+
+Self-collision pairs are filtered once: pairs on one rigid body or on adjacent bodies, pairs an
+SRDF disables, and pairs never (or always) in collision over seeded random samples, as MoveIt's
+setup assistant does. The result is cached in memory and on disk, keyed by the model's content.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from flexbt.motion.obstacle import Obstacle
+from flexbt.robot.model import RobotModel
+
+_FILTER_VERSION = 2
+
+
+@dataclass(frozen=True)
+class PairFilterOptions:
+    samples: int = 4000
+    seed: int = 0
+    always_fraction: float = 0.95  # pairs colliding this often are treated as touching by design
+    margin: float = 0.03  # a pair that comes this close in any sample is kept (rare contacts)
+
+
+class CollisionChecker:
+    def __init__(self, robot: RobotModel, obstacles: list[Obstacle] | tuple[Obstacle, ...] = (),
+                 filter_options: PairFilterOptions = PairFilterOptions(),
+                 padding: float = 0.0) -> None:
+        self.robot = robot
+        self.model = robot.model
+        self.geom_model = robot.collision_model.copy()
+        self.n_robot_geoms = len(self.geom_model.geometryObjects)
+        if padding:
+            for obj in self.geom_model.geometryObjects:
+                obj.geometry.setSweptSphereRadius(padding)
+        self.obstacles = tuple(obstacles)
+        for obs in self.obstacles:
+            self.geom_model.addGeometryObject(
+                pin.GeometryObject(f"obstacle/{obs.name}", 0, 0, obs.placement(), obs.geometry()))
+        self.self_pairs = self_collision_pairs(robot, filter_options)
+        for i, j in self.self_pairs:
+            self.geom_model.addCollisionPair(pin.CollisionPair(i, j))
+        for j in range(self.n_robot_geoms, len(self.geom_model.geometryObjects)):
+            for i in range(self.n_robot_geoms):
+                if self.geom_model.geometryObjects[i].parentJoint != 0:
+                    self.geom_model.addCollisionPair(pin.CollisionPair(i, j))
+        self.data = self.model.createData()
+        self.geom_data = pin.GeometryData(self.geom_model)
+        self.checks = 0
+
+    def in_collision(self, q: np.ndarray) -> bool:
+        self.checks += 1
+        return pin.computeCollisions(self.model, self.data, self.geom_model, self.geom_data, q,
+                                     True)
+
+    def is_valid(self, q: np.ndarray) -> bool:
+        return not self.in_collision(q)
+
+    def colliding_pairs(self, q: np.ndarray) -> list[tuple[str, str]]:
+        """Names of every pair in collision at ``q`` (for failure messages)."""
+        pin.computeCollisions(self.model, self.data, self.geom_model, self.geom_data, q, False)
+        objs = self.geom_model.geometryObjects
+        out = []
+        for k, pair in enumerate(self.geom_model.collisionPairs):
+            if self.geom_data.collisionResults[k].isCollision():
+                out.append((objs[pair.first].name, objs[pair.second].name))
+        return out
+
+    def describe_collision(self, q: np.ndarray) -> str:
+        pairs = self.colliding_pairs(q)
+        if not pairs:
+            return "no collision"
+        shown = ", ".join(f"{a} with {b}" for a, b in pairs[:3])
+        more = f" and {len(pairs) - 3} more" if len(pairs) > 3 else ""
+        return shown + more
+
+
+# --- self-collision pair filtering -----------------------------------------------------------
+_memory_cache: dict[str, list[tuple[int, int]]] = {}
+
+
+def self_collision_pairs(robot: RobotModel, options: PairFilterOptions = PairFilterOptions()
+                         ) -> list[tuple[int, int]]:
+    key = _cache_key(robot, options)
+    if key in _memory_cache:
+        return _memory_cache[key]
+    path = _cache_dir() / f"pairs-{key}.json"
+    pairs = None
+    try:
+        pairs = [tuple(p) for p in json.loads(path.read_text())["pairs"]]
+    except (OSError, ValueError, KeyError):
+        pairs = _compute_pairs(robot, options)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(json.dumps({"pairs": pairs}))
+        except OSError:
+            pass  # a read-only home: filtering again next time is only slower
+    _memory_cache[key] = pairs  # type: ignore[assignment]
+    return pairs  # type: ignore[return-value]
+
+
+def _cache_dir() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "flexbt"
+
+
+def _cache_key(robot: RobotModel, options: PairFilterOptions) -> str:
+    h = hashlib.sha256()
+    h.update(Path(robot.spec.model_path).read_bytes())
+    if robot.spec.srdf_path is not None:
+        h.update(Path(robot.spec.srdf_path).read_bytes())
+    h.update(repr((_FILTER_VERSION, options)).encode())
+    return h.hexdigest()[:20]
+
+
+def _adjacent(model: pin.Model, a: int, b: int) -> bool:
+    return a == b or model.parents[a] == b or model.parents[b] == a
+
+
+def _compute_pairs(robot: RobotModel, options: PairFilterOptions) -> list[tuple[int, int]]:
+    model, gm = robot.model, robot.collision_model.copy()
+    objs = gm.geometryObjects
+    # The fingers touch each other by design (a closed gripper); the gripper is not planned.
+    fingers = {int(robot.model.getJointId(j)) for j in
+               (robot.spec.gripper.joints if robot.spec.gripper else ())}
+    candidates = [(i, j) for i in range(len(objs)) for j in range(i + 1, len(objs))
+                  if not _adjacent(model, objs[i].parentJoint, objs[j].parentJoint)
+                  and not {objs[i].parentJoint, objs[j].parentJoint} <= fingers]
+    if robot.spec.srdf_path is not None:
+        gm.removeAllCollisionPairs()
+        for i, j in candidates:
+            gm.addCollisionPair(pin.CollisionPair(i, j))
+        pin.removeCollisionPairs(model, gm, str(robot.spec.srdf_path), False)
+        candidates = [(p.first, p.second) for p in gm.collisionPairs]
+    gm.removeAllCollisionPairs()
+    for i, j in candidates:
+        gm.addCollisionPair(pin.CollisionPair(i, j))
+    gd, data = pin.GeometryData(gm), model.createData()
+    for request in gd.collisionRequests:
+        request.security_margin = options.margin
+    rng = np.random.default_rng(options.seed)
+    hits = np.zeros(len(candidates), int)
+    for _ in range(options.samples):
+        q = robot.random_configuration(rng)
+        pin.computeCollisions(model, data, gm, gd, q, False)
+        hits += [gd.collisionResults[k].isCollision() for k in range(len(candidates))]
+    keep = (hits > 0) & (hits < options.always_fraction * options.samples)
+    return [pair for pair, k in zip(candidates, keep, strict=True) if k]

@@ -1,0 +1,41 @@
+"""MotionBenchMaker problems load as given and plan with flexbt's checker."""
+
+import numpy as np
+import pytest
+
+from flexbt.bench.mbm import load_problems, panda_spec
+from flexbt.bench.plan import bench_mbm
+from flexbt.motion.collision import CollisionChecker
+from flexbt.motion.planner import PlannerOptions
+from flexbt.robot.model import RobotModel
+
+from ..conftest import MBM_PANDA
+
+pytestmark = pytest.mark.skipif(
+    not (MBM_PANDA / "problems.tar.bz2").is_file(),
+    reason=f"MotionBenchMaker problems are not at {MBM_PANDA} (../shared beside the project)")
+
+MBM_DIR = MBM_PANDA.parent
+
+
+def test_problems_load_with_valid_endpoints():
+    robot = RobotModel(panda_spec(MBM_DIR))
+    problems = load_problems(MBM_DIR, ["table_pick", "cage"], limit=3)
+    assert len(problems) == 6
+    for problem in problems:
+        assert problem.obstacles and problem.start.shape == (7,)
+        checker = CollisionChecker(robot, problem.obstacles)
+        for q_arm in (problem.start, problem.goal):
+            q = robot.neutral()
+            q[robot.arm_idx] = q_arm
+            assert checker.is_valid(q), checker.describe_collision(q)
+
+
+def test_bench_solves_table_pick_problems():
+    # a generous time limit: this checks that the problems are solvable as loaded, not speed
+    result = bench_mbm(MBM_DIR, PlannerOptions(time_limit=20.0), scenes=["table_pick"], limit=2)
+    assert result["total"] == 2
+    assert result["solved"] == 2, result["failures"]
+    assert np.isfinite(result["median_ms"])
+    assert {"solved", "total", "median_ms", "p95_ms", "median_simplify_ms",
+            "median_path_length"} <= set(result)

@@ -1,0 +1,102 @@
+"""ArmPlanner: exact, collision-free (checked densely, independently of OMPL), repeatable."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from flexbt.errors import FlexbtError
+from flexbt.motion.collision import CollisionChecker
+from flexbt.motion.obstacle import Obstacle
+from flexbt.motion.planner import ArmPlanner, PlannerOptions
+
+
+@pytest.fixture(scope="module")
+def setup(flexmm_model):
+    # A wall in front of the robot, between home and a pose reaching down to the right.
+    wall = Obstacle("wall", "box", (0.04, 0.5, 0.6), (0.55, -0.05, 0.95))
+    checker = CollisionChecker(flexmm_model, [wall])
+    q = flexmm_model.configuration(flexmm_model.spec.named_pose("home"), gripper_width=0.08)
+    idx = flexmm_model.arm_idx
+
+    def valid(qa):
+        q[idx] = qa
+        return checker.is_valid(q)
+
+    spec = flexmm_model.spec.arm
+    return valid, np.array(spec.lower), np.array(spec.upper)
+
+
+START = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+GOAL = np.array([-1.2, 0.6, 0.0, -1.6, 0.0, 2.2, 0.785])
+
+
+def _densely_valid(valid, waypoints, step=0.005):
+    for a, b in itertools.pairwise(waypoints):
+        n = max(2, int(np.ceil(np.max(np.abs(b - a)) / step)) + 1)
+        for t in np.linspace(0, 1, n):
+            if not valid(a + t * (b - a)):
+                return False
+    return True
+
+
+def test_goal_needs_a_detour(setup):
+    valid, _, _ = setup
+    assert valid(START) and valid(GOAL)
+    assert not _densely_valid(valid, np.array([START, GOAL]))
+
+
+@pytest.mark.parametrize("name", ["RRTConnect", "RRTstar", "PRMstar", "BITstar"])
+def test_plan_is_exact_and_collision_free(setup, name):
+    valid, lo, hi = setup
+    opts = PlannerOptions(planner=name, time_limit=2.0 if name == "RRTConnect" else 3.0)
+    plan = ArmPlanner(valid, lo, hi, opts).plan(START, GOAL)
+    assert plan.success, plan.reason
+    np.testing.assert_allclose(plan.waypoints[0], START)
+    np.testing.assert_allclose(plan.waypoints[-1], GOAL)
+    assert np.all(plan.waypoints >= lo - 1e-9) and np.all(plan.waypoints <= hi + 1e-9)
+    assert _densely_valid(valid, plan.waypoints)
+
+
+def test_same_seed_same_plan(setup):
+    valid, lo, hi = setup
+    a = ArmPlanner(valid, lo, hi, PlannerOptions(seed=5)).plan(START, GOAL)
+    b = ArmPlanner(valid, lo, hi, PlannerOptions(seed=5)).plan(START, GOAL)
+    np.testing.assert_array_equal(a.waypoints, b.waypoints)
+
+
+def test_free_straight_line_is_returned_directly(setup):
+    valid, lo, hi = setup
+    goal = START + np.array([0.2, 0, 0, 0, 0, 0, 0])
+    plan = ArmPlanner(valid, lo, hi).plan(START, goal)
+    assert plan.success and len(plan.waypoints) == 2
+
+
+def test_start_in_collision_is_a_reason(setup):
+    valid, lo, hi = setup
+    inside = np.array([0.0, 0.3, 0.0, -1.2, 0.0, 1.5, 0.785])
+    assert not valid(inside)
+    plan = ArmPlanner(valid, lo, hi).plan(inside, GOAL)
+    assert not plan.success and plan.reason == "start is in collision"
+
+
+def test_goal_outside_limits_is_a_reason(setup):
+    valid, lo, hi = setup
+    plan = ArmPlanner(valid, lo, hi).plan(START, GOAL + np.array([0, 0, 0, 5.0, 0, 0, 0]))
+    assert not plan.success and "goal is outside the joint limits (joint 3" in plan.reason
+
+
+def test_unreachable_goal_fails_within_the_time_limit(setup):
+    valid, lo, hi = setup
+
+    def split(q):  # a slab across joint 1 that no path can cross
+        return valid(q) and not (-0.5 < q[0] < -0.3)
+
+    plan = ArmPlanner(split, lo, hi, PlannerOptions(time_limit=0.3)).plan(START, GOAL)
+    assert not plan.success and "no collision-free path found within 0.3 s" in plan.reason
+    assert plan.plan_ms < 1000
+
+
+def test_unknown_planner_lists_planners():
+    with pytest.raises(FlexbtError, match="unknown planner 'A\\*'; planners are: RRTConnect"):
+        PlannerOptions(planner="A*")
