@@ -26,7 +26,7 @@ def test_version(capsys):
 
 
 @pytest.mark.parametrize("args", [["--help"], ["robots", "--help"], ["snapshot", "--help"],
-                                  ["bench", "sim", "--help"]])
+                                  ["bench", "sim", "--help"], ["bench", "plan", "--help"]])
 def test_help_everywhere(args, capsys):
     with pytest.raises(SystemExit) as exc:
         main(args)
