@@ -14,13 +14,14 @@ from flexbt.robot.model import RobotModel
 
 def summarize(plans: list[Plan]) -> dict[str, object]:
     solved = [p for p in plans if p.success]
-    times = np.array([p.plan_ms + p.simplify_ms for p in solved]) if solved else np.zeros(1)
+    times = np.array([p.total_ms for p in solved]) if solved else np.zeros(1)
     return {
         "solved": len(solved),
         "total": len(plans),
         "median_ms": float(np.median(times)),
         "p95_ms": float(np.percentile(times, 95)),
         "median_simplify_ms": float(np.median([p.simplify_ms for p in solved] or [0.0])),
+        "median_validate_ms": float(np.median([p.validate_ms for p in solved] or [0.0])),
         "median_path_length": float(np.median([p.length for p in solved] or [0.0])),
     }
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from ompl import base as ob
@@ -36,14 +36,15 @@ class PlannerOptions:
     range: float = 0.0              # max extension step (rad); 0: OMPL's default
     time_limit: float = 1.0         # s, planning
     simplify_time: float = 0.05     # s, bounded shortcutting after planning
-    resolution: float = 0.02        # rad, motion checking step
+    resolution: float = 0.02        # rad, motion checking step while planning
+    validation_step: float = 0.01   # rad (largest joint step), dense check of the final path
     seed: int = 0
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
             raise FlexbtError(f"unknown planner '{self.planner}'; planners are: "
                               f"{', '.join(PLANNERS)}")
-        for name in ("time_limit", "resolution"):
+        for name in ("time_limit", "resolution", "validation_step"):
             if getattr(self, name) <= 0:
                 raise FlexbtError(f"planner option {name} must be positive")
         if self.range < 0 or self.simplify_time < 0:
@@ -58,7 +59,12 @@ class Plan:
     planner: str = ""
     plan_ms: float = 0.0
     simplify_ms: float = 0.0
+    validate_ms: float = 0.0
     checks: int = 0
+
+    @property
+    def total_ms(self) -> float:
+        return self.plan_ms + self.simplify_ms + self.validate_ms
 
     @property
     def length(self) -> float:
@@ -98,10 +104,44 @@ class ArmPlanner:
             reason = self._check_endpoint(q, what)
             if reason:
                 return Plan(False, reason, planner=opts.planner)
-        return _solve(self, start, goal)
+        # Motions are checked at `resolution` while planning; a collision thinner than that step
+        # can slip through, so the result is checked densely and planned again, finer, if needed.
+        resolution, spent = opts.resolution, 0.0
+        for attempt in range(3):
+            budget = opts.time_limit - spent / 1000
+            if opts.planner in _ASYMPTOTIC and attempt < 2:
+                budget /= 2  # these use all the time they get: leave some for a finer retry
+            plan = _solve(self, start, goal, resolution, budget)
+            t0 = time.perf_counter()
+            bad = first_invalid_segment(plan.waypoints, self.is_valid, opts.validation_step) \
+                if plan.success else None
+            validate_ms = (time.perf_counter() - t0) * 1000
+            spent += plan.plan_ms + validate_ms
+            plan = replace(plan, plan_ms=spent - validate_ms, validate_ms=validate_ms)
+            if bad is None or spent / 1000 >= opts.time_limit:
+                break
+            resolution /= 2
+        if plan.success and bad is not None:
+            return replace(plan, success=False, waypoints=np.zeros((0, start.size)),
+                           reason=f"the path found collides between waypoints {bad} and {bad + 1} "
+                           f"when checked every {opts.validation_step:g} rad")
+        return plan
 
 
-def _solve(planner: ArmPlanner, start: np.ndarray, goal: np.ndarray) -> Plan:
+def first_invalid_segment(waypoints: np.ndarray, is_valid: Callable[[np.ndarray], bool],
+                          step: float) -> int | None:
+    """Index of the first segment with a colliding state (checked every ``step`` rad)."""
+    for k in range(len(waypoints) - 1):
+        a, b = waypoints[k], waypoints[k + 1]
+        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
+        for t in np.arange(1, n + 1) / n:
+            if not is_valid(a + t * (b - a)):
+                return k
+    return None
+
+
+def _solve(planner: ArmPlanner, start: np.ndarray, goal: np.ndarray, resolution: float,
+           time_limit: float) -> Plan:
     opts = planner.options
     n = planner.lower.size
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
@@ -126,7 +166,7 @@ def _solve(planner: ArmPlanner, start: np.ndarray, goal: np.ndarray) -> Plan:
 
     setup.setStateValidityChecker(valid)
     si = setup.getSpaceInformation()
-    si.setStateValidityCheckingResolution(opts.resolution / space.getMaximumExtent())
+    si.setStateValidityCheckingResolution(resolution / space.getMaximumExtent())
     s, g = space.allocState(), space.allocState()
     for i in range(n):
         s[i], g[i] = float(start[i]), float(goal[i])
@@ -139,17 +179,30 @@ def _solve(planner: ArmPlanner, start: np.ndarray, goal: np.ndarray) -> Plan:
     setup.setup()
     if si.checkMotion(s, g):  # the straight segment is free: nothing to search for
         plan_ms = (time.perf_counter() - t0) * 1000
-        return Plan(True, "", np.array([start, goal]), opts.planner, plan_ms, 0.0, checks)
-    setup.solve(opts.time_limit)
+        return Plan(True, "", np.array([start, goal]), opts.planner, plan_ms, checks=checks)
+    setup.solve(max(time_limit, 1e-3))
     plan_ms = (time.perf_counter() - t0) * 1000
     if not setup.haveExactSolutionPath():
         return Plan(False, f"no collision-free path found within {opts.time_limit:g} s "
                     f"({opts.planner})", planner=opts.planner, plan_ms=plan_ms, checks=checks)
-    t0 = time.perf_counter()
-    if opts.simplify_time > 0 and setup.getSolutionPath().getStateCount() > 2:
-        setup.simplifySolution(opts.simplify_time)
-    simplify_ms = (time.perf_counter() - t0) * 1000
     path = setup.getSolutionPath()
+    t0 = time.perf_counter()
+    if opts.simplify_time > 0 and path.getStateCount() > 2:
+        _simplify(setup.getPathSimplifier(), path, t0 + opts.simplify_time)
+    simplify_ms = (time.perf_counter() - t0) * 1000
     waypoints = np.array([[path.getState(k)[i] for i in range(n)]
                           for k in range(path.getStateCount())])
-    return Plan(True, "", waypoints, opts.planner, plan_ms, simplify_ms, checks)
+    return Plan(True, "", waypoints, opts.planner, plan_ms, simplify_ms, checks=checks)
+
+
+def _simplify(simplifier: og.PathSimplifier, path: og.PathGeometric, deadline: float) -> None:
+    """Shortcut within a deadline: OMPL's own ``simplify`` runs a full pass whatever its budget."""
+    simplifier.reduceVertices(path, max(4, path.getStateCount()))
+    while time.perf_counter() < deadline and path.getStateCount() > 2:
+        before = path.length()
+        simplifier.partialShortcutPath(path, 8, 8)
+        simplifier.reduceVertices(path, 4, 4)
+        if before - path.length() < 1e-3 * before:
+            break
+    if path.getStateCount() > 2 and time.perf_counter() < deadline:
+        simplifier.collapseCloseVertices(path, 4, 4)

@@ -55,7 +55,7 @@ def test_plan_is_exact_and_collision_free(setup, name):
     np.testing.assert_allclose(plan.waypoints[0], START)
     np.testing.assert_allclose(plan.waypoints[-1], GOAL)
     assert np.all(plan.waypoints >= lo - 1e-9) and np.all(plan.waypoints <= hi + 1e-9)
-    assert _densely_valid(valid, plan.waypoints)
+    assert _densely_valid(valid, plan.waypoints, step=opts.validation_step)
 
 
 def test_same_seed_same_plan(setup):
