@@ -1,0 +1,132 @@
+"""TrajectoryExecutor: plays a joint trajectory through a robot's arm actuators.
+
+It samples the trajectory every physics step (as a world controller), watches the tracking error,
+and can halt: a jerk-limited stop from the current reference state (Ruckig's velocity interface).
+It never blocks: callers step the world and read :attr:`status`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from ruckig import ControlInterface, InputParameter, Result, Ruckig, Trajectory
+
+from flexbt.errors import FlexbtError
+from flexbt.motion.trajectory import JointTrajectory, Limits
+from flexbt.sim.robot_handle import RobotHandle
+from flexbt.sim.world import World
+
+RUNNING, SUCCEEDED, FAILED, HALTED = "running", "succeeded", "failed", "halted"
+
+
+@dataclass(frozen=True)
+class ExecutionOptions:
+    tracking_tolerance: float = 0.05   # rad, largest joint error during the motion
+    goal_tolerance: float = 0.01       # rad, at the end
+    settle_time: float = 1.0           # s allowed after the trajectory's end to reach the goal
+
+    def __post_init__(self) -> None:
+        if min(self.tracking_tolerance, self.goal_tolerance, self.settle_time) <= 0:
+            raise FlexbtError("execution options must be positive")
+
+
+class TrajectoryExecutor:
+    def __init__(self, world: World, robot: RobotHandle, trajectory: JointTrajectory,
+                 limits: Limits, options: ExecutionOptions = ExecutionOptions()) -> None:
+        if trajectory.dof != robot.spec.arm.dof:
+            raise FlexbtError(f"trajectory has {trajectory.dof} joints, the arm has "
+                              f"{robot.spec.arm.dof}")
+        self.world, self.robot = world, robot
+        self.trajectory = trajectory
+        self.limits = limits
+        self.options = options
+        self.status = RUNNING
+        self.reason = ""
+        self.max_tracking_error = 0.0
+        self._t0 = 0.0
+        self._ref = (trajectory.waypoints[0].copy(), np.zeros(trajectory.dof),
+                     np.zeros(trajectory.dof))
+        self._stop: JointTrajectory | None = None
+        self._stop_t0 = 0.0
+
+    def start(self) -> None:
+        self._t0 = self.world.time
+        gap = np.abs(self.robot.state().q_arm - self.trajectory.waypoints[0])
+        if gap.max() > self.options.tracking_tolerance:
+            joint = self.robot.spec.arm.joints[int(np.argmax(gap))]
+            self.status = FAILED
+            self.reason = (f"the trajectory starts {gap.max():.3f} rad away from the arm "
+                           f"({joint}); plan from the current configuration")
+            return
+        self.world.add_controller(self._control)
+
+    @property
+    def elapsed(self) -> float:
+        return self.world.time - self._t0
+
+    def _finish(self, status: str, reason: str = "") -> None:
+        self.status, self.reason = status, reason
+        self.robot.set_arm_target(self._ref[0])  # hold where the reference stopped
+        self.world.remove_controller(self._control)
+
+    def _control(self) -> None:
+        if self._stop is not None:
+            t = self.world.time - self._stop_t0
+            self._ref = self._stop.sample(t)
+            self.robot.set_arm_target(self._ref[0], self._ref[1])
+            if t >= self._stop.duration:
+                self._finish(HALTED, self.reason or "halted")
+            return
+        t = self.elapsed
+        self._ref = self.trajectory.sample(t)
+        q_ref, dq_ref, _ = self._ref
+        self.robot.set_arm_target(q_ref, dq_ref)
+        q = self.robot.state().q_arm
+        err = np.abs(q - q_ref)
+        worst = int(np.argmax(err))
+        self.max_tracking_error = max(self.max_tracking_error, float(err[worst]))
+        if err[worst] > self.options.tracking_tolerance:
+            joint = self.robot.spec.arm.joints[worst]
+            self._finish(FAILED, f"tracking error {err[worst]:.3f} rad on {joint} at "
+                         f"t={t:.2f} s (tolerance {self.options.tracking_tolerance} rad): "
+                         "blocked or overloaded")
+            return
+        if t >= self.trajectory.duration:
+            if err.max() <= self.options.goal_tolerance:
+                self._finish(SUCCEEDED)
+            elif t >= self.trajectory.duration + self.options.settle_time:
+                self._finish(FAILED, f"did not settle at the goal: error {err.max():.3f} rad "
+                             f"after {self.options.settle_time} s")
+
+    def halt(self, reason: str = "halted") -> None:
+        """Decelerate to a stop within the velocity, acceleration and jerk limits."""
+        if self.status != RUNNING or self._stop is not None:
+            return
+        self._stop = stop_trajectory(*self._ref, self.limits)
+        self._stop_t0 = self.world.time
+        self.reason = reason
+
+    def cancel(self) -> None:
+        """Stop now (for terminate()): halts if running; the controller leaves when stopped."""
+        self.halt("cancelled")
+
+
+def stop_trajectory(q: np.ndarray, dq: np.ndarray, ddq: np.ndarray, limits: Limits
+                    ) -> JointTrajectory:
+    n = len(q)
+    inp = InputParameter(n)
+    inp.control_interface = ControlInterface.Velocity
+    inp.current_position, inp.current_velocity = q.tolist(), dq.tolist()
+    inp.current_acceleration = ddq.tolist()
+    inp.target_velocity = [0.0] * n
+    inp.target_acceleration = [0.0] * n
+    inp.max_velocity = limits.velocity.tolist()
+    inp.max_acceleration = limits.acceleration.tolist()
+    inp.max_jerk = limits.jerk.tolist()
+    traj = Trajectory(n)
+    result = Ruckig(n).calculate(inp, traj)
+    if result not in (Result.Working, Result.Finished):
+        raise FlexbtError(f"Ruckig could not compute a stop ({result})")
+    end = np.array(traj.at_time(traj.duration)[0])
+    return JointTrajectory([traj], np.array([q, end]))

@@ -1,0 +1,162 @@
+"""IKSolver: TCP pose targets to arm configurations, with limits, seeds and collision checking.
+
+Damped least squares on the arm joints (the base, head and gripper stay as given), from the current
+configuration and then from seeded random starts. Converged solutions that do not collide are
+ranked by distance from the current arm configuration. A failure says why: unreachable, only in
+collision, or only at the joint limits.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from flexbt.errors import FlexbtError
+from flexbt.motion.collision import CollisionChecker
+from flexbt.robot.model import RobotModel
+
+
+@dataclass(frozen=True)
+class IKOptions:
+    seeds: int = 12                 # random restarts after the current configuration
+    max_iterations: int = 150
+    position_tolerance: float = 1e-4   # m
+    rotation_tolerance: float = 1e-3   # rad
+    damping: float = 1e-3
+    max_step: float = 0.3           # rad per iteration
+    seed: int = 0
+    enough: int = 3                 # stop once this many distinct valid solutions are found
+
+    def __post_init__(self) -> None:
+        if self.seeds < 0 or self.max_iterations < 1 or self.enough < 1:
+            raise FlexbtError("IK options: seeds >= 0, max_iterations >= 1, enough >= 1")
+        if min(self.position_tolerance, self.rotation_tolerance, self.damping) <= 0:
+            raise FlexbtError("IK options: tolerances and damping must be positive")
+
+
+@dataclass(frozen=True)
+class IKResult:
+    success: bool
+    q_arm: np.ndarray | None = None
+    reason: str = ""
+    solutions: list[np.ndarray] = field(default_factory=list)  # valid ones, best first
+    position_error: float = float("inf")
+    rotation_error: float = float("inf")
+
+
+class IKSolver:
+    def __init__(self, robot: RobotModel, checker: CollisionChecker | None = None,
+                 options: IKOptions = IKOptions()) -> None:
+        self.robot = robot
+        self.checker = checker
+        self.options = options
+        self.model = robot.model
+        self.data = self.model.createData()
+        self.v_idx = np.array([self.model.idx_vs[self.model.getJointId(j)]
+                               for j in robot.spec.arm.joints])
+        self.lower = np.array(robot.spec.arm.lower)
+        self.upper = np.array(robot.spec.arm.upper)
+
+    def _errors(self, q: np.ndarray, target: pin.SE3, free_axis: bool
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """Error twist in the TCP frame and the matching Jacobian rows (arm columns)."""
+        pin.forwardKinematics(self.model, self.data, q)
+        pose = pin.updateFramePlacement(self.model, self.data, self.robot.tcp_frame)
+        err = pin.log6(pose.actInv(target)).vector
+        jac = pin.computeFrameJacobian(self.model, self.data, q, self.robot.tcp_frame,
+                                       pin.LOCAL)[:, self.v_idx]
+        if free_axis:  # any rotation about the tool axis is as good
+            tool_z_target = target.rotation[:, 2]
+            tool_z_now = pose.rotation[:, 2]
+            axis_err = pose.rotation.T @ np.cross(tool_z_now, tool_z_target)
+            err = np.concatenate([err[:3], axis_err[:2]])
+            jac = jac[:5]
+        return err, jac
+
+    def _descend(self, q: np.ndarray, target: pin.SE3, free_axis: bool) -> tuple[np.ndarray,
+                                                                                  float, float]:
+        opts = self.options
+        idx = self.robot.arm_idx
+        for _ in range(opts.max_iterations):
+            err, jac = self._errors(q, target, free_axis)
+            pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+            if pos_err < opts.position_tolerance and rot_err < opts.rotation_tolerance:
+                return q, pos_err, rot_err
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + opts.damping * np.eye(len(err)), err)
+            scale = max(1.0, float(np.max(np.abs(dq))) / opts.max_step)
+            q = q.copy()
+            q[idx] = np.clip(q[idx] + dq / scale, self.lower, self.upper)
+        err, _ = self._errors(q, target, free_axis)
+        return q, float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+
+    def solve(self, target: pin.SE3, q_current: np.ndarray, free_axis: bool = False) -> IKResult:
+        """``q_current``: the full configuration (fixes base, head, gripper; seeds the arm)."""
+        opts = self.options
+        rng = np.random.default_rng(opts.seed)
+        idx = self.robot.arm_idx
+        current_arm = q_current[idx].copy()
+        starts = [q_current.copy()]
+        for _ in range(opts.seeds):
+            q = q_current.copy()
+            q[idx] = rng.uniform(self.lower, self.upper)
+            starts.append(q)
+        valid: list[np.ndarray] = []
+        colliding: list[np.ndarray] = []
+        best = (np.inf, np.inf)
+        at_limits = 0
+        for start in starts:
+            q, pos_err, rot_err = self._descend(start, target, free_axis)
+            if pos_err + rot_err < sum(best):
+                best = (pos_err, rot_err)
+            if pos_err >= opts.position_tolerance or rot_err >= opts.rotation_tolerance:
+                at_limits += bool(np.any(np.isclose(q[idx], self.lower) |
+                                         np.isclose(q[idx], self.upper)))
+                continue
+            if self.checker is not None and self.checker.in_collision(q):
+                colliding.append(q)
+                continue
+            if not any(np.allclose(q[idx], v, atol=1e-3) for v in valid):
+                valid.append(q[idx].copy())
+            if len(valid) >= opts.enough:
+                break
+        if valid:
+            valid.sort(key=lambda v: float(np.linalg.norm(v - current_arm)))
+            return IKResult(True, valid[0], "", valid, *best)
+        if colliding:
+            return IKResult(False, None, "the pose is reachable only in collision ("
+                            f"{self.checker.describe_collision(colliding[0])})", [], *best)
+        why = " (the best tries end at joint limits)" if at_limits > len(starts) // 2 else ""
+        return IKResult(False, None, f"unreachable: the closest TCP pose found is "
+                        f"{best[0] * 1000:.1f} mm and {np.degrees(best[1]):.1f} deg away{why}",
+                        [], *best)
+
+    def cartesian_path(self, q_start: np.ndarray, direction: np.ndarray, distance: float,
+                       step: float = 0.005, max_joint_step: float = 0.1
+                       ) -> tuple[np.ndarray | None, str]:
+        """Arm waypoints moving the TCP ``distance`` m along ``direction`` (world) in a straight
+        line, orientation kept, by small IK steps each checked for collision and joint jumps."""
+        direction = np.asarray(direction, float)
+        direction = direction / np.linalg.norm(direction)
+        start_pose = self.robot.tcp_pose(q_start)
+        n = max(1, int(np.ceil(distance / step)))
+        q = q_start.copy()
+        idx = self.robot.arm_idx
+        path = [q[idx].copy()]
+        for k in range(1, n + 1):
+            target = pin.SE3(start_pose.rotation,
+                             start_pose.translation + direction * distance * k / n)
+            q_next, pos_err, rot_err = self._descend(q, target, False)
+            if pos_err >= 1e-3 or rot_err >= 1e-2:
+                return None, (f"straight-line move stops after {distance * (k - 1) / n:.3f} m: "
+                              "the next pose is out of reach")
+            if np.max(np.abs(q_next[idx] - q[idx])) > max_joint_step:
+                return None, (f"straight-line move stops after {distance * (k - 1) / n:.3f} m: "
+                              "the arm would jump (near a singularity or a joint limit)")
+            if self.checker is not None and self.checker.in_collision(q_next):
+                return None, (f"straight-line move stops after {distance * (k - 1) / n:.3f} m: "
+                              f"collision ({self.checker.describe_collision(q_next)})")
+            q = q_next
+            path.append(q[idx].copy())
+        return np.array(path), ""

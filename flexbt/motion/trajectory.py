@@ -1,0 +1,182 @@
+"""Jerk-limited time parameterization of joint paths, through Ruckig.
+
+Ruckig's community edition times one segment at a time (no offline waypoints), so a path is timed
+segment by segment with non-zero velocities at the waypoints where the path turns gently, and a
+stop where it turns sharply. A segment with boundary velocities may leave the straight line between
+its waypoints: when a validity function is given, each such segment is checked densely and, if it
+collides, replaced by a stop-to-stop segment (which, phase-synchronized, stays on the line).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
+
+from flexbt.errors import FlexbtError
+
+COLLABORATIVE_TCP_SPEED = 0.25  # m/s, ISO/TS 15066 figure for shared workspaces
+
+
+@dataclass(frozen=True)
+class TrajectoryOptions:
+    velocity_scaling: float = 1.0
+    acceleration_scaling: float = 1.0
+    collaborative: bool = False
+    tcp_speed_limit: float = COLLABORATIVE_TCP_SPEED
+    blend: bool = True            # pass through waypoints without stopping where it is safe
+    check_step: float = 0.01      # rad, dense check of blended segments
+
+    def __post_init__(self) -> None:
+        for name in ("velocity_scaling", "acceleration_scaling"):
+            v = getattr(self, name)
+            if not 0 < v <= 1:
+                raise FlexbtError(f"trajectory option {name} must be in (0, 1], got {v}")
+        if self.tcp_speed_limit <= 0 or self.check_step <= 0:
+            raise FlexbtError("trajectory options tcp_speed_limit and check_step must be positive")
+
+
+@dataclass(frozen=True)
+class Limits:
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    jerk: np.ndarray
+
+
+class JointTrajectory:
+    """A timed joint trajectory: Ruckig segments, optionally stretched in time by ``scale``."""
+
+    def __init__(self, segments: list[Trajectory], waypoints: np.ndarray, scale: float = 1.0
+                 ) -> None:
+        self.segments = segments
+        self.waypoints = waypoints
+        self.scale = scale
+        self._starts = np.concatenate([[0.0], np.cumsum([s.duration for s in segments])])
+
+    @property
+    def duration(self) -> float:
+        return float(self._starts[-1] * self.scale)
+
+    @property
+    def dof(self) -> int:
+        return self.waypoints.shape[1]
+
+    def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity and acceleration at time ``t`` (clamped to the trajectory)."""
+        if not self.segments:
+            z = np.zeros(self.dof)
+            return self.waypoints[-1].copy(), z, z
+        u = min(max(t / self.scale, 0.0), self._starts[-1])
+        k = min(int(np.searchsorted(self._starts, u, side="right")) - 1, len(self.segments) - 1)
+        q, dq, ddq = self.segments[k].at_time(u - self._starts[k])
+        s = self.scale
+        return np.array(q), np.array(dq) / s, np.array(ddq) / s**2
+
+    def times(self, dt: float) -> np.ndarray:
+        return np.append(np.arange(0.0, self.duration, dt), self.duration)
+
+    def stretched(self, factor: float) -> JointTrajectory:
+        """The same path, ``factor`` times slower (every derivative bound still holds)."""
+        return JointTrajectory(self.segments, self.waypoints, self.scale * factor)
+
+
+def _segment(a: np.ndarray, b: np.ndarray, va: np.ndarray, vb: np.ndarray, lim: Limits
+             ) -> Trajectory:
+    n = len(a)
+    inp = InputParameter(n)
+    inp.current_position, inp.target_position = a.tolist(), b.tolist()
+    inp.current_velocity, inp.target_velocity = va.tolist(), vb.tolist()
+    inp.max_velocity = lim.velocity.tolist()
+    inp.max_acceleration = lim.acceleration.tolist()
+    inp.max_jerk = lim.jerk.tolist()
+    stop_to_stop = not (va.any() or vb.any())
+    inp.synchronization = Synchronization.Phase if stop_to_stop else Synchronization.Time
+    traj = Trajectory(n)
+    result = Ruckig(n).calculate(inp, traj)
+    if result not in (Result.Working, Result.Finished):
+        if stop_to_stop:
+            inp.synchronization = Synchronization.Time
+            result = Ruckig(n).calculate(inp, traj)
+        if result not in (Result.Working, Result.Finished):
+            raise FlexbtError(f"Ruckig could not time a segment ({result})")
+    return traj
+
+
+def _via_velocities(waypoints: np.ndarray, lim: Limits) -> np.ndarray:
+    """Pass-through velocities: along the bisector of the two segments, slower as they turn."""
+    v = np.zeros_like(waypoints)
+    for i in range(1, len(waypoints) - 1):
+        d_in = waypoints[i] - waypoints[i - 1]
+        d_out = waypoints[i + 1] - waypoints[i]
+        n_in, n_out = np.linalg.norm(d_in), np.linalg.norm(d_out)
+        if n_in < 1e-9 or n_out < 1e-9:
+            continue
+        cos = float(d_in @ d_out / (n_in * n_out))
+        if cos <= 0.5:
+            continue  # a sharp turn: stop there
+        direction = d_in / n_in + d_out / n_out
+        direction /= np.linalg.norm(direction)
+        # as fast as the joints allow, but no faster than stopping within the shorter segment
+        vmax = np.min(lim.velocity / np.maximum(np.abs(direction), 1e-9))
+        stop = np.min(np.sqrt(lim.acceleration * min(n_in, n_out)) /
+                      np.maximum(np.abs(direction), 1e-9))
+        v[i] = direction * 0.9 * min(vmax, stop) * (cos - 0.5) / 0.5
+    return v
+
+
+def _segment_valid(traj: Trajectory, is_valid: Callable[[np.ndarray], bool], step: float,
+                   vmax: np.ndarray) -> bool:
+    dt = step / float(np.max(vmax))
+    for t in np.append(np.arange(dt, traj.duration, dt), traj.duration):
+        if not is_valid(np.array(traj.at_time(t)[0])):
+            return False
+    return True
+
+
+def time_parameterize(waypoints: np.ndarray, limits: Limits,
+                      options: TrajectoryOptions = TrajectoryOptions(),
+                      is_valid: Callable[[np.ndarray], bool] | None = None,
+                      tcp_speed: Callable[[np.ndarray, np.ndarray], float] | None = None
+                      ) -> JointTrajectory:
+    """Time a joint path (rows are waypoints) within the limits.
+
+    ``tcp_speed(q, dq)``: TCP speed (m/s), needed for the collaborative cap.
+    """
+    waypoints = np.asarray(waypoints, float)
+    if waypoints.ndim != 2 or len(waypoints) < 1:
+        raise FlexbtError("a trajectory needs at least one waypoint (rows of joint values)")
+    lim = Limits(np.asarray(limits.velocity) * options.velocity_scaling,
+                 np.asarray(limits.acceleration) * options.acceleration_scaling,
+                 np.asarray(limits.jerk) * options.acceleration_scaling)
+    keep = [0] + [i for i in range(1, len(waypoints))
+                  if np.max(np.abs(waypoints[i] - waypoints[i - 1])) > 1e-9]
+    waypoints = waypoints[keep]
+    via = _via_velocities(waypoints, lim) if options.blend else np.zeros_like(waypoints)
+    segments = []
+    for i in range(len(waypoints) - 1):
+        a, b = waypoints[i], waypoints[i + 1]
+        traj = _segment(a, b, via[i], via[i + 1], lim)
+        if is_valid is not None and (via[i].any() or via[i + 1].any()) and not _segment_valid(
+                traj, is_valid, options.check_step, lim.velocity):
+            # leave this waypoint from a stop and arrive at the next one stopped
+            if via[i].any() and segments:
+                via[i] = 0.0
+                segments[-1] = _segment(waypoints[i - 1], a, via[i - 1], via[i], lim)
+            via[i + 1] = 0.0
+            traj = _segment(a, b, np.zeros_like(a), np.zeros_like(b), lim)
+        segments.append(traj)
+    result = JointTrajectory(segments, waypoints)
+    if options.collaborative:
+        if tcp_speed is None:
+            raise FlexbtError("collaborative mode needs the TCP speed of the robot")
+        peak = max_tcp_speed(result, tcp_speed)
+        if peak > options.tcp_speed_limit:
+            result = result.stretched(peak / options.tcp_speed_limit)
+    return result
+
+
+def max_tcp_speed(traj: JointTrajectory, tcp_speed: Callable[[np.ndarray, np.ndarray], float],
+                  dt: float = 0.01) -> float:
+    return max((tcp_speed(*traj.sample(t)[:2]) for t in traj.times(dt)), default=0.0)

@@ -1,0 +1,84 @@
+"""Execution through the actuators: tracks within tolerance, halts within the limits."""
+
+import numpy as np
+import pytest
+
+from flexbt.motion.executor import FAILED, HALTED, SUCCEEDED, TrajectoryExecutor
+from flexbt.motion.trajectory import Limits, time_parameterize
+
+
+def _limits(spec):
+    return Limits(np.array(spec.arm.velocity_limits), np.array(spec.arm.acceleration_limits),
+                  np.array(spec.arm.jerk_limits))
+
+
+def _run(world, executor, max_steps=20000):
+    executor.start()
+    for _ in range(max_steps):
+        if executor.status != "running":
+            break
+        world.step()
+    return executor.status
+
+
+def test_tracks_and_reaches_the_goal(world):
+    spec = world.robot.spec
+    lim = _limits(spec)
+    path = np.array([spec.named_pose(p) for p in ("home", "ready", "look")])
+    ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim)
+    assert _run(world, ex) == SUCCEEDED, ex.reason
+    assert ex.max_tracking_error < 0.02
+    np.testing.assert_allclose(world.robot.state().q_arm, path[-1], atol=0.01)
+
+
+def test_halt_stops_within_the_limits(world):
+    spec = world.robot.spec
+    lim = _limits(spec)
+    path = np.array([spec.named_pose("home"), spec.named_pose("look")])
+    ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim)
+    ex.start()
+    world.step(200)
+    moving = np.abs(world.robot.state().dq_arm).max()
+    assert moving > 0.2
+    ex.halt()
+    stop = ex._stop
+    for t in stop.times(1e-3):
+        _, dq, ddq = stop.sample(t)
+        assert np.all(np.abs(dq) <= lim.velocity * (1 + 1e-6))
+        assert np.all(np.abs(ddq) <= lim.acceleration * (1 + 1e-6))
+    while ex.status == "running":
+        world.step()
+    assert ex.status == HALTED
+    world.step(100)
+    assert np.abs(world.robot.state().dq_arm).max() < 0.02
+
+
+def test_blocked_motion_fails_with_a_reason(world):
+    spec = world.robot.spec
+    lim = _limits(spec)
+    # an impossible tolerance: the servo's small lag is enough to fail the motion
+    from flexbt.motion.executor import ExecutionOptions
+
+    path = np.array([spec.named_pose("home"), spec.named_pose("look")])
+    ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim,
+                            ExecutionOptions(tracking_tolerance=1e-5))
+    assert _run(world, ex) == FAILED
+    assert "tracking error" in ex.reason and "tolerance" in ex.reason
+
+
+def test_wrong_dof_is_an_error(world):
+    from flexbt.errors import FlexbtError
+
+    lim = Limits(np.ones(2), np.ones(2), np.ones(2))
+    traj = time_parameterize(np.array([[0.0, 0.0], [1.0, 1.0]]), lim)
+    with pytest.raises(FlexbtError, match="trajectory has 2 joints, the arm has 7"):
+        TrajectoryExecutor(world, world.robot, traj, lim)
+
+
+def test_trajectory_must_start_at_the_arm(world):
+    spec = world.robot.spec
+    lim = _limits(spec)
+    path = np.array([spec.named_pose("look"), spec.named_pose("home")])
+    ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim)
+    ex.start()
+    assert ex.status == FAILED and "starts 1.500 rad away from the arm (joint1)" in ex.reason
