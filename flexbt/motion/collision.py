@@ -38,9 +38,6 @@ class CollisionChecker:
         self.model = robot.model
         self.geom_model = robot.collision_model.copy()
         self.n_robot_geoms = len(self.geom_model.geometryObjects)
-        if padding:
-            for obj in self.geom_model.geometryObjects:
-                obj.geometry.setSweptSphereRadius(padding)
         self.obstacles = tuple(obstacles)
         for obs in self.obstacles:
             self.geom_model.addGeometryObject(
@@ -54,6 +51,11 @@ class CollisionChecker:
                     self.geom_model.addCollisionPair(pin.CollisionPair(i, j))
         self.data = self.model.createData()
         self.geom_data = pin.GeometryData(self.geom_model)
+        self.padding = padding
+        if padding:  # distance kept from obstacles (not between the robot's own links)
+            for k, pair in enumerate(self.geom_model.collisionPairs):
+                if pair.second >= self.n_robot_geoms:
+                    self.geom_data.collisionRequests[k].security_margin = padding
         self.checks = 0
 
     def in_collision(self, q: np.ndarray) -> bool:

@@ -1,0 +1,224 @@
+"""Base navigation: OMPL in SE(2) around the scene's fixtures, and a path follower.
+
+The validity of a base pose is the whole robot (footprint, mast, the arm as it is held) against the
+scene's fixed obstacles, with a safety padding. The follower drives the base's velocity servos
+towards a look-ahead point on the path, never blocks, and reports a blocked base with its reason.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+from flexbt.errors import FlexbtError
+from flexbt.motion.collision import CollisionChecker
+from flexbt.motion.planner import PLANNERS, _simplify, first_invalid_segment
+from flexbt.sim.robot_handle import RobotHandle
+from flexbt.sim.world import World
+
+RUNNING, SUCCEEDED, FAILED = "running", "succeeded", "failed"
+
+
+@dataclass(frozen=True)
+class NavigationOptions:
+    planner: str = "RRTConnect"
+    time_limit: float = 2.0          # s
+    simplify_time: float = 0.1       # s
+    resolution: float = 0.02         # m (and rad) between checked poses
+    padding: float = 0.05            # m kept from fixtures
+    bounds: tuple[float, float, float, float] = (-4.0, 4.0, -4.0, 4.0)  # x_min x_max y_min y_max
+    position_tolerance: float = 0.02  # m
+    yaw_tolerance: float = 0.03      # rad
+    lookahead: float = 0.25          # m
+    stuck_time: float = 3.0          # s without progress: blocked
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if self.planner not in PLANNERS:
+            raise FlexbtError(f"unknown planner '{self.planner}'; planners are: "
+                              f"{', '.join(PLANNERS)}")
+        for name in ("time_limit", "resolution", "position_tolerance", "yaw_tolerance",
+                     "lookahead", "stuck_time"):
+            if getattr(self, name) <= 0:
+                raise FlexbtError(f"navigation option {name} must be positive")
+
+
+@dataclass(frozen=True)
+class BasePlan:
+    success: bool
+    reason: str = ""
+    waypoints: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    plan_ms: float = 0.0
+
+    @property
+    def length(self) -> float:
+        if len(self.waypoints) < 2:
+            return 0.0
+        return float(np.sum(np.linalg.norm(np.diff(self.waypoints[:, :2], axis=0), axis=1)))
+
+
+class BasePlanner:
+    """Plans base poses (x, y, yaw) for the robot held in ``q_full`` (arm, head, gripper)."""
+
+    def __init__(self, checker: CollisionChecker, options: NavigationOptions = NavigationOptions()
+                 ) -> None:
+        if checker.robot.spec.base is None:
+            raise FlexbtError(f"robot '{checker.robot.spec.name}' has no mobile base")
+        self.checker = checker
+        self.options = options
+        self.base_idx = checker.robot.base_idx
+
+    def pose_valid(self, q_full: np.ndarray, pose: np.ndarray) -> bool:
+        q = q_full.copy()
+        q[self.base_idx] = pose
+        return self.checker.is_valid(q)
+
+    def plan(self, q_full: np.ndarray, goal: np.ndarray) -> BasePlan:
+        opts = self.options
+        start = q_full[self.base_idx].copy()
+        goal = np.asarray(goal, float)
+        if not self.pose_valid(q_full, start):
+            q = q_full.copy()
+            return BasePlan(False, "the base starts in collision ("
+                            f"{self.checker.describe_collision(q)})")
+        if not self.pose_valid(q_full, goal):
+            q = q_full.copy()
+            q[self.base_idx] = goal
+            return BasePlan(False, f"the goal pose ({goal[0]:.2f}, {goal[1]:.2f}, "
+                            f"{goal[2]:.2f}) is blocked ({self.checker.describe_collision(q)})")
+        x0, x1, y0, y1 = opts.bounds
+        if not (x0 <= goal[0] <= x1 and y0 <= goal[1] <= y1):
+            return BasePlan(False, f"the goal ({goal[0]:.2f}, {goal[1]:.2f}) is outside the "
+                            f"navigation bounds {opts.bounds}")
+        t0 = time.perf_counter()
+        waypoints = _solve_se2(self, q_full, start, goal)
+        plan_ms = (time.perf_counter() - t0) * 1000
+        if waypoints is None:
+            return BasePlan(False, f"no collision-free base path to ({goal[0]:.2f}, "
+                            f"{goal[1]:.2f}) within {opts.time_limit:g} s: the way is blocked",
+                            plan_ms=plan_ms)
+        bad = first_invalid_segment(waypoints, lambda p: self.pose_valid(q_full, p),
+                                    opts.resolution / 2)
+        if bad is not None:
+            return BasePlan(False, f"the base path collides between waypoints {bad} and "
+                            f"{bad + 1}", plan_ms=plan_ms)
+        return BasePlan(True, "", waypoints, plan_ms)
+
+
+def _solve_se2(planner: BasePlanner, q_full: np.ndarray, start: np.ndarray, goal: np.ndarray
+               ) -> np.ndarray | None:
+    opts = planner.options
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)
+    ou.RNG.setSeed(opts.seed)
+    space = ob.SE2StateSpace()
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0, opts.bounds[0])
+    bounds.setHigh(0, opts.bounds[1])
+    bounds.setLow(1, opts.bounds[2])
+    bounds.setHigh(1, opts.bounds[3])
+    space.setBounds(bounds)
+    setup = og.SimpleSetup(space)
+    q = q_full.copy()
+    idx = planner.base_idx
+    checker = planner.checker
+
+    def valid(state) -> bool:
+        q[idx[0]], q[idx[1]], q[idx[2]] = state.getX(), state.getY(), state.getYaw()
+        return checker.is_valid(q)
+
+    setup.setStateValidityChecker(valid)
+    si = setup.getSpaceInformation()
+    si.setStateValidityCheckingResolution(opts.resolution / space.getMaximumExtent())
+    s, g = space.allocState(), space.allocState()
+    for st, pose in ((s, start), (g, goal)):
+        st.setX(float(pose[0]))
+        st.setY(float(pose[1]))
+        st.setYaw(float(pose[2]))
+    setup.setStartAndGoalStates(s, g)
+    setup.setPlanner(PLANNERS[opts.planner](si))
+    setup.setup()
+    if si.checkMotion(s, g):
+        return np.array([start, goal])
+    setup.solve(opts.time_limit)
+    if not setup.haveExactSolutionPath():
+        return None
+    path = setup.getSolutionPath()
+    if path.getStateCount() > 2 and opts.simplify_time > 0:
+        _simplify(setup.getPathSimplifier(), path, time.perf_counter() + opts.simplify_time)
+    out = np.array([[path.getState(k).getX(), path.getState(k).getY(), path.getState(k).getYaw()]
+                    for k in range(path.getStateCount())])
+    out[:, 2] = np.unwrap(out[:, 2])
+    return out
+
+
+class BaseFollower:
+    """Drives the base along a planned path (a world controller; never blocks)."""
+
+    def __init__(self, world: World, robot: RobotHandle, waypoints: np.ndarray,
+                 options: NavigationOptions = NavigationOptions()) -> None:
+        self.world, self.robot = world, robot
+        self.path = _densify(np.asarray(waypoints, float), 0.02)
+        self.options = options
+        self.status = RUNNING
+        self.reason = ""
+        self._progress = 0
+        self._best_dist = np.inf
+        self._last_progress_t = 0.0
+
+    def start(self) -> None:
+        self._last_progress_t = self.world.time
+        self.world.add_controller(self._control)
+
+    def _finish(self, status: str, reason: str = "") -> None:
+        self.status, self.reason = status, reason
+        self.robot.set_base_velocity(0.0, 0.0, 0.0)
+        self.world.remove_controller(self._control)
+
+    def halt(self, reason: str = "halted") -> None:
+        if self.status == RUNNING:
+            self._finish(FAILED, reason)
+
+    def _control(self) -> None:
+        opts = self.options
+        pose = self.robot.base_pose()
+        goal = self.path[-1]
+        # advance along the path: the nearest point ahead of the last one
+        window = self.path[self._progress:self._progress + 50, :2]
+        self._progress += int(np.argmin(np.linalg.norm(window - pose[:2], axis=1)))
+        ahead = self._progress
+        while ahead < len(self.path) - 1 and np.linalg.norm(
+                self.path[ahead, :2] - pose[:2]) < opts.lookahead:
+            ahead += 1
+        target = self.path[ahead]
+        dist_goal = float(np.linalg.norm(goal[:2] - pose[:2]))
+        yaw_err = float((goal[2] - pose[2] + np.pi) % (2 * np.pi) - np.pi)
+        if dist_goal < opts.position_tolerance and abs(yaw_err) < opts.yaw_tolerance:
+            self._finish(SUCCEEDED)
+            return
+        if ahead >= len(self.path) - 1:
+            self.robot.set_base_target(*goal)
+        else:
+            direction = target[:2] - pose[:2]
+            speed = self.robot.spec.base.velocity_limits[0]
+            v = direction / max(np.linalg.norm(direction), 1e-9) * min(speed, 2.0 * dist_goal)
+            dyaw = float((target[2] - pose[2] + np.pi) % (2 * np.pi) - np.pi)
+            self.robot.set_base_velocity(v[0], v[1], 2.0 * dyaw, frame="world")
+        remaining = dist_goal + 0.2 * abs(yaw_err)
+        if remaining < self._best_dist - 0.005:
+            self._best_dist, self._last_progress_t = remaining, self.world.time
+        elif self.world.time - self._last_progress_t > opts.stuck_time:
+            self._finish(FAILED, f"the base is blocked at ({pose[0]:.2f}, {pose[1]:.2f}): no "
+                         f"progress for {opts.stuck_time:g} s, {dist_goal:.2f} m from the goal")
+
+
+def _densify(waypoints: np.ndarray, step: float) -> np.ndarray:
+    out = [waypoints[0]]
+    for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
+        n = max(1, int(np.ceil(np.linalg.norm(b[:2] - a[:2]) / step)))
+        out.extend(a + (b - a) * k / n for k in range(1, n + 1))
+    return np.array(out)
