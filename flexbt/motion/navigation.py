@@ -7,6 +7,7 @@ towards a look-ahead point on the path, never blocks, and reports a blocked base
 
 from __future__ import annotations
 
+import itertools
 import time
 from dataclasses import dataclass, field
 
@@ -218,7 +219,7 @@ class BaseFollower:
 
 def _densify(waypoints: np.ndarray, step: float) -> np.ndarray:
     out = [waypoints[0]]
-    for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
+    for a, b in itertools.pairwise(waypoints):
         n = max(1, int(np.ceil(np.linalg.norm(b[:2] - a[:2]) / step)))
         out.extend(a + (b - a) * k / n for k in range(1, n + 1))
     return np.array(out)
