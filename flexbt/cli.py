@@ -105,26 +105,110 @@ def cmd_bench_sim(args: argparse.Namespace) -> int:
 
 
 def cmd_bench_plan(args: argparse.Namespace) -> int:
-    from flexbt.bench.plan import bench_mbm
+    from dataclasses import replace
+
     from flexbt.motion.planner import PlannerOptions
 
-    options = PlannerOptions(planner=args.planner, time_limit=args.time_limit, seed=args.seed)
-    scenes = args.scenes.split(",") if args.scenes else None
-    result = bench_mbm(args.mbm_dir, options, scenes, args.limit)
+    if args.suite == "cell":
+        from flexbt.bench.cell_suite import bench_cell
+
+        result = bench_cell(args.seed, args.robot, args.scene)
+        title = f"Cell queries ({args.robot} in {args.scene}): IK + planning from stow"
+    else:
+        from flexbt.bench.plan import bench_mbm
+
+        options = replace(PlannerOptions(), planner=args.planner, time_limit=args.time_limit,
+                          seed=args.seed)
+        scenes = args.scenes.split(",") if args.scenes else None
+        result = bench_mbm(args.mbm_dir, options, scenes, args.limit)
+        title = f"MotionBenchMaker Panda, {args.planner}, {args.time_limit:g} s each"
     if args.json:
         _print_json(result)
         return EXIT_OK
-    table = Table(title=f"MotionBenchMaker Panda, {args.planner}, {args.time_limit:g} s each",
-                  title_justify="left")
-    for col in ("scene", "solved", "median ms", "p95 ms", "simplify ms", "path length"):
+    table = Table(title=title, title_justify="left")
+    for col in ("suite", "solved", "median ms", "p95 ms", "simplify ms", "validate ms",
+                "path length"):
         table.add_column(col, justify="right")
-    rows = [*result["scenes"].items(), ("all", result)]  # type: ignore[union-attr]
+    rows = [*result.get("scenes", {}).items(), (args.suite, result)]  # type: ignore[union-attr]
     for name, r in rows:
         table.add_row(name, f"{r['solved']}/{r['total']}", f"{r['median_ms']:.1f}",
                       f"{r['p95_ms']:.1f}", f"{r['median_simplify_ms']:.1f}",
-                      f"{r['median_path_length']:.2f}")
+                      f"{r['median_validate_ms']:.1f}", f"{r['median_path_length']:.2f}")
     console.print(table)
+    for failure in result["failures"]:  # type: ignore[union-attr]
+        console.print(f"  failed: {failure}", highlight=False)
     return EXIT_OK
+
+
+def _floats(text: str, what: str, counts: tuple[int, ...]) -> list[float]:
+    try:
+        values = [float(v) for v in text.replace(",", " ").split()]
+    except ValueError:
+        raise FlexbtError(f"{what} '{text}': expected numbers separated by spaces") from None
+    if len(values) not in counts:
+        raise FlexbtError(f"{what} '{text}': expected {' or '.join(map(str, counts))} numbers, "
+                          f"got {len(values)}")
+    return values
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    import numpy as np
+    import pinocchio as pin
+
+    from flexbt.motion.pipeline import MotionPipeline
+    from flexbt.sim import World
+
+    world = World(args.robot, args.scene)
+    base = None
+    if args.at:
+        loc = world.scene.location(args.at)
+        if loc.base_pose is None:
+            raise FlexbtError(f"location '{args.at}' has no base pose to stand at")
+        base = loc.base_pose
+    world.reset(args.seed, base_pose=base, arm_pose=args.start)
+    pipeline = MotionPipeline(world)
+    state = world.robot.state()
+    spec = pipeline.model.spec
+    if args.to:
+        query = f"named pose '{args.to}'"
+        motion = pipeline.plan_to_joints(state, spec.named_pose(args.to))
+    elif args.joints:
+        goal = np.array(_floats(args.joints, "--joints", (spec.arm.dof,)))
+        query = f"joints {goal.round(3).tolist()}"
+        motion = pipeline.plan_to_joints(state, goal)
+    else:
+        v = _floats(args.pose, "--pose", (3, 6))
+        rot = np.diag([1.0, -1.0, -1.0]) if len(v) == 3 else pin.rpy.rpyToMatrix(*v[3:])
+        query = f"TCP pose {v}"
+        motion = pipeline.plan_to_pose(state, pin.SE3(rot, np.array(v[:3])), args.free_axis)
+    out: dict[str, object] = {"query": query, "success": motion.success, "reason": motion.reason}
+    if motion.plan is not None and motion.success:
+        plan = motion.plan
+        out.update(planner=plan.planner, waypoints=len(plan.waypoints),
+                   path_length=plan.length, plan_ms=plan.plan_ms, simplify_ms=plan.simplify_ms,
+                   validate_ms=plan.validate_ms, duration_s=motion.duration,
+                   goal=[round(float(x), 4) for x in motion.goal])
+    if args.execute and motion.success:
+        executor = pipeline.executor(motion)
+        executor.start()
+        while executor.status == "running":
+            world.step(10)
+        out.update(executed=executor.status, execution_reason=executor.reason,
+                   max_tracking_error=executor.max_tracking_error)
+    world.close()
+    if args.json:
+        _print_json(out)
+    elif motion.success:
+        print(f"solved {query}: {out['waypoints']} waypoints, path {out['path_length']:.2f} rad, "
+              f"planned in {out['plan_ms']:.1f} ms (+{out['simplify_ms']:.1f} ms simplify, "
+              f"+{out['validate_ms']:.1f} ms validation), trajectory {out['duration_s']:.2f} s")
+        if args.execute:
+            print(f"executed: {out['executed']} {out['execution_reason']} (max tracking error "
+                  f"{out['max_tracking_error']:.4f} rad)")
+    else:
+        print(f"not solved {query}: {motion.reason}")
+    ok = motion.success and (not args.execute or out.get("executed") == "succeeded")
+    return EXIT_OK if ok else EXIT_FAILED
 
 
 # --- parser ----------------------------------------------------------------------------------
@@ -148,6 +232,21 @@ def build_parser() -> argparse.ArgumentParser:
                    help="simulated seconds to step before rendering (default: 0.2)")
     p.set_defaults(func=cmd_snapshot)
 
+    p = sub.add_parser("plan", help="plan one arm motion and print what was found")
+    _add_world_args(p)
+    goal = p.add_mutually_exclusive_group(required=True)
+    goal.add_argument("--to", metavar="POSE", help="a named pose (home, stow, ready, look)")
+    goal.add_argument("--joints", help="arm joint values, space-separated (rad)")
+    goal.add_argument("--pose", help="TCP target 'x y z' (tool pointing down) or "
+                      "'x y z roll pitch yaw' (world frame, m and rad)")
+    p.add_argument("--at", metavar="LOCATION", help="start with the base at this location")
+    p.add_argument("--start", default="home", help="named arm pose to start from (default: home)")
+    p.add_argument("--free-axis", action="store_true",
+                   help="any rotation about the tool axis will do (symmetric objects)")
+    p.add_argument("--execute", action="store_true", help="also run it in the simulator")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_plan)
+
     bench = sub.add_parser("bench", help="benchmarks (speed figures)")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCHMARK")
     p = bench_sub.add_parser("sim", help="headless stepping speed and real-time factor")
@@ -157,15 +256,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_sim)
     p = bench_sub.add_parser("plan", help="arm planning: solved, times, path length")
-    p.add_argument("--suite", choices=["mbm"], default="mbm",
-                   help="mbm: the 700 MotionBenchMaker Panda problems")
+    p.add_argument("--suite", choices=["cell", "mbm"], default="cell",
+                   help="cell: fixed queries in the built-in cell (default); mbm: the 700 "
+                   "MotionBenchMaker Panda problems")
+    _add_world_args(p)
     p.add_argument("--mbm-dir", type=Path, default=None,
                    help="folder holding panda/ (default: ../shared/benchmarks/motionbenchmaker)")
-    p.add_argument("--planner", default="RRTConnect", help="OMPL planner (default: RRTConnect)")
-    p.add_argument("--time-limit", type=float, default=1.0, help="seconds per problem (default: 1)")
-    p.add_argument("--scenes", help="comma-separated MBM scenes (default: all seven)")
-    p.add_argument("--limit", type=int, help="at most this many problems per scene")
-    p.add_argument("--seed", type=int, default=0, help="planner seed (default: 0)")
+    p.add_argument("--planner", default="RRTConnect", help="mbm: OMPL planner (default: "
+                   "RRTConnect)")
+    p.add_argument("--time-limit", type=float, default=1.0,
+                   help="mbm: seconds per problem (default: 1)")
+    p.add_argument("--scenes", help="mbm: comma-separated scenes (default: all seven)")
+    p.add_argument("--limit", type=int, help="mbm: at most this many problems per scene")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_plan)
     bench.set_defaults(func=lambda a: _usage(bench))

@@ -82,3 +82,33 @@ def test_bench_sim_json(capsys):
     out = json.loads(capsys.readouterr().out)
     assert {"steps_per_s", "rtf"} <= set(out)
     assert out["steps_per_s"] > 0 and np.isfinite(out["rtf"])
+
+
+def test_plan_to_a_named_pose_and_execute(capsys):
+    assert main(["plan", "--to", "stow", "--execute", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["success"] and out["executed"] == "succeeded"
+    assert out["max_tracking_error"] < 0.05
+
+
+def test_plan_to_an_unreachable_pose_exits_1(capsys):
+    assert main(["plan", "--pose", "3 3 1"]) == 1
+    assert "unreachable" in capsys.readouterr().out
+
+
+def test_plan_with_bad_joints_exits_2():
+    res = run("plan", "--joints", "1 2")
+    assert res.returncode == 2 and "expected 7 numbers, got 2" in res.stderr
+
+
+def test_bench_plan_json_fields(capsys):
+    from .conftest import MBM_PANDA
+
+    if not (MBM_PANDA / "problems.tar.bz2").is_file():
+        pytest.skip(f"MotionBenchMaker problems are not at {MBM_PANDA}")
+    assert main(["bench", "plan", "--suite", "mbm", "--scenes", "table_pick", "--limit", "1",
+                 "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert {"solved", "total", "median_ms", "p95_ms", "median_simplify_ms",
+            "median_path_length"} <= set(data)
+    assert data["total"] == 1

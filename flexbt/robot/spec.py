@@ -20,7 +20,7 @@ from flexbt.paths import robots_dir
 from flexbt.robot.model_file import compile_spec, load_mjspec, model_format
 
 _TOP_KEYS = ("name", "description", "model", "root_body", "package_dirs", "srdf", "base", "arm",
-             "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo")
+             "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo", "motion")
 
 
 @dataclass(frozen=True)
@@ -99,6 +99,7 @@ class RobotSpec:
     package_dirs: tuple[Path, ...] = ()
     srdf_path: Path | None = None
     servo: ServoSpec = ServoSpec()
+    motion_config: Path | None = None
 
     @property
     def model_format(self) -> str:
@@ -179,6 +180,7 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
         package_dirs=package_dirs or (model_path.parent,),
         srdf_path=(path.parent / top.str("srdf")).resolve() if top.has("srdf") else None,
         servo=_read_servo(top),
+        motion_config=(path.parent / top.str("motion")).resolve() if top.has("motion") else None,
     )
     return spec
 

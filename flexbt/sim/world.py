@@ -74,17 +74,23 @@ class World:
         return cid
 
     # --- reset and stepping ------------------------------------------------------------------
-    def reset(self, seed: int = 0) -> None:
-        """Put the robots at their start and home pose and spawn objects (seeded)."""
+    def reset(self, seed: int = 0, base_pose: tuple[float, float, float] | None = None,
+              arm_pose: str = "home") -> None:
+        """Put the robots at their start (or ``base_pose``) in a named arm pose, and spawn the
+        objects (seeded)."""
         self.seed = int(seed)
         mujoco.mj_resetData(self.model, self.data)
         for handle in self.robots.values():
             spec = handle.spec
-            home = spec.named_poses.get("home")
-            q_arm = np.array(home) if home is not None else np.clip(
-                np.zeros(spec.arm.dof), spec.arm.lower, spec.arm.upper)
+            if arm_pose in spec.named_poses:
+                q_arm = spec.named_pose(arm_pose)
+            elif arm_pose == "home":
+                q_arm = np.clip(np.zeros(spec.arm.dof), spec.arm.lower, spec.arm.upper)
+            else:
+                q_arm = spec.named_pose(arm_pose)  # raises with the list of poses
             head = next(iter(spec.head_poses.values()), None) if spec.head else None
-            handle.reset_to(np.array(self.scene.robot_start), q_arm,
+            start = self.scene.robot_start if base_pose is None else base_pose
+            handle.reset_to(np.array(start, float), q_arm,
                             None if head is None else np.array(head))
         self._spawn_objects(np.random.default_rng(self.seed))
         mujoco.mj_forward(self.model, self.data)

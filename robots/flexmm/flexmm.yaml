@@ -53,3 +53,4 @@ named_poses:
 head_poses:
   forward: [0.0, 0.55]
   down: [0.0, 0.9]
+motion: motion.yaml

@@ -27,11 +27,11 @@ locations:
   shelf_low:
     kind: surface
     surface: {center: [-0.35, 1.72, 0.55], half_extents: [0.43, 0.17]}
-    base_pose: [-0.35, 1.1, 1.5708]
+    base_pose: [-0.35, 1.0, 1.5708]
   shelf_high:
     kind: surface
     surface: {center: [-0.35, 1.72, 0.95], half_extents: [0.43, 0.17]}
-    base_pose: [-0.35, 1.1, 1.5708]
+    base_pose: [-0.35, 1.0, 1.5708]
   bin_a:
     kind: container
     surface: {center: [-0.6, -1.75, 0.61], half_extents: [0.13, 0.13]}

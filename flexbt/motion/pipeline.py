@@ -1,0 +1,123 @@
+"""MotionPipeline: the motion layer for one robot in one world, assembled once.
+
+It binds the robot's Pinocchio model, the scene's fixed obstacles, IK, arm and base planners,
+trajectory timing and placement, with the options of a :class:`MotionConfig`. Queries return
+values (an :class:`ArmMotion`: plan and trajectory) to inspect before anything moves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+import pinocchio as pin
+
+from flexbt.errors import FlexbtError
+from flexbt.motion.collision import CollisionChecker
+from flexbt.motion.config import MotionConfig, load_motion_config
+from flexbt.motion.executor import TrajectoryExecutor
+from flexbt.motion.ik import IKSolver
+from flexbt.motion.navigation import BasePlanner
+from flexbt.motion.placement import BasePlacement
+from flexbt.motion.planner import ArmPlanner, Plan
+from flexbt.motion.scene_obstacles import fixed_obstacles
+from flexbt.motion.trajectory import JointTrajectory, Limits, time_parameterize
+from flexbt.robot.model import RobotModel
+from flexbt.sim.robot_handle import RobotHandle
+from flexbt.sim.state import RobotState
+from flexbt.sim.world import World
+
+
+@dataclass(frozen=True)
+class ArmMotion:
+    success: bool
+    reason: str
+    plan: Plan | None = None
+    trajectory: JointTrajectory | None = None
+    goal: np.ndarray | None = None
+
+    @property
+    def duration(self) -> float:
+        return self.trajectory.duration if self.trajectory else 0.0
+
+
+class MotionPipeline:
+    def __init__(self, world: World, robot: RobotHandle | None = None,
+                 config: MotionConfig | None = None) -> None:
+        self.world = world
+        self.robot = robot or world.robot
+        spec = self.robot.spec
+        self.config = config or load_motion_config(spec.motion_config)
+        self.model = RobotModel(spec)
+        obstacles = fixed_obstacles(world.model)
+        self.checker = CollisionChecker(self.model, obstacles)
+        self.ik = IKSolver(self.model, self.checker, self.config.ik)
+        self.limits = Limits(np.array(spec.arm.velocity_limits),
+                             np.array(spec.arm.acceleration_limits), np.array(spec.arm.jerk_limits))
+        self.base_planner: BasePlanner | None = None
+        self.placement: BasePlacement | None = None
+        if spec.base is not None:
+            nav_checker = CollisionChecker(self.model, obstacles,
+                                           padding=self.config.navigation.padding)
+            self.base_planner = BasePlanner(nav_checker, self.config.navigation)
+            self.placement = BasePlacement(self.ik, self.base_planner, self.config.placement)
+
+    # --- configurations -----------------------------------------------------------------------
+    def configuration(self, state: RobotState) -> np.ndarray:
+        """The full Pinocchio configuration for what the robot reports."""
+        return self.model.configuration(state.q_arm, state.base_pose, state.q_head,
+                                        state.gripper_width)
+
+    def arm_validity(self, q_full: np.ndarray):
+        q = q_full.copy()
+        idx = self.model.arm_idx
+        checker = self.checker
+
+        def valid(q_arm: np.ndarray) -> bool:
+            q[idx] = q_arm
+            return checker.is_valid(q)
+
+        return valid
+
+    def tcp_speed(self, q_full: np.ndarray):
+        model, data, frame, v_idx = self.model.model, self.model.model.createData(), \
+            self.model.tcp_frame, self.ik.v_idx
+        q = q_full.copy()
+
+        def speed(q_arm: np.ndarray, dq_arm: np.ndarray) -> float:
+            q[self.model.arm_idx] = q_arm
+            jac = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
+            return float(np.linalg.norm(jac[:3, v_idx] @ dq_arm))
+
+        return speed
+
+    # --- arm queries --------------------------------------------------------------------------
+    def plan_to_joints(self, state: RobotState, goal: np.ndarray, seed: int | None = None
+                       ) -> ArmMotion:
+        q_full = self.configuration(state)
+        options = self.config.planner if seed is None else replace(self.config.planner, seed=seed)
+        valid = self.arm_validity(q_full)
+        spec = self.model.spec.arm
+        plan = ArmPlanner(valid, np.array(spec.lower), np.array(spec.upper), options).plan(
+            state.q_arm, np.asarray(goal, float))
+        if not plan.success:
+            return ArmMotion(False, plan.reason, plan, goal=np.asarray(goal, float))
+        traj = time_parameterize(plan.waypoints, self.limits, self.config.trajectory, valid,
+                                 self.tcp_speed(q_full))
+        return ArmMotion(True, "", plan, traj, np.asarray(goal, float))
+
+    def plan_to_named(self, state: RobotState, name: str) -> ArmMotion:
+        return self.plan_to_joints(state, self.model.spec.named_pose(name))
+
+    def plan_to_pose(self, state: RobotState, target: pin.SE3, free_axis: bool = False
+                     ) -> ArmMotion:
+        result = self.ik.solve(target, self.configuration(state), free_axis=free_axis)
+        if not result.success:
+            return ArmMotion(False, f"IK: {result.reason}")
+        return self.plan_to_joints(state, result.q_arm)
+
+    def executor(self, motion: ArmMotion) -> TrajectoryExecutor:
+        if not motion.success or motion.trajectory is None:
+            raise FlexbtError(f"cannot execute a failed motion: {motion.reason}")
+        return TrajectoryExecutor(self.world, self.robot, motion.trajectory, self.limits,
+                                  self.config.execution)

@@ -1,0 +1,21 @@
+# Motion settings for flexmm (every key is optional; see README "Motion configuration").
+planner:
+  planner: RRTConnect      # RRTConnect, RRTstar, PRMstar, BITstar, RRT, KPIECE1, BKPIECE1, InformedRRTstar
+  range: 0.0               # rad, extension step (0: OMPL's default)
+  time_limit: 1.0          # s per query
+  simplify_time: 0.05      # s, shortcutting budget
+  resolution: 0.02         # rad between checked states while planning
+  validation_step: 0.01    # rad, dense check of the final path
+ik:
+  seeds: 12
+  position_tolerance: 0.0001
+  rotation_tolerance: 0.001
+trajectory:
+  velocity_scaling: 0.5
+  acceleration_scaling: 0.5
+  collaborative: false     # true caps the TCP at 0.25 m/s (ISO/TS 15066)
+navigation:
+  time_limit: 2.0
+  padding: 0.05            # m kept from fixtures while driving
+execution:
+  tracking_tolerance: 0.05
