@@ -18,6 +18,7 @@ from flexbt import __version__
 from flexbt.errors import FlexbtError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+PLAN_RESOLUTION = 0.02  # PlannerOptions' default, without importing OMPL for --help
 
 console = Console()
 err_console = Console(stderr=True)
@@ -118,7 +119,7 @@ def cmd_bench_plan(args: argparse.Namespace) -> int:
         from flexbt.bench.plan import bench_mbm
 
         options = replace(PlannerOptions(), planner=args.planner, time_limit=args.time_limit,
-                          seed=args.seed)
+                          seed=args.seed, resolution=args.resolution)
         scenes = args.scenes.split(",") if args.scenes else None
         result = bench_mbm(args.mbm_dir, options, scenes, args.limit)
         title = f"MotionBenchMaker Panda, {args.planner}, {args.time_limit:g} s each"
@@ -266,6 +267,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "RRTConnect)")
     p.add_argument("--time-limit", type=float, default=1.0,
                    help="mbm: seconds per problem (default: 1)")
+    p.add_argument("--resolution", type=float, default=PLAN_RESOLUTION,
+                   help=f"mbm: motion checking step while planning, rad (default: "
+                   f"{PLAN_RESOLUTION}); every path is then checked every 0.01 rad")
     p.add_argument("--scenes", help="mbm: comma-separated scenes (default: all seven)")
     p.add_argument("--limit", type=int, help="mbm: at most this many problems per scene")
     p.add_argument("--json", action="store_true", help="print JSON")

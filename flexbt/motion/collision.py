@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from flexbt.errors import FlexbtError, UnknownNameError
 from flexbt.motion.obstacle import Obstacle
 from flexbt.robot.model import RobotModel
 
@@ -50,13 +51,59 @@ class CollisionChecker:
                 if self.geom_model.geometryObjects[i].parentJoint != 0:
                     self.geom_model.addCollisionPair(pin.CollisionPair(i, j))
         self.data = self.model.createData()
-        self.geom_data = pin.GeometryData(self.geom_model)
-        self.padding = padding
-        if padding:  # distance kept from obstacles (not between the robot's own links)
-            for k, pair in enumerate(self.geom_model.collisionPairs):
-                if pair.second >= self.n_robot_geoms:
-                    self.geom_data.collisionRequests[k].security_margin = padding
+        self.padding = padding  # distance kept from obstacles (not between the robot's links)
+        self.attached: dict[str, int] = {}
+        self._rebuild_data()
         self.checks = 0
+
+    # --- a held object ------------------------------------------------------------------------
+    def attach(self, name: str, shape: Obstacle, frame: str, placement: pin.SE3,
+               touching: tuple[str, ...] = ()) -> None:
+        """Carry an object: ``shape`` at ``placement`` in the robot's ``frame`` (the TCP, say).
+
+        It is checked against the world and against the robot, except the geometries named in
+        ``touching`` (the fingers and pads that hold it).
+        """
+        if name in self.attached:
+            raise FlexbtError(f"'{name}' is already attached; attached: {', '.join(self.attached)}")
+        fid = self.robot.frame_id(frame)
+        f = self.model.frames[fid]
+        objs = self.geom_model.geometryObjects
+        names = [o.name for o in objs[:self.n_robot_geoms]]
+        for t in touching:
+            if t not in names:
+                raise UnknownNameError("robot geometry", t, names)
+        gid = self.geom_model.addGeometryObject(pin.GeometryObject(
+            f"attached/{name}", f.parentJoint, f.parentJoint, f.placement * placement,
+            shape.geometry()))
+        parent_joint = f.parentJoint
+        objs = self.geom_model.geometryObjects
+        for i in range(gid):
+            if i < self.n_robot_geoms:
+                if objs[i].name in touching or objs[i].parentJoint == parent_joint:
+                    continue
+            elif objs[i].name.startswith("attached/"):
+                continue
+            self.geom_model.addCollisionPair(pin.CollisionPair(i, gid))
+        self.attached[name] = gid
+        self._rebuild_data()
+
+    def detach(self, name: str) -> None:
+        if name not in self.attached:
+            raise UnknownNameError("attached object", name, self.attached)
+        gid = self.attached.pop(name)
+        self.geom_model.removeGeometryObject(f"attached/{name}")
+        # indices above the removed one shift down by one
+        self.attached = {k: (v - 1 if v > gid else v) for k, v in self.attached.items()}
+        self._rebuild_data()
+
+    def _rebuild_data(self) -> None:
+        self.geom_data = pin.GeometryData(self.geom_model)
+        if self.padding:
+            for k, pair in enumerate(self.geom_model.collisionPairs):
+                objs = self.geom_model.geometryObjects
+                if objs[pair.second].name.startswith("obstacle/"):
+                    self.geom_data.collisionRequests[k].security_margin = self.padding
 
     def in_collision(self, q: np.ndarray) -> bool:
         self.checks += 1

@@ -62,3 +62,46 @@ def test_bad_obstacle_names_the_shapes():
         Obstacle("x", "cone", (1.0,), (0, 0, 0))
     with pytest.raises(FlexbtError, match="a box needs 3 positive size values"):
         Obstacle("x", "box", (1.0, 2.0), (0, 0, 0))
+
+
+def _held_box():
+    import pinocchio as pin
+
+    return Obstacle("box", "box", (0.05, 0.05, 0.05), (0, 0, 0)), pin.SE3(np.eye(3), np.zeros(3))
+
+
+def test_attached_object_moves_with_the_hand(flexmm_model):
+    q = _q(flexmm_model)
+    tcp = flexmm_model.tcp_pose(q).translation
+    shape, at_tcp = _held_box()
+    # a thin plate just under the TCP: the fingers clear it, a held 5 cm box does not
+    plate = Obstacle("plate", "box", (0.3, 0.3, 0.01), (tcp[0], tcp[1], tcp[2] - 0.028))
+    checker = CollisionChecker(flexmm_model, [plate])
+    assert checker.is_valid(q)
+    checker.attach("box", shape, "tcp", at_tcp,
+                   touching=("pad_left", "pad_right", "finger_left_c", "finger_right_c"))
+    assert not checker.is_valid(q)
+    assert "attached/box with obstacle/plate" in checker.describe_collision(q)
+    checker.detach("box")
+    assert checker.is_valid(q)
+
+
+def test_attached_object_collides_with_the_arm(flexmm_model):
+    shape, _ = _held_box()
+    import pinocchio as pin
+
+    checker = CollisionChecker(flexmm_model)
+    q = _q(flexmm_model)
+    # put the object (in the TCP frame) where link4 is
+    link4 = flexmm_model.frame_pose(q, "link4").translation
+    tcp = flexmm_model.tcp_pose(q)
+    checker.attach("box", shape, "tcp", pin.SE3(np.eye(3), tcp.actInv(link4)))
+    assert not checker.is_valid(q)
+    assert "attached/box" in checker.describe_collision(q)
+
+
+def test_attach_names_unknown_geometry(flexmm_model):
+    shape, at_tcp = _held_box()
+    checker = CollisionChecker(flexmm_model)
+    with pytest.raises(FlexbtError, match="unknown robot geometry 'thumb'; robot geometrys are"):
+        checker.attach("box", shape, "tcp", at_tcp, touching=("thumb",))
