@@ -100,9 +100,9 @@ class CollisionChecker:
     def _rebuild_data(self) -> None:
         self.geom_data = pin.GeometryData(self.geom_model)
         if self.padding:
+            objs = self.geom_model.geometryObjects
             for k, pair in enumerate(self.geom_model.collisionPairs):
-                objs = self.geom_model.geometryObjects
-                if objs[pair.second].name.startswith("obstacle/"):
+                if "obstacle/" in (objs[pair.first].name[:9], objs[pair.second].name[:9]):
                     self.geom_data.collisionRequests[k].security_margin = self.padding
 
     def in_collision(self, q: np.ndarray) -> bool:

@@ -81,7 +81,7 @@ def test_attached_object_moves_with_the_hand(flexmm_model):
     checker.attach("box", shape, "tcp", at_tcp,
                    touching=("pad_left", "pad_right", "finger_left_c", "finger_right_c"))
     assert not checker.is_valid(q)
-    assert "attached/box with obstacle/plate" in checker.describe_collision(q)
+    assert checker.describe_collision(q) == "obstacle/plate with attached/box"
     checker.detach("box")
     assert checker.is_valid(q)
 
