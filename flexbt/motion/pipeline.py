@@ -17,8 +17,8 @@ from flexbt.motion.collision import CollisionChecker
 from flexbt.motion.config import MotionConfig, load_motion_config
 from flexbt.motion.executor import TrajectoryExecutor
 from flexbt.motion.ik import IKSolver
-from flexbt.motion.navigation import BasePlanner
-from flexbt.motion.placement import BasePlacement
+from flexbt.motion.navigation import BaseFollower, BasePlan, BasePlanner
+from flexbt.motion.placement import BasePlacement, Placement
 from flexbt.motion.planner import ArmPlanner, Plan
 from flexbt.motion.scene_obstacles import fixed_obstacles
 from flexbt.motion.trajectory import JointTrajectory, Limits, time_parameterize
@@ -115,6 +115,29 @@ class MotionPipeline:
         if not result.success:
             return ArmMotion(False, f"IK: {result.reason}")
         return self.plan_to_joints(state, result.q_arm)
+
+    # --- base and whole body ------------------------------------------------------------------
+    def _mobile(self) -> tuple[BasePlanner, BasePlacement]:
+        if self.base_planner is None or self.placement is None:
+            raise FlexbtError(f"robot '{self.model.spec.name}' has no mobile base")
+        return self.base_planner, self.placement
+
+    def plan_base(self, state: RobotState, goal: np.ndarray) -> BasePlan:
+        """A base path for the robot as it is now held (stow the arm first)."""
+        planner, _ = self._mobile()
+        return planner.plan(self.configuration(state), np.asarray(goal, float))
+
+    def place_for(self, state: RobotState, target: pin.SE3, free_axis: bool = True) -> Placement:
+        """Where to stand (and the arm configuration there) to reach ``target``."""
+        _, placement = self._mobile()
+        stow = self.model.spec.named_poses.get("stow")
+        return placement.choose(target, self.configuration(state), free_axis,
+                                None if stow is None else np.array(stow))
+
+    def follower(self, plan: BasePlan) -> BaseFollower:
+        if not plan.success:
+            raise FlexbtError(f"cannot follow a failed base plan: {plan.reason}")
+        return BaseFollower(self.world, self.robot, plan.waypoints, self.config.navigation)
 
     def executor(self, motion: ArmMotion) -> TrajectoryExecutor:
         if not motion.success or motion.trajectory is None:
