@@ -75,8 +75,7 @@ def tag_texture(tag_id: int) -> np.ndarray:
     dictionary = cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_APRILTAG_36h11)
     marker = cv2.aruco.generateImageMarker(dictionary, tag_id, 8 * _TAG_CELL_PX)
     marker = cv2.copyMakeBorder(marker, *([_TAG_CELL_PX] * 4), cv2.BORDER_CONSTANT, value=255)
-    # MuJoCo's texture rows run bottom-up; flip so the tag reads as printed from above.
-    return np.ascontiguousarray(np.repeat(marker[::-1, :, None], 3, axis=2))
+    return np.ascontiguousarray(np.repeat(marker[:, :, None], 3, axis=2))
 
 
 def _add_object(world: mujoco.MjSpec, obj: ObjectSpec, colours: dict) -> None:
