@@ -18,7 +18,7 @@ from flexbt import __version__
 from flexbt.errors import FlexbtError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
-PLAN_RESOLUTION = 0.02  # PlannerOptions' default, without importing OMPL for --help
+PLAN_RESOLUTION = 0.05  # PlannerOptions' default, without importing OMPL for --help
 
 console = Console()
 err_console = Console(stderr=True)

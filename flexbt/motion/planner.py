@@ -36,7 +36,7 @@ class PlannerOptions:
     range: float = 0.0              # max extension step (rad); 0: OMPL's default
     time_limit: float = 1.0         # s, planning
     simplify_time: float = 0.05     # s, bounded shortcutting after planning
-    resolution: float = 0.02        # rad, motion checking step while planning
+    resolution: float = 0.05        # rad, motion checking step while planning
     validation_step: float = 0.01   # rad (largest joint step), dense check of the final path
     seed: int = 0
 

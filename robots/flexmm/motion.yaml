@@ -4,7 +4,7 @@ planner:
   range: 0.0               # rad, extension step (0: OMPL's default)
   time_limit: 1.0          # s per query
   simplify_time: 0.05      # s, shortcutting budget
-  resolution: 0.02         # rad between checked states while planning
+  resolution: 0.05         # rad between checked states while planning (paths are re-checked densely)
   validation_step: 0.01    # rad, dense check of the final path
 ik:
   seeds: 12
