@@ -121,8 +121,9 @@ def cmd_bench_plan(args: argparse.Namespace) -> int:
         options = replace(PlannerOptions(), planner=args.planner, time_limit=args.time_limit,
                           seed=args.seed, resolution=args.resolution)
         scenes = args.scenes.split(",") if args.scenes else None
-        result = bench_mbm(args.mbm_dir, options, scenes, args.limit)
-        title = f"MotionBenchMaker Panda, {args.planner}, {args.time_limit:g} s each"
+        result = bench_mbm(args.mbm_dir, options, scenes, args.limit, args.checker)
+        title = (f"MotionBenchMaker Panda, {args.planner}, {args.time_limit:g} s each, "
+                 f"{args.checker}")
     if args.json:
         _print_json(result)
         return EXIT_OK
@@ -270,6 +271,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resolution", type=float, default=PLAN_RESOLUTION,
                    help=f"mbm: motion checking step while planning, rad (default: "
                    f"{PLAN_RESOLUTION}); every path is then checked every 0.01 rad")
+    p.add_argument("--checker", choices=["spheres", "meshes"], default="spheres",
+                   help="mbm: the benchmark's spherized Panda on the compiled sphere checker "
+                   "(default), or the collision meshes with Pinocchio + coal")
     p.add_argument("--scenes", help="mbm: comma-separated scenes (default: all seven)")
     p.add_argument("--limit", type=int, help="mbm: at most this many problems per scene")
     p.add_argument("--json", action="store_true", help="print JSON")

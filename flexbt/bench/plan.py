@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from flexbt.bench.mbm import default_mbm_dir, load_problems, panda_spec
+from flexbt.errors import FlexbtError
 from flexbt.motion.collision import CollisionChecker
-from flexbt.motion.planner import ArmPlanner, Plan, PlannerOptions
-from flexbt.robot.model import RobotModel
+from flexbt.motion.planner import ArmPlanner, Plan, PlannerOptions, first_invalid_segment
+from flexbt.motion.spheres import SphereChecker
+from flexbt.robot.model import RobotModel, load_collision_geometry
 
 
 def summarize(plans: list[Plan]) -> dict[str, object]:
@@ -26,29 +29,49 @@ def summarize(plans: list[Plan]) -> dict[str, object]:
     }
 
 
+CHECKERS = ("spheres", "meshes")
+
+
 def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None,
-              scenes: list[str] | None = None, limit: int | None = None) -> dict[str, object]:
+              scenes: list[str] | None = None, limit: int | None = None,
+              checker: str = "spheres") -> dict[str, object]:
+    """``checker``: ``spheres`` plans with the benchmark's spherized Panda on the compiled sphere
+    checker (as VAMP does); ``meshes`` with Pinocchio + coal on the collision meshes."""
+    if checker not in CHECKERS:
+        raise FlexbtError(f"unknown checker '{checker}'; checkers are: {', '.join(CHECKERS)}")
     options = options or PlannerOptions()
     mbm_dir = Path(mbm_dir) if mbm_dir else default_mbm_dir()
     robot = RobotModel(panda_spec(mbm_dir))
+    spheres = load_collision_geometry(robot, str(mbm_dir / "panda" / "panda_spherized.urdf")) \
+        if checker == "spheres" else None
     problems = load_problems(mbm_dir, scenes, limit)
-    plans, per_scene = [], {}
+    plans, per_scene, mesh_valid = [], {}, 0
+    lower, upper = np.array(robot.spec.arm.lower), np.array(robot.spec.arm.upper)
     for k, problem in enumerate(problems):
-        checker = CollisionChecker(robot, problem.obstacles)
+        exact = CollisionChecker(robot, problem.obstacles)
         q = robot.neutral()
         idx = robot.arm_idx
 
-        def valid(qa: np.ndarray, q=q, idx=idx, checker=checker) -> bool:
+        def valid(qa: np.ndarray, q=q, idx=idx, checker=exact) -> bool:
             q[idx] = qa
             return checker.is_valid(q)
 
-        planner = ArmPlanner(valid, np.array(robot.spec.arm.lower),
-                             np.array(robot.spec.arm.upper),
-                             PlannerOptions(**{**options.__dict__, "seed": options.seed + k}))
+        opts = replace(options, seed=options.seed + k)
+        if spheres is not None:
+            fast = SphereChecker(robot, problem.obstacles, q, exact.self_pairs, spheres)
+            planner = ArmPlanner(fast.is_valid, lower, upper, opts, fast.motion_valid)
+        else:
+            planner = ArmPlanner(valid, lower, upper, opts)
         plan = planner.plan(problem.start, problem.goal)
+        if plan.success and spheres is not None:
+            mesh_valid += first_invalid_segment(plan.waypoints, valid, opts.validation_step) is None
         plans.append(plan)
         per_scene.setdefault(problem.scene, []).append(plan)
     result = summarize(plans)
+    result["checker"] = checker
+    if spheres is not None:
+        # how many sphere-model paths the exact meshes also accept (the spheres are approximate)
+        result["mesh_valid"] = int(mesh_valid)
     result["scenes"] = {name: summarize(p) for name, p in per_scene.items()}
     result["failures"] = [f"{pr.scene}/{pr.index}: {pl.reason}"
                           for pr, pl in zip(problems, plans, strict=True) if not pl.success][:20]

@@ -21,6 +21,7 @@ from flexbt.motion.navigation import BaseFollower, BasePlan, BasePlanner
 from flexbt.motion.placement import BasePlacement, Placement
 from flexbt.motion.planner import ArmPlanner, Plan
 from flexbt.motion.scene_obstacles import fixed_obstacles
+from flexbt.motion.spheres import SphereChecker
 from flexbt.motion.trajectory import JointTrajectory, Limits, time_parameterize
 from flexbt.robot.model import RobotModel
 from flexbt.sim.robot_handle import RobotHandle
@@ -98,13 +99,28 @@ class MotionPipeline:
         options = self.config.planner if seed is None else replace(self.config.planner, seed=seed)
         valid = self.arm_validity(q_full)
         spec = self.model.spec.arm
-        plan = ArmPlanner(valid, np.array(spec.lower), np.array(spec.upper), options).plan(
-            state.q_arm, np.asarray(goal, float))
+        fast = self._sphere_checker(q_full)
+        if fast is not None:  # spheres that contain the primitives: as safe, far faster
+            planner = ArmPlanner(fast.is_valid, np.array(spec.lower), np.array(spec.upper),
+                                 options, fast.motion_valid)
+        else:
+            planner = ArmPlanner(valid, np.array(spec.lower), np.array(spec.upper), options)
+        plan = planner.plan(state.q_arm, np.asarray(goal, float))
         if not plan.success:
             return ArmMotion(False, plan.reason, plan, goal=np.asarray(goal, float))
         traj = time_parameterize(plan.waypoints, self.limits, self.config.trajectory, valid,
                                  self.tcp_speed(q_full))
         return ArmMotion(True, "", plan, traj, np.asarray(goal, float))
+
+    def _sphere_checker(self, q_full: np.ndarray) -> SphereChecker | None:
+        """The compiled checker, where the robot's geometry is primitives and nothing is held."""
+        if self.checker.attached:
+            return None
+        try:
+            return SphereChecker(self.model, self.checker.obstacles, q_full,
+                                 self.checker.self_pairs)
+        except FlexbtError:  # meshes: stay with the exact checker
+            return None
 
     def plan_to_named(self, state: RobotState, name: str) -> ArmMotion:
         return self.plan_to_joints(state, self.model.spec.named_pose(name))

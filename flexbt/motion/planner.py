@@ -77,8 +77,12 @@ class ArmPlanner:
     """Plans for ``dof`` joints between ``lower`` and ``upper`` with ``is_valid(q)``."""
 
     def __init__(self, is_valid: Callable[[np.ndarray], bool], lower: np.ndarray,
-                 upper: np.ndarray, options: PlannerOptions = PlannerOptions()) -> None:
+                 upper: np.ndarray, options: PlannerOptions = PlannerOptions(),
+                 motion_valid: Callable[[np.ndarray, np.ndarray, float], bool] | None = None
+                 ) -> None:
         self.is_valid = is_valid
+        # motion_valid(a, b, step): a whole straight edge in one call (a compiled checker)
+        self.motion_valid = motion_valid
         self.lower = np.asarray(lower, float)
         self.upper = np.asarray(upper, float)
         if self.lower.shape != self.upper.shape or np.any(self.lower >= self.upper):
@@ -97,6 +101,15 @@ class ArmPlanner:
             return f"{what} is in collision"
         return ""
 
+    def _first_invalid(self, waypoints: np.ndarray) -> int | None:
+        step = self.options.validation_step
+        if self.motion_valid is None:
+            return first_invalid_segment(waypoints, self.is_valid, step)
+        for k in range(len(waypoints) - 1):
+            if not self.motion_valid(waypoints[k], waypoints[k + 1], step):
+                return k
+        return None
+
     def plan(self, start: np.ndarray, goal: np.ndarray) -> Plan:
         start, goal = np.asarray(start, float), np.asarray(goal, float)
         opts = self.options
@@ -113,19 +126,33 @@ class ArmPlanner:
                 budget /= 2  # these use all the time they get: leave some for a finer retry
             plan = _solve(self, start, goal, resolution, budget)
             t0 = time.perf_counter()
-            bad = first_invalid_segment(plan.waypoints, self.is_valid, opts.validation_step) \
-                if plan.success else None
+            bad = self._first_invalid(plan.waypoints) if plan.success else None
             validate_ms = (time.perf_counter() - t0) * 1000
             spent += plan.plan_ms + validate_ms
             plan = replace(plan, plan_ms=spent - validate_ms, validate_ms=validate_ms)
             if bad is None or spent / 1000 >= opts.time_limit:
                 break
-            resolution /= 2
+            # finer, and at last as fine as the validation itself
+            resolution = resolution / 2 if attempt == 0 else min(resolution, opts.validation_step)
         if plan.success and bad is not None:
             return replace(plan, success=False, waypoints=np.zeros((0, start.size)),
                            reason=f"the path found collides between waypoints {bad} and {bad + 1} "
                            f"when checked every {opts.validation_step:g} rad")
         return plan
+
+
+class _EdgeValidator(ob.MotionValidator):
+    """OMPL motion validator that checks a whole edge in one call."""
+
+    def __init__(self, si, n: int, motion_valid, step: float) -> None:
+        super().__init__(si)
+        self.n, self.motion_valid, self.step = n, motion_valid, step
+        self.a, self.b = np.empty(n), np.empty(n)
+
+    def checkMotion(self, s1, s2, *rest) -> bool:  # noqa: N802 (OMPL's name)
+        for i in range(self.n):
+            self.a[i], self.b[i] = s1[i], s2[i]
+        return bool(self.motion_valid(self.a, self.b, self.step))
 
 
 def first_invalid_segment(waypoints: np.ndarray, is_valid: Callable[[np.ndarray], bool],
@@ -167,6 +194,9 @@ def _solve(planner: ArmPlanner, start: np.ndarray, goal: np.ndarray, resolution:
     setup.setStateValidityChecker(valid)
     si = setup.getSpaceInformation()
     si.setStateValidityCheckingResolution(resolution / space.getMaximumExtent())
+    if planner.motion_valid is not None:
+        validator = _EdgeValidator(si, n, planner.motion_valid, resolution)
+        si.setMotionValidator(validator)
     s, g = space.allocState(), space.allocState()
     for i in range(n):
         s[i], g[i] = float(start[i]), float(goal[i])

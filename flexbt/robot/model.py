@@ -115,3 +115,16 @@ def _load(spec: RobotSpec) -> tuple[pin.Model, pin.GeometryModel]:
     except (ValueError, RuntimeError) as exc:
         raise ModelError(f"{path}: Pinocchio could not load the model: {exc}") from None
     return model, geom
+
+
+def load_collision_geometry(robot: RobotModel, path: str) -> pin.GeometryModel:
+    """Another collision model of the same robot (a spherized URDF, say), on its kinematics."""
+    try:
+        with _quiet_stdout():
+            if str(path).endswith(".urdf"):
+                return pin.buildGeomFromUrdf(robot.model, str(path), pin.GeometryType.COLLISION,
+                                             package_dirs=[str(d) for d in
+                                                           robot.spec.package_dirs])
+            return pin.buildGeomFromMJCF(robot.model, str(path), pin.GeometryType.COLLISION)
+    except (ValueError, RuntimeError) as exc:
+        raise ModelError(f"{path}: Pinocchio could not load the collision model: {exc}") from None

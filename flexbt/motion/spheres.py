@@ -1,0 +1,337 @@
+"""SphereChecker: compiled (numba) collision checking of arm configurations and whole edges.
+
+The moving links are spheres (a spherized model such as MotionBenchMaker's, or spheres covering the
+capsules, cylinders and boxes of the collision model); obstacles, and the robot's parts that the
+planned joints do not move, stay exact primitives. Forward kinematics, the sphere tests and the
+interpolation along an edge run in one compiled call, so OMPL calls Python once per edge instead of
+once per state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import coal
+import numba
+import numpy as np
+import pinocchio as pin
+
+from flexbt.errors import FlexbtError
+from flexbt.motion.obstacle import Obstacle
+from flexbt.robot.model import RobotModel
+
+_AXES = {"X": 0, "Y": 1, "Z": 2}
+_BOX, _CYLINDER, _SPHERE, _CAPSULE = 0, 1, 2, 3
+_SHAPE_CODES = {"box": _BOX, "cylinder": _CYLINDER, "sphere": _SPHERE, "capsule": _CAPSULE}
+
+
+@dataclass(frozen=True)
+class _Chain:
+    parent: np.ndarray     # index into the chain, or -1: attached to a static frame
+    rot: np.ndarray        # (J, 3, 3) placement in the parent frame
+    trans: np.ndarray      # (J, 3)
+    kind: np.ndarray       # 0 revolute, 1 prismatic
+    axis: np.ndarray       # (J, 3)
+    column: np.ndarray     # column of q_arm, or -1 (fixed at value)
+    value: np.ndarray      # fixed joint value where column is -1
+    root_rot: np.ndarray   # (J, 3, 3) world pose of the static parent (used where parent == -1)
+    root_trans: np.ndarray
+
+
+def _cover(geometry: coal.CollisionGeometry, placement: pin.SE3) -> list[tuple[np.ndarray, float]]:
+    """Spheres that contain a primitive, in its parent joint frame."""
+    rot, t = placement.rotation, placement.translation
+    if isinstance(geometry, coal.Sphere):
+        return [(t.copy(), float(geometry.radius))]
+    if isinstance(geometry, coal.Capsule | coal.Cylinder):
+        r, h = float(geometry.radius), float(geometry.halfLength)
+        n = max(2, int(np.ceil(2 * h / r)) + 1)
+        zs = np.linspace(-h, h, n)
+        gap = (zs[1] - zs[0]) / 2  # spheres on the axis, grown to cover between them
+        if isinstance(geometry, coal.Capsule):
+            return [(t + rot[:, 2] * z, float(np.hypot(r, gap))) for z in zs]
+        zs = np.linspace(-h + gap, h - gap, n - 1)
+        return [(t + rot[:, 2] * z, float(np.hypot(r, gap))) for z in zs]
+    if isinstance(geometry, coal.Box):
+        half = np.asarray(geometry.halfSide, float)
+        cell = float(half.min()) * 2
+        counts = np.maximum(1, np.ceil(2 * half / cell)).astype(int)
+        size = 2 * half / counts
+        radius = float(np.linalg.norm(size) / 2)
+        axes = [np.linspace(-half[i] + size[i] / 2, half[i] - size[i] / 2, counts[i])
+                for i in range(3)]
+        grid = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 3)
+        return [(t + rot @ p, radius) for p in grid]
+    raise FlexbtError(f"cannot cover a {type(geometry).__name__} with spheres; give a spherized "
+                      "model (sphere primitives) for planning")
+
+
+def _shape(geometry: coal.CollisionGeometry) -> tuple[int, np.ndarray]:
+    """Shape code and dims: box half extents; cylinder / capsule radius, half length; sphere r."""
+    if isinstance(geometry, coal.Box):
+        return _BOX, np.asarray(geometry.halfSide, float)
+    if isinstance(geometry, coal.Cylinder):
+        return _CYLINDER, np.array([geometry.radius, geometry.halfLength, 0.0])
+    if isinstance(geometry, coal.Capsule):
+        return _CAPSULE, np.array([geometry.radius, geometry.halfLength, 0.0])
+    if isinstance(geometry, coal.Sphere):
+        return _SPHERE, np.array([geometry.radius, 0.0, 0.0])
+    raise FlexbtError(f"geometry {type(geometry).__name__} is not a primitive; the sphere checker "
+                      "takes boxes, cylinders, capsules and spheres")
+
+
+class SphereChecker:
+    """Collision tests for arm configurations (rows of ``q_arm``) and for straight edges.
+
+    ``base_q``: the full configuration fixing every joint that is not planned. ``self_pairs``:
+    collision-model geometry pairs to test (their joints decide which spheres meet).
+    ``spherized``: a geometry model of sphere primitives for the moving links, if there is one.
+    """
+
+    def __init__(self, robot: RobotModel, obstacles: list[Obstacle] | tuple[Obstacle, ...],
+                 base_q: np.ndarray, self_pairs: list[tuple[int, int]],
+                 spherized: pin.GeometryModel | None = None) -> None:
+        self.robot = robot
+        self.base_q = np.asarray(base_q, float).copy()
+        self._build_chain()
+        geoms = robot.collision_model.geometryObjects
+        moving_geoms = {i for i, g in enumerate(geoms) if g.parentJoint in self._chain_index}
+        self._build_spheres(spherized, moving_geoms)
+        joint_pairs = {tuple(sorted((geoms[a].parentJoint, geoms[b].parentJoint)))
+                       for a, b in self_pairs}
+        self._build_self_pairs(joint_pairs)
+        self._build_obstacles(obstacles, spherized or robot.collision_model, joint_pairs)
+
+    # --- construction -------------------------------------------------------------------------
+    def _build_chain(self) -> None:
+        m = self.robot.model
+        planned = {int(q): c for c, q in enumerate(self.robot.arm_idx)}
+        moving: list[int] = []
+        for j in range(1, m.njoints):
+            if m.idx_qs[j] in planned or m.parents[j] in moving:
+                moving.append(j)
+        self._chain_index = {j: k for k, j in enumerate(moving)}
+        data = m.createData()
+        pin.forwardKinematics(m, data, self.base_q)
+        n = len(moving)
+        arrays = {"parent": np.full(n, -1), "rot": np.zeros((n, 3, 3)), "trans": np.zeros((n, 3)),
+                  "kind": np.zeros(n, np.int64), "axis": np.zeros((n, 3)),
+                  "column": np.full(n, -1), "value": np.zeros(n),
+                  "root_rot": np.zeros((n, 3, 3)), "root_trans": np.zeros((n, 3))}
+        for k, j in enumerate(moving):
+            name = m.joints[j].shortname()
+            if name.startswith(("JointModelR", "JointModelP")) and name[-1] in _AXES \
+                    and len(name) == len("JointModelRX"):
+                kind = 0 if name[10] == "R" else 1
+                axis = np.eye(3)[_AXES[name[-1]]]
+            elif name in ("JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned"):
+                kind = 0 if "Revolute" in name else 1
+                axis = np.asarray(m.joints[j].extract().axis, float)
+            else:
+                raise FlexbtError(f"joint '{m.names[j]}' ({name}) is not supported by the "
+                                  "sphere checker: joints must be 1-DoF revolute or prismatic")
+            parent = int(m.parents[j])
+            arrays["parent"][k] = self._chain_index.get(parent, -1)
+            arrays["root_rot"][k] = data.oMi[parent].rotation
+            arrays["root_trans"][k] = data.oMi[parent].translation
+            arrays["rot"][k] = m.jointPlacements[j].rotation
+            arrays["trans"][k] = m.jointPlacements[j].translation
+            arrays["kind"][k], arrays["axis"][k] = kind, axis
+            arrays["column"][k] = planned.get(int(m.idx_qs[j]), -1)
+            arrays["value"][k] = self.base_q[m.idx_qs[j]]
+        self.chain = _Chain(**arrays)
+
+    def _build_spheres(self, spherized: pin.GeometryModel | None, moving_geoms: set[int]) -> None:
+        joint, center, radius = [], [], []
+        source = spherized if spherized is not None else self.robot.collision_model
+        for gi, obj in enumerate(source.geometryObjects):
+            if obj.parentJoint not in self._chain_index:
+                continue
+            if spherized is None and gi not in moving_geoms:
+                continue
+            for c, r in _cover(obj.geometry, obj.placement):
+                joint.append(obj.parentJoint)
+                center.append(c)
+                radius.append(r)
+        self.sphere_joint = np.array(joint, np.int64)
+        self.sphere_link = np.array([self._chain_index[j] for j in joint], np.int64)
+        self.sphere_center = np.array(center, float).reshape(-1, 3)
+        self.sphere_radius = np.array(radius, float)
+
+    def _build_self_pairs(self, joint_pairs: set[tuple[int, int]]) -> None:
+        sj = self.sphere_joint
+        pairs = [(a, b) for a in range(len(sj)) for b in range(a + 1, len(sj))
+                 if tuple(sorted((int(sj[a]), int(sj[b])))) in joint_pairs]
+        self.self_pairs = np.array(pairs, np.int64).reshape(-1, 2)
+
+    def _build_obstacles(self, obstacles, static_source: pin.GeometryModel,
+                         joint_pairs: set[tuple[int, int]]) -> None:
+        """World obstacles (against every sphere) and the robot's static parts (masked to the
+        spheres of the links they are paired with)."""
+        codes, rots, poss, dims, masks = [], [], [], [], []
+        n = len(self.sphere_radius)
+        for obs in obstacles:
+            code, dim = _shape(obs.geometry())
+            pl = obs.placement()
+            codes.append(code)
+            rots.append(pl.rotation.T)
+            poss.append(pl.translation)
+            dims.append(dim)
+            masks.append(np.ones(n, bool))
+        m = self.robot.model
+        data, gdata = m.createData(), pin.GeometryData(static_source)
+        pin.updateGeometryPlacements(m, data, static_source, gdata, self.base_q)
+        for gi, obj in enumerate(static_source.geometryObjects):
+            if obj.parentJoint in self._chain_index:
+                continue
+            partners = {b if a == obj.parentJoint else a for a, b in joint_pairs
+                        if obj.parentJoint in (a, b)}
+            mask = np.isin(self.sphere_joint, list(partners))
+            if not mask.any():
+                continue
+            code, dim = _shape(obj.geometry)
+            codes.append(code)
+            rots.append(gdata.oMg[gi].rotation.T)
+            poss.append(gdata.oMg[gi].translation)
+            dims.append(dim)
+            masks.append(mask)
+        self.obs_code = np.array(codes, np.int64)
+        self.obs_rot_t = np.array(rots, float).reshape(-1, 3, 3)
+        self.obs_pos = np.array(poss, float).reshape(-1, 3)
+        self.obs_dims = np.array(dims, float).reshape(-1, 3)
+        self.obs_mask = np.array(masks, bool).reshape(-1, n)
+
+    # --- queries ------------------------------------------------------------------------------
+    def _args(self) -> tuple:
+        c = self.chain
+        return (c.parent, c.rot, c.trans, c.kind, c.axis, c.column, c.value, c.root_rot,
+                c.root_trans, self.sphere_link, self.sphere_center, self.sphere_radius,
+                self.self_pairs, self.obs_code, self.obs_rot_t, self.obs_pos, self.obs_dims,
+                self.obs_mask)
+
+    def is_valid(self, q_arm: np.ndarray) -> bool:
+        return bool(_valid(np.asarray(q_arm, float), *self._args()))
+
+    def motion_valid(self, a: np.ndarray, b: np.ndarray, step: float) -> bool:
+        """Every configuration on the straight edge a -> b, at most ``step`` rad apart (b too)."""
+        return bool(_edge_valid(np.asarray(a, float), np.asarray(b, float), step, *self._args()))
+
+    @property
+    def n_spheres(self) -> int:
+        return len(self.sphere_radius)
+
+
+# --- compiled kernels -----------------------------------------------------------------------
+@numba.njit(cache=True)
+def _joint_rot(kind, axis, q):
+    out = np.eye(3)
+    if kind != 0:
+        return out
+    x, y, z = axis[0], axis[1], axis[2]
+    c, s = np.cos(q), np.sin(q)
+    t = 1.0 - c
+    out[0, 0], out[0, 1], out[0, 2] = c + x * x * t, x * y * t - z * s, x * z * t + y * s
+    out[1, 0], out[1, 1], out[1, 2] = y * x * t + z * s, c + y * y * t, y * z * t - x * s
+    out[2, 0], out[2, 1], out[2, 2] = z * x * t - y * s, z * y * t + x * s, c + z * z * t
+    return out
+
+
+@numba.njit(cache=True)
+def _mat3(a, b, out):
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
+
+
+@numba.njit(cache=True)
+def _valid(q_arm, parent, rot, trans, kind, axis, column, value, root_rot, root_trans,
+           s_link, s_center, s_radius, pairs, o_code, o_rot_t, o_pos, o_dims, o_mask):
+    n = parent.shape[0]
+    wr = np.empty((n, 3, 3))
+    wt = np.empty((n, 3))
+    tmp = np.empty((3, 3))
+    for k in range(n):
+        if parent[k] < 0:
+            pr, pt = root_rot[k], root_trans[k]
+        else:
+            pr, pt = wr[parent[k]], wt[parent[k]]
+        q = q_arm[column[k]] if column[k] >= 0 else value[k]
+        _mat3(pr, rot[k], tmp)
+        for i in range(3):
+            wt[k, i] = pt[i] + pr[i, 0] * trans[k, 0] + pr[i, 1] * trans[k, 1] + \
+                pr[i, 2] * trans[k, 2]
+        if kind[k] == 0:
+            _mat3(tmp, _joint_rot(0, axis[k], q), wr[k])
+        else:
+            wr[k] = tmp
+            for i in range(3):
+                wt[k, i] += (tmp[i, 0] * axis[k, 0] + tmp[i, 1] * axis[k, 1] +
+                             tmp[i, 2] * axis[k, 2]) * q
+    ns = s_link.shape[0]
+    centers = np.empty((ns, 3))
+    for i in range(ns):
+        r, t, c = wr[s_link[i]], wt[s_link[i]], s_center[i]
+        for j in range(3):
+            centers[i, j] = r[j, 0] * c[0] + r[j, 1] * c[1] + r[j, 2] * c[2] + t[j]
+    for o in range(o_code.shape[0]):
+        code = o_code[o]
+        m = o_rot_t[o]
+        d0, d1, d2 = o_dims[o, 0], o_dims[o, 1], o_dims[o, 2]
+        for i in range(ns):
+            if not o_mask[o, i]:
+                continue
+            vx = centers[i, 0] - o_pos[o, 0]
+            vy = centers[i, 1] - o_pos[o, 1]
+            vz = centers[i, 2] - o_pos[o, 2]
+            px = m[0, 0] * vx + m[0, 1] * vy + m[0, 2] * vz
+            py = m[1, 0] * vx + m[1, 1] * vy + m[1, 2] * vz
+            pz = m[2, 0] * vx + m[2, 1] * vy + m[2, 2] * vz
+            r = s_radius[i]
+            if code == 0:  # box
+                dx = max(abs(px) - d0, 0.0)
+                dy = max(abs(py) - d1, 0.0)
+                dz = max(abs(pz) - d2, 0.0)
+                if dx * dx + dy * dy + dz * dz < r * r:
+                    return False
+            elif code == 1:  # cylinder along z
+                radial = max(np.sqrt(px * px + py * py) - d0, 0.0)
+                axial = max(abs(pz) - d1, 0.0)
+                if radial * radial + axial * axial < r * r:
+                    return False
+            elif code == 2:  # sphere
+                rr = r + d0
+                if px * px + py * py + pz * pz < rr * rr:
+                    return False
+            else:  # capsule along z
+                z = min(max(pz, -d1), d1)
+                rr = r + d0
+                dz = pz - z
+                if px * px + py * py + dz * dz < rr * rr:
+                    return False
+    for k in range(pairs.shape[0]):
+        a, b = pairs[k, 0], pairs[k, 1]
+        dx = centers[a, 0] - centers[b, 0]
+        dy = centers[a, 1] - centers[b, 1]
+        dz = centers[a, 2] - centers[b, 2]
+        rr = s_radius[a] + s_radius[b]
+        if dx * dx + dy * dy + dz * dz < rr * rr:
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def _edge_valid(a, b, step, parent, rot, trans, kind, axis, column, value, root_rot, root_trans,
+                s_link, s_center, s_radius, pairs, o_code, o_rot_t, o_pos, o_dims, o_mask):
+    longest = 0.0
+    for i in range(a.shape[0]):
+        longest = max(longest, abs(b[i] - a[i]))
+    n = max(1, int(np.ceil(longest / step)))
+    q = np.empty(a.shape[0])
+    for k in range(1, n + 1):
+        f = k / n
+        for i in range(a.shape[0]):
+            q[i] = a[i] + (b[i] - a[i]) * f
+        if not _valid(q, parent, rot, trans, kind, axis, column, value, root_rot, root_trans,
+                      s_link, s_center, s_radius, pairs, o_code, o_rot_t, o_pos, o_dims, o_mask):
+            return False
+    return True

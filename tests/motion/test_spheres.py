@@ -1,0 +1,72 @@
+"""SphereChecker: conservative for primitives, agrees with the exact checker's free space, edges."""
+
+import numpy as np
+import pytest
+
+from flexbt.motion.collision import CollisionChecker
+from flexbt.motion.obstacle import Obstacle
+from flexbt.motion.planner import ArmPlanner, PlannerOptions, first_invalid_segment
+from flexbt.motion.spheres import SphereChecker
+
+OBSTACLES = [Obstacle("table", "box", (0.7, 1.0, 0.04), (1.0, 0.0, 0.73)),
+             Obstacle("post", "cylinder", (0.05, 1.0), (0.6, 0.3, 0.5)),
+             Obstacle("ball", "sphere", (0.08,), (0.5, -0.3, 1.1)),
+             Obstacle("rail", "capsule", (0.03, 0.8), (0.55, 0.0, 1.3), (0.7071, 0.7071, 0, 0))]
+
+
+@pytest.fixture(scope="module")
+def checkers(flexmm_model):
+    exact = CollisionChecker(flexmm_model, OBSTACLES)
+    base = flexmm_model.configuration(flexmm_model.spec.named_pose("home"), gripper_width=0.08)
+    return exact, SphereChecker(flexmm_model, OBSTACLES, base, exact.self_pairs), base
+
+
+def test_spheres_cover_the_primitives(checkers, flexmm_model):
+    """Every configuration the exact checker finds in collision, the spheres do too."""
+    exact, spheres, base = checkers
+    rng = np.random.default_rng(0)
+    spec = flexmm_model.spec.arm
+    misses = 0
+    n = 1500
+    free = 0
+    for _ in range(n):
+        q_arm = rng.uniform(spec.lower, spec.upper)
+        q = base.copy()
+        q[flexmm_model.arm_idx] = q_arm
+        hit = exact.in_collision(q)
+        free += not hit
+        misses += hit and spheres.is_valid(q_arm)
+    assert misses == 0
+    assert free > 100  # and it still finds free space
+
+
+def test_edge_check_matches_states(checkers, flexmm_model):
+    _, spheres, _ = checkers
+    home = flexmm_model.spec.named_pose("home")
+    into_table = home.copy()
+    into_table[1] = 1.2  # the arm swings down through the table
+    states = [home + (into_table - home) * t for t in np.linspace(0, 1, 200)[1:]]
+    expected = all(spheres.is_valid(q) for q in states)
+    assert spheres.motion_valid(home, into_table, 0.005) == expected
+    assert not expected
+    assert spheres.motion_valid(home, home + 0.01, 0.005)
+
+
+def test_planner_with_edge_checker_gives_exactly_valid_paths(checkers, flexmm_model):
+    exact, spheres, base = checkers
+    spec = flexmm_model.spec.arm
+    idx = flexmm_model.arm_idx
+    q = base.copy()
+
+    def valid(q_arm):
+        q[idx] = q_arm
+        return exact.is_valid(q)
+
+    start = flexmm_model.spec.named_pose("home")
+    goal = np.array([-1.2, 0.6, 0.0, -1.6, 0.0, 2.2, 0.785])
+    planner = ArmPlanner(spheres.is_valid, np.array(spec.lower), np.array(spec.upper),
+                         PlannerOptions(time_limit=3.0), spheres.motion_valid)
+    plan = planner.plan(start, goal)
+    assert plan.success, plan.reason
+    # the spheres contain the primitives, so the path is free for the exact checker too
+    assert first_invalid_segment(plan.waypoints, valid, 0.005) is None
