@@ -149,7 +149,7 @@ class _EdgeValidator(ob.MotionValidator):
         self.n, self.motion_valid, self.step = n, motion_valid, step
         self.a, self.b = np.empty(n), np.empty(n)
 
-    def checkMotion(self, s1, s2, *rest) -> bool:  # noqa: N802 (OMPL's name)
+    def checkMotion(self, s1, s2, *rest) -> bool:  # OMPL's method name
         for i in range(self.n):
             self.a[i], self.b[i] = s1[i], s2[i]
         return bool(self.motion_valid(self.a, self.b, self.step))
