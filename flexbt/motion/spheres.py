@@ -153,16 +153,33 @@ class SphereChecker:
                 joint.append(obj.parentJoint)
                 center.append(c)
                 radius.append(r)
-        self.sphere_joint = np.array(joint, np.int64)
-        self.sphere_link = np.array([self._chain_index[j] for j in joint], np.int64)
-        self.sphere_center = np.array(center, float).reshape(-1, 3)
-        self.sphere_radius = np.array(radius, float)
+        link = np.array([self._chain_index[j] for j in joint], np.int64)
+        order = np.argsort(link, kind="stable")  # spheres grouped by link
+        self.sphere_joint = np.array(joint, np.int64)[order]
+        self.sphere_link = link[order]
+        self.sphere_center = np.array(center, float).reshape(-1, 3)[order]
+        self.sphere_radius = np.array(radius, float)[order]
+        n_links = len(self.chain.parent)
+        self.link_start = np.searchsorted(self.sphere_link, np.arange(n_links)).astype(np.int64)
+        self.link_end = np.searchsorted(self.sphere_link, np.arange(n_links),
+                                        side="right").astype(np.int64)
+        # a bounding sphere per link: the first test against each obstacle and other links
+        self.link_center = np.zeros((n_links, 3))
+        self.link_radius = np.full(n_links, -1.0)
+        for k in range(n_links):
+            a, b = self.link_start[k], self.link_end[k]
+            if a == b:
+                continue
+            c = self.sphere_center[a:b].mean(axis=0)
+            self.link_center[k] = c
+            self.link_radius[k] = float(np.max(np.linalg.norm(self.sphere_center[a:b] - c, axis=1)
+                                               + self.sphere_radius[a:b]))
 
     def _build_self_pairs(self, joint_pairs: set[tuple[int, int]]) -> None:
-        sj = self.sphere_joint
-        pairs = [(a, b) for a in range(len(sj)) for b in range(a + 1, len(sj))
-                 if tuple(sorted((int(sj[a]), int(sj[b])))) in joint_pairs]
-        self.self_pairs = np.array(pairs, np.int64).reshape(-1, 2)
+        links = [(self._chain_index[a], self._chain_index[b]) for a, b in joint_pairs
+                 if a in self._chain_index and b in self._chain_index]
+        links = [(a, b) for a, b in links if self.link_radius[a] >= 0 and self.link_radius[b] >= 0]
+        self.self_pairs = np.array(sorted(links), np.int64).reshape(-1, 2)
 
     def _build_obstacles(self, obstacles, static_source: pin.GeometryModel,
                          joint_pairs: set[tuple[int, int]]) -> None:
@@ -200,21 +217,40 @@ class SphereChecker:
         self.obs_pos = np.array(poss, float).reshape(-1, 3)
         self.obs_dims = np.array(dims, float).reshape(-1, 3)
         self.obs_mask = np.array(masks, bool).reshape(-1, n)
+        n_links = len(self.link_start)
+        self.obs_link_mask = np.zeros((len(codes), n_links), bool)
+        for k in range(n_links):
+            a, b = self.link_start[k], self.link_end[k]
+            if a < b:
+                self.obs_link_mask[:, k] = self.obs_mask[:, a:b].any(axis=1)
+        # work buffers for the kernel (one checker is used by one thread)
+        self._work = (np.empty((n_links, 3, 3)), np.empty((n_links, 3)), np.empty((3, 3)),
+                      np.empty((3, 3)), np.empty((n, 3)), np.empty((n_links, 3)),
+                      np.empty(self.robot.arm_idx.size))
 
     # --- queries ------------------------------------------------------------------------------
     def _args(self) -> tuple:
         c = self.chain
-        return (c.parent, c.rot, c.trans, c.kind, c.axis, c.column, c.value, c.root_rot,
-                c.root_trans, self.sphere_link, self.sphere_center, self.sphere_radius,
-                self.self_pairs, self.obs_code, self.obs_rot_t, self.obs_pos, self.obs_dims,
-                self.obs_mask)
+        geometry = (c.parent, c.rot, c.trans, c.kind, c.axis, c.column, c.value, c.root_rot,
+                    c.root_trans, self.sphere_center, self.sphere_radius, self.link_start,
+                    self.link_end, self.link_center, self.link_radius, self.self_pairs,
+                    self.obs_code, self.obs_rot_t, self.obs_pos, self.obs_dims, self.obs_mask,
+                    self.obs_link_mask)
+        return geometry, self._work
 
     def is_valid(self, q_arm: np.ndarray) -> bool:
-        return bool(_valid(np.asarray(q_arm, float), *self._args()))
+        return bool(_valid(np.asarray(q_arm, float), *self._packed))
 
     def motion_valid(self, a: np.ndarray, b: np.ndarray, step: float) -> bool:
         """Every configuration on the straight edge a -> b, at most ``step`` rad apart (b too)."""
-        return bool(_edge_valid(np.asarray(a, float), np.asarray(b, float), step, *self._args()))
+        return bool(_edge_valid(np.asarray(a, float), np.asarray(b, float), step,
+                                *self._packed))
+
+    @property
+    def _packed(self) -> tuple:
+        if not hasattr(self, "_packed_args"):
+            self._packed_args = self._args()
+        return self._packed_args
 
     @property
     def n_spheres(self) -> int:
@@ -223,20 +259,6 @@ class SphereChecker:
 
 # --- compiled kernels -----------------------------------------------------------------------
 @numba.njit(cache=True)
-def _joint_rot(kind, axis, q):
-    out = np.eye(3)
-    if kind != 0:
-        return out
-    x, y, z = axis[0], axis[1], axis[2]
-    c, s = np.cos(q), np.sin(q)
-    t = 1.0 - c
-    out[0, 0], out[0, 1], out[0, 2] = c + x * x * t, x * y * t - z * s, x * z * t + y * s
-    out[1, 0], out[1, 1], out[1, 2] = y * x * t + z * s, c + y * y * t, y * z * t - x * s
-    out[2, 0], out[2, 1], out[2, 2] = z * x * t - y * s, z * y * t + x * s, c + z * z * t
-    return out
-
-
-@numba.njit(cache=True)
 def _mat3(a, b, out):
     for i in range(3):
         for j in range(3):
@@ -244,12 +266,37 @@ def _mat3(a, b, out):
 
 
 @numba.njit(cache=True)
-def _valid(q_arm, parent, rot, trans, kind, axis, column, value, root_rot, root_trans,
-           s_link, s_center, s_radius, pairs, o_code, o_rot_t, o_pos, o_dims, o_mask):
+def _sphere_hits(code, m, pos, d0, d1, d2, cx, cy, cz, r):
+    """Does a sphere (world centre, radius) meet an obstacle (its frame: m, pos; dims)?"""
+    vx, vy, vz = cx - pos[0], cy - pos[1], cz - pos[2]
+    px = m[0, 0] * vx + m[0, 1] * vy + m[0, 2] * vz
+    py = m[1, 0] * vx + m[1, 1] * vy + m[1, 2] * vz
+    pz = m[2, 0] * vx + m[2, 1] * vy + m[2, 2] * vz
+    if code == 0:  # box
+        dx = max(abs(px) - d0, 0.0)
+        dy = max(abs(py) - d1, 0.0)
+        dz = max(abs(pz) - d2, 0.0)
+        return dx * dx + dy * dy + dz * dz < r * r
+    if code == 1:  # cylinder along z
+        radial = max(np.sqrt(px * px + py * py) - d0, 0.0)
+        axial = max(abs(pz) - d1, 0.0)
+        return radial * radial + axial * axial < r * r
+    if code == 2:  # sphere
+        rr = r + d0
+        return px * px + py * py + pz * pz < rr * rr
+    z = min(max(pz, -d1), d1)  # capsule along z
+    rr = r + d0
+    dz = pz - z
+    return px * px + py * py + dz * dz < rr * rr
+
+
+@numba.njit(cache=True)
+def _valid(q_arm, geometry, work):
+    (parent, rot, trans, kind, axis, column, value, root_rot, root_trans, s_center, s_radius,
+     l_start, l_end, l_center, l_radius, pairs, o_code, o_rot_t, o_pos, o_dims, o_mask,
+     o_link_mask) = geometry
+    wr, wt, tmp, jr, centers, lc, _ = work
     n = parent.shape[0]
-    wr = np.empty((n, 3, 3))
-    wt = np.empty((n, 3))
-    tmp = np.empty((3, 3))
     for k in range(n):
         if parent[k] < 0:
             pr, pt = root_rot[k], root_trans[k]
@@ -261,77 +308,71 @@ def _valid(q_arm, parent, rot, trans, kind, axis, column, value, root_rot, root_
             wt[k, i] = pt[i] + pr[i, 0] * trans[k, 0] + pr[i, 1] * trans[k, 1] + \
                 pr[i, 2] * trans[k, 2]
         if kind[k] == 0:
-            _mat3(tmp, _joint_rot(0, axis[k], q), wr[k])
+            _joint_rot_into(axis[k], q, jr)
+            _mat3(tmp, jr, wr[k])
         else:
             wr[k] = tmp
             for i in range(3):
                 wt[k, i] += (tmp[i, 0] * axis[k, 0] + tmp[i, 1] * axis[k, 1] +
                              tmp[i, 2] * axis[k, 2]) * q
-    ns = s_link.shape[0]
-    centers = np.empty((ns, 3))
-    for i in range(ns):
-        r, t, c = wr[s_link[i]], wt[s_link[i]], s_center[i]
+        r, t, c = wr[k], wt[k], l_center[k]
         for j in range(3):
-            centers[i, j] = r[j, 0] * c[0] + r[j, 1] * c[1] + r[j, 2] * c[2] + t[j]
+            lc[k, j] = r[j, 0] * c[0] + r[j, 1] * c[1] + r[j, 2] * c[2] + t[j]
+        for i in range(l_start[k], l_end[k]):
+            c = s_center[i]
+            for j in range(3):
+                centers[i, j] = r[j, 0] * c[0] + r[j, 1] * c[1] + r[j, 2] * c[2] + t[j]
     for o in range(o_code.shape[0]):
-        code = o_code[o]
-        m = o_rot_t[o]
+        code, m, pos = o_code[o], o_rot_t[o], o_pos[o]
         d0, d1, d2 = o_dims[o, 0], o_dims[o, 1], o_dims[o, 2]
-        for i in range(ns):
-            if not o_mask[o, i]:
+        for k in range(n):
+            if l_radius[k] < 0 or not o_link_mask[o, k]:
                 continue
-            vx = centers[i, 0] - o_pos[o, 0]
-            vy = centers[i, 1] - o_pos[o, 1]
-            vz = centers[i, 2] - o_pos[o, 2]
-            px = m[0, 0] * vx + m[0, 1] * vy + m[0, 2] * vz
-            py = m[1, 0] * vx + m[1, 1] * vy + m[1, 2] * vz
-            pz = m[2, 0] * vx + m[2, 1] * vy + m[2, 2] * vz
-            r = s_radius[i]
-            if code == 0:  # box
-                dx = max(abs(px) - d0, 0.0)
-                dy = max(abs(py) - d1, 0.0)
-                dz = max(abs(pz) - d2, 0.0)
-                if dx * dx + dy * dy + dz * dz < r * r:
+            if not _sphere_hits(code, m, pos, d0, d1, d2, lc[k, 0], lc[k, 1], lc[k, 2],
+                                l_radius[k]):
+                continue
+            for i in range(l_start[k], l_end[k]):
+                if o_mask[o, i] and _sphere_hits(code, m, pos, d0, d1, d2, centers[i, 0],
+                                                 centers[i, 1], centers[i, 2], s_radius[i]):
                     return False
-            elif code == 1:  # cylinder along z
-                radial = max(np.sqrt(px * px + py * py) - d0, 0.0)
-                axial = max(abs(pz) - d1, 0.0)
-                if radial * radial + axial * axial < r * r:
+    for p in range(pairs.shape[0]):
+        a, b = pairs[p, 0], pairs[p, 1]
+        dx, dy, dz = lc[a, 0] - lc[b, 0], lc[a, 1] - lc[b, 1], lc[a, 2] - lc[b, 2]
+        rr = l_radius[a] + l_radius[b]
+        if dx * dx + dy * dy + dz * dz >= rr * rr:
+            continue
+        for i in range(l_start[a], l_end[a]):
+            for j in range(l_start[b], l_end[b]):
+                dx = centers[i, 0] - centers[j, 0]
+                dy = centers[i, 1] - centers[j, 1]
+                dz = centers[i, 2] - centers[j, 2]
+                rr = s_radius[i] + s_radius[j]
+                if dx * dx + dy * dy + dz * dz < rr * rr:
                     return False
-            elif code == 2:  # sphere
-                rr = r + d0
-                if px * px + py * py + pz * pz < rr * rr:
-                    return False
-            else:  # capsule along z
-                z = min(max(pz, -d1), d1)
-                rr = r + d0
-                dz = pz - z
-                if px * px + py * py + dz * dz < rr * rr:
-                    return False
-    for k in range(pairs.shape[0]):
-        a, b = pairs[k, 0], pairs[k, 1]
-        dx = centers[a, 0] - centers[b, 0]
-        dy = centers[a, 1] - centers[b, 1]
-        dz = centers[a, 2] - centers[b, 2]
-        rr = s_radius[a] + s_radius[b]
-        if dx * dx + dy * dy + dz * dz < rr * rr:
-            return False
     return True
 
 
 @numba.njit(cache=True)
-def _edge_valid(a, b, step, parent, rot, trans, kind, axis, column, value, root_rot, root_trans,
-                s_link, s_center, s_radius, pairs, o_code, o_rot_t, o_pos, o_dims, o_mask):
+def _joint_rot_into(axis, q, out):
+    x, y, z = axis[0], axis[1], axis[2]
+    c, s = np.cos(q), np.sin(q)
+    t = 1.0 - c
+    out[0, 0], out[0, 1], out[0, 2] = c + x * x * t, x * y * t - z * s, x * z * t + y * s
+    out[1, 0], out[1, 1], out[1, 2] = y * x * t + z * s, c + y * y * t, y * z * t - x * s
+    out[2, 0], out[2, 1], out[2, 2] = z * x * t - y * s, z * y * t + x * s, c + z * z * t
+
+
+@numba.njit(cache=True)
+def _edge_valid(a, b, step, geometry, work):
     longest = 0.0
     for i in range(a.shape[0]):
         longest = max(longest, abs(b[i] - a[i]))
     n = max(1, int(np.ceil(longest / step)))
-    q = np.empty(a.shape[0])
+    q = work[6]
     for k in range(1, n + 1):
         f = k / n
         for i in range(a.shape[0]):
             q[i] = a[i] + (b[i] - a[i]) * f
-        if not _valid(q, parent, rot, trans, kind, axis, column, value, root_rot, root_trans,
-                      s_link, s_center, s_radius, pairs, o_code, o_rot_t, o_pos, o_dims, o_mask):
+        if not _valid(q, geometry, work):
             return False
     return True
