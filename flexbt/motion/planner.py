@@ -33,7 +33,7 @@ _ASYMPTOTIC = {"RRTstar", "PRMstar", "BITstar", "InformedRRTstar"}
 @dataclass(frozen=True)
 class PlannerOptions:
     planner: str = "RRTConnect"
-    range: float = 0.0              # max extension step (rad); 0: OMPL's default
+    range: float = 0.5              # max extension step (rad); 0: OMPL's default
     time_limit: float = 1.0         # s, planning
     simplify_time: float = 0.05     # s, bounded shortcutting after planning
     resolution: float = 0.05        # rad, motion checking step while planning

@@ -1,7 +1,7 @@
 # Motion settings for flexmm (every key is optional; see README "Motion configuration").
 planner:
   planner: RRTConnect      # RRTConnect, RRTstar, PRMstar, BITstar, RRT, KPIECE1, BKPIECE1, InformedRRTstar
-  range: 0.0               # rad, extension step (0: OMPL's default)
+  range: 0.5               # rad, extension step (0: OMPL's default)
   time_limit: 1.0          # s per query
   simplify_time: 0.05      # s, shortcutting budget
   resolution: 0.05         # rad between checked states while planning (paths are re-checked densely)
