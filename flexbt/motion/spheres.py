@@ -101,6 +101,7 @@ class SphereChecker:
                        for a, b in self_pairs}
         self._build_self_pairs(joint_pairs)
         self._build_obstacles(obstacles, spherized or robot.collision_model, joint_pairs)
+        self._packed = self._args()
 
     # --- construction -------------------------------------------------------------------------
     def _build_chain(self) -> None:
@@ -181,7 +182,8 @@ class SphereChecker:
         links = [(a, b) for a, b in links if self.link_radius[a] >= 0 and self.link_radius[b] >= 0]
         self.self_pairs = np.array(sorted(links), np.int64).reshape(-1, 2)
 
-    def _build_obstacles(self, obstacles, static_source: pin.GeometryModel,
+    def _build_obstacles(self, obstacles: list[Obstacle] | tuple[Obstacle, ...],
+                         static_source: pin.GeometryModel,
                          joint_pairs: set[tuple[int, int]]) -> None:
         """World obstacles (against every sphere) and the robot's static parts (masked to the
         spheres of the links they are paired with)."""
@@ -246,11 +248,7 @@ class SphereChecker:
         return bool(_edge_valid(np.asarray(a, float), np.asarray(b, float), step,
                                 *self._packed))
 
-    @property
-    def _packed(self) -> tuple:
-        if not hasattr(self, "_packed_args"):
-            self._packed_args = self._args()
-        return self._packed_args
+
 
     @property
     def n_spheres(self) -> int:
