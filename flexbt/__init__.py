@@ -1,6 +1,10 @@
 """flexbt: a behavior-tree task executive for general-purpose factory robots."""
 
+import os
 from importlib.metadata import PackageNotFoundError, version
+
+# Headless rendering unless the user chose a backend; must precede any import of mujoco.
+os.environ.setdefault("MUJOCO_GL", "egl")
 
 try:
     __version__ = version("flexbt")

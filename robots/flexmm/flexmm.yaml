@@ -48,7 +48,7 @@ named_poses:
   home: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
   stow: [0.0, -1.0, 0.0, -2.0, 0.0, 3.6, 0.785]    # upright, inside the footprint: for driving
   ready: [0.0, -0.3, 0.0, -2.0, 0.0, 1.7, 0.785]
-  look: [1.5, -0.3, 0.0, -2.5, 0.0, 2.2, 0.785]    # arm aside, out of the head camera view
+  look: [2.5, 0.0, 0.0, -2.9, 0.0, 2.9, 0.785]     # arm folded aside, clear of the head camera view
 
 head_poses:
   forward: [0.0, 0.55]

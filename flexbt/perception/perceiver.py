@@ -1,0 +1,191 @@
+"""Perceiver: tags and colour blobs fused into posed, identified objects.
+
+Each colour blob is lifted to 3-D with the depth image; its top face gives the centre and, for
+boxes, the yaw; its shape (round or rectangular, footprint, height) is matched against the object
+database entries of its colour. A tag decoded inside a blob names the object outright and gives its
+yaw. A blob that fits no entry is reported as unknown rather than forced onto one.
+"""
+
+from __future__ import annotations
+
+import time
+
+import cv2
+import numpy as np
+import pinocchio as pin
+
+from flexbt.perception.colour import Blob, ColourSegmenter
+from flexbt.perception.detection import Detection
+from flexbt.perception.tags import TagDetector, TagObservation
+from flexbt.scene.objects import ObjectDatabase, ObjectSpec
+from flexbt.sim.state import CameraImage
+
+TOP_BAND = 0.006        # m: points this close to the highest one form the top face
+MAX_EXTENT = 0.16       # m: larger blobs are fixtures (bins, the robot), not objects
+MIN_SIZE = 0.012        # m: smaller blobs are slivers of a partly hidden object
+ROUND, RECT = np.pi / 4, 1.0
+TAG_YAW_OFFSET = 0.0  # the marker's first edge runs along the object's x axis (builder layout)
+
+
+class Perceiver:
+    def __init__(self, objects: ObjectDatabase) -> None:
+        self.objects = objects
+        self.segmenter = ColourSegmenter(objects.colours)
+        self.tags = TagDetector()
+        self.last_timing_ms = 0.0
+
+    def detect(self, image: CameraImage, camera_pose: pin.SE3) -> list[Detection]:
+        if image.depth is None:
+            raise ValueError(f"camera '{image.camera}' gave no depth image")
+        t0 = time.perf_counter()
+        rot, pos = camera_pose.rotation, camera_pose.translation
+        blobs = self.segmenter.segment(image.rgb, image.depth, image.intrinsics, rot, pos)
+        gray = cv2.cvtColor(image.rgb, cv2.COLOR_RGB2GRAY)
+        tags = self.tags.detect(gray)
+        detections = []
+        for blob in blobs:
+            det = self._fuse(blob, tags, image, rot, pos)
+            if det is not None:
+                detections.append(det)
+        self.last_timing_ms = (time.perf_counter() - t0) * 1000
+        return detections
+
+    # --- one blob -----------------------------------------------------------------------------
+    def _fuse(self, blob: Blob, tags: list[TagObservation], image: CameraImage,
+              cam_rot: np.ndarray, cam_pos: np.ndarray) -> Detection | None:
+        pts = blob.points
+        centre = np.median(pts, axis=0)
+        pts = pts[np.linalg.norm(pts[:, :2] - centre[:2], axis=1) < MAX_EXTENT]
+        if len(pts) < 10:
+            return None
+        top_z = float(np.percentile(pts[:, 2], 99))
+        top = pts[pts[:, 2] > top_z - TOP_BAND][:, :2]
+        if len(top) < 5:
+            return None
+        height = top_z - float(np.percentile(pts[:, 2], 1))
+        if height < MIN_SIZE:
+            return None  # flat: a painted surface (the robot's own base), not an object
+        hull = cv2.convexHull(top.astype(np.float32))
+        (cx, cy), (w, h), angle = cv2.minAreaRect(hull)
+        if max(w, h) > MAX_EXTENT or min(w, h) < MIN_SIZE:
+            return None
+        fill = cv2.contourArea(hull) / max(w * h, 1e-9)
+        tag = self._tag_in(blob, tags)
+        entry, fit = self._match(blob.colour, tag, (w, h), height, fill)
+        tag_xy = _lift(tag.corners, image, cam_rot, cam_pos) if tag is not None else None
+        if tag_xy is not None and entry is not None:  # the tag sits at the top face's centre
+            cx, cy = tag_xy.mean(axis=0)[:2]
+        elif entry is not None and entry.shape != "box":
+            cx, cy = _fit_circle(hull.reshape(-1, 2), entry.size[0] / 2)
+        obj_height = entry.height if entry is not None else height
+        position = np.array([cx, cy, top_z - obj_height / 2])
+        yaw = self._yaw(entry, tag, image, cam_rot, cam_pos, (w, h), angle)
+        confidence = 0.99 if (tag is not None and entry is not None) else fit
+        if blob.touches_border:
+            confidence *= 0.8
+        return Detection(
+            name=entry.name if entry else "unknown", cls=entry.cls if entry else "unknown",
+            colour=blob.colour, position=position, yaw=yaw,
+            size=np.array([max(w, h), min(w, h), height]), confidence=float(confidence),
+            camera=image.camera, time=image.time, tag=None if tag is None else tag.tag,
+            pixel=blob.bbox)
+
+    def _tag_in(self, blob: Blob, tags: list[TagObservation]) -> TagObservation | None:
+        """The tag printed on this blob: inside its outline, and of an object of its colour."""
+        x, y, w, h = blob.bbox
+        best, best_d = None, np.inf
+        centre = np.array([x + w / 2, y + h / 2])
+        for tag in tags:
+            entry = self.objects.by_tag(tag.tag)
+            u, v = tag.center
+            if entry is None or entry.colour != blob.colour:
+                continue
+            if not (x - 2 <= u <= x + w + 2 and y - 2 <= v <= y + h + 2):
+                continue
+            d = float(np.linalg.norm(tag.center - centre))
+            if d < best_d:
+                best, best_d = tag, d
+        return best
+
+    def _match(self, colour: str, tag: TagObservation | None, dims: tuple[float, float],
+               height: float, fill: float) -> tuple[ObjectSpec | None, float]:
+        if tag is not None:
+            entry = self.objects.by_tag(tag.tag)
+            if entry is not None and entry.colour == colour:
+                return entry, 0.99
+        meas_min, meas_max = sorted(dims)
+        best, best_cost = None, np.inf
+        for entry in self.objects.objects.values():
+            if entry.colour != colour:
+                continue
+            if entry.shape == "box":
+                exp_min, exp_max = sorted(entry.size[:2])
+                shape_fill = RECT
+            else:
+                exp_min = exp_max = entry.size[0]
+                shape_fill = ROUND
+            # a partly hidden top face is narrower, never wider, than the object's
+            over = max(meas_min - exp_min, 0.0)
+            dmax, dh = abs(meas_max - exp_max), abs(height - entry.height)
+            if dmax > 0.015 or over > 0.015 or dh > 0.03:
+                continue
+            cost = dmax / 0.012 + over / 0.012 + dh / 0.02
+            if meas_min > 0.8 * exp_min:  # seen whole: its outline tells round from square
+                cost += abs(fill - shape_fill) / 0.1
+            if cost < best_cost:
+                best, best_cost = entry, cost
+        if best is None:
+            return None, 0.5
+        return best, float(np.clip(0.95 - 0.05 * best_cost, 0.6, 0.95))
+
+    def _yaw(self, entry: ObjectSpec | None, tag: TagObservation | None, image: CameraImage,
+             cam_rot: np.ndarray, cam_pos: np.ndarray, dims: tuple[float, float],
+             angle: float) -> float | None:
+        if tag is not None:
+            corners = _lift(tag.corners, image, cam_rot, cam_pos)
+            if corners is not None:
+                edge = (corners[1] - corners[0]) + (corners[2] - corners[3])
+                return _wrap(float(np.arctan2(edge[1], edge[0])) + TAG_YAW_OFFSET)
+        if entry is None or entry.shape != "box":
+            return None
+        w, h = dims
+        yaw = np.radians(angle) + (0.0 if w >= h else np.pi / 2)  # along the long side
+        if entry.size[0] < entry.size[1]:
+            yaw += np.pi / 2
+        return _wrap(yaw)
+
+
+def _lift(pixels: np.ndarray, image: CameraImage, cam_rot: np.ndarray, cam_pos: np.ndarray
+          ) -> np.ndarray | None:
+    """World points of tag corners, read from depth a little inside the marker."""
+    centre = pixels.mean(axis=0)
+    inner = centre + 0.8 * (pixels - centre)
+    k = image.intrinsics
+    out = []
+    for u, v in inner:
+        ui, vi = int(round(u)), int(round(v))
+        if not (0 <= ui < k.width and 0 <= vi < k.height):
+            return None
+        z = float(image.depth[vi, ui])
+        ray = np.array([(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0])
+        out.append(cam_rot @ (ray * z) + cam_pos)
+    return np.array(out)
+
+
+def _fit_circle(points: np.ndarray, radius: float) -> tuple[float, float]:
+    """Centre of a circle of known radius through the visible rim (the top face's hull)."""
+    c = points.mean(axis=0)
+    for _ in range(10):
+        d = points - c
+        dist = np.maximum(np.linalg.norm(d, axis=1), 1e-9)
+        residual = dist - radius
+        jac = -d / dist[:, None]
+        step, *_ = np.linalg.lstsq(jac, -residual, rcond=None)
+        c = c + step
+        if np.linalg.norm(step) < 1e-5:
+            break
+    return float(c[0]), float(c[1])
+
+
+def _wrap(a: float) -> float:
+    return float((a + np.pi) % (2 * np.pi) - np.pi)

@@ -1,0 +1,73 @@
+"""WorldModel: what the robot believes about the objects, from its detections (the blackboard).
+
+Estimates are in the world frame and time-stamped; seeing an object again updates it, and one
+found more than ``moved_threshold`` from where it was believed to be is marked as moved, so that
+skills can plan again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from flexbt.perception.detection import Detection
+
+
+@dataclass(frozen=True)
+class ObjectEstimate:
+    name: str
+    cls: str
+    colour: str
+    position: np.ndarray
+    yaw: float | None
+    size: np.ndarray
+    confidence: float
+    camera: str
+    time: float
+    moved: bool = False
+    seen: int = 1
+
+
+class WorldModel:
+    def __init__(self, moved_threshold: float = 0.02) -> None:
+        self.moved_threshold = moved_threshold
+        self.objects: dict[str, ObjectEstimate] = {}
+        self.unknown: list[Detection] = []
+
+    def update(self, detections: list[Detection]) -> list[str]:
+        """Fold in one image's detections; returns the names whose estimate changed."""
+        changed = []
+        self.unknown = [d for d in detections if not d.known]
+        best: dict[str, Detection] = {}
+        for d in detections:
+            if d.known and (d.name not in best or d.confidence > best[d.name].confidence):
+                best[d.name] = d
+        for name, d in best.items():
+            old = self.objects.get(name)
+            moved = old is not None and float(
+                np.linalg.norm(d.position - old.position)) > self.moved_threshold
+            self.objects[name] = ObjectEstimate(
+                name, d.cls, d.colour, d.position.copy(), d.yaw, d.size.copy(), d.confidence,
+                d.camera, d.time, moved, (old.seen + 1) if old else 1)
+            changed.append(name)
+        return changed
+
+    def acknowledge(self, name: str) -> None:
+        """A skill has re-planned for the move."""
+        if name in self.objects:
+            self.objects[name] = replace(self.objects[name], moved=False)
+
+    def find(self, name: str | None = None, cls: str | None = None, colour: str | None = None
+             ) -> list[ObjectEstimate]:
+        return [o for o in self.objects.values()
+                if (name is None or o.name == name) and (cls is None or o.cls == cls)
+                and (colour is None or o.colour == colour)]
+
+
+def describe(name: str | None = None, cls: str | None = None, colour: str | None = None) -> str:
+    """'the red cup', 'red_box', 'a box' for messages."""
+    if name:
+        return name
+    words = " ".join(w for w in (colour, cls or "object") if w)
+    return f"the {words}"
