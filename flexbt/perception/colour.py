@@ -68,7 +68,9 @@ class ColourSegmenter:
                 cv2.drawContours(filled, contours, -1, 1, thickness=cv2.FILLED)
                 d = depth[y:y + bh, x:x + bw]
                 edge = (cv2.dilate(d, self._kernel) - cv2.erode(d, self._kernel)) > _DEPTH_EDGE
-                core = cv2.erode(filled, self._kernel).astype(bool) & ~edge
+                # holes count only where they are not another object's colour (a tag is grey)
+                own = region.astype(bool) | (filled.astype(bool) & ~vivid[y:y + bh, x:x + bw])
+                core = own & ~edge  # the depth edges are the silhouette: no erosion needed
                 vs, us = np.nonzero(core)
                 if len(us) < _MIN_PIXELS // 2:
                     continue

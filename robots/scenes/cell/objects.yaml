@@ -10,7 +10,7 @@ objects:
     size: [0.07, 0.09]
     mass: 0.15
     tag: 0
-    tag_size: 0.036
+    tag_size: 0.03
     grasp: {axis: z, width: 0.07, approach: top}
   blue_cup:
     class: cup
@@ -19,7 +19,7 @@ objects:
     size: [0.07, 0.09]
     mass: 0.15
     tag: 1
-    tag_size: 0.036
+    tag_size: 0.03
     grasp: {axis: z, width: 0.07, approach: top}
   green_box:
     class: box
@@ -28,7 +28,7 @@ objects:
     size: [0.05, 0.05, 0.05]
     mass: 0.2
     tag: 2
-    tag_size: 0.032
+    tag_size: 0.024
     grasp: {axis: z, width: 0.05, approach: top}
   yellow_box:
     class: box
@@ -37,7 +37,7 @@ objects:
     size: [0.06, 0.04, 0.05]
     mass: 0.18
     tag: 3
-    tag_size: 0.028
+    tag_size: 0.022
     grasp: {axis: z, width: 0.04, approach: top}
   orange_cylinder:
     class: cylinder
@@ -46,7 +46,7 @@ objects:
     size: [0.05, 0.10]
     mass: 0.2
     tag: 4
-    tag_size: 0.028
+    tag_size: 0.022
     grasp: {axis: z, width: 0.05, approach: top}
   red_box:
     class: box
@@ -55,7 +55,7 @@ objects:
     size: [0.05, 0.05, 0.05]
     mass: 0.2
     tag: 5
-    tag_size: 0.032
+    tag_size: 0.024
     grasp: {axis: z, width: 0.05, approach: top}
 
 colours:
