@@ -163,7 +163,7 @@ def _lift(pixels: np.ndarray, image: CameraImage, cam_rot: np.ndarray, cam_pos: 
     k = image.intrinsics
     out = []
     for u, v in inner:
-        ui, vi = int(round(u)), int(round(v))
+        ui, vi = round(float(u)), round(float(v))
         if not (0 <= ui < k.width and 0 <= vi < k.height):
             return None
         z = float(image.depth[vi, ui])

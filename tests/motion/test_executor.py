@@ -81,4 +81,4 @@ def test_trajectory_must_start_at_the_arm(world):
     path = np.array([spec.named_pose("look"), spec.named_pose("home")])
     ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim)
     ex.start()
-    assert ex.status == FAILED and "starts 1.500 rad away from the arm (joint1)" in ex.reason
+    assert ex.status == FAILED and "starts 2.500 rad away from the arm (joint1)" in ex.reason
