@@ -213,6 +213,84 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return EXIT_OK if ok else EXIT_FAILED
 
 
+def cmd_perceive(args: argparse.Namespace) -> int:
+    import cv2
+    import numpy as np
+
+    from flexbt.perception.annotate import annotate
+    from flexbt.perception.session import PerceptionSession
+    from flexbt.sim import World
+    from flexbt.sim.truth import GroundTruth
+
+    world = World(args.robot, args.scene)
+    loc = world.scene.location(args.at)
+    if loc.base_pose is None:
+        raise FlexbtError(f"location '{args.at}' has no base pose to stand at")
+    world.reset(args.seed, base_pose=loc.base_pose, arm_pose="look")
+    if world.robot.spec.head is not None:
+        world.robot.set_head(0.0, args.tilt)
+    world.step_for(1.0)
+    session = PerceptionSession(world)
+    look = session.look(args.camera)
+    truth = GroundTruth(world)  # to score the detections: the perception code never sees it
+    rows = []
+    for d in look.detections:
+        row = {"name": d.name, "class": d.cls, "colour": d.colour,
+               "position": [round(float(v), 4) for v in d.position],
+               "yaw_deg": None if d.yaw is None else round(float(np.degrees(d.yaw)), 2),
+               "size": [round(float(v), 4) for v in d.size], "confidence": round(d.confidence, 3),
+               "tag": d.tag, "camera": d.camera}
+        if d.known:
+            pose = truth.object_pose(d.name)
+            row["error_mm"] = round(float(np.linalg.norm(d.position - pose.position)) * 1000, 2)
+            row["true_yaw_deg"] = round(float(np.degrees(pose.yaw)), 2)
+        rows.append(row)
+    if args.out:
+        state = world.robot.state()
+        q = session.model.configuration(state.q_arm, state.base_pose, state.q_head,
+                                        state.gripper_width)
+        image = annotate(look.image.rgb, look.detections, session.camera(args.camera).pose(q),
+                         look.image.intrinsics)
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        if not cv2.imwrite(str(args.out), image):
+            raise FlexbtError(f"--out {args.out}: could not write the image")
+    world.close()
+    if args.json:
+        _print_json({"detections": rows, "detect_ms": look.detect_ms, "render_ms": look.render_ms})
+        return EXIT_OK
+    if not rows:
+        print(f"nothing in view of the {args.camera} camera")
+    table = Table(title=f"Detections, {args.camera} camera at {args.at} (seed {args.seed})",
+                  title_justify="left")
+    for col in ("name", "colour", "position (m)", "yaw", "tag", "conf", "error vs truth"):
+        table.add_column(col)
+    for r in rows:
+        yaw = "-" if r["yaw_deg"] is None else f"{r['yaw_deg']:.1f} (true {r.get('true_yaw_deg')})"
+        table.add_row(r["name"], r["colour"], " ".join(f"{v:.3f}" for v in r["position"]), yaw,
+                      "-" if r["tag"] is None else str(r["tag"]), f"{r['confidence']:.2f}",
+                      f"{r['error_mm']:.1f} mm" if "error_mm" in r else "-")
+    console.print(table)
+    print(f"detection {look.detect_ms:.1f} ms, render {look.render_ms:.0f} ms"
+          + (f"; annotated image: {args.out}" if args.out else ""))
+    return EXIT_OK
+
+
+def cmd_bench_perceive(args: argparse.Namespace) -> int:
+    from flexbt.bench.perceive import bench_perceive
+
+    result = bench_perceive(args.scenes, args.seed, args.camera)
+    if args.json:
+        _print_json(result)
+    else:
+        print(f"recall {result['recall']:.3f}, precision {result['precision']:.3f}, position "
+              f"error median {result['pos_err_median_mm']:.1f} mm (p95 "
+              f"{result['pos_err_p95_mm']:.1f}), yaw error median "
+              f"{result['yaw_err_median_deg']:.2f} deg, detection {result['detect_ms_median']:.1f}"
+              f" ms, render {result['render_ms_median']:.0f} ms ({result['scenes']} scenes, "
+              f"{result['objects_in_view']} objects in view)")
+    return EXIT_OK
+
+
 # --- parser ----------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
@@ -249,6 +327,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_plan)
 
+    p = sub.add_parser("perceive", help="detect objects in a camera image and score them")
+    _add_world_args(p)
+    p.add_argument("--camera", default="head", help="robot camera (default: head)")
+    p.add_argument("--at", default="station_a", metavar="LOCATION",
+                   help="stand at this location (default: station_a)")
+    p.add_argument("--tilt", type=float, default=0.8, help="head tilt, rad (default: 0.8)")
+    p.add_argument("--out", help="write an annotated PNG (boxes, axes, labels)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_perceive)
+
     bench = sub.add_parser("bench", help="benchmarks (speed figures)")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCHMARK")
     p = bench_sub.add_parser("sim", help="headless stepping speed and real-time factor")
@@ -278,6 +366,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--limit", type=int, help="mbm: at most this many problems per scene")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_plan)
+    p = bench_sub.add_parser("perceive", help="perception on seeded, randomized scenes")
+    p.add_argument("--scenes", type=int, default=50, help="number of scenes (default: 50)")
+    p.add_argument("--seed", type=int, default=0, help="first seed (default: 0)")
+    p.add_argument("--camera", default="head", help="robot camera (default: head)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_perceive)
     bench.set_defaults(func=lambda a: _usage(bench))
     return parser
 

@@ -112,3 +112,21 @@ def test_bench_plan_json_fields(capsys):
     assert {"solved", "total", "median_ms", "p95_ms", "median_simplify_ms",
             "median_path_length"} <= set(data)
     assert data["total"] == 1
+
+
+def test_perceive_json_and_annotated_image(tmp_path, capsys):
+    out = tmp_path / "seen.png"
+    assert main(["perceive", "--seed", "3", "--out", str(out), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    names = {d["name"] for d in data["detections"]}
+    assert {"red_cup", "green_box"} <= names
+    assert all(d["error_mm"] < 10 for d in data["detections"] if "error_mm" in d)
+    assert cv2.imread(str(out)).shape == (480, 640, 3)
+
+
+def test_bench_perceive_json_fields(capsys):
+    assert main(["bench", "perceive", "--scenes", "2", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert {"recall", "precision", "pos_err_median_mm", "pos_err_p95_mm", "yaw_err_median_deg",
+            "detect_ms_median", "render_ms_median"} <= set(data)
+    assert data["recall"] > 0.9

@@ -1,0 +1,134 @@
+"""Perception: objects found in rendered images, posed in the world, matched to the database."""
+
+import dataclasses
+
+import mujoco
+import numpy as np
+import pytest
+
+from flexbt.perception.session import PerceptionSession
+from flexbt.sim import World
+from flexbt.sim.truth import GroundTruth
+from flexbt.world_model import WorldModel
+
+
+@pytest.fixture(scope="module")
+def cell_world():
+    w = World("flexmm", "cell")
+    yield w
+    w.close()
+
+
+def _look(world, seed=3, at="station_a", tilt=0.8, yaw=0.0, back=0.0):
+    base = world.scene.location(at).base_pose
+    world.reset(seed, base_pose=(base[0] - back, base[1], base[2] + yaw), arm_pose="look")
+    world.robot.set_head(0.0, tilt)
+    world.step_for(1.0)
+    session = PerceptionSession(world)
+    return session, session.look("head")
+
+
+def _errors(world, detections):
+    truth = GroundTruth(world)
+    return {d.name: float(np.linalg.norm(d.position - truth.object_pose(d.name).position))
+            for d in detections if d.known}
+
+
+def test_camera_pose_from_kinematics_matches_the_simulator(cell_world):
+    session, _ = _look(cell_world)
+    mujoco.mj_forward(cell_world.model, cell_world.data)  # camera matrices for this state
+    state = cell_world.robot.state()
+    q = session.model.configuration(state.q_arm, state.base_pose, state.q_head,
+                                    state.gripper_width)
+    pose = session.camera("head").pose(q)
+    cam = cell_world.model.camera(cell_world.robot.mj_name("head_camera")).id
+    np.testing.assert_allclose(pose.translation, cell_world.data.cam_xpos[cam], atol=1e-6)
+    gl = cell_world.data.cam_xmat[cam].reshape(3, 3)
+    np.testing.assert_allclose(pose.rotation, gl @ np.diag([1, -1, -1]), atol=1e-6)
+
+
+def test_finds_every_object_on_the_station_within_5_mm(cell_world):
+    _, look = _look(cell_world)
+    errors = _errors(cell_world, look.detections)
+    assert set(errors) == {"red_cup", "green_box", "orange_cylinder", "yellow_box"}
+    assert max(errors.values()) < 0.005
+
+
+def test_same_colour_objects_are_kept_apart(cell_world):
+    """The red cup and the red box, both in view from between the stations."""
+    cell_world.reset(0, base_pose=(0.0, -0.15, 0.0), arm_pose="look")
+    cell_world.robot.set_head(0.0, 0.6)
+    cell_world.step_for(1.0)
+    look = PerceptionSession(cell_world).look("head")
+    errors = _errors(cell_world, look.detections)
+    assert {"red_cup", "red_box"} <= set(errors)
+    assert errors["red_cup"] < 0.01 and errors["red_box"] < 0.01
+
+
+def test_nothing_in_view_is_no_detection_and_a_clear_message(cell_world):
+    _, look = _look(cell_world, at="shelf_low")
+    assert [d for d in look.detections if d.known] == []
+    assert PerceptionSession.missing("head", cls="cup", colour="red") == \
+        "no red cup in view of the head camera"
+
+
+@pytest.mark.parametrize("scale", [0.35, 1.5])
+def test_lighting_changes(cell_world, scale):
+    base = cell_world.model.light_diffuse.copy()
+    try:
+        cell_world.model.light_diffuse[:] = base * scale
+        _, look = _look(cell_world)
+        errors = _errors(cell_world, look.detections)
+        assert len(errors) == 4 and max(errors.values()) < 0.006
+    finally:
+        cell_world.model.light_diffuse[:] = base
+
+
+def test_object_at_the_image_edge(cell_world):
+    # turned right, station_b's objects come in at the right edge of the image
+    _, look = _look(cell_world, yaw=-0.5)
+    width = look.image.rgb.shape[1]
+    edge = [d for d in look.detections if d.pixel[0] + d.pixel[2] >= width - 2]
+    assert edge, "no detection at the image edge in this view"
+    errors = _errors(cell_world, edge)
+    assert errors and all(e < 0.01 for e in errors.values())
+    assert all(d.confidence < 0.9 for d in edge)  # cut by the border: less sure
+
+
+def test_partial_occlusion(cell_world):
+    """Seed 10 puts the green box in front of the yellow one: both are still found."""
+    _, look = _look(cell_world, seed=10, back=0.3, tilt=0.7)
+    errors = _errors(cell_world, look.detections)
+    assert {"green_box", "yellow_box"} <= set(errors)
+    assert errors["yellow_box"] < 0.01
+
+
+def test_unknown_object_is_not_forced_onto_an_entry(cell_world):
+    """With the green box missing from the database, it is reported as unknown."""
+    session, _ = _look(cell_world)
+    db = cell_world.scene.objects
+    objects = {k: v for k, v in db.objects.items() if k != "green_box"}
+    session.perceiver.objects = dataclasses.replace(db, objects=objects)
+    look = session.look("head")
+    names = [d.name for d in look.detections]
+    assert "green_box" not in names
+    assert any(not d.known and d.colour == "green" for d in look.detections)
+
+
+def test_world_model_marks_a_moved_object(cell_world):
+    session, _ = _look(cell_world)
+    assert "red_cup" in session.world_model.objects
+    # push the cup 5 cm (a test writes the state; nothing in flexbt does this)
+    adr = cell_world.model.jnt_qposadr[cell_world.model.joint("red_cup").id]
+    cell_world.data.qpos[adr] += 0.05
+    mujoco.mj_forward(cell_world.model, cell_world.data)
+    session.look("head")
+    est = session.world_model.objects["red_cup"]
+    assert est.moved and est.seen == 2
+    session.world_model.acknowledge("red_cup")
+    assert not session.world_model.objects["red_cup"].moved
+
+
+def test_world_model_find():
+    wm = WorldModel()
+    assert wm.find(cls="cup") == []
