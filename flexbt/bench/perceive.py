@@ -23,6 +23,7 @@ class Scored:
     correct: dict[str, tuple[float, float | None]]   # name -> (position error m, yaw error rad)
     false_positives: int
     unknown: int
+    rotation_errors: list[float]                     # rad, tagged detections (full 3-D)
 
 
 def visible_objects(world: World, camera: str, width: int, height: int) -> dict[str, int]:
@@ -56,6 +57,7 @@ def score(world: World, session: PerceptionSession, look, camera: str) -> Scored
     pixels = visible_objects(world, camera, look.image.rgb.shape[1], look.image.rgb.shape[0])
     in_view = {n for n, c in pixels.items() if c >= MIN_VISIBLE_PIXELS}
     correct: dict[str, tuple[float, float | None]] = {}
+    rotation_errors = []
     false_pos = 0
     for d in look.detections:
         if not d.known:
@@ -68,7 +70,13 @@ def score(world: World, session: PerceptionSession, look, camera: str) -> Scored
         yaw = None if d.yaw is None else yaw_error(world, d.name, d.yaw, pose.yaw,
                                                     d.tag is not None)
         correct[d.name] = (err, yaw)
-    return Scored(in_view, correct, false_pos, sum(not d.known for d in look.detections))
+        if d.rotation is not None:
+            true = np.empty(9)
+            mujoco.mju_quat2Mat(true, pose.quaternion)
+            cos = (np.trace(d.rotation.T @ true.reshape(3, 3)) - 1) / 2
+            rotation_errors.append(float(np.arccos(np.clip(cos, -1.0, 1.0))))
+    return Scored(in_view, correct, false_pos, sum(not d.known for d in look.detections),
+                  rotation_errors)
 
 
 def bench_perceive(scenes: int = 50, seed: int = 0, camera: str = "head",
@@ -79,6 +87,7 @@ def bench_perceive(scenes: int = 50, seed: int = 0, camera: str = "head",
     base_ambient = world.model.vis.headlight.ambient.copy()
     in_view = found = false_pos = unknown = 0
     pos_err, yaw_err, detect_ms, render_ms, distance = [], [], [], [], []
+    rot_err: list[float] = []
     misses: list[str] = []
     for k in range(scenes):
         rng = np.random.default_rng(seed + k)
@@ -107,6 +116,7 @@ def bench_perceive(scenes: int = 50, seed: int = 0, camera: str = "head",
                                                  - cam)))
             if yerr is not None:
                 yaw_err.append(yerr)
+        rot_err += result.rotation_errors
         detect_ms.append(look.detect_ms)
         render_ms.append(look.render_ms)
     world.model.light_diffuse[:] = base_light
@@ -118,6 +128,10 @@ def bench_perceive(scenes: int = 50, seed: int = 0, camera: str = "head",
         "pos_err_median_mm": float(np.median(pos_err) * 1000) if pos_err else None,
         "pos_err_p95_mm": float(np.percentile(pos_err, 95) * 1000) if pos_err else None,
         "yaw_err_median_deg": float(np.degrees(np.median(yaw_err))) if yaw_err else None,
+        "yaw_err_p95_deg": float(np.degrees(np.percentile(yaw_err, 95))) if yaw_err else None,
+        "yaw_scored": len(yaw_err),
+        "tag_rotation_err_median_deg": float(np.degrees(np.median(rot_err))) if rot_err else None,
+        "tagged": len(rot_err),
         "detect_ms_median": float(np.median(detect_ms)),
         "render_ms_median": float(np.median(render_ms)),
         "scenes": scenes,

@@ -20,6 +20,16 @@ class Detection:
     time: float
     tag: int | None = None
     pixel: tuple[int, int, int, int] = (0, 0, 0, 0)  # bounding box x, y, w, h
+    rotation: np.ndarray | None = None  # full 3-D orientation (world), from the tag's solvePnP
+
+    def orientation(self) -> np.ndarray | None:
+        """The object's rotation: the tag's full pose where seen, else the yaw about z."""
+        if self.rotation is not None:
+            return self.rotation
+        if self.yaw is None:
+            return None
+        c, s = np.cos(self.yaw), np.sin(self.yaw)
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
     @property
     def known(self) -> bool:

@@ -80,6 +80,8 @@ class Perceiver:
         obj_height = entry.height if entry is not None else height
         position = np.array([cx, cy, top_z - obj_height / 2])
         yaw = self._yaw(entry, tag, image, cam_rot, cam_pos, (w, h), angle)
+        rotation = self._tag_rotation(tag, entry, image, cam_rot, cam_pos) \
+            if tag is not None else None
         confidence = 0.99 if (tag is not None and entry is not None) else fit
         if blob.touches_border:
             confidence *= 0.8
@@ -88,7 +90,31 @@ class Perceiver:
             colour=blob.colour, position=position, yaw=yaw,
             size=np.array([max(w, h), min(w, h), height]), confidence=float(confidence),
             camera=image.camera, time=image.time, tag=None if tag is None else tag.tag,
-            pixel=blob.bbox)
+            pixel=blob.bbox, rotation=rotation)
+
+    @staticmethod
+    def _tag_rotation(tag: TagObservation, entry: ObjectSpec | None, image: CameraImage,
+                      cam_rot: np.ndarray, cam_pos: np.ndarray) -> np.ndarray | None:
+        """The tag's full pose by solvePnP with its printed size, started from the pose its
+        corners have in the depth image (small tags leave PnP alone ambiguous)."""
+        if entry is None:
+            return None
+        corners = _lift(tag.corners, image, cam_rot, cam_pos, inset=1.0)
+        if corners is None:
+            return None
+        half = entry.tag_size / 2
+        square = np.array([[-half, half, 0], [half, half, 0], [half, -half, 0], [-half, -half, 0]])
+        in_cam = (corners - cam_pos) @ cam_rot  # world -> camera frame
+        rot0, t0 = _kabsch(square, in_cam)
+        rvec, _ = cv2.Rodrigues(rot0)
+        ok, rvec, _ = cv2.solvePnP(square.astype(np.float32), tag.corners.astype(np.float32),
+                                   image.intrinsics.matrix, None, rvec, t0.reshape(3, 1).copy(),
+                                   useExtrinsicGuess=True, flags=cv2.SOLVEPNP_ITERATIVE)
+        rot = cv2.Rodrigues(rvec)[0] if ok else rot0
+        if np.degrees(np.arccos(np.clip((np.trace(rot.T @ rot0) - 1) / 2, -1, 1))) > 15:
+            rot = rot0  # PnP jumped to the mirror solution: keep the depth's
+        # marker frame: x along its first edge, z out of the printed face (up, on a top face)
+        return cam_rot @ rot @ _rz(-TAG_YAW_OFFSET)
 
     def _tag_in(self, blob: Blob, tags: list[TagObservation]) -> TagObservation | None:
         """The tag printed on this blob: inside its outline, and of an object of its colour."""
@@ -155,21 +181,32 @@ class Perceiver:
         return _wrap(yaw)
 
 
-def _lift(pixels: np.ndarray, image: CameraImage, cam_rot: np.ndarray, cam_pos: np.ndarray
-          ) -> np.ndarray | None:
-    """World points of tag corners, read from depth a little inside the marker."""
+def _lift(pixels: np.ndarray, image: CameraImage, cam_rot: np.ndarray, cam_pos: np.ndarray,
+          inset: float = 0.8) -> np.ndarray | None:
+    """World points of tag corners, read from depth a little inside the marker; ``inset=1``
+    gives the corners themselves (depth read inside, the ray through the corner)."""
     centre = pixels.mean(axis=0)
     inner = centre + 0.8 * (pixels - centre)
+    rays_at = centre + inset * (pixels - centre)
     k = image.intrinsics
     out = []
-    for u, v in inner:
+    for (u, v), (ru, rv) in zip(inner, rays_at, strict=True):
         ui, vi = round(float(u)), round(float(v))
         if not (0 <= ui < k.width and 0 <= vi < k.height):
             return None
-        z = float(image.depth[vi, ui])
-        ray = np.array([(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0])
+        z = float(image.depth[vi, ui])  # the plate is flat: inside depth holds at the corner
+        ray = np.array([(ru - k.cx) / k.fx, (rv - k.cy) / k.fy, 1.0])
         out.append(cam_rot @ (ray * z) + cam_pos)
     return np.array(out)
+
+
+def _kabsch(model: np.ndarray, measured: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rotation and translation taking ``model`` points onto ``measured`` ones."""
+    mc, sc = model.mean(axis=0), measured.mean(axis=0)
+    u, _, vt = np.linalg.svd((model - mc).T @ (measured - sc))
+    d = np.sign(np.linalg.det(vt.T @ u.T))
+    rot = vt.T @ np.diag([1.0, 1.0, d]) @ u.T
+    return rot, sc - rot @ mc
 
 
 def _fit_circle(points: np.ndarray, radius: float) -> tuple[float, float]:
@@ -185,6 +222,11 @@ def _fit_circle(points: np.ndarray, radius: float) -> tuple[float, float]:
         if np.linalg.norm(step) < 1e-5:
             break
     return float(c[0]), float(c[1])
+
+
+def _rz(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def _wrap(a: float) -> float:

@@ -132,3 +132,15 @@ def test_world_model_marks_a_moved_object(cell_world):
 def test_world_model_find():
     wm = WorldModel()
     assert wm.find(cls="cup") == []
+
+
+def test_tag_gives_a_full_pose(cell_world):
+    _, look = _look(cell_world)  # seed 3: the red cup's tag is readable from here
+    tagged = [d for d in look.detections if d.tag is not None]
+    assert tagged
+    for d in tagged:
+        truth = GroundTruth(cell_world).object_pose(d.name)
+        assert d.rotation is not None
+        assert d.rotation[:, 2] @ np.array([0.0, 0.0, 1.0]) > np.cos(np.radians(15))
+        dyaw = (d.yaw - truth.yaw + np.pi) % (2 * np.pi) - np.pi
+        assert abs(dyaw) < np.radians(5)
