@@ -7,6 +7,7 @@ Only plain data is built: no tags, no code.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -47,7 +48,16 @@ class YamlList(list):
 
 
 class _Loader(yaml.SafeLoader):
-    """SafeLoader whose containers remember positions."""
+    """SafeLoader whose containers remember positions, with YAML 1.2 booleans: only true and
+    false are booleans, so that ``on: tray`` means the word 'on'."""
+
+
+_Loader.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers if tag != "tag:yaml.org,2002:bool"]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver("tag:yaml.org,2002:bool",
+                              re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
+                              list("tTfF"))
 
 
 def _mark(node: yaml.Node) -> tuple[int, int]:

@@ -1,0 +1,1 @@
+"""Missions as behavior trees: the skill contract, registry, .tree loader and executive."""

@@ -1,0 +1,34 @@
+"""SkillContext: what a skill's ``setup()`` attaches to: the robot, its motion and perception."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from flexbt.motion.pipeline import MotionPipeline
+from flexbt.perception.session import PerceptionSession
+from flexbt.sim.robot_handle import RobotHandle
+from flexbt.sim.world import World
+
+
+@dataclass
+class SkillContext:
+    world: World
+    robot: RobotHandle
+    motion: MotionPipeline
+    perception: PerceptionSession | None
+    log: list[tuple[float, str]] = field(default_factory=list)
+
+    @classmethod
+    def for_world(cls, world: World) -> SkillContext:
+        robot = world.robot
+        motion = MotionPipeline(world, robot)
+        perception = PerceptionSession(world, robot, motion.model) if world.scene.objects else None
+        return cls(world, robot, motion, perception)
+
+    @property
+    def time(self) -> float:
+        """Simulated time: every skill's clock."""
+        return self.world.time
+
+    def say(self, text: str) -> None:
+        self.log.append((self.time, text))

@@ -1,0 +1,111 @@
+"""Executive: ticks a mission's tree at a set rate in simulated time, stepping the world between.
+
+As fast as possible headless, or paced to the wall clock (``realtime``). Every tick reports to the
+observers (the live view, a recorder). A KeyboardInterrupt halts the tree safely.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import py_trees
+
+from flexbt.sim import World
+from flexbt.trees.context import SkillContext
+from flexbt.trees.expect import evaluate
+from flexbt.trees.loader import Mission
+
+Status = py_trees.common.Status
+Observer = Callable[["Executive"], None]
+
+
+@dataclass
+class RunResult:
+    status: str
+    sim_time_s: float
+    wall_time_s: float
+    ticks: int
+    failures: list[dict[str, str]] = field(default_factory=list)
+    expectations: list[dict[str, Any]] = field(default_factory=list)
+    interrupted: bool = False
+
+    @property
+    def rtf(self) -> float:
+        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else 0.0
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "success" and all(e["ok"] for e in self.expectations)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"status": "success" if self.ok else "failure", "tree_status": self.status,
+                "expectations": self.expectations, "sim_time_s": self.sim_time_s,
+                "wall_time_s": self.wall_time_s, "rtf": self.rtf, "ticks": self.ticks,
+                "failures": self.failures, "interrupted": self.interrupted}
+
+
+class Executive:
+    def __init__(self, mission: Mission, world: World | None = None, rate: float = 50.0,
+                 realtime: bool = False, seed: int | None = None) -> None:
+        self.mission = mission
+        self.world = world or World(mission.robot, mission.scene)
+        self.world.reset(mission.seed if seed is None else seed)
+        self.rate = rate
+        self.realtime = realtime
+        self.context = SkillContext.for_world(self.world)
+        self.tree = py_trees.trees.BehaviourTree(mission.root)
+        self.tree.setup(context=self.context)
+        self.steps_per_tick = max(1, round(1.0 / (rate * self.world.timestep)))
+        self.observers: list[Observer] = []
+        self.failures: list[dict[str, str]] = []
+        self.ticks = 0
+
+    def _record_failures(self) -> None:
+        for node in self.tree.root.iterate():
+            if node.status == Status.FAILURE and node.feedback_message and not any(
+                    f["node"] == node.name and f["reason"] == node.feedback_message
+                    for f in self.failures):
+                self.failures.append({"node": node.name, "reason": node.feedback_message,
+                                      "time": f"{self.world.time:.2f}"})
+
+    def run(self) -> RunResult:
+        start_wall = time.perf_counter()
+        interrupted = False
+        status = Status.RUNNING
+        try:
+            while status == Status.RUNNING:
+                self.tree.tick()
+                self.ticks += 1
+                status = self.tree.root.status
+                self._record_failures()
+                for observer in self.observers:
+                    observer(self)
+                if status != Status.RUNNING:
+                    break
+                if self.world.time >= self.mission.time_limit:
+                    self.tree.interrupt()
+                    self.failures.append({"node": self.mission.name, "reason":
+                                          f"mission time limit {self.mission.time_limit:g} s",
+                                          "time": f"{self.world.time:.2f}"})
+                    status = Status.FAILURE
+                    break
+                self.world.step(self.steps_per_tick)
+                if self.realtime:
+                    ahead = self.world.time - (time.perf_counter() - start_wall)
+                    if ahead > 0:
+                        time.sleep(ahead)  # pacing to the wall clock, between ticks
+        except KeyboardInterrupt:
+            self.tree.interrupt()
+            self.world.step(self.steps_per_tick)
+            interrupted, status = True, Status.FAILURE
+            self.failures.append({"node": self.mission.name, "reason": "interrupted (Ctrl-C)",
+                                  "time": f"{self.world.time:.2f}"})
+        wall = time.perf_counter() - start_wall
+        name = "success" if status == Status.SUCCESS else "failure"
+        expectations = [evaluate(e, self.world, name, self.world.time)
+                        for e in self.mission.expectations]
+        return RunResult(name, self.world.time, wall, self.ticks, self.failures, expectations,
+                         interrupted)

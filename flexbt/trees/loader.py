@@ -1,0 +1,164 @@
+"""Load a ``.tree`` mission (YAML) into a py_trees tree, checked before anything moves.
+
+Loaded safely (plain data only); every error names file:line:column and what would be valid.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import py_trees
+
+from flexbt import yamlio
+from flexbt.errors import ConfigError, FlexbtError
+from flexbt.trees.decorators import SimTimeout
+from flexbt.trees.expect import Expectation, read_expectations
+from flexbt.trees.registry import SkillRegistry
+
+COMPOSITES = ("sequence", "selector", "fallback", "parallel")
+DECORATORS = ("retry", "timeout", "repeat", "inverter", "force_success", "force_failure")
+_TOP_KEYS = ("mission", "tree", "expect")
+
+
+@dataclass
+class Mission:
+    name: str
+    source: Path
+    robot: str
+    scene: str
+    seed: int
+    time_limit: float
+    root: py_trees.behaviour.Behaviour
+    expectations: list[Expectation] = field(default_factory=list)
+    text: str = ""
+
+
+def load_mission(path: str | Path, registry: SkillRegistry | None = None) -> Mission:
+    path = Path(path)
+    if path.suffix != ".tree":
+        raise ConfigError(f"{path}: a mission file ends in .tree")
+    data = yamlio.load(path)
+    registry = registry or SkillRegistry.default()
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}:1:1: a mission is a mapping with keys: {', '.join(_TOP_KEYS)}")
+    for key in data:
+        if key not in _TOP_KEYS:
+            raise ConfigError(f"{yamlio.where(data, key)}: unknown key '{key}'; keys are: "
+                              f"{', '.join(_TOP_KEYS)}")
+    if "tree" not in data:
+        raise ConfigError(f"{path}:1:1: missing 'tree:' (the behavior tree to run)")
+    meta = data.get("mission") or {}
+    builder = _Builder(registry)
+    root = builder.node(data["tree"], data, "tree")
+    return Mission(
+        name=str(meta.get("name", path.stem)), source=path,
+        robot=str(meta.get("robot", "flexmm")), scene=str(meta.get("scene", "cell")),
+        seed=int(meta.get("seed", 0)), time_limit=float(meta.get("time_limit", 300.0)),
+        root=root, expectations=read_expectations(data.get("expect") or [], str(path)),
+        text=path.read_text(encoding="utf-8"))
+
+
+class _Builder:
+    def __init__(self, registry: SkillRegistry) -> None:
+        self.registry = registry
+        self.counts: dict[str, int] = {}
+
+    def _name(self, kind: str, given: Any) -> str:
+        if isinstance(given, str):
+            return given
+        self.counts[kind] = self.counts.get(kind, 0) + 1
+        return f"{kind}{self.counts[kind]}" if self.counts[kind] > 1 else kind
+
+    def node(self, spec: Any, parent: Any, key: Any) -> py_trees.behaviour.Behaviour:
+        where = yamlio.where(parent, key)
+        if not isinstance(spec, dict) or len(spec) != 1:
+            raise ConfigError(f"{where}: a node is a mapping with one key: a composite "
+                              f"({', '.join(COMPOSITES)}), a decorator ({', '.join(DECORATORS)})"
+                              " or a skill")
+        (kind, body), = spec.items()
+        here = yamlio.where(spec, kind)
+        if kind in COMPOSITES:
+            return self.composite(kind, body, spec, here)
+        if kind in DECORATORS:
+            return self.decorator(kind, body, here)
+        return self.skill(kind, body, here)
+
+    def _children(self, items: Any, here: str) -> list[py_trees.behaviour.Behaviour]:
+        if not isinstance(items, list) or not items:
+            raise ConfigError(f"{here}: expected a list of child nodes")
+        return [self.node(child, items, i) for i, child in enumerate(items)]
+
+    def composite(self, kind: str, body: Any, spec: Any, here: str) -> py_trees.behaviour.Behaviour:
+        options: dict[str, Any] = {}
+        if isinstance(body, dict):
+            options = dict(body)
+            allowed = ("children", "name", "memory") + (("policy",) if kind == "parallel" else ())
+            for k in options:
+                if k not in allowed:
+                    raise ConfigError(f"{yamlio.where(body, k)}: unknown option '{k}' for "
+                                      f"{kind}; options are: {', '.join(allowed)}")
+            children = self._children(options.get("children"), yamlio.where(body, "children")
+                                      or here)
+        else:
+            children = self._children(body, here)
+        name = self._name(kind, options.get("name"))
+        if kind == "sequence":
+            return py_trees.composites.Sequence(name, bool(options.get("memory", True)), children)
+        if kind in ("selector", "fallback"):
+            return py_trees.composites.Selector(name, bool(options.get("memory", True)), children)
+        policy = options.get("policy", "all")
+        policies = {"all": py_trees.common.ParallelPolicy.SuccessOnAll,
+                    "one": py_trees.common.ParallelPolicy.SuccessOnOne}
+        if policy not in policies:
+            raise ConfigError(f"{yamlio.where(body, 'policy')}: unknown parallel policy "
+                              f"'{policy}'; policies are: all, one")
+        return py_trees.composites.Parallel(name, policies[policy](), children)
+
+    def decorator(self, kind: str, body: Any, here: str) -> py_trees.behaviour.Behaviour:
+        if not isinstance(body, dict) or "child" not in body:
+            raise ConfigError(f"{here}: {kind} needs 'child:' (the node it decorates)")
+        params = {"retry": "times", "repeat": "times", "timeout": "seconds"}.get(kind)
+        allowed = ["child", "name"] + ([params] if params else [])
+        for k in body:
+            if k not in allowed:
+                raise ConfigError(f"{yamlio.where(body, k)}: unknown option '{k}' for {kind}; "
+                                  f"options are: {', '.join(allowed)}")
+        child = self.node(body["child"], body, "child")
+        name = self._name(kind, body.get("name"))
+        if params is not None:
+            value = body.get(params)
+            if isinstance(value, bool) or not isinstance(value, int | float) or value <= 0:
+                raise ConfigError(f"{yamlio.where(body, params) or here}: {kind} needs "
+                                  f"'{params}:' a positive number")
+        if kind == "retry":
+            return py_trees.decorators.Retry(name, child, int(body["times"]))
+        if kind == "repeat":
+            return py_trees.decorators.Repeat(name, child, int(body["times"]))
+        if kind == "timeout":
+            return SimTimeout(name, child, float(body["seconds"]))
+        if kind == "inverter":
+            return py_trees.decorators.Inverter(name, child)
+        if kind == "force_success":
+            return py_trees.decorators.FailureIsSuccess(name, child)
+        return py_trees.decorators.SuccessIsFailure(name, child)
+
+    def skill(self, kind: str, body: Any, here: str) -> py_trees.behaviour.Behaviour:
+        if kind not in self.registry.skills:
+            close = difflib.get_close_matches(str(kind), list(self.registry.skills) +
+                                              list(COMPOSITES + DECORATORS), n=3)
+            hint = f"; did you mean {', '.join(close)}?" if close else ""
+            raise ConfigError(f"{here}: unknown node '{kind}'{hint} skills are: "
+                              f"{', '.join(sorted(self.registry.skills))}")
+        if body is None:
+            body = {}
+        if not isinstance(body, dict):
+            raise ConfigError(f"{here}: the parameters of '{kind}' are a mapping "
+                              f"(name: value), got {body!r}")
+        params = {k: v for k, v in body.items() if k != "name"}
+        try:
+            return self.registry.get(kind)(self._name(kind, body.get("name")), **params)
+        except FlexbtError as exc:
+            raise ConfigError(f"{here}: {exc}") from None

@@ -1,0 +1,97 @@
+"""navigate: drive the base to a named location, or to where the arm reaches an object."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from flexbt.motion.executor import RUNNING as ARM_RUNNING
+from flexbt.motion.executor import SUCCEEDED as ARM_DONE
+from flexbt.motion.navigation import RUNNING, SUCCEEDED
+from skills.skill import Param, Skill, Status
+
+_STOWED = 0.05  # rad: the arm counts as stowed this close to its stow pose
+
+
+class Navigate(Skill):
+    NAME = "navigate"
+    DOC = "drive to a location (station_a, tray, ...) or near a perceived object"
+    PARAMS = (Param("to", str, doc="a location or a perceived object's name"),)
+    TIME_LIMIT = 90.0
+
+    def start(self) -> None:
+        self.arm = self.base = None
+        self.reason = ""
+        goal = self._goal()
+        if goal is None:
+            return
+        self.goal = goal
+        spec = self.ctx.robot.spec
+        stow = spec.named_poses.get("stow")
+        if stow is not None and np.max(np.abs(self.ctx.robot.state().q_arm - stow)) > _STOWED:
+            motion = self.ctx.motion.plan_to_named(self.ctx.robot.state(), "stow")
+            if not motion.success:
+                self.reason = f"cannot stow the arm for driving: {motion.reason}"
+                return
+            self.arm = self.ctx.motion.executor(motion)
+            self.arm.start()
+            self.feedback_message = "stowing the arm"
+        else:
+            self._drive()
+
+    def _goal(self) -> np.ndarray | None:
+        target = self.params["to"]
+        scene = self.ctx.world.scene
+        if target in scene.locations:
+            pose = scene.locations[target].base_pose
+            if pose is None:
+                self.reason = f"location '{target}' has no base pose to drive to"
+                return None
+            return np.array(pose)
+        wm = self.ctx.perception.world_model if self.ctx.perception else None
+        if wm is not None and target in wm.objects:
+            est = wm.objects[target]
+            grasp = pin.SE3(np.diag([1.0, -1.0, -1.0]), est.position + [0, 0, 0.1])
+            placement = self.ctx.motion.place_for(self.ctx.robot.state(), grasp)
+            if not placement.success:
+                self.reason = f"no place to stand near '{target}': {placement.reason}"
+                return None
+            return placement.base_pose
+        known = sorted(scene.locations) + (sorted(wm.objects) if wm else [])
+        self.reason = f"unknown destination '{target}'; locations and perceived objects are: " \
+                      f"{', '.join(known)}"
+        return None
+
+    def _drive(self) -> None:
+        plan = self.ctx.motion.plan_base(self.ctx.robot.state(), self.goal)
+        if not plan.success:
+            self.reason = plan.reason
+            return
+        self.base = self.ctx.motion.follower(plan)
+        self.base.start()
+        self.feedback_message = f"driving to {self.params['to']} ({plan.length:.2f} m)"
+
+    def step(self) -> Status:
+        if self.arm is not None:
+            if self.arm.status == ARM_RUNNING:
+                return Status.RUNNING
+            if self.arm.status != ARM_DONE:
+                return self.fail(f"stowing the arm failed: {self.arm.reason}")
+            self.arm = None
+            self._drive()
+        if self.base is None:
+            return self.fail(self.reason)
+        if self.base.status == RUNNING:
+            return Status.RUNNING
+        if self.base.status == SUCCEEDED:
+            return Status.SUCCESS
+        return self.fail(self.base.reason)
+
+    def cancel(self) -> None:
+        if getattr(self, "arm", None) is not None:
+            self.arm.halt("cancelled")
+        if getattr(self, "base", None) is not None:
+            self.base.halt("cancelled")
+
+
+SKILLS = [Navigate]

@@ -1,0 +1,72 @@
+"""perceive: look for an object (by name, or by class and colour) with a camera."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from flexbt.motion.executor import RUNNING, SUCCEEDED
+from skills.skill import Param, Skill, Status
+
+_SETTLE = 0.5  # s for the head to reach its tilt before the picture
+_CLEAR = 0.05  # rad: the arm is out of the head camera's view this close to its look pose
+
+
+class Perceive(Skill):
+    NAME = "perceive"
+    DOC = "look for an object by name, or by class and colour; updates the world model"
+    PARAMS = (Param("object", str, "", "an object's name (red_cup)"),
+              Param("cls", str, "", "a class (cup, box, cylinder)"),
+              Param("colour", str, "", "a colour (red, blue, ...)"),
+              Param("camera", str, "head", "the camera to look with"),
+              Param("tilt", float, 0.8, "head tilt for the picture (rad)"))
+    TIME_LIMIT = 10.0
+
+    def start(self) -> None:
+        self.arm = None
+        self.reason = ""
+        self.aimed_at = self.ctx.time
+        spec = self.ctx.robot.spec
+        if spec.head is None or self.params["camera"] != "head":
+            return
+        self.ctx.robot.set_head(0.0, self.params["tilt"])
+        look = spec.named_poses.get("look")  # fold the arm out of the head camera's view
+        if look is not None and np.max(np.abs(self.ctx.robot.state().q_arm - look)) > _CLEAR:
+            motion = self.ctx.motion.plan_to_named(self.ctx.robot.state(), "look")
+            if not motion.success:
+                self.reason = f"cannot clear the arm from the view: {motion.reason}"
+                return
+            self.arm = self.ctx.motion.executor(motion)
+            self.arm.start()
+            self.feedback_message = "clearing the arm from the view"
+
+    def step(self) -> Status:
+        if self.ctx.perception is None:
+            return self.fail("this scene has no object database to perceive with")
+        if self.reason:
+            return self.fail(self.reason)
+        if self.arm is not None:
+            if self.arm.status == RUNNING:
+                return Status.RUNNING
+            if self.arm.status != SUCCEEDED:
+                return self.fail(f"clearing the arm failed: {self.arm.reason}")
+            self.arm, self.aimed_at = None, self.ctx.time
+        if self.ctx.time - self.aimed_at < _SETTLE:
+            return Status.RUNNING
+        p = self.params
+        look = self.ctx.perception.look(p["camera"])
+        found = self.ctx.perception.world_model.find(p["object"] or None, p["cls"] or None,
+                                                     p["colour"] or None)
+        fresh = [o for o in found if o.time >= look.image.time]
+        if not fresh:
+            return self.fail(self.ctx.perception.missing(
+                p["camera"], p["object"] or None, p["cls"] or None, p["colour"] or None))
+        names = ", ".join(o.name for o in fresh)
+        self.feedback_message = f"found {names}"
+        return Status.SUCCESS
+
+    def cancel(self) -> None:
+        if getattr(self, "arm", None) is not None:
+            self.arm.halt("cancelled")
+
+
+SKILLS = [Perceive]

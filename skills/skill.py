@@ -1,0 +1,124 @@
+"""Skill: the py_trees behaviour lifecycle as the skill contract, with typed parameters.
+
+``__init__`` only configures (so a tree renders with no robot); ``setup(context=...)`` attaches
+the robot, motion and perception; ``initialise()`` starts; ``update()`` never blocks and returns a
+status; ``terminate()`` cancels cleanly. A skill that fails returns FAILURE and says why in its
+``feedback_message``; exceptions are for bugs and bad configuration.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import py_trees
+
+from flexbt.errors import FlexbtError
+from flexbt.trees.context import SkillContext
+
+REQUIRED = object()
+Status = py_trees.common.Status
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    type: type
+    default: Any = REQUIRED
+    doc: str = ""
+    choices: tuple[str, ...] = ()
+
+    @property
+    def required(self) -> bool:
+        return self.default is REQUIRED
+
+    def check(self, value: Any, skill: str) -> Any:
+        if self.type is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if not isinstance(value, self.type) or (self.type is not bool and isinstance(value,
+                                                                                      bool)):
+            raise FlexbtError(f"skill '{skill}': parameter '{self.name}' must be a "
+                              f"{self.type.__name__}, got {value!r}")
+        if self.choices and value not in self.choices:
+            raise FlexbtError(f"skill '{skill}': unknown {self.name} '{value}'; choices are: "
+                              f"{', '.join(self.choices)}")
+        return value
+
+
+class Skill(py_trees.behaviour.Behaviour):
+    """Base of every skill. Subclasses set NAME, DOC and PARAMS, and implement ``start`` and
+    ``step`` (the non-blocking body of ``update``)."""
+
+    NAME: ClassVar[str] = ""
+    DOC: ClassVar[str] = ""
+    PARAMS: ClassVar[tuple[Param, ...]] = ()
+    TIME_LIMIT: ClassVar[float] = 120.0  # s of simulated time: every skill is bounded
+
+    def __init__(self, name: str | None = None, **params: Any) -> None:
+        super().__init__(name or self.NAME)
+        self.params = self.check_params(params)
+        self.context: SkillContext | None = None
+        self._started = 0.0
+
+    @classmethod
+    def check_params(cls, params: dict[str, Any]) -> dict[str, Any]:
+        known = {p.name: p for p in cls.PARAMS}
+        for key in params:
+            if key not in known:
+                listed = ", ".join(known) or "(none)"
+                raise FlexbtError(f"skill '{cls.NAME}': unknown parameter '{key}'; parameters "
+                                  f"are: {listed}")
+        out = {}
+        for p in cls.PARAMS:
+            if p.name in params:
+                out[p.name] = p.check(params[p.name], cls.NAME)
+            elif p.required:
+                raise FlexbtError(f"skill '{cls.NAME}': missing parameter '{p.name}' "
+                                  f"({p.doc or p.type.__name__})")
+            else:
+                out[p.name] = p.default
+        return out
+
+    # --- lifecycle ------------------------------------------------------------------------------
+    def setup(self, **kwargs: Any) -> None:
+        context = kwargs.get("context")
+        if not isinstance(context, SkillContext):
+            raise FlexbtError(f"skill '{self.name}' needs a SkillContext at setup()")
+        self.context = context
+
+    def initialise(self) -> None:
+        self._started = self.ctx.time
+        self.feedback_message = ""
+        self.start()
+
+    def update(self) -> Status:
+        if self.ctx.time - self._started > self.TIME_LIMIT:
+            return self.fail(f"took longer than {self.TIME_LIMIT:g} s")
+        return self.step()
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID:
+            self.cancel()
+
+    # --- for subclasses -----------------------------------------------------------------------
+    @property
+    def ctx(self) -> SkillContext:
+        if self.context is None:
+            raise FlexbtError(f"skill '{self.name}' was not set up (call setup(context=...))")
+        return self.context
+
+    def start(self) -> None:
+        """Begin (plan, send the first command); must not block for long."""
+
+    def step(self) -> Status:
+        raise NotImplementedError
+
+    def cancel(self) -> None:
+        """Stop whatever is moving (halt a trajectory, stop the base)."""
+
+    def fail(self, reason: str) -> Status:
+        self.feedback_message = reason
+        return Status.FAILURE
+
+    def elapsed(self) -> float:
+        return self.ctx.time - self._started
