@@ -51,7 +51,7 @@ class Navigate(Skill):
         wm = self.ctx.perception.world_model if self.ctx.perception else None
         if wm is not None and target in wm.objects:
             est = wm.objects[target]
-            grasp = pin.SE3(np.diag([1.0, -1.0, -1.0]), est.position + [0, 0, 0.1])
+            grasp = pin.SE3(np.diag([1.0, -1.0, -1.0]), est.position + np.array([0.0, 0.0, 0.1]))
             placement = self.ctx.motion.place_for(self.ctx.robot.state(), grasp)
             if not placement.success:
                 self.reason = f"no place to stand near '{target}': {placement.reason}"
