@@ -291,6 +291,93 @@ def cmd_bench_perceive(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _registry(args: argparse.Namespace):
+    from flexbt.trees.registry import SkillRegistry
+
+    return SkillRegistry.default(tuple(Path(d) for d in (args.skills or [])))
+
+
+def cmd_skills(args: argparse.Namespace) -> int:
+    registry = _registry(args)
+    if args.json:
+        _print_json([{"name": n, "doc": k.DOC, "origin": registry.origin[n],
+                      "params": [{"name": p.name, "type": p.type.__name__,
+                                  "default": None if p.required else p.default, "doc": p.doc}
+                                 for p in k.PARAMS]}
+                     for n, k in sorted(registry.skills.items())])
+        return EXIT_OK
+    table = Table(title="Skills", title_justify="left")
+    for col in ("skill", "parameters", "what it does"):
+        table.add_column(col)
+    for name, skill in sorted(registry.skills.items()):
+        params = ", ".join(p.name + ("" if p.required else f"={p.default!r}")
+                           for p in skill.PARAMS)
+        table.add_row(name, params or "-", skill.DOC)
+    console.print(table)
+    return EXIT_OK
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    import py_trees
+
+    from flexbt.trees.loader import load_mission
+
+    mission = load_mission(args.mission, _registry(args))
+    print(f"mission '{mission.name}' (robot {mission.robot}, scene {mission.scene}, seed "
+          f"{mission.seed}, time limit {mission.time_limit:g} s)")
+    print(py_trees.display.unicode_tree(mission.root, show_status=False))
+    for exp in mission.expectations:
+        print(f"expect: {exp.describe()}")
+    if args.dot:
+        Path(args.dot).write_text(py_trees.display.dot_tree(mission.root).to_string())
+        print(f"wrote {args.dot}")
+    return EXIT_OK
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from flexbt.trees.executive import Executive
+    from flexbt.trees.loader import load_mission
+
+    mission = load_mission(args.mission, _registry(args))
+    executive = Executive(mission, rate=args.rate, realtime=args.realtime, seed=args.seed)
+    if not args.json and console.is_terminal:
+        executive.observers.append(_live_view(executive))
+    result = executive.run()
+    if args.json:
+        _print_json(result.to_json())
+    else:
+        verdict = "[green]success[/]" if result.ok else "[red]failure[/]"
+        console.print(f"mission '{mission.name}': {verdict} (tree {result.status}), "
+                      f"{result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s "
+                      f"(real-time factor {result.rtf:.1f}, {result.ticks} ticks)")
+        for e in result.expectations:
+            mark = "[green]ok[/]" if e["ok"] else "[red]FAILED[/]"
+            console.print(f"  {mark} {e['expectation']}: {e['measured']}", highlight=False)
+        for f in result.failures:
+            console.print(f"  [red]{f['node']}[/] failed at t={f['time']} s: {f['reason']}",
+                          highlight=False)
+    if result.interrupted:
+        return 130
+    return EXIT_OK if result.ok else EXIT_FAILED
+
+
+def _live_view(executive):
+    """Every 25 ticks: the running skill, its feedback, sim time (a terminal only)."""
+    import py_trees
+
+    def show(ex) -> None:
+        if ex.ticks % 25:
+            return
+        tip = ex.tree.root.tip()
+        name = tip.name if tip else "-"
+        fb = tip.feedback_message if tip is not None else ""
+        status = py_trees.common.Status
+        if tip is not None and tip.status == status.RUNNING:
+            console.print(f"[dim]t={ex.world.time:6.2f} s[/] {name}: {fb}", highlight=False)
+
+    return show
+
+
 # --- parser ----------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
@@ -326,6 +413,27 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--execute", action="store_true", help="also run it in the simulator")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("run", help="run a .tree mission and check its expectations")
+    p.add_argument("mission", help="the .tree file")
+    p.add_argument("--seed", type=int, default=None, help="override the mission's seed")
+    p.add_argument("--rate", type=float, default=50.0, help="tick rate, Hz of simulated time "
+                   "(default: 50)")
+    p.add_argument("--realtime", action="store_true", help="pace to the wall clock")
+    p.add_argument("--skills", action="append", metavar="DIR", help="a folder of your own skills")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("show", help="print a mission's tree without running it")
+    p.add_argument("mission", help="the .tree file")
+    p.add_argument("--dot", help="also write the tree as Graphviz DOT")
+    p.add_argument("--skills", action="append", metavar="DIR", help="a folder of your own skills")
+    p.set_defaults(func=cmd_show)
+
+    p = sub.add_parser("skills", help="list the skills and their parameters")
+    p.add_argument("--skills", action="append", metavar="DIR", help="a folder of your own skills")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_skills)
 
     p = sub.add_parser("perceive", help="detect objects in a camera image and score them")
     _add_world_args(p)

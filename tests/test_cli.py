@@ -130,3 +130,52 @@ def test_bench_perceive_json_fields(capsys):
     assert {"recall", "precision", "pos_err_median_mm", "pos_err_p95_mm", "yaw_err_median_deg",
             "detect_ms_median", "render_ms_median"} <= set(data)
     assert data["recall"] > 0.9
+
+
+def test_run_json_and_exit_codes(tmp_path, capsys):
+    good = tmp_path / "ok.tree"
+    good.write_text("tree: {say: {text: hello}}\nexpect:\n  - status: success\n")
+    assert main(["run", str(good), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert {"status", "expectations", "sim_time_s", "wall_time_s", "rtf"} <= set(data)
+    assert data["status"] == "success" and data["expectations"][0]["ok"]
+    bad = tmp_path / "bad.tree"
+    bad.write_text("tree: {perceive: {cls: cup, colour: purple}}\n")  # no such cup
+    assert main(["run", str(bad), "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["status"] == "failure"
+
+
+def test_malformed_mission_exits_2_and_runs_nothing(tmp_path):
+    bad = tmp_path / "bad.tree"
+    bad.write_text("tree:\n  sequence:\n    - grab: {object: red_cup}\n")
+    res = run("run", str(bad))
+    assert res.returncode == 2
+    assert f"{bad}:3:7: unknown node 'grab'" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_show_prints_the_tree_and_writes_dot(tmp_path, capsys):
+    from pathlib import Path
+
+    dot = tmp_path / "t.dot"
+    tree = Path(__file__).resolve().parents[1] / "trees" / "survey.tree"
+    assert main(["show", str(tree), "--dot", str(dot)]) == 0
+    out = capsys.readouterr().out
+    assert "navigate" in out and "expect: robot at home" in out
+    assert "digraph" in dot.read_text()
+
+
+def test_skills_lists_parameters(capsys):
+    assert main(["skills", "--json"]) == 0
+    skills = {s["name"]: s for s in json.loads(capsys.readouterr().out)}
+    assert {"navigate", "perceive", "home", "stow", "wait", "say"} <= set(skills)
+    assert skills["navigate"]["params"][0]["name"] == "to"
+
+
+def test_user_skills_folder(tmp_path, capsys):
+    (tmp_path / "beep.py").write_text(
+        "from skills.skill import Skill, Status\n"
+        "class Beep(Skill):\n    NAME = 'beep'\n    DOC = 'beep once'\n"
+        "    def step(self):\n        return Status.SUCCESS\n"
+        "SKILLS = [Beep]\n")
+    assert main(["skills", "--skills", str(tmp_path), "--json"]) == 0
+    assert "beep" in {s["name"] for s in json.loads(capsys.readouterr().out)}

@@ -149,7 +149,7 @@ class _Builder:
         if kind not in self.registry.skills:
             close = difflib.get_close_matches(str(kind), list(self.registry.skills) +
                                               list(COMPOSITES + DECORATORS), n=3)
-            hint = f"; did you mean {', '.join(close)}?" if close else ""
+            hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ";"
             raise ConfigError(f"{here}: unknown node '{kind}'{hint} skills are: "
                               f"{', '.join(sorted(self.registry.skills))}")
         if body is None:
