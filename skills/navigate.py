@@ -27,9 +27,11 @@ class Navigate(Skill):
             return
         self.goal = goal
         spec = self.ctx.robot.spec
-        stow = spec.named_poses.get("stow")
+        # drive with the arm folded; with a load, high and tool down so that it stays upright
+        pose = "carry" if self.ctx.held and "carry" in spec.named_poses else "stow"
+        stow = spec.named_poses.get(pose)
         if stow is not None and np.max(np.abs(self.ctx.robot.state().q_arm - stow)) > _STOWED:
-            motion = self.ctx.motion.plan_to_named(self.ctx.robot.state(), "stow")
+            motion = self.ctx.motion.plan_to_named(self.ctx.robot.state(), pose)
             if not motion.success:
                 self.reason = f"cannot stow the arm for driving: {motion.reason}"
                 return

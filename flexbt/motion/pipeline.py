@@ -122,6 +122,16 @@ class MotionPipeline:
         except FlexbtError:  # meshes: stay with the exact checker
             return None
 
+    def plan_cartesian(self, state: RobotState, direction: np.ndarray, distance: float
+                       ) -> ArmMotion:
+        """A straight TCP line (approach, retreat), each small IK step checked, then timed."""
+        q_full = self.configuration(state)
+        path, reason = self.ik.cartesian_path(q_full, np.asarray(direction, float), distance)
+        if path is None:
+            return ArmMotion(False, reason)
+        traj = time_parameterize(path, self.limits, replace(self.config.trajectory, blend=False))
+        return ArmMotion(True, "", None, traj, path[-1])
+
     def plan_to_named(self, state: RobotState, name: str) -> ArmMotion:
         return self.plan_to_joints(state, self.model.spec.named_pose(name))
 

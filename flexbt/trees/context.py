@@ -17,6 +17,8 @@ class SkillContext:
     motion: MotionPipeline
     perception: PerceptionSession | None
     log: list[tuple[float, str]] = field(default_factory=list)
+    held: str | None = None          # the object in the gripper
+    held_drop: float = 0.0           # TCP height above the held object's bottom (m)
 
     @classmethod
     def for_world(cls, world: World) -> SkillContext:

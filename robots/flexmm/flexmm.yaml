@@ -49,6 +49,7 @@ named_poses:
   stow: [0.0, -1.0, 0.0, -2.0, 0.0, 3.6, 0.785]    # upright, inside the footprint: for driving
   ready: [0.0, -0.3, 0.0, -2.0, 0.0, 1.7, 0.785]
   look: [2.5, 0.0, 0.0, -2.9, 0.0, 2.9, 0.785]     # arm folded aside, clear of the head camera view
+  carry: [0.0, -0.75, 0.0, -1.58, 0.0, 0.83, 0.785]  # tool down, high over the base: driving with a load
 
 head_poses:
   forward: [0.0, 0.55]

@@ -1,0 +1,120 @@
+"""grasp: pick up a perceived object, held by the friction of the gripper's pads."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from flexbt.motion.obstacle import Obstacle
+from skills.manipulation import DOWN, Steps
+from skills.skill import Param, Skill, Status
+
+APPROACH = 0.10      # m above the grasp for the approach and the lift
+GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
+CLEARANCE = 0.012    # m of jaw opening beyond the object on each side
+
+
+class Grasp(Skill):
+    NAME = "grasp"
+    DOC = "pick up a perceived object from above: approach, open, descend, squeeze, check, lift"
+    PARAMS = (Param("object", str, doc="the object's name (perceive it first)"),
+              Param("force", float, 40.0, "squeeze force (N)"))
+    TIME_LIMIT = 40.0
+
+    def start(self) -> None:
+        self.steps: Steps | None = None
+        self.reason = ""
+        name = self.params["object"]
+        ctx = self.ctx
+        if ctx.held is not None:
+            self.reason = f"already holding {ctx.held}"
+            return
+        wm = ctx.perception.world_model if ctx.perception else None
+        if wm is None or name not in wm.objects:
+            known = ", ".join(sorted(wm.objects)) if wm else "(none)"
+            self.reason = f"'{name}' has not been perceived; perceived objects are: {known}"
+            return
+        est = wm.objects[name]
+        self.spec = ctx.world.scene.objects.get(name)
+        width = self.spec.grasp.width
+        if width > ctx.robot.spec.gripper.open_width - 0.004:  # a few mm to spare at least
+            width_mm = width * 1000
+            self.reason = f"'{name}' is {width_mm:.0f} mm wide: too wide for the gripper"
+        top = est.position[2] + self.spec.height / 2
+        self.grasp_z = top - GRIP_BELOW_TOP
+        rot = DOWN
+        if self.spec.shape == "box" and est.yaw is not None:
+            yaw = est.yaw + (0.0 if self.spec.size[1] <= self.spec.size[0] else np.pi / 2)
+            rot = pin.rpy.rpyToMatrix(0, 0, yaw) @ DOWN  # the jaws close across the narrow side
+        self.free_axis = self.spec.shape != "box"
+        self.pre = pin.SE3(rot, np.array([*est.position[:2], self.grasp_z + APPROACH]))
+        s = Steps(ctx, [])
+        open_width = min(ctx.robot.spec.gripper.open_width, width + 2 * CLEARANCE)
+        s.steps = [
+            ("open", s.gripper(open_width)),
+            ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre,
+                                                                 self.free_axis))),
+            ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
+                                                                 [0, 0, -1], APPROACH))),
+            ("close", s.gripper(0.0, self.params["force"])),
+            ("check", self._check_hold),
+            ("lift", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
+                                                              [0, 0, 1], APPROACH))),
+            ("check after lift", self._check_hold),
+        ]
+        self.steps = s
+        self.feedback_message = f"grasping {name}"
+
+    def _check_hold(self) -> str | None:
+        """Something is between the fingers, about as wide as the object."""
+        gap = self.ctx.robot.gripper_width()
+        expect = self.spec.grasp.width
+        if gap < 0.3 * expect:
+            return f"the fingers closed to {gap * 1000:.0f} mm: nothing held (expected about " \
+                   f"{expect * 1000:.0f} mm)"
+        if gap > expect + 0.01:
+            return f"the fingers stopped at {gap * 1000:.0f} mm: not a firm hold"
+        if self.ctx.held is None:
+            self._attach()
+        return None
+
+    def _attach(self) -> None:
+        ctx = self.ctx
+        bottom_drop = self.spec.height - GRIP_BELOW_TOP  # TCP above the object's bottom
+        centre = pin.SE3(np.eye(3), np.array([0.0, 0.0, self.spec.height / 2 - GRIP_BELOW_TOP]))
+        size = self.spec.size
+        if self.spec.shape == "box" and size[1] > size[0]:  # held turned a quarter
+            size = (size[1], size[0], size[2])
+        shape = (Obstacle(self.spec.name, "box", tuple(size), (0, 0, 0))
+                 if self.spec.shape == "box" else
+                 Obstacle(self.spec.name, "cylinder", (size[0] / 2, size[1]), (0, 0, 0)))
+        # in the TCP frame the tool axis points down: the object's centre is along +z
+        ctx.motion.checker.attach(self.spec.name, shape, ctx.robot.spec.tcp, centre,
+                                  touching=_touching(ctx))
+        ctx.held, ctx.held_drop = self.spec.name, bottom_drop
+
+    def step(self) -> Status:
+        if self.steps is None or self.reason:
+            return self.fail(self.reason)
+        outcome = self.steps.run()
+        if outcome == "running":
+            self.feedback_message = f"grasp {self.params['object']}: {self.steps.name}"
+            return Status.RUNNING
+        if outcome is not None:
+            return self.fail(outcome)
+        self.feedback_message = f"holding {self.params['object']}"
+        return Status.SUCCESS
+
+    def cancel(self) -> None:
+        if getattr(self, "steps", None) is not None:
+            self.steps.halt()
+
+
+def _touching(ctx) -> tuple[str, ...]:
+    names = [o.name for o in ctx.motion.model.collision_model.geometryObjects]
+    spec = ctx.robot.spec.gripper
+    finger_geoms = tuple(n for n in names if n.startswith("finger") or n in (spec.pads or ()))
+    return finger_geoms + tuple(n for n in names if n.startswith("hand"))
+
+
+SKILLS = [Grasp]

@@ -1,0 +1,89 @@
+"""Shared steps of the manipulation skills: arm motions and gripper waits, without blocking."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from flexbt.motion.executor import RUNNING, SUCCEEDED, TrajectoryExecutor
+from flexbt.motion.pipeline import ArmMotion
+from flexbt.trees.context import SkillContext
+
+DOWN = np.diag([1.0, -1.0, -1.0])  # the tool axis pointing down
+GRIP_SETTLE = 0.05                 # s the fingers must stay still to count as closed
+
+
+class Steps:
+    """A chain of non-blocking steps; each returns None (done), a str (failed) or 'running'."""
+
+    def __init__(self, ctx: SkillContext, steps: list[tuple[str, Callable[[], str | None]]]):
+        self.ctx = ctx
+        self.steps = steps
+        self.index = 0
+        self.executor: TrajectoryExecutor | None = None
+        self.wait_until = 0.0
+        self.last_width = -1.0
+        self.still_since = 0.0
+
+    @property
+    def name(self) -> str:
+        return self.steps[min(self.index, len(self.steps) - 1)][0]
+
+    def run(self) -> str | None:
+        """'running', None when all are done, or the failure reason."""
+        while self.index < len(self.steps):
+            outcome = self.steps[self.index][1]()
+            if outcome == "running":
+                return "running"
+            if outcome is not None:
+                return f"{self.name}: {outcome}"
+            self.index += 1
+        return None
+
+    # --- building blocks ----------------------------------------------------------------------
+    def move(self, plan: Callable[[], ArmMotion]) -> Callable[[], str | None]:
+        """Plan when first reached (from the state then), then wait for the execution."""
+        started = [False]
+
+        def step() -> str | None:
+            if not started[0]:
+                motion = plan()
+                if not motion.success:
+                    return motion.reason
+                self.executor = self.ctx.motion.executor(motion)
+                self.executor.start()
+                started[0] = True
+            if self.executor.status == RUNNING:
+                return "running"
+            if self.executor.status != SUCCEEDED:
+                return self.executor.reason
+            self.executor = None
+            return None
+
+        return step
+
+    def gripper(self, width: float, force: float | None = None) -> Callable[[], str | None]:
+        """Command the jaws, then wait until they stop moving."""
+        started = [False]
+
+        def step() -> str | None:
+            robot = self.ctx.robot
+            if not started[0]:
+                robot.set_gripper(width, force)
+                started[0] = True
+                self.wait_until = self.ctx.time + 0.15
+                self.last_width, self.still_since = -1.0, self.ctx.time
+                return "running"
+            now, w = self.ctx.time, robot.gripper_width()
+            if abs(w - self.last_width) > 2e-5:
+                self.last_width, self.still_since = w, now
+            if now < self.wait_until or now - self.still_since < GRIP_SETTLE:
+                return "running"
+            return None
+
+        return step
+
+    def halt(self) -> None:
+        if self.executor is not None:
+            self.executor.halt("cancelled")

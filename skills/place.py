@@ -1,0 +1,95 @@
+"""place: put the held object on or in a location, at a free spot; release and retreat."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from skills.manipulation import DOWN, Steps
+from skills.skill import Param, Skill, Status
+
+APPROACH = 0.10   # m above the place pose for the approach and the retreat
+DROP = 0.01       # m above the surface at release
+SPACING = 0.09    # m kept from other objects the robot knows of
+
+
+class Place(Skill):
+    NAME = "place"
+    DOC = "put the held object on or in a location (tray, bin_a, station_b, ...), then let go"
+    PARAMS = (Param("on", str, doc="a surface or container location"),)
+    TIME_LIMIT = 40.0
+
+    def start(self) -> None:
+        self.steps: Steps | None = None
+        self.reason = ""
+        ctx = self.ctx
+        if ctx.held is None:
+            self.reason = "not holding anything"
+            return
+        scene = ctx.world.scene
+        target = self.params["on"]
+        if target not in scene.locations or scene.locations[target].center is None:
+            places = [n for n, loc in scene.locations.items() if loc.center is not None]
+            self.reason = f"unknown place '{target}'; places are: {', '.join(sorted(places))}"
+            return
+        loc = scene.locations[target]
+        spot = self._free_spot(loc)
+        if spot is None:
+            self.reason = f"no free spot on {target}"
+            return
+        z = loc.center[2] + ctx.held_drop + DROP
+        self.pre = pin.SE3(DOWN, np.array([spot[0], spot[1], z + APPROACH]))
+        s = Steps(ctx, [])
+        s.steps = [
+            ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre,
+                                                                 True))),
+            ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
+                                                                 [0, 0, -1], APPROACH))),
+            ("release", s.gripper(ctx.robot.spec.gripper.open_width)),
+            ("detach", self._detach),
+            ("retreat", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
+                                                                 [0, 0, 1], APPROACH))),
+        ]
+        self.steps = s
+        self.feedback_message = f"placing {ctx.held} on {target}"
+
+    def _free_spot(self, loc) -> np.ndarray | None:
+        """The centre, or the nearest point to it on a grid that keeps clear of known objects."""
+        wm = self.ctx.perception.world_model if self.ctx.perception else None
+        others = [o.position[:2] for o in (wm.objects.values() if wm else [])
+                  if o.name != self.ctx.held]
+        cx, cy = loc.center[:2]
+        hx, hy = (np.array(loc.half_extents) - 0.05).clip(0.0)
+        grid = [np.array([cx + dx, cy + dy]) for dx in np.linspace(-hx, hx, 7)
+                for dy in np.linspace(-hy, hy, 7)]
+        grid.sort(key=lambda p: float(np.hypot(p[0] - cx, p[1] - cy)))
+        for p in grid:
+            if all(np.linalg.norm(p - o) >= SPACING for o in others):
+                return p
+        return None
+
+    def _detach(self) -> str | None:
+        ctx = self.ctx
+        if ctx.held is not None:
+            ctx.motion.checker.detach(ctx.held)
+            ctx.held = None
+        return None
+
+    def step(self) -> Status:
+        if self.steps is None or self.reason:
+            return self.fail(self.reason)
+        outcome = self.steps.run()
+        if outcome == "running":
+            self.feedback_message = f"place on {self.params['on']}: {self.steps.name}"
+            return Status.RUNNING
+        if outcome is not None:
+            return self.fail(outcome)
+        self.feedback_message = f"placed on {self.params['on']}"
+        return Status.SUCCESS
+
+    def cancel(self) -> None:
+        if getattr(self, "steps", None) is not None:
+            self.steps.halt()
+
+
+SKILLS = [Place]
