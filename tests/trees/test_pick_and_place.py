@@ -1,0 +1,52 @@
+"""The demo mission in the physics simulation: the cup is carried by friction into the tray."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flexbt.sim.truth import GroundTruth
+from flexbt.trees.executive import Executive
+from flexbt.trees.loader import load_mission
+
+TREE = Path(__file__).resolve().parents[2] / "trees" / "pick_and_place.tree"
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_pick_and_place_succeeds(seed):
+    result = Executive(load_mission(TREE), seed=seed).run()
+    assert result.ok, (result.failures, result.expectations)
+
+
+def test_the_grasp_holds_by_friction(tmp_path):
+    """Grasp and lift: the cup rises with the hand, between the pads, and nothing welds it."""
+    path = tmp_path / "lift.tree"
+    path.write_text("tree:\n  sequence:\n    - navigate: {to: station_a}\n"
+                    "    - perceive: {object: red_cup}\n    - grasp: {object: red_cup}\n"
+                    "    - wait: {seconds: 2.0}\n")
+    executive = Executive(load_mission(path))
+    before = GroundTruth(executive.world).object_pose("red_cup").position.copy()
+    result = executive.run()
+    assert result.status == "success", result.failures
+    world = executive.world
+    after = GroundTruth(world).object_pose("red_cup").position
+    assert after[2] > before[2] + 0.08                      # lifted with the hand
+    tcp, _ = world.robot.tcp_pose()
+    assert np.linalg.norm(after[:2] - tcp[:2]) < 0.01       # held under the TCP
+    assert world.model.neq == 1 and world.model.eq_type[0] == 2  # only the finger coupling
+    assert world.robot.gripper_width() == pytest.approx(0.07, abs=0.006)
+
+
+def test_grasp_without_perceiving_says_so(tmp_path):
+    path = tmp_path / "g.tree"
+    path.write_text("tree: {grasp: {object: red_cup}}\n")
+    result = Executive(load_mission(path)).run()
+    assert result.status == "failure"
+    assert "'red_cup' has not been perceived" in result.failures[0]["reason"]
+
+
+def test_place_without_holding_says_so(tmp_path):
+    path = tmp_path / "p.tree"
+    path.write_text("tree: {place: {on: tray}}\n")
+    result = Executive(load_mission(path)).run()
+    assert result.failures[0]["reason"] == "not holding anything"
