@@ -275,6 +275,26 @@ def cmd_perceive(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_bench_mission(args: argparse.Namespace) -> int:
+    from flexbt.bench.mission import DEMO, bench_mission, parse_seeds
+
+    try:
+        seeds = parse_seeds(args.seeds)
+    except ValueError:
+        raise FlexbtError(f"--seeds '{args.seeds}': give N, N..M or N,M,...") from None
+    result = bench_mission(Path(args.mission) if args.mission else DEMO, seeds)
+    if args.json:
+        _print_json(result)
+    else:
+        print(f"{result['mission']}: {result['successes']}/{result['seeds']} seeds succeeded; "
+              f"real-time factor {result['rtf_mission']:.1f} with the tree, "
+              f"{result['rtf_sim_only']:.1f} stepping alone (ratio "
+              f"{result['overhead_ratio']:.2f})")
+        for f in result["failures"]:
+            print(f"  {f}")
+    return EXIT_OK
+
+
 def cmd_bench_perceive(args: argparse.Namespace) -> int:
     from flexbt.bench.perceive import bench_perceive
 
@@ -474,6 +494,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--limit", type=int, help="mbm: at most this many problems per scene")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_plan)
+    p = bench_sub.add_parser("mission", help="the demo mission: real-time factor and seeds")
+    p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
+    p.add_argument("--seeds", default="0", help="N, N..M or N,M,... (default: 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_mission)
+
     p = bench_sub.add_parser("perceive", help="perception on seeded, randomized scenes")
     p.add_argument("--scenes", type=int, default=50, help="number of scenes (default: 50)")
     p.add_argument("--seed", type=int, default=0, help="first seed (default: 0)")

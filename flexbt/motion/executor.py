@@ -82,7 +82,7 @@ class TrajectoryExecutor:
         self._ref = self.trajectory.sample(t)
         q_ref, dq_ref, _ = self._ref
         self.robot.set_arm_target(q_ref, dq_ref)
-        q = self.robot.state().q_arm
+        q = self.robot.arm_q()
         err = np.abs(q - q_ref)
         worst = int(np.argmax(err))
         self.max_tracking_error = max(self.max_tracking_error, float(err[worst]))

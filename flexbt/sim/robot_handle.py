@@ -113,6 +113,9 @@ class RobotHandle:
     def pre_step(self) -> None:
         if self.spec.base is None:
             return
+        if self._base_mode == "velocity" and not self._base_cmd.any() and \
+                not self._base_vel.any():
+            return  # standing still: nothing to ramp
         base = self.spec.base
         pose = self.base_pose()
         if self._base_mode == "pose":
@@ -133,6 +136,10 @@ class RobotHandle:
         if self.spec.base is None:
             return np.zeros(3)
         return self._d.qpos[self.base_qadr].copy()
+
+    def arm_q(self) -> np.ndarray:
+        """Arm joint positions (cheap: for per-step controllers)."""
+        return self._d.qpos[self.arm_qadr]
 
     def gripper_width(self) -> float:
         if self.spec.gripper is None:

@@ -1,0 +1,52 @@
+"""``flexbt bench mission``: the demo mission's real-time factor against plain stepping of the
+same scene in the same process, and its success over a range of seeds."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from flexbt.paths import robots_dir
+from flexbt.sim import World
+from flexbt.trees.executive import Executive
+from flexbt.trees.loader import load_mission
+
+DEMO = robots_dir().parent / "trees" / "pick_and_place.tree"
+
+
+def parse_seeds(text: str) -> list[int]:
+    """'0..49' or '3' or '1,4,9'."""
+    if ".." in text:
+        lo, hi = text.split("..", 1)
+        return list(range(int(lo), int(hi) + 1))
+    return [int(s) for s in text.split(",")]
+
+
+def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> dict[str, object]:
+    seeds = seeds or [0]
+    mission = load_mission(mission_path)
+    # warm up once: the renderer's GL context and the compiled checker's cache load (about 1 s,
+    # once per process) are not per-mission costs
+    Executive(load_mission(mission_path), seed=seeds[0]).run()
+    outcomes, sim, wall = [], 0.0, 0.0
+    failures = []
+    for seed in seeds:
+        result = Executive(load_mission(mission_path), seed=seed).run()
+        outcomes.append(result.ok)
+        sim += result.sim_time_s
+        wall += result.wall_time_s
+        if not result.ok:
+            why = "; ".join(f"{f['node']}: {f['reason']}" for f in result.failures) or \
+                ", ".join(e["expectation"] for e in result.expectations if not e["ok"])
+            failures.append(f"seed {seed}: {why}")
+    world = World(mission.robot, mission.scene)  # the same scene, stepped with no tree
+    world.reset(seeds[0])
+    steps = round(sim / len(seeds) / world.timestep)
+    start = time.perf_counter()
+    world.step(steps)
+    sim_only = steps * world.timestep / (time.perf_counter() - start)
+    rtf_mission = sim / wall
+    return {"rtf_mission": rtf_mission, "rtf_sim_only": sim_only,
+            "overhead_ratio": rtf_mission / sim_only, "mission": mission.name,
+            "seeds": len(seeds), "successes": int(sum(outcomes)),
+            "sim_time_mean_s": sim / len(seeds), "failures": failures}
