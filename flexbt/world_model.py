@@ -53,6 +53,12 @@ class WorldModel:
             changed.append(name)
         return changed
 
+    def put(self, name: str, position: np.ndarray, time: float) -> None:
+        """The robot itself put an object here (placed it): believe so until seen again."""
+        if name in self.objects:
+            self.objects[name] = replace(self.objects[name], position=np.asarray(position, float),
+                                         time=time, moved=False, camera="placed")
+
     def acknowledge(self, name: str) -> None:
         """A skill has re-planned for the move."""
         if name in self.objects:

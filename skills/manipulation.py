@@ -12,6 +12,8 @@ from flexbt.trees.context import SkillContext
 
 DOWN = np.diag([1.0, -1.0, -1.0])  # the tool axis pointing down
 GRIP_SETTLE = 0.05                 # s the fingers must stay still to count as closed
+GRIP_STILL = 2e-4                  # m: "still" (contact jitter is smaller than this)
+GRIP_MAX_WAIT = 1.5                # s: then the hold check decides
 
 
 class Steps:
@@ -25,6 +27,7 @@ class Steps:
         self.wait_until = 0.0
         self.last_width = -1.0
         self.still_since = 0.0
+        self.started_at = 0.0
 
     @property
     def name(self) -> str:
@@ -73,11 +76,14 @@ class Steps:
                 robot.set_gripper(width, force)
                 started[0] = True
                 self.wait_until = self.ctx.time + 0.15
+                self.started_at = self.ctx.time
                 self.last_width, self.still_since = -1.0, self.ctx.time
                 return "running"
             now, w = self.ctx.time, robot.gripper_width()
-            if abs(w - self.last_width) > 2e-5:
+            if abs(w - self.last_width) > GRIP_STILL:
                 self.last_width, self.still_since = w, now
+            if now - self.started_at > GRIP_MAX_WAIT:
+                return None
             if now < self.wait_until or now - self.still_since < GRIP_SETTLE:
                 return "running"
             return None

@@ -10,7 +10,8 @@ from skills.skill import Param, Skill, Status
 
 APPROACH = 0.10   # m above the place pose for the approach and the retreat
 DROP = 0.01       # m above the surface at release
-SPACING = 0.09    # m kept from other objects the robot knows of
+GAP = 0.012       # m kept between the object and the others the robot knows of
+EDGE = 0.06       # m kept from the edges (walls) of the place
 
 
 class Place(Skill):
@@ -37,6 +38,7 @@ class Place(Skill):
         if spot is None:
             self.reason = f"no free spot on {target}"
             return
+        self.surface_z = loc.center[2]
         z = loc.center[2] + ctx.held_drop + DROP
         self.pre = pin.SE3(DOWN, np.array([spot[0], spot[1], z + APPROACH]))
         s = Steps(ctx, [])
@@ -45,7 +47,7 @@ class Place(Skill):
                                                                  True))),
             ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
                                                                  [0, 0, -1], APPROACH))),
-            ("release", s.gripper(ctx.robot.spec.gripper.open_width)),
+            ("release", s.gripper(self._release_width())),
             ("detach", self._detach),
             ("retreat", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
                                                                  [0, 0, 1], APPROACH))),
@@ -53,18 +55,25 @@ class Place(Skill):
         self.steps = s
         self.feedback_message = f"placing {ctx.held} on {target}"
 
+    def _release_width(self) -> float:
+        """Open just enough to let go: a full opening can push a finger into a wall."""
+        spec = self.ctx.world.scene.objects.get(self.ctx.held)
+        return min(self.ctx.robot.spec.gripper.open_width, spec.grasp.width + 0.024)
+
     def _free_spot(self, loc) -> np.ndarray | None:
         """The centre, or the nearest point to it on a grid that keeps clear of known objects."""
         wm = self.ctx.perception.world_model if self.ctx.perception else None
-        others = [o.position[:2] for o in (wm.objects.values() if wm else [])
-                  if o.name != self.ctx.held]
+        db = self.ctx.world.scene.objects
+        mine = db.get(self.ctx.held).footprint_radius
+        others = [(o.position[:2], db.get(o.name).footprint_radius + mine + GAP)
+                  for o in (wm.objects.values() if wm else []) if o.name != self.ctx.held]
         cx, cy = loc.center[:2]
-        hx, hy = (np.array(loc.half_extents) - 0.05).clip(0.0)
+        hx, hy = (np.array(loc.half_extents) - EDGE).clip(0.0)
         grid = [np.array([cx + dx, cy + dy]) for dx in np.linspace(-hx, hx, 7)
                 for dy in np.linspace(-hy, hy, 7)]
         grid.sort(key=lambda p: float(np.hypot(p[0] - cx, p[1] - cy)))
         for p in grid:
-            if all(np.linalg.norm(p - o) >= SPACING for o in others):
+            if all(np.linalg.norm(p - o) >= room for o, room in others):
                 return p
         return None
 
@@ -72,6 +81,11 @@ class Place(Skill):
         ctx = self.ctx
         if ctx.held is not None:
             ctx.motion.checker.detach(ctx.held)
+            if ctx.perception is not None:
+                spec = ctx.world.scene.objects.get(ctx.held)
+                spot = np.array([*self.pre.translation[:2],
+                                 self.surface_z + spec.height / 2])
+                ctx.perception.world_model.put(ctx.held, spot, ctx.time)
             ctx.held = None
         return None
 
