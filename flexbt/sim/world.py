@@ -121,6 +121,17 @@ class World:
                 return xy
         raise FlexbtError(f"no free spot for '{name}' in its spawn region; make the region larger")
 
+    def reset_object(self, name: str, dx: float, dy: float) -> None:
+        """Set one object down ``dx, dy`` from where it stands, at rest (fault injection:
+        someone moved it). Besides ``reset``, the only place that writes a position."""
+        if name not in self.scene.spawn:
+            raise UnknownNameError("object", name, self.scene.spawn)
+        joint = self.model.joint(name)
+        adr, dof = self.model.jnt_qposadr[joint.id], self.model.jnt_dofadr[joint.id]
+        self.data.qpos[adr:adr + 2] += (dx, dy)
+        self.data.qvel[dof:dof + 6] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
     def add_controller(self, controller: Controller) -> None:
         """Run ``controller()`` before every physics step (trajectory samplers, monitors)."""
         self._controllers.append(controller)

@@ -16,6 +16,7 @@ import py_trees
 from flexbt.sim import World
 from flexbt.trees.context import SkillContext
 from flexbt.trees.expect import evaluate
+from flexbt.trees.faults import FaultInjector
 from flexbt.trees.loader import Mission
 
 Status = py_trees.common.Status
@@ -31,6 +32,7 @@ class RunResult:
     failures: list[dict[str, str]] = field(default_factory=list)
     expectations: list[dict[str, Any]] = field(default_factory=list)
     interrupted: bool = False
+    faults: list[dict[str, str]] = field(default_factory=list)
 
     @property
     def rtf(self) -> float:
@@ -44,7 +46,8 @@ class RunResult:
         return {"status": "success" if self.ok else "failure", "tree_status": self.status,
                 "expectations": self.expectations, "sim_time_s": self.sim_time_s,
                 "wall_time_s": self.wall_time_s, "rtf": self.rtf, "ticks": self.ticks,
-                "failures": self.failures, "interrupted": self.interrupted}
+                "failures": self.failures, "interrupted": self.interrupted,
+                "faults": self.faults}
 
 
 class Executive:
@@ -60,6 +63,9 @@ class Executive:
         self.tree.setup(context=self.context)
         self.steps_per_tick = max(1, round(1.0 / (rate * self.world.timestep)))
         self.observers: list[Observer] = []
+        self.faults = FaultInjector(mission.faults)
+        if mission.faults:
+            self.observers.append(self.faults)
         self.failures: list[dict[str, str]] = []
         self.ticks = 0
 
@@ -108,4 +114,4 @@ class Executive:
         expectations = [evaluate(e, self.world, name, self.world.time)
                         for e in self.mission.expectations]
         return RunResult(name, self.world.time, wall, self.ticks, self.failures, expectations,
-                         interrupted)
+                         interrupted, self.faults.log)

@@ -6,6 +6,7 @@ Loaded safely (plain data only); every error names file:line:column and what wou
 from __future__ import annotations
 
 import difflib
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -16,11 +17,13 @@ from flexbt import yamlio
 from flexbt.errors import ConfigError, FlexbtError
 from flexbt.trees.decorators import SimTimeout
 from flexbt.trees.expect import Expectation, read_expectations
+from flexbt.trees.faults import Fault, read_faults
 from flexbt.trees.registry import SkillRegistry
 
 COMPOSITES = ("sequence", "selector", "fallback", "parallel")
+INCLUDE = "include"
 DECORATORS = ("retry", "timeout", "repeat", "inverter", "force_success", "force_failure")
-_TOP_KEYS = ("mission", "tree", "expect")
+_TOP_KEYS = ("mission", "tree", "expect", "faults")
 
 
 @dataclass
@@ -34,6 +37,7 @@ class Mission:
     root: py_trees.behaviour.Behaviour
     expectations: list[Expectation] = field(default_factory=list)
     text: str = ""
+    faults: list[Fault] = field(default_factory=list)
 
 
 def load_mission(path: str | Path, registry: SkillRegistry | None = None) -> Mission:
@@ -51,20 +55,22 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None) -> Mis
     if "tree" not in data:
         raise ConfigError(f"{path}:1:1: missing 'tree:' (the behavior tree to run)")
     meta = data.get("mission") or {}
-    builder = _Builder(registry)
+    builder = _Builder(registry, [path.resolve()])
     root = builder.node(data["tree"], data, "tree")
     return Mission(
         name=str(meta.get("name", path.stem)), source=path,
         robot=str(meta.get("robot", "flexmm")), scene=str(meta.get("scene", "cell")),
         seed=int(meta.get("seed", 0)), time_limit=float(meta.get("time_limit", 300.0)),
         root=root, expectations=read_expectations(data.get("expect") or [], str(path)),
-        text=path.read_text(encoding="utf-8"))
+        text=path.read_text(encoding="utf-8"),
+        faults=read_faults(data.get("faults") or [], str(path), set(registry.skills)))
 
 
 class _Builder:
-    def __init__(self, registry: SkillRegistry) -> None:
+    def __init__(self, registry: SkillRegistry, files: list[Path]) -> None:
         self.registry = registry
         self.counts: dict[str, int] = {}
+        self.files = files  # the include chain, for cycles and relative paths
 
     def _name(self, kind: str, given: Any) -> str:
         if isinstance(given, str):
@@ -80,11 +86,38 @@ class _Builder:
                               " or a skill")
         (kind, body), = spec.items()
         here = yamlio.where(spec, kind)
+        if kind == INCLUDE:
+            return self.include(body, here)
         if kind in COMPOSITES:
             return self.composite(kind, body, spec, here)
         if kind in DECORATORS:
             return self.decorator(kind, body, here)
         return self.skill(kind, body, here)
+
+    def include(self, body: Any, here: str) -> py_trees.behaviour.Behaviour:
+        """``include: {file: idioms/pick.tree, params: {object: red_cup}}``: ``${object}`` in
+        the included tree's strings becomes ``red_cup``."""
+        if isinstance(body, str):
+            body = {"file": body}
+        if not isinstance(body, dict) or "file" not in body:
+            raise ConfigError(f"{here}: include needs 'file:' (another .tree) and optional "
+                              "'params:'")
+        path = (self.files[-1].parent / str(body["file"])).resolve()
+        if path in self.files:
+            chain = " -> ".join(p.name for p in [*self.files, path])
+            raise ConfigError(f"{here}: include cycle: {chain}")
+        if not path.is_file():
+            raise ConfigError(f"{here}: included file '{body['file']}' not found ({path})")
+        data = yamlio.load(path)
+        if not isinstance(data, dict) or "tree" not in data:
+            raise ConfigError(f"{path}:1:1: an included file needs 'tree:'")
+        params = body.get("params") or {}
+        tree = _substitute(data["tree"], params, str(path))
+        self.files.append(path)
+        try:
+            return self.node(tree, data, "tree")
+        finally:
+            self.files.pop()
 
     def _children(self, items: Any, here: str) -> list[py_trees.behaviour.Behaviour]:
         if not isinstance(items, list) or not items:
@@ -162,3 +195,31 @@ class _Builder:
             return self.registry.get(kind)(self._name(kind, body.get("name")), **params)
         except FlexbtError as exc:
             raise ConfigError(f"{here}: {exc}") from None
+
+
+def _substitute(node: Any, params: dict[str, Any], source: str) -> Any:
+    """Replace ``${name}`` in strings with the include's parameters, keeping YAML positions."""
+    if isinstance(node, str):
+        keys = re.findall(r"\$\{(\w+)\}", node)
+        for key in keys:
+            if key not in params:
+                raise ConfigError(f"{source}: '${{{key}}}' has no value; the include gives: "
+                                  f"{', '.join(params) or '(nothing)'}")
+        if len(keys) == 1 and node == f"${{{keys[0]}}}":
+            return params[keys[0]]  # the value itself, typed
+        return re.sub(r"\$\{(\w+)\}", lambda m: str(params[m.group(1)]), node)
+    if isinstance(node, dict):
+        out = type(node)()
+        for attr in ("source", "line", "column", "key_marks"):
+            if hasattr(node, attr):
+                setattr(out, attr, getattr(node, attr))
+        for k, v in node.items():
+            out[k] = _substitute(v, params, source)
+        return out
+    if isinstance(node, list):
+        out = type(node)(_substitute(v, params, source) for v in node)
+        for attr in ("source", "line", "column", "item_marks"):
+            if hasattr(node, attr):
+                setattr(out, attr, getattr(node, attr))
+        return out
+    return node

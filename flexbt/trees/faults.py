@@ -1,0 +1,105 @@
+"""Faults: perturbations injected during a run, to test that missions recover.
+
+``move`` sets an object down elsewhere (someone moved it: the only write of a position outside
+``World.reset``, through ``World.reset_object``); ``push`` applies a force to an object for a
+moment (a knock: physics moves it); ``gripper_open`` forces the jaws open (a dropped part). Each fires at a simulated
+time (``at: T``) or when a node of a given skill starts (``when: grasp``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from flexbt import yamlio
+from flexbt.errors import ConfigError
+
+KINDS = ("move", "push", "gripper_open")
+
+
+@dataclass
+class Fault:
+    kind: str
+    params: dict[str, Any]
+    at: float | None
+    when: str | None
+    where: str
+    fired: bool = False
+    until: float = 0.0
+
+    def describe(self) -> str:
+        trigger = f"at t={self.at:g} s" if self.at is not None else f"when {self.when} starts"
+        what = {"push": f"push {self.params.get('object')} with {self.params.get('force')} N",
+                "move": f"move {self.params.get('object')} by {self.params.get('by')} m",
+                "gripper_open": "force the gripper open"}[self.kind]
+        return f"{what} {trigger}"
+
+
+def read_faults(items: Any, source: str, skills: set[str]) -> list[Fault]:
+    if not isinstance(items, list):
+        raise ConfigError(f"{source}: 'faults:' is a list")
+    out = []
+    for i, item in enumerate(items):
+        where = yamlio.where(items, i) or source
+        if not isinstance(item, dict) or len([k for k in item if k in KINDS]) != 1:
+            raise ConfigError(f"{where}: a fault is one of: {', '.join(KINDS)}, with 'at:' "
+                              "(s) or 'when:' (a skill)")
+        kind = next(k for k in item if k in KINDS)
+        params = item[kind] or {}
+        at, when = item.get("at"), item.get("when")
+        if (at is None) == (when is None):
+            raise ConfigError(f"{where}: give the fault either 'at:' (s) or 'when:' (a skill)")
+        if when is not None and when not in skills:
+            raise ConfigError(f"{where}: unknown skill '{when}' in 'when:'; skills are: "
+                              f"{', '.join(sorted(skills))}")
+        if kind == "push" and ("object" not in params or "force" not in params):
+            raise ConfigError(f"{where}: push needs 'object:' and 'force: [fx, fy, fz]' (N)")
+        if kind == "move" and ("object" not in params or "by" not in params):
+            raise ConfigError(f"{where}: move needs 'object:' and 'by: [dx, dy]' (m)")
+        out.append(Fault(kind, dict(params), None if at is None else float(at), when, where))
+    return out
+
+
+class FaultInjector:
+    """An executive observer: fires the faults and keeps a log of them."""
+
+    def __init__(self, faults: list[Fault]) -> None:
+        self.faults = faults
+        self.log: list[dict[str, str]] = []
+        self._started: set[int] = set()
+
+    def __call__(self, executive: Any) -> None:
+        world = executive.world
+        now = world.time
+        starting = set()
+        for node in executive.tree.root.iterate():
+            running = node.status.name == "RUNNING"
+            if running and id(node) not in self._started:
+                starting.add(getattr(node, "NAME", ""))
+                self._started.add(id(node))
+            elif not running:
+                self._started.discard(id(node))
+        for fault in self.faults:
+            if fault.fired:
+                if fault.kind == "push" and now >= fault.until:
+                    world.data.xfrc_applied[world.model.body(fault.params["object"]).id] = 0.0
+                continue
+            if (fault.at is not None and now >= fault.at) or (fault.when in starting):
+                self._fire(fault, world)
+
+    def _fire(self, fault: Fault, world: Any) -> None:
+        fault.fired = True
+        if fault.kind == "push":
+            name = fault.params["object"]
+            body = world.model.body(name).id
+            force = np.array(fault.params["force"], float)
+            world.data.xfrc_applied[body, :3] = force  # at its centre: tall things may tip
+            fault.until = world.time + float(fault.params.get("duration", 0.1))
+        elif fault.kind == "move":
+            dx, dy = (float(v) for v in fault.params["by"])
+            world.reset_object(fault.params["object"], dx, dy)
+        else:
+            world.robot.set_gripper(world.robot.spec.gripper.open_width)
+        self.log.append({"fault": fault.describe(), "time": f"{world.time:.2f}"})

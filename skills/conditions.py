@@ -1,0 +1,60 @@
+"""Conditions: holding, at, visible. They answer at once: SUCCESS or FAILURE with the reason."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from skills.skill import Param, Skill, Status
+
+
+class Holding(Skill):
+    NAME = "holding"
+    DOC = "is the gripper holding an object (this one, if named)?"
+    PARAMS = (Param("object", str, "", "the object's name (any object if empty)"),)
+
+    def step(self) -> Status:
+        held, want = self.ctx.held, self.params["object"]
+        if held is None or (want and held != want):
+            return self.fail(f"not holding {want or 'anything'}"
+                             + (f" (holding {held})" if held else ""))
+        if self.ctx.robot.gripper_width() < 0.005:
+            return self.fail(f"{held} is no longer between the fingers")
+        return Status.SUCCESS
+
+
+class At(Skill):
+    NAME = "at"
+    DOC = "is the robot at a location (within a tolerance)?"
+    PARAMS = (Param("location", str, doc="a location with a base pose"),
+              Param("tolerance", float, 0.05, "m"))
+
+    def step(self) -> Status:
+        loc = self.ctx.world.scene.location(self.params["location"])
+        if loc.base_pose is None:
+            return self.fail(f"location '{loc.name}' has no base pose")
+        pose = self.ctx.robot.base_pose()
+        dist = float(np.linalg.norm(pose[:2] - np.array(loc.base_pose[:2])))
+        if dist > self.params["tolerance"]:
+            return self.fail(f"{dist:.2f} m from {loc.name}")
+        return Status.SUCCESS
+
+
+class Visible(Skill):
+    NAME = "visible"
+    DOC = "has the object been seen recently (in the world model, not moved)?"
+    PARAMS = (Param("object", str, "", "an object's name"),
+              Param("cls", str, "", "a class"), Param("colour", str, "", "a colour"),
+              Param("max_age", float, 30.0, "s since it was seen"))
+
+    def step(self) -> Status:
+        p = self.params
+        wm = self.ctx.perception.world_model if self.ctx.perception else None
+        found = wm.find(p["object"] or None, p["cls"] or None, p["colour"] or None) if wm else []
+        fresh = [o for o in found if self.ctx.time - o.time <= p["max_age"] and not o.moved]
+        if not fresh:
+            what = p["object"] or " ".join(w for w in (p["colour"], p["cls"]) if w) or "object"
+            return self.fail(f"{what} not seen in the last {p['max_age']:g} s")
+        return Status.SUCCESS
+
+
+SKILLS = [Holding, At, Visible]
