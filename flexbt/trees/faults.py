@@ -2,8 +2,9 @@
 
 ``move`` sets an object down elsewhere (someone moved it: the only write of a position outside
 ``World.reset``, through ``World.reset_object``); ``push`` applies a force to an object for a
-moment (a knock: physics moves it); ``gripper_open`` forces the jaws open (a dropped part). Each fires at a simulated
-time (``at: T``) or when a node of a given skill starts (``when: grasp``).
+moment (a knock: physics moves it); ``gripper_open`` forces the jaws open (a dropped part).
+Each fires at a simulated time (``at: T``) or when a node of a given skill starts
+(``when: grasp``).
 """
 
 from __future__ import annotations
