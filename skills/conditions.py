@@ -17,8 +17,10 @@ class Holding(Skill):
         if held is None or (want and held != want):
             return self.fail(f"not holding {want or 'anything'}"
                              + (f" (holding {held})" if held else ""))
-        if self.ctx.robot.gripper_width() < 0.005:
-            return self.fail(f"{held} is no longer between the fingers")
+        gap = self.ctx.robot.gripper_width()
+        width = self.ctx.world.scene.objects.get(held).grasp.width
+        if not 0.3 * width <= gap <= width + 0.005:  # closed on nothing, or open
+            return self.fail(f"{held} is no longer between the fingers (gap {gap * 1000:.0f} mm)")
         return Status.SUCCESS
 
 

@@ -3,8 +3,8 @@
 ``move`` sets an object down elsewhere (someone moved it: the only write of a position outside
 ``World.reset``, through ``World.reset_object``); ``push`` applies a force to an object for a
 moment (a knock: physics moves it); ``gripper_open`` forces the jaws open (a dropped part).
-Each fires at a simulated time (``at: T``) or when a node of a given skill starts
-(``when: grasp``).
+Each fires at a simulated time (``at: T``) or when a node of a given skill, or of a given
+name, starts (``when: grasp``).
 """
 
 from __future__ import annotations
@@ -53,8 +53,8 @@ def read_faults(items: Any, source: str, skills: set[str]) -> list[Fault]:
         if (at is None) == (when is None):
             raise ConfigError(f"{where}: give the fault either 'at:' (s) or 'when:' (a skill)")
         if when is not None and when not in skills:
-            raise ConfigError(f"{where}: unknown skill '{when}' in 'when:'; skills are: "
-                              f"{', '.join(sorted(skills))}")
+            raise ConfigError(f"{where}: unknown skill or node '{when}' in 'when:'; skills and "
+                              f"nodes are: {', '.join(sorted(skills))}")
         if kind == "push" and ("object" not in params or "force" not in params):
             raise ConfigError(f"{where}: push needs 'object:' and 'force: [fx, fy, fz]' (N)")
         if kind == "move" and ("object" not in params or "by" not in params):
@@ -78,7 +78,7 @@ class FaultInjector:
         for node in executive.tree.root.iterate():
             running = node.status.name == "RUNNING"
             if running and id(node) not in self._started:
-                starting.add(getattr(node, "NAME", ""))
+                starting.update((getattr(node, "NAME", ""), node.name))
                 self._started.add(id(node))
             elif not running:
                 self._started.discard(id(node))

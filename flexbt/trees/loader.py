@@ -63,7 +63,8 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None) -> Mis
         seed=int(meta.get("seed", 0)), time_limit=float(meta.get("time_limit", 300.0)),
         root=root, expectations=read_expectations(data.get("expect") or [], str(path)),
         text=path.read_text(encoding="utf-8"),
-        faults=read_faults(data.get("faults") or [], str(path), set(registry.skills)))
+        faults=read_faults(data.get("faults") or [], str(path),
+                           set(registry.skills) | {n.name for n in root.iterate()}))
 
 
 class _Builder:

@@ -1,0 +1,85 @@
+"""Subtrees, conditions and faults: missions recover, or fail with the reason."""
+
+from pathlib import Path
+
+import pytest
+
+from flexbt.errors import ConfigError
+from flexbt.trees.executive import Executive
+from flexbt.trees.loader import load_mission
+
+TREES = Path(__file__).resolve().parents[2] / "trees"
+
+
+def _write(tmp_path, text, name="m.tree"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_include_substitutes_parameters(tmp_path):
+    path = _write(tmp_path, f"tree:\n  include:\n    file: {TREES / 'idioms' / 'pick.tree'}\n"
+                  "    params: {object: blue_cup, station: station_b}\n")
+    root = load_mission(path).root
+    assert root.name == "pick blue_cup"
+    navigate = next(n for n in root.iterate() if n.name == "navigate")
+    assert navigate.params["to"] == "station_b"
+
+
+def test_include_cycle_is_an_error(tmp_path):
+    _write(tmp_path, "tree:\n  include: {file: b.tree}\n", "a.tree")
+    _write(tmp_path, "tree:\n  include: {file: a.tree}\n", "b.tree")
+    with pytest.raises(ConfigError, match=r"include cycle: a.tree -> b.tree -> a.tree"):
+        load_mission(tmp_path / "a.tree")
+
+
+def test_include_missing_parameter_names_it(tmp_path):
+    path = _write(tmp_path, f"tree:\n  include:\n    file: {TREES / 'idioms' / 'pick.tree'}\n"
+                  "    params: {object: blue_cup}\n")
+    with pytest.raises(ConfigError, match=r"'\$\{station\}' has no value; the include gives: "
+                       "object"):
+        load_mission(path)
+
+
+@pytest.mark.parametrize("text,message", [
+    ("tree: {wait: null}\nfaults:\n  - {explode: {}, at: 1}\n", "a fault is one of: move"),
+    ("tree: {wait: null}\nfaults:\n  - {move: {object: red_cup, by: [0, 0.1]}}\n",
+     "either 'at:'"),
+    ("tree: {wait: null}\nfaults:\n  - {push: {object: red_cup}, at: 1}\n",
+     "push needs 'object:' and 'force"),
+    ("tree: {wait: null}\nfaults:\n  - {gripper_open: {}, when: grab}\n",
+     "unknown skill or node 'grab' in 'when:'"),
+])
+def test_fault_errors(tmp_path, text, message):
+    with pytest.raises(ConfigError, match=message):
+        load_mission(_write(tmp_path, text))
+
+
+def test_conditions(tmp_path):
+    path = _write(tmp_path, "tree:\n  sequence:\n    - at: {location: home}\n"
+                  "    - inverter: {child: {holding: null}}\n"
+                  "    - inverter: {child: {visible: {object: red_cup}}}\n"
+                  "    - perceive: {object: red_cup}\n    - visible: {object: red_cup}\n"
+                  "    - holding: {object: red_cup}\n")
+    result = Executive(load_mission(path)).run()
+    assert result.status == "failure"
+    assert result.failures[-1]["reason"] == "not holding red_cup"
+
+
+def test_object_moved_during_the_approach_is_recovered():
+    result = Executive(load_mission(TREES / "moved_during_approach.tree")).run()
+    assert result.ok, (result.failures, result.expectations)
+    assert result.faults and "move red_cup" in result.faults[0]["fault"]
+    assert any("nothing held" in f["reason"] for f in result.failures)  # it did go wrong
+
+
+def test_gripper_forced_open_drops_the_part_and_says_so(tmp_path):
+    path = _write(tmp_path, "mission: {time_limit: 60}\ntree:\n  sequence:\n"
+                  "    - navigate: {to: station_a}\n    - perceive: {object: red_cup}\n"
+                  "    - grasp: {object: red_cup}\n    - navigate: {to: tray}\n"
+                  "    - holding: {object: red_cup}\n"
+                  "faults:\n  - {gripper_open: {}, when: navigate2}\n")
+    result = Executive(load_mission(path)).run()
+    assert result.status == "failure"
+    reasons = " ".join(f["reason"] for f in result.failures)
+    assert "no longer between the fingers" in reasons or "not holding" in reasons
