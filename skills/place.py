@@ -12,6 +12,7 @@ APPROACH = 0.10   # m above the place pose for the approach and the retreat
 DROP = 0.01       # m above the surface at release
 GAP = 0.012       # m kept between the object and the others the robot knows of
 EDGE = 0.06       # m kept from the edges (walls) of the place
+MAX_SPOTS = 12    # free spots tried for reach
 
 
 class Place(Skill):
@@ -34,13 +35,22 @@ class Place(Skill):
             self.reason = f"unknown place '{target}'; places are: {', '.join(sorted(places))}"
             return
         loc = scene.locations[target]
-        spot = self._free_spot(loc)
-        if spot is None:
-            self.reason = f"no free spot on {target}"
-            return
         self.surface_z = loc.center[2]
         z = loc.center[2] + ctx.held_drop + DROP
-        self.pre = pin.SE3(DOWN, np.array([spot[0], spot[1], z + APPROACH]))
+        spots = self._free_spots(loc)
+        if not spots:
+            self.reason = f"no free spot on {target}"
+            return
+        q = ctx.motion.configuration(ctx.robot.state())
+        self.pre = None
+        for spot in spots[:MAX_SPOTS]:  # the first free spot that the arm reaches
+            pre = pin.SE3(DOWN, np.array([spot[0], spot[1], z + APPROACH]))
+            if ctx.motion.ik.solve(pre, q, free_axis=True).success:
+                self.pre = pre
+                break
+        if self.pre is None:
+            self.reason = f"no free spot on {target} within the arm's reach from here"
+            return
         s = Steps(ctx, [])
         s.steps = [
             ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre,
@@ -60,8 +70,9 @@ class Place(Skill):
         spec = self.ctx.world.scene.objects.get(self.ctx.held)
         return min(self.ctx.robot.spec.gripper.open_width, spec.grasp.width + 0.024)
 
-    def _free_spot(self, loc) -> np.ndarray | None:
-        """The centre, or the nearest point to it on a grid that keeps clear of known objects."""
+    def _free_spots(self, loc) -> list[np.ndarray]:
+        """Grid points clear of known objects: a container's from its centre out, a surface's
+        nearest the robot first (a shelf is reached at its front)."""
         wm = self.ctx.perception.world_model if self.ctx.perception else None
         db = self.ctx.world.scene.objects
         mine = db.get(self.ctx.held).footprint_radius
@@ -71,11 +82,12 @@ class Place(Skill):
         hx, hy = (np.array(loc.half_extents) - EDGE).clip(0.0)
         grid = [np.array([cx + dx, cy + dy]) for dx in np.linspace(-hx, hx, 7)
                 for dy in np.linspace(-hy, hy, 7)]
-        grid.sort(key=lambda p: float(np.hypot(p[0] - cx, p[1] - cy)))
-        for p in grid:
-            if all(np.linalg.norm(p - o) >= room for o, room in others):
-                return p
-        return None
+        base = self.ctx.robot.base_pose()[:2]
+        if loc.kind == "container":
+            grid.sort(key=lambda p: float(np.hypot(p[0] - cx, p[1] - cy)))
+        else:
+            grid.sort(key=lambda p: float(np.linalg.norm(p - base)))
+        return [p for p in grid if all(np.linalg.norm(p - o) >= room for o, room in others)]
 
     def _detach(self) -> str | None:
         ctx = self.ctx
