@@ -358,8 +358,15 @@ def cmd_run(args: argparse.Namespace) -> int:
     from flexbt.trees.executive import Executive
     from flexbt.trees.loader import load_mission
 
+    import os
+
     mission = load_mission(args.mission, _registry(args))
-    executive = Executive(mission, rate=args.rate, realtime=args.realtime, seed=args.seed)
+    if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise FlexbtError("--viewer needs a display (DISPLAY is not set); run headless without it")
+    executive = Executive(mission, rate=args.rate, realtime=args.realtime or args.viewer,
+                          seed=args.seed)
+    if args.viewer:
+        executive.observers.append(_viewer(executive))
     if not args.json and console.is_terminal:
         executive.observers.append(_live_view(executive))
     result = executive.run()
@@ -379,6 +386,19 @@ def cmd_run(args: argparse.Namespace) -> int:
     if result.interrupted:
         return 130
     return EXIT_OK if result.ok else EXIT_FAILED
+
+
+def _viewer(executive):
+    """MuJoCo's interactive viewer, synced every tick (where a display exists)."""
+    import mujoco.viewer
+
+    handle = mujoco.viewer.launch_passive(executive.world.model, executive.world.data)
+
+    def sync(ex) -> None:
+        if handle.is_running():
+            handle.sync()
+
+    return sync
 
 
 def _live_view(executive):
@@ -440,6 +460,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--rate", type=float, default=50.0, help="tick rate, Hz of simulated time "
                    "(default: 50)")
     p.add_argument("--realtime", action="store_true", help="pace to the wall clock")
+    p.add_argument("--viewer", action="store_true",
+                   help="open MuJoCo's viewer (needs a display; implies --realtime)")
     p.add_argument("--skills", action="append", metavar="DIR", help="a folder of your own skills")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_run)
