@@ -355,10 +355,10 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    import os
+
     from flexbt.trees.executive import Executive
     from flexbt.trees.loader import load_mission
-
-    import os
 
     mission = load_mission(args.mission, _registry(args))
     if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):

@@ -6,15 +6,15 @@ import numpy as np
 import pinocchio as pin
 
 from flexbt.motion.obstacle import Obstacle
-from skills.manipulation import DOWN, Steps
-from skills.skill import Param, Skill, Status
+from skills.manipulation import DOWN, Steps, StepsSkill
+from skills.skill import Param
 
 APPROACH = 0.10      # m above the grasp for the approach and the lift
 GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
 CLEARANCE = 0.012    # m of jaw opening beyond the object on each side
 
 
-class Grasp(Skill):
+class Grasp(StepsSkill):
     NAME = "grasp"
     DOC = "pick up a perceived object from above: approach, open, descend, squeeze, check, lift"
     PARAMS = (Param("object", str, doc="the object's name (perceive it first)"),
@@ -93,21 +93,11 @@ class Grasp(Skill):
                                   touching=_touching(ctx))
         ctx.held, ctx.held_drop = self.spec.name, bottom_drop
 
-    def step(self) -> Status:
-        if self.steps is None or self.reason:
-            return self.fail(self.reason)
-        outcome = self.steps.run()
-        if outcome == "running":
-            self.feedback_message = f"grasp {self.params['object']}: {self.steps.name}"
-            return Status.RUNNING
-        if outcome is not None:
-            return self.fail(outcome)
-        self.feedback_message = f"holding {self.params['object']}"
-        return Status.SUCCESS
+    def label(self) -> str:
+        return f"grasp {self.params['object']}"
 
-    def cancel(self) -> None:
-        if getattr(self, "steps", None) is not None:
-            self.steps.halt()
+    def done(self) -> str:
+        return f"holding {self.params['object']}"
 
 
 def _touching(ctx) -> tuple[str, ...]:

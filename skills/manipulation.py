@@ -9,6 +9,7 @@ import numpy as np
 from flexbt.motion.executor import RUNNING, SUCCEEDED, TrajectoryExecutor
 from flexbt.motion.pipeline import ArmMotion
 from flexbt.trees.context import SkillContext
+from skills.skill import Skill, Status
 
 DOWN = np.diag([1.0, -1.0, -1.0])  # the tool axis pointing down
 GRIP_SETTLE = 0.05                 # s the fingers must stay still to count as closed
@@ -93,3 +94,32 @@ class Steps:
     def halt(self) -> None:
         if self.executor is not None:
             self.executor.halt("cancelled")
+
+
+class StepsSkill(Skill):
+    """A skill whose ``start`` builds ``self.steps`` (or sets ``self.reason`` to refuse)."""
+
+    steps: Steps | None = None
+    reason: str = ""
+
+    def label(self) -> str:
+        return self.NAME
+
+    def done(self) -> str:
+        return "done"
+
+    def step(self) -> Status:
+        if self.steps is None or self.reason:
+            return self.fail(self.reason)
+        outcome = self.steps.run()
+        if outcome == "running":
+            self.feedback_message = f"{self.label()}: {self.steps.name}"
+            return Status.RUNNING
+        if outcome is not None:
+            return self.fail(outcome)
+        self.feedback_message = self.done()
+        return Status.SUCCESS
+
+    def cancel(self) -> None:
+        if self.steps is not None:
+            self.steps.halt()

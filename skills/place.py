@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from skills.manipulation import DOWN, Steps
-from skills.skill import Param, Skill, Status
+from skills.manipulation import DOWN, Steps, StepsSkill
+from skills.skill import Param
 
 APPROACH = 0.10   # m above the place pose for the approach and the retreat
 DROP = 0.01       # m above the surface at release
@@ -15,7 +15,7 @@ EDGE = 0.06       # m kept from the edges (walls) of the place
 MAX_SPOTS = 12    # free spots tried for reach
 
 
-class Place(Skill):
+class Place(StepsSkill):
     NAME = "place"
     DOC = "put the held object on or in a location (tray, bin_a, station_b, ...), then let go"
     PARAMS = (Param("on", str, doc="a surface or container location"),)
@@ -101,21 +101,11 @@ class Place(Skill):
             ctx.held = None
         return None
 
-    def step(self) -> Status:
-        if self.steps is None or self.reason:
-            return self.fail(self.reason)
-        outcome = self.steps.run()
-        if outcome == "running":
-            self.feedback_message = f"place on {self.params['on']}: {self.steps.name}"
-            return Status.RUNNING
-        if outcome is not None:
-            return self.fail(outcome)
-        self.feedback_message = f"placed on {self.params['on']}"
-        return Status.SUCCESS
+    def label(self) -> str:
+        return f"place on {self.params['on']}"
 
-    def cancel(self) -> None:
-        if getattr(self, "steps", None) is not None:
-            self.steps.halt()
+    def done(self) -> str:
+        return f"placed on {self.params['on']}"
 
 
 SKILLS = [Place]
