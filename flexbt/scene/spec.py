@@ -14,6 +14,7 @@ from flexbt.paths import scenes_dir
 from flexbt.scene.objects import ObjectDatabase, load_object_database
 
 LOCATION_KINDS = ("surface", "container", "place")
+DEFECTS = ("marks",)  # dark marks on the part's sides
 
 
 @dataclass(frozen=True)
@@ -53,6 +54,7 @@ class SceneSpec:
     spawn_regions: dict[str, SpawnRegion] = field(default_factory=dict)
     spawn: dict[str, str] = field(default_factory=dict)
     objects: ObjectDatabase | None = None
+    defects: dict[str, str] = field(default_factory=dict)  # truth: which parts are flawed
 
     def location(self, name: str) -> Location:
         if name not in self.locations:
@@ -92,7 +94,7 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
     path = resolve_scene(str(name_or_path))
     top = Section(yamlio.load(path), "scene", str(path))
     top.check_keys(("name", "description", "model", "objects", "robot_mount", "robot_start",
-                    "locations", "spawn_regions", "spawn"))
+                    "locations", "spawn_regions", "spawn", "defects"))
     model_path = (path.parent / top.str("model")).resolve()
     if not model_path.is_file():
         raise ConfigError(f"{top.data.where('model') if hasattr(top.data, 'where') else path}: "
@@ -114,6 +116,16 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
         if region not in regions:
             raise spawn_sec.error(obj_name, str(UnknownNameError("spawn region", region, regions)))
         spawn[str(obj_name)] = region
+    defects_sec = Section(top.mapping("defects", {}), "defects", str(path))
+    defects = {}
+    for obj_name in defects_sec.data:
+        kind = defects_sec.str(obj_name)
+        if obj_name not in spawn:
+            raise defects_sec.error(obj_name, str(UnknownNameError("spawned object", obj_name,
+                                                                   spawn)))
+        if kind not in DEFECTS:
+            raise defects_sec.error(obj_name, str(UnknownNameError("defect", kind, DEFECTS)))
+        defects[str(obj_name)] = kind
     return SceneSpec(
         name=top.str("name"),
         description=top.str("description", ""),
@@ -125,6 +137,7 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
         spawn_regions=regions,
         spawn=spawn,
         objects=objects,
+        defects=defects,
     )
 
 

@@ -39,7 +39,9 @@ def build_model(scene: SceneSpec, robots: list[RobotPlacement]) -> mujoco.MjMode
         _attach_robot(world, scene, placement)
     if scene.objects is not None:
         for name in scene.spawn:
-            _add_object(world, scene.objects.get(name), scene.objects.colours)
+            body = _add_object(world, scene.objects.get(name), scene.objects.colours)
+            if name in scene.defects:
+                _add_marks(body, scene.objects.get(name))
     return compile_spec(world, scene.model_path)
 
 
@@ -78,7 +80,25 @@ def tag_texture(tag_id: int) -> np.ndarray:
     return np.ascontiguousarray(np.repeat(marker[:, :, None], 3, axis=2))
 
 
-def _add_object(world: mujoco.MjSpec, obj: ObjectSpec, colours: dict) -> None:
+def _add_marks(body: mujoco.MjsBody, obj: ObjectSpec) -> None:
+    """A flawed part: dark marks on its sides (for the eye only; no contact, no mass)."""
+    h = obj.height
+    if obj.shape == "box":
+        hx, hy = obj.size[0] / 2, obj.size[1] / 2
+        faces = [((hx + 4e-4, 0, 0), (4e-4, hy * 0.5, h * 0.15)),
+                 ((-hx - 4e-4, 0, 0), (4e-4, hy * 0.5, h * 0.15)),
+                 ((0, hy + 4e-4, 0), (hx * 0.5, 4e-4, h * 0.15)),
+                 ((0, -hy - 4e-4, 0), (hx * 0.5, 4e-4, h * 0.15))]
+    else:
+        r = obj.size[0] / 2
+        faces = [((r * np.cos(a), r * np.sin(a), 0), (0.004, 0.004, h * 0.15))
+                 for a in np.linspace(0, 2 * np.pi, 6, endpoint=False)]
+    for pos, size in faces:
+        body.add_geom(type=_GEOM.mjGEOM_BOX, pos=pos, size=size, rgba=[0.06, 0.05, 0.05, 1],
+                      contype=0, conaffinity=0, mass=0, group=1)
+
+
+def _add_object(world: mujoco.MjSpec, obj: ObjectSpec, colours: dict) -> mujoco.MjsBody:
     rgba = [*colours[obj.colour], 1.0]
     body = world.worldbody.add_body(name=obj.name)
     body.add_freejoint(name=obj.name)
@@ -118,3 +138,4 @@ def _add_object(world: mujoco.MjSpec, obj: ObjectSpec, colours: dict) -> None:
         body.add_geom(name=f"{obj.name}_tag", type=_GEOM.mjGEOM_BOX,
                       size=[plate_half, plate_half, 0.0005], pos=[0, 0, top + 0.0005],
                       material=tex_name, contype=0, conaffinity=0, mass=0, group=1)
+    return body

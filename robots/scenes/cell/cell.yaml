@@ -54,3 +54,7 @@ spawn:
   yellow_box: station_a
   blue_cup: station_b
   red_box: station_b
+
+# Which parts are flawed (the truth of the simulated world; the robot finds out by inspecting).
+defects:
+  yellow_box: marks
