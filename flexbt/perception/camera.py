@@ -32,11 +32,11 @@ class CameraModel:
         self.frame = None
         if self.robot is not None:
             self.frame = self.robot.frame_id(body[len(prefix):])
-        else:  # a fixed camera: its pose never changes
-            data = mujoco.MjData(model)
-            mujoco.mj_kinematics(model, data)
-            self._fixed = pin.SE3(data.cam_xmat[cid].reshape(3, 3) @ _GL_TO_CV,
-                                  data.cam_xpos[cid].copy())
+        else:  # a fixed (calibrated) camera: its mounting is its pose in the world
+            if model.cam_bodyid[cid] != 0:
+                raise ValueError(f"camera '{camera}' rides on body '{body}', which is neither "
+                                 "the world nor the robot's")
+            self._fixed = self.mount
 
     def pose(self, q_full: np.ndarray | None = None) -> pin.SE3:
         """World pose of the camera (OpenCV axes) at the robot configuration ``q_full``."""

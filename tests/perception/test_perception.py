@@ -144,3 +144,11 @@ def test_tag_gives_a_full_pose(cell_world):
         assert d.rotation[:, 2] @ np.array([0.0, 0.0, 1.0]) > np.cos(np.radians(15))
         dyaw = (d.yaw - truth.yaw + np.pi) % (2 * np.pi) - np.pi
         assert abs(dyaw) < np.radians(5)
+
+
+def test_fixed_scene_camera_pose_is_its_mounting(cell_world):
+    from flexbt.perception.camera import CameraModel
+
+    cam = CameraModel(cell_world.model, "overview")
+    cid = cell_world.model.camera("overview").id
+    np.testing.assert_allclose(cam.pose().translation, cell_world.data.cam_xpos[cid], atol=1e-9)
