@@ -402,18 +402,41 @@ def _viewer(executive):
 
 
 def _live_view(executive):
-    """Every 25 ticks: the running skill, its feedback, sim time (a terminal only)."""
+    """A live view (rich): the tree with statuses, the running skill and its feedback, simulated
+    time and real-time factor; refreshed every 10 ticks (a terminal only)."""
+    import time as _time
+
     import py_trees
+    from rich.live import Live
+    from rich.tree import Tree
+
+    marks = {py_trees.common.Status.SUCCESS: "[green]✔[/]",
+             py_trees.common.Status.FAILURE: "[red]✘[/]",
+             py_trees.common.Status.RUNNING: "[yellow]…[/]",
+             py_trees.common.Status.INVALID: "[dim]·[/]"}
+    live = Live(console=console, refresh_per_second=8, transient=False)
+    start = _time.perf_counter()
+
+    def render(ex):
+        def add(branch, node):
+            fb = f" [dim]{node.feedback_message}[/]" if node.feedback_message else ""
+            sub = branch.add(f"{marks[node.status]} {node.name}{fb}", highlight=False)
+            for child in node.children:
+                add(sub, child)
+
+        wall = _time.perf_counter() - start
+        root = Tree(f"[bold]{ex.mission.name}[/]  t={ex.world.time:.1f} s  "
+                    f"real-time factor {ex.world.time / max(wall, 1e-9):.1f}")
+        add(root, ex.tree.root)
+        return root
 
     def show(ex) -> None:
-        if ex.ticks % 25:
-            return
-        tip = ex.tree.root.tip()
-        name = tip.name if tip else "-"
-        fb = tip.feedback_message if tip is not None else ""
-        status = py_trees.common.Status
-        if tip is not None and tip.status == status.RUNNING:
-            console.print(f"[dim]t={ex.world.time:6.2f} s[/] {name}: {fb}", highlight=False)
+        if ex.ticks == 1:
+            live.start()
+        if ex.ticks % 10 == 0 or ex.tree.root.status != py_trees.common.Status.RUNNING:
+            live.update(render(ex))
+        if ex.tree.root.status != py_trees.common.Status.RUNNING:
+            live.stop()
 
     return show
 

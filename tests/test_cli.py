@@ -179,3 +179,20 @@ def test_user_skills_folder(tmp_path, capsys):
         "SKILLS = [Beep]\n")
     assert main(["skills", "--skills", str(tmp_path), "--json"]) == 0
     assert "beep" in {s["name"] for s in json.loads(capsys.readouterr().out)}
+
+
+def test_ctrl_c_halts_the_mission_and_exits_130():
+    import signal
+    import time
+    from pathlib import Path
+
+    tree = Path(__file__).resolve().parents[1] / "trees" / "sort_by_colour.tree"
+    proc = subprocess.Popen([sys.executable, "-m", "flexbt", "run", str(tree), "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(6.0)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    data = json.loads(out)
+    assert data["interrupted"] and data["status"] == "failure"
+    assert "Traceback" not in err
