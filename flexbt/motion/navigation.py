@@ -170,6 +170,8 @@ class BaseFollower:
         self._progress = 0
         self._best_dist = np.inf
         self._last_progress_t = 0.0
+        self._calls = 0
+        self._every = max(1, round(0.01 / world.timestep))
 
     def start(self) -> None:
         self._last_progress_t = self.world.time
@@ -185,6 +187,10 @@ class BaseFollower:
             self._finish(FAILED, reason)
 
     def _control(self) -> None:
+        # a base controller at 100 Hz: the base's own servo loop ramps between updates
+        self._calls += 1
+        if (self._calls - 1) % self._every:
+            return
         opts = self.options
         pose = self.robot.base_pose()
         goal = self.path[-1]
