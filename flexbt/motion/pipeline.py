@@ -54,7 +54,8 @@ class MotionPipeline:
         self.checker = CollisionChecker(self.model, obstacles)
         self.ik = IKSolver(self.model, self.checker, self.config.ik)
         self.limits = Limits(np.array(spec.arm.velocity_limits),
-                             np.array(spec.arm.acceleration_limits), np.array(spec.arm.jerk_limits))
+                             np.array(spec.arm.acceleration_limits), np.array(spec.arm.jerk_limits),
+                             np.array(spec.arm.lower), np.array(spec.arm.upper))
         self.base_planner: BasePlanner | None = None
         self.placement: BasePlacement | None = None
         if spec.base is not None:

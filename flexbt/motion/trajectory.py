@@ -3,8 +3,9 @@
 Ruckig's community edition times one segment at a time (no offline waypoints), so a path is timed
 segment by segment with non-zero velocities at the waypoints where the path turns gently, and a
 stop where it turns sharply. A segment with boundary velocities may leave the straight line between
-its waypoints: when a validity function is given, each such segment is checked densely and, if it
-collides, replaced by a stop-to-stop segment (which, phase-synchronized, stays on the line).
+its waypoints: it is checked against the joint position limits (Ruckig's extrema) and, when a
+validity function is given, densely for collisions; if it fails either, it is replaced by a
+stop-to-stop segment (which, phase-synchronized, stays on the line).
 """
 
 from __future__ import annotations
@@ -43,6 +44,16 @@ class Limits:
     velocity: np.ndarray
     acceleration: np.ndarray
     jerk: np.ndarray
+    lower: np.ndarray | None = None   # joint position limits, where the path must stay within
+    upper: np.ndarray | None = None
+
+    def contains(self, traj: Trajectory) -> bool:
+        """Does a segment stay inside the position limits (Ruckig's own extrema)?"""
+        if self.lower is None or self.upper is None:
+            return True
+        ext = traj.position_extrema
+        return all(self.lower[i] - 1e-9 <= e.min and e.max <= self.upper[i] + 1e-9
+                   for i, e in enumerate(ext))
 
 
 class JointTrajectory:
@@ -149,7 +160,8 @@ def time_parameterize(waypoints: np.ndarray, limits: Limits,
         raise FlexbtError("a trajectory needs at least one waypoint (rows of joint values)")
     lim = Limits(np.asarray(limits.velocity) * options.velocity_scaling,
                  np.asarray(limits.acceleration) * options.acceleration_scaling,
-                 np.asarray(limits.jerk) * options.acceleration_scaling)
+                 np.asarray(limits.jerk) * options.acceleration_scaling,
+                 limits.lower, limits.upper)
     keep = [0] + [i for i in range(1, len(waypoints))
                   if np.max(np.abs(waypoints[i] - waypoints[i - 1])) > 1e-9]
     waypoints = waypoints[keep]
@@ -158,8 +170,9 @@ def time_parameterize(waypoints: np.ndarray, limits: Limits,
     for i in range(len(waypoints) - 1):
         a, b = waypoints[i], waypoints[i + 1]
         traj = _segment(a, b, via[i], via[i + 1], lim)
-        if is_valid is not None and (via[i].any() or via[i + 1].any()) and not _segment_valid(
-                traj, is_valid, options.check_step, lim.velocity):
+        blended = via[i].any() or via[i + 1].any()
+        if blended and (not lim.contains(traj) or (is_valid is not None and not _segment_valid(
+                traj, is_valid, options.check_step, lim.velocity))):
             # leave this waypoint from a stop and arrive at the next one stopped
             if via[i].any() and segments:
                 via[i] = 0.0

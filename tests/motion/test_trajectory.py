@@ -43,6 +43,18 @@ def test_limits_never_exceeded(waypoints, blend, scaling):
     np.testing.assert_allclose(traj.sample(traj.duration)[0], waypoints[-1], atol=1e-6)
 
 
+@settings(max_examples=25, deadline=None)
+@given(_waypoints)
+def test_positions_stay_within_the_joint_limits(waypoints):
+    """Blending may overshoot a waypoint; near a limit the segment becomes a straight stop."""
+    lower, upper = waypoints.min(axis=0) - 0.01, waypoints.max(axis=0) + 0.01
+    limits = Limits(LIMITS.velocity, LIMITS.acceleration, LIMITS.jerk, lower, upper)
+    traj = time_parameterize(waypoints, limits)
+    for t in traj.times(0.005):
+        q = traj.sample(t)[0]
+        assert np.all(q >= lower - 1e-9) and np.all(q <= upper + 1e-9)
+
+
 def test_passes_waypoints():
     w = np.array([[0, 0, 0], [0.5, 0.1, 0], [1.0, 0.3, 0.1], [1.0, 1.0, 0.1]])
     traj = time_parameterize(w, LIMITS)
