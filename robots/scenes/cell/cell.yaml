@@ -31,7 +31,7 @@ locations:
   shelf_high:
     kind: surface
     surface: {center: [-0.35, 1.72, 0.95], half_extents: [0.43, 0.17]}
-    base_pose: [-0.35, 1.0, 1.5708]
+    base_pose: [-0.35, 1.15, 1.5708]   # closer than for the low board: reached from above
   bin_a:
     kind: container
     surface: {center: [-0.6, -1.75, 0.61], half_extents: [0.13, 0.13]}
