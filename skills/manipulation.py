@@ -17,6 +17,24 @@ GRIP_STILL = 2e-4                  # m: "still" (contact jitter is smaller than 
 GRIP_MAX_WAIT = 1.5                # s: then the hold check decides
 
 
+def arm_to(ctx: SkillContext, pose: str, tolerance: float = -1.0
+           ) -> tuple[TrajectoryExecutor | None, str]:
+    """Start moving the arm to a named pose: (executor, "") or (None, reason); (None, "") when
+    the arm is already within ``tolerance`` rad of it (a negative tolerance always moves)."""
+    target = ctx.robot.spec.named_poses.get(pose)
+    if target is None:
+        return None, (f"unknown pose '{pose}'; poses are: "
+                      f"{', '.join(sorted(ctx.robot.spec.named_poses))}")
+    if tolerance >= 0 and np.max(np.abs(ctx.robot.arm_q() - target)) <= tolerance:
+        return None, ""
+    motion = ctx.motion.plan_to_named(ctx.robot.state(), pose)
+    if not motion.success:
+        return None, f"no motion to '{pose}': {motion.reason}"
+    executor = ctx.motion.executor(motion)
+    executor.start()
+    return executor, ""
+
+
 class Steps:
     """A chain of non-blocking steps; each returns None (done), a str (failed) or 'running'."""
 

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 from flexbt.motion.executor import RUNNING, SUCCEEDED, TrajectoryExecutor
+from skills.manipulation import arm_to
 from skills.skill import Param, Skill, Status
 
 
@@ -10,24 +13,16 @@ class MoveArm(Skill):
     NAME = "move_arm"
     DOC = "move the arm to a named pose (home, stow, ready, look, ...)"
     PARAMS = (Param("pose", str, doc="a named pose of the robot"),)
+    POSE: ClassVar[str] = ""  # fixed pose of the named variants (home, stow)
     TIME_LIMIT = 30.0
 
     def start(self) -> None:
         self.executor: TrajectoryExecutor | None = None
-        self.reason = ""
-        pose = self.params["pose"]
-        spec = self.ctx.robot.spec
-        if pose not in spec.named_poses:
-            self.reason = (f"unknown pose '{pose}'; poses are: "
-                           f"{', '.join(sorted(spec.named_poses))}")
-            return
-        motion = self.ctx.motion.plan_to_named(self.ctx.robot.state(), pose)
-        if not motion.success:
-            self.reason = f"no motion to '{pose}': {motion.reason}"
-            return
-        self.executor = self.ctx.motion.executor(motion)
-        self.executor.start()
-        self.feedback_message = f"moving to '{pose}' ({motion.duration:.1f} s)"
+        pose = self.POSE or self.params["pose"]
+        self.executor, self.reason = arm_to(self.ctx, pose)
+        if self.executor is not None:
+            duration = self.executor.trajectory.duration
+            self.feedback_message = f"moving to '{pose}' ({duration:.1f} s)"
 
     def step(self) -> Status:
         if self.executor is None:
@@ -47,20 +42,14 @@ class Home(MoveArm):
     NAME = "home"
     DOC = "move the arm to its home pose"
     PARAMS = ()
-
-    def __init__(self, name: str | None = None, **params: object) -> None:
-        super().__init__(name, **params)
-        self.params["pose"] = "home"
+    POSE = "home"
 
 
 class Stow(MoveArm):
     NAME = "stow"
     DOC = "fold the arm inside the footprint, for driving"
     PARAMS = ()
-
-    def __init__(self, name: str | None = None, **params: object) -> None:
-        super().__init__(name, **params)
-        self.params["pose"] = "stow"
+    POSE = "stow"
 
 
 SKILLS = [MoveArm, Home, Stow]

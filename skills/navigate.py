@@ -8,6 +8,7 @@ import pinocchio as pin
 from flexbt.motion.executor import RUNNING as ARM_RUNNING
 from flexbt.motion.executor import SUCCEEDED as ARM_DONE
 from flexbt.motion.navigation import RUNNING, SUCCEEDED
+from skills.manipulation import arm_to
 from skills.skill import Param, Skill, Status
 
 _STOWED = 0.05  # rad: the arm counts as stowed this close to its stow pose
@@ -26,17 +27,15 @@ class Navigate(Skill):
         if goal is None:
             return
         self.goal = goal
-        spec = self.ctx.robot.spec
+        poses = self.ctx.robot.spec.named_poses
         # drive with the arm folded; with a load, high and tool down so that it stays upright
-        pose = "carry" if self.ctx.held and "carry" in spec.named_poses else "stow"
-        stow = spec.named_poses.get(pose)
-        if stow is not None and np.max(np.abs(self.ctx.robot.state().q_arm - stow)) > _STOWED:
-            motion = self.ctx.motion.plan_to_named(self.ctx.robot.state(), pose)
-            if not motion.success:
-                self.reason = f"cannot stow the arm for driving: {motion.reason}"
+        pose = "carry" if self.ctx.held and "carry" in poses else "stow"
+        if pose in poses:
+            self.arm, reason = arm_to(self.ctx, pose, _STOWED)
+            if reason:
+                self.reason = f"cannot stow the arm for driving: {reason}"
                 return
-            self.arm = self.ctx.motion.executor(motion)
-            self.arm.start()
+        if self.arm is not None:
             self.feedback_message = "stowing the arm"
         else:
             self._drive()

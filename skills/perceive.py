@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from flexbt.motion.executor import RUNNING, SUCCEEDED
+from skills.manipulation import arm_to
 from skills.skill import Param, Skill, Status
 
 _SETTLE = 0.5  # s for the head to reach its tilt before the picture
@@ -29,15 +28,12 @@ class Perceive(Skill):
         if spec.head is None or self.params["camera"] != "head":
             return
         self.ctx.robot.set_head(0.0, self.params["tilt"])
-        look = spec.named_poses.get("look")  # fold the arm out of the head camera's view
-        if look is not None and np.max(np.abs(self.ctx.robot.state().q_arm - look)) > _CLEAR:
-            motion = self.ctx.motion.plan_to_named(self.ctx.robot.state(), "look")
-            if not motion.success:
-                self.reason = f"cannot clear the arm from the view: {motion.reason}"
-                return
-            self.arm = self.ctx.motion.executor(motion)
-            self.arm.start()
-            self.feedback_message = "clearing the arm from the view"
+        if "look" in spec.named_poses:  # fold the arm out of the head camera's view
+            self.arm, reason = arm_to(self.ctx, "look", _CLEAR)
+            if reason:
+                self.reason = f"cannot clear the arm from the view: {reason}"
+            elif self.arm is not None:
+                self.feedback_message = "clearing the arm from the view"
 
     def step(self) -> Status:
         if self.ctx.perception is None:
