@@ -36,6 +36,13 @@ def _add_world_args(p: argparse.ArgumentParser, camera: bool = False) -> None:
                        "overview)")
 
 
+def _add_record_args(p: argparse.ArgumentParser) -> None:
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--record", metavar="PATH", help="record to this MCAP file (default: "
+                       "recordings/<mission>-<time>.mcap, or under $FLEXBT_RECORDINGS)")
+    group.add_argument("--no-record", action="store_true", help="do not record")
+
+
 def _print_json(obj: object) -> None:
     print(json.dumps(obj, indent=2, sort_keys=False))
 
@@ -295,6 +302,21 @@ def cmd_bench_mission(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_bench_record(args: argparse.Namespace) -> int:
+    from flexbt.bench.mission import DEMO
+    from flexbt.bench.record import bench_record
+
+    result = bench_record(Path(args.mission) if args.mission else DEMO, args.seed, args.repeats)
+    if args.json:
+        _print_json(result)
+    else:
+        print(f"{result['mission']}: recording adds {result['overhead_ratio'] * 100:.1f}% wall "
+              f"time ({result['wall_s_with']:.2f} s vs {result['wall_s_without']:.2f} s); "
+              f"{result['bytes_per_sim_minute'] / 1e6:.2f} MB per simulated minute "
+              f"({result['bytes_per_sim_minute_no_images'] / 1e6:.2f} MB without images)")
+    return EXIT_OK
+
+
 def cmd_bench_perceive(args: argparse.Namespace) -> int:
     from flexbt.bench.perceive import bench_perceive
 
@@ -354,6 +376,54 @@ def cmd_show(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _recorder(args: argparse.Namespace, name: str):
+    """The run's recorder: --record PATH, --no-record, or recordings/<name>-<time>.mcap."""
+    import os
+
+    from flexbt.record.recorder import Recorder, default_path
+
+    if getattr(args, "no_record", False):
+        return None
+    path = Path(args.record) if args.record else default_path(
+        name, os.environ.get("FLEXBT_RECORDINGS", "recordings"))
+    if path.suffix != ".mcap":
+        raise FlexbtError(f"--record {path}: a recording is an MCAP file; give a name ending "
+                          f"in .mcap")
+    return Recorder(path)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM: halts the tree like Ctrl-C, so the recording is finished."""
+
+
+_TERMINATED: list[bool] = []
+
+
+def _on_sigterm(signum, frame) -> None:
+    _TERMINATED.append(True)
+    raise Terminated()
+
+
+def run_mission(executive, recorder, command: str = "", steps=None):
+    """Run with the recorder attached; the file is finished whatever happens."""
+    import signal
+
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        if recorder is not None:
+            recorder.start(executive, command, steps)
+        result = executive.run()
+    except BaseException as exc:
+        if recorder is not None:
+            recorder.finish(error=f"{type(exc).__name__}: {exc}")
+        raise
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    if recorder is not None:
+        recorder.finish(result)
+    return result
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     import os
 
@@ -363,15 +433,18 @@ def cmd_run(args: argparse.Namespace) -> int:
     mission = load_mission(args.mission, _registry(args))
     if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         raise FlexbtError("--viewer needs a display (DISPLAY is not set); run headless without it")
+    recorder = _recorder(args, mission.name)
     executive = Executive(mission, rate=args.rate, realtime=args.realtime or args.viewer,
                           seed=args.seed)
     if args.viewer:
         executive.observers.append(_viewer(executive))
     if not args.json and console.is_terminal:
         executive.observers.append(_live_view(executive))
-    result = executive.run()
+    result = run_mission(executive, recorder)
     if args.json:
-        _print_json(result.to_json())
+        out = result.to_json()
+        out["recording"] = None if recorder is None else str(recorder.path)
+        _print_json(out)
     else:
         verdict = "[green]success[/]" if result.ok else "[red]failure[/]"
         console.print(f"mission '{mission.name}': {verdict} (tree {result.status}), "
@@ -383,9 +456,164 @@ def cmd_run(args: argparse.Namespace) -> int:
         for f in result.failures:
             console.print(f"  [red]{f['node']}[/] failed at t={f['time']} s: {f['reason']}",
                           highlight=False)
+        if recorder is not None:
+            console.print(f"recording: {recorder.path} (open it with: flexbt replay "
+                          f"{recorder.path})", highlight=False)
+    return _exit_code(result)
+
+
+def _exit_code(result) -> int:
+    """0 success, 1 failed, 130 Ctrl-C, 143 SIGTERM."""
     if result.interrupted:
-        return 130
+        return 143 if _TERMINATED else 130
     return EXIT_OK if result.ok else EXIT_FAILED
+
+
+# --- replay --------------------------------------------------------------------------------
+def cmd_replay(args: argparse.Namespace) -> int:
+    from flexbt.record import replay
+    from flexbt.record.recording import Recording
+
+    if args.diff:
+        a, b = Recording.open(args.file), Recording.open(args.diff)
+        out = replay.diff(a, b)
+        return _print_comparison(out, args.json, f"{a.path} vs {b.path}")
+    rec = Recording.open(args.file)
+    if not rec.complete and not args.json:
+        err_console.print(f"[yellow]note:[/] {rec.path} is incomplete ({rec.problem}); "
+                          f"recovered {len(rec.ticks)} ticks", highlight=False)
+    if args.resim:
+        out = replay.resimulate(rec, tuple(Path(d) for d in (args.skills or [])))
+        return _print_comparison(out, args.json, f"{rec.path} re-simulated")
+    if args.node:
+        history = replay.node_history(rec, args.node)
+        if args.json:
+            _print_json({"node": args.node, "history": history})
+        else:
+            for h in history:
+                fb = f"  {h['feedback']}" if h["feedback"] else ""
+                print(f"tick {h['tick']:>6}  t={h['time']:8.2f} s  {h['status']:<8}{fb}")
+        return EXIT_OK
+    if args.tick is not None or args.time is not None:
+        state = replay.state_at(rec, replay.tick_index(rec, args.tick, args.time))
+        if args.json:
+            _print_json(state)
+        else:
+            _print_state(state)
+        return EXIT_OK
+    if args.step:
+        return _step(rec)
+    info = replay.summary(rec)
+    if args.json:
+        _print_json(info)
+        return EXIT_OK
+    _print_summary(info)
+    return EXIT_OK
+
+
+def _print_comparison(out: dict, as_json: bool, what: str) -> int:
+    if as_json:
+        _print_json(out)
+    elif out["diverged"]:
+        d = out["first_difference"]
+        extra = ""
+        if "max_joint_difference" in d:
+            m = d["max_joint_difference"]
+            extra = f" (largest joint difference {m['difference']:.2e} at {m['joint']})"
+        print(f"{what}: first difference at tick {d['tick']} (t={d['time']:.2f} s): "
+              f"{d['detail']}{extra}")
+    else:
+        print(f"{what}: no divergence over {min(out['ticks_a'], out['ticks_b'])} ticks")
+    return EXIT_FAILED if out["diverged"] else EXIT_OK
+
+
+def _print_summary(info: dict) -> None:
+    colour = {"success": "green", "failure": "red"}.get(info["status"], "yellow")
+    console.print(f"mission '{info['mission']}' (robot {info['robot']}, scene {info['scene']}, "
+                  f"seed {info['seed']}): [{colour}]{info['status']}[/], "
+                  f"{info['duration_s']:.2f} s simulated, {info['ticks']} ticks"
+                  + ("" if info["complete"] else " [yellow](recovered from an incomplete "
+                     "file)[/]"), highlight=False)
+    table = Table(title="Timeline", title_justify="left")
+    for col in ("node", "skill", "start s", "end s", "result", "reason"):
+        table.add_column(col)
+    for r in info["timeline"]:
+        end = "-" if r["end"] is None else f"{r['end']:.2f}"
+        table.add_row(r["node"], r["skill"], f"{r['start']:.2f}", end, r["result"], r["reason"])
+    console.print(table)
+    for f in info["failures"]:
+        console.print(f"  [red]{f['node']}[/] failed at t={f['time']:.2f} s: {f['reason']}",
+                      highlight=False)
+    for f in info["faults"]:
+        console.print(f"  fault at t={f['time']:.2f} s: {f['fault']}", highlight=False)
+    for e in info["expectations"]:
+        mark = "[green]ok[/]" if e["ok"] else "[red]FAILED[/]"
+        console.print(f"  {mark} {e['expectation']}: {e['measured']}", highlight=False)
+
+
+def _print_state(state: dict) -> None:
+    from rich.tree import Tree
+
+    marks = {"SUCCESS": "[green]✔[/]", "FAILURE": "[red]✘[/]", "RUNNING": "[yellow]…[/]",
+             "INVALID": "[dim]·[/]"}
+    root = Tree(f"tick {state['tick']}  t={state['time']:.2f} s  {state['status']}")
+    branches: dict[int, Tree] = {}
+    for n in state["tree"]:
+        parent = branches.get(n["parent"], root)
+        fb = f" [dim]{n['feedback']}[/]" if n["feedback"] else ""
+        branches[n["id"]] = parent.add(f"{marks[n['status']]} {n['name']}{fb}", highlight=False)
+    console.print(root)
+    joints = ", ".join(f"{k.split('/')[-1]}={v:.3f}" for k, v in state["joints"].items())
+    console.print(f"joints: {joints}", highlight=False)
+    for frame, xyz in state["frames"].items():
+        console.print(f"  {frame}: {xyz[0]:.3f} {xyz[1]:.3f} {xyz[2]:.3f}", highlight=False)
+
+
+def _step(rec) -> int:
+    """Interactive stepping: n(ext), p(revious), c (next status change), f (next failure),
+    a number (that tick), q (quit)."""
+    from flexbt.record import replay
+
+    ticks = rec.ticks
+    if not ticks:
+        raise FlexbtError(f"{rec.path}: the recording holds no ticks")
+    changes = replay.changes(rec)
+    failing = [k for k in range(len(ticks)) if "F" in ticks[k]["statuses"]
+               and (k == 0 or ticks[k]["statuses"] != ticks[k - 1]["statuses"])]
+    k = 0
+    read = _line_reader("replay> ")
+    print("n next, p previous, c next status change, f next failure, N tick N, q quit")
+    while True:
+        _print_state(replay.state_at(rec, k))
+        try:
+            cmd = read().strip().lower()
+        except EOFError:
+            return EXIT_OK
+        if cmd in ("q", "quit"):
+            return EXIT_OK
+        if cmd in ("", "n"):
+            k = min(k + 1, len(ticks) - 1)
+        elif cmd == "p":
+            k = max(k - 1, 0)
+        elif cmd in ("c", "f"):
+            later = [j for j in (changes if cmd == "c" else failing) if j > k]
+            if later:
+                k = later[0]
+            else:
+                print("no later " + ("status change" if cmd == "c" else "failure"))
+        elif cmd.isdigit():
+            k = replay.tick_index(rec, int(cmd))
+        else:
+            print(f"unknown command '{cmd}'; commands are: n, p, c, f, a tick number, q")
+
+
+def _line_reader(prompt: str):
+    if sys.stdin.isatty():
+        from prompt_toolkit import PromptSession
+
+        session = PromptSession()
+        return lambda: session.prompt(prompt)
+    return lambda: input()
 
 
 def _viewer(executive):
@@ -486,6 +714,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--viewer", action="store_true",
                    help="open MuJoCo's viewer (needs a display; implies --realtime)")
     p.add_argument("--skills", action="append", metavar="DIR", help="a folder of your own skills")
+    _add_record_args(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_run)
 
@@ -509,6 +738,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="write an annotated PNG (boxes, axes, labels)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_perceive)
+
+    p = sub.add_parser("replay", help="summarize, inspect or re-simulate a recording")
+    p.add_argument("file", help="the .mcap recording")
+    what = p.add_mutually_exclusive_group()
+    what.add_argument("--tick", type=int, help="the tree and robot state at this tick")
+    what.add_argument("--time", type=float, help="... at this simulated time (s)")
+    what.add_argument("--step", action="store_true", help="step through the ticks interactively")
+    what.add_argument("--node", help="one node's history")
+    what.add_argument("--resim", action="store_true",
+                      help="run the recorded mission again and report the first tick that differs")
+    what.add_argument("--diff", metavar="B", help="compare with another recording")
+    p.add_argument("--skills", action="append", metavar="DIR", help="a folder of your own skills")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_replay)
 
     bench = sub.add_parser("bench", help="benchmarks (speed figures)")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCHMARK")
@@ -544,6 +787,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seeds", default="0", help="N, N..M or N,M,... (default: 0)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_mission)
+
+    p = bench_sub.add_parser("record", help="the demo mission with and without recording")
+    p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
+    p.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
+    p.add_argument("--repeats", type=int, default=3, help="runs of each (default: 3)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_record)
 
     p = bench_sub.add_parser("perceive", help="perception on seeded, randomized scenes")
     p.add_argument("--scenes", type=int, default=50, help="number of scenes (default: 50)")

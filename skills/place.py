@@ -98,6 +98,8 @@ class Place(StepsSkill):
                 spot = np.array([*self.pre.translation[:2],
                                  self.surface_z + spec.height / 2])
                 ctx.perception.world_model.put(ctx.held, spot, ctx.time)
+                ctx.world.events.emit("world_model", world_model=ctx.perception.world_model,
+                                      changed=[ctx.held])
             ctx.held = None
         return None
 

@@ -89,6 +89,7 @@ class Skill(py_trees.behaviour.Behaviour):
     def initialise(self) -> None:
         self._started = self.ctx.time
         self.feedback_message = ""
+        self._emit("start")
         self.start()
 
     def update(self) -> Status:
@@ -99,6 +100,17 @@ class Skill(py_trees.behaviour.Behaviour):
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.INVALID:
             self.cancel()
+            if self.status == Status.RUNNING:
+                self._emit("halted")
+        elif new_status == Status.SUCCESS:
+            self._emit("success")
+        elif new_status == Status.FAILURE:
+            self._emit("failure")
+
+    def _emit(self, event: str) -> None:
+        if self.context is not None:
+            self.context.world.events.emit("skill", node=self.name, skill=self.NAME, event=event,
+                                           reason=self.feedback_message, params=self.params)
 
     # --- for subclasses -----------------------------------------------------------------------
     @property

@@ -13,6 +13,12 @@ PANDA_CONFIG = ROOT / "examples" / "byo_panda" / "panda.yaml"
 MBM_PANDA = SHARED / "benchmarks" / "motionbenchmaker" / "panda"
 
 
+@pytest.fixture(autouse=True)
+def _recordings_in_tmp(tmp_path, monkeypatch):
+    """Runs record by default: keep the tests' recordings out of the checkout."""
+    monkeypatch.setenv("FLEXBT_RECORDINGS", str(tmp_path / "recordings"))
+
+
 @pytest.fixture(scope="session")
 def flexmm_spec():
     from flexbt.robot.spec import load_robot_spec

@@ -29,7 +29,8 @@ RUNNING, SUCCEEDED, FAILED = "running", "succeeded", "failed"
 class NavigationOptions:
     planner: str = "RRTConnect"
     time_limit: float = 2.0          # s
-    simplify_time: float = 0.1       # s
+    simplify_rounds: int = 8         # shortcutting rounds (a count: repeatable)
+    simplify_time: float = 0.25      # s, a safety cap on those rounds
     resolution: float = 0.02         # m (and rad) between checked poses
     padding: float = 0.05            # m kept from fixtures
     bounds: tuple[float, float, float, float] = (-4.0, 4.0, -4.0, 4.0)  # x_min x_max y_min y_max
@@ -115,7 +116,7 @@ def _solve_se2(planner: BasePlanner, q_full: np.ndarray, start: np.ndarray, goal
                ) -> np.ndarray | None:
     opts = planner.options
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
-    ou.RNG.setSeed(opts.seed)
+    ou.RNG.setSeed(opts.seed + 1)  # OMPL ignores 0; re-seeded per query: repeatable runs
     space = ob.SE2StateSpace()
     bounds = ob.RealVectorBounds(2)
     bounds.setLow(0, opts.bounds[0])
@@ -150,7 +151,8 @@ def _solve_se2(planner: BasePlanner, q_full: np.ndarray, start: np.ndarray, goal
         return None
     path = setup.getSolutionPath()
     if path.getStateCount() > 2 and opts.simplify_time > 0:
-        _simplify(setup.getPathSimplifier(), path, time.perf_counter() + opts.simplify_time)
+        _simplify(setup.getPathSimplifier(), path, time.perf_counter() + opts.simplify_time,
+                  opts.simplify_rounds)
     out = np.array([[path.getState(k).getX(), path.getState(k).getY(), path.getState(k).getYaw()]
                     for k in range(path.getStateCount())])
     out[:, 2] = np.unwrap(out[:, 2])

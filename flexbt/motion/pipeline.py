@@ -164,10 +164,13 @@ class MotionPipeline:
     def follower(self, plan: BasePlan) -> BaseFollower:
         if not plan.success:
             raise FlexbtError(f"cannot follow a failed base plan: {plan.reason}")
+        self.world.events.emit("base_path", plan=plan, robot=self.robot.instance)
         return BaseFollower(self.world, self.robot, plan.waypoints, self.config.navigation)
 
     def executor(self, motion: ArmMotion) -> TrajectoryExecutor:
         if not motion.success or motion.trajectory is None:
             raise FlexbtError(f"cannot execute a failed motion: {motion.reason}")
+        self.world.events.emit("arm_motion", motion=motion, robot=self.robot.instance,
+                               model=self.model, state=self.robot.state())
         return TrajectoryExecutor(self.world, self.robot, motion.trajectory, self.limits,
                                   self.config.execution)

@@ -35,7 +35,8 @@ class PlannerOptions:
     planner: str = "RRTConnect"
     range: float = 0.5              # max extension step (rad); 0: OMPL's default
     time_limit: float = 1.0         # s, planning
-    simplify_time: float = 0.05     # s, bounded shortcutting after planning
+    simplify_rounds: int = 8        # shortcutting rounds after planning (a count: repeatable)
+    simplify_time: float = 0.25     # s, a safety cap on those rounds
     resolution: float = 0.05        # rad, motion checking step while planning
     validation_step: float = 0.01   # rad (largest joint step), dense check of the final path
     seed: int = 0
@@ -172,7 +173,7 @@ def _solve(planner: ArmPlanner, start: np.ndarray, goal: np.ndarray, resolution:
     opts = planner.options
     n = planner.lower.size
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
-    ou.RNG.setSeed(opts.seed)  # before the planner is made: repeatable samples
+    ou.RNG.setSeed(opts.seed + 1)  # OMPL ignores 0; re-seeded per query: repeatable runs
     space = ob.RealVectorStateSpace(n)
     bounds = ob.RealVectorBounds(n)
     for i in range(n):
@@ -218,17 +219,21 @@ def _solve(planner: ArmPlanner, start: np.ndarray, goal: np.ndarray, resolution:
     path = setup.getSolutionPath()
     t0 = time.perf_counter()
     if opts.simplify_time > 0 and path.getStateCount() > 2:
-        _simplify(setup.getPathSimplifier(), path, t0 + opts.simplify_time)
+        _simplify(setup.getPathSimplifier(), path, t0 + opts.simplify_time, opts.simplify_rounds)
     simplify_ms = (time.perf_counter() - t0) * 1000
     waypoints = np.array([[path.getState(k)[i] for i in range(n)]
                           for k in range(path.getStateCount())])
     return Plan(True, "", waypoints, opts.planner, plan_ms, simplify_ms, checks=checks)
 
 
-def _simplify(simplifier: og.PathSimplifier, path: og.PathGeometric, deadline: float) -> None:
-    """Shortcut within a deadline: OMPL's own ``simplify`` runs a full pass whatever its budget."""
+def _simplify(simplifier: og.PathSimplifier, path: og.PathGeometric, deadline: float,
+              rounds: int) -> None:
+    """Shortcut for a number of rounds (so that a seeded run repeats exactly), with a wall-clock
+    cap for safety: OMPL's own ``simplify`` runs a full pass whatever its budget."""
     simplifier.reduceVertices(path, max(4, path.getStateCount()))
-    while time.perf_counter() < deadline and path.getStateCount() > 2:
+    for _ in range(rounds):
+        if time.perf_counter() >= deadline or path.getStateCount() <= 2:
+            break
         before = path.length()
         simplifier.partialShortcutPath(path, 8, 8)
         simplifier.reduceVertices(path, 4, 4)

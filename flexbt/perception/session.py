@@ -53,8 +53,10 @@ class PerceptionSession:
         image = self.world.render(role, width, height, depth=True)
         render_ms = (time.perf_counter() - t0) * 1000
         detections = self.perceiver.detect(image, self.camera(role).pose(q))
-        self.world_model.update(detections)
-        return Look(role, image, detections, render_ms, self.perceiver.last_timing_ms)
+        changed = self.world_model.update(detections)
+        look = Look(role, image, detections, render_ms, self.perceiver.last_timing_ms)
+        self.world.events.emit("look", look=look, changed=changed, world_model=self.world_model)
+        return look
 
     @staticmethod
     def missing(role: str, name: str | None = None, cls: str | None = None,

@@ -12,6 +12,7 @@ import mujoco
 import numpy as np
 
 from flexbt.errors import FlexbtError, UnknownNameError
+from flexbt.events import EventBus
 from flexbt.robot.spec import RobotSpec, load_robot_spec
 from flexbt.scene.spec import SceneSpec, load_scene_spec
 from flexbt.sim.builder import RobotPlacement, build_model
@@ -37,6 +38,7 @@ class World:
                                                        self.model, self.data)}
         self._controllers: list[Controller] = []
         self._renderers: dict[tuple[int, int], mujoco.Renderer] = {}
+        self.events = EventBus()  # what happens in a run, for observers (the recorder)
         self.seed = 0
         self.reset(0)
 

@@ -34,3 +34,4 @@ class SkillContext:
 
     def say(self, text: str) -> None:
         self.log.append((self.time, text))
+        self.world.events.emit("log", text=text, level="info")

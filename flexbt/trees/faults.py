@@ -104,3 +104,4 @@ class FaultInjector:
         else:
             world.robot.set_gripper(world.robot.spec.gripper.open_width)
         self.log.append({"fault": fault.describe(), "time": f"{world.time:.2f}"})
+        world.events.emit("fault", fault=fault.describe(), kind=fault.kind, params=fault.params)

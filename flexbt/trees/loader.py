@@ -40,11 +40,14 @@ class Mission:
     faults: list[Fault] = field(default_factory=list)
 
 
-def load_mission(path: str | Path, registry: SkillRegistry | None = None) -> Mission:
+def load_mission(path: str | Path, registry: SkillRegistry | None = None,
+                 text: str | None = None) -> Mission:
+    """Load ``path``; with ``text``, that text stands for the file's content (a recorded or
+    generated mission; includes still resolve beside ``path``)."""
     path = Path(path)
     if path.suffix != ".tree":
         raise ConfigError(f"{path}: a mission file ends in .tree")
-    data = yamlio.load(path)
+    data = yamlio.load(path) if text is None else yamlio.loads(text, str(path))
     registry = registry or SkillRegistry.default()
     if not isinstance(data, dict):
         raise ConfigError(f"{path}:1:1: a mission is a mapping with keys: {', '.join(_TOP_KEYS)}")
@@ -62,7 +65,7 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None) -> Mis
         robot=str(meta.get("robot", "flexmm")), scene=str(meta.get("scene", "cell")),
         seed=int(meta.get("seed", 0)), time_limit=float(meta.get("time_limit", 300.0)),
         root=root, expectations=read_expectations(data.get("expect") or [], str(path)),
-        text=path.read_text(encoding="utf-8"),
+        text=path.read_text(encoding="utf-8") if text is None else text,
         faults=read_faults(data.get("faults") or [], str(path),
                            set(registry.skills) | {n.name for n in root.iterate()}))
 

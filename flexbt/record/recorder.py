@@ -1,0 +1,422 @@
+"""Recorder: an executive observer that writes every tick of a run to an MCAP file.
+
+JSON messages in zstd chunks. The open chunk is flushed to disk about every ``flush_interval`` s of
+wall time, so a killed run loses at most that much; ``finish`` closes the file properly (the CLI
+calls it on success, failure, exceptions, SIGINT and SIGTERM).
+"""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import json
+import sys
+import time
+import zlib
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import IO, Any
+
+import mujoco
+import numpy as np
+import py_trees
+from mcap.writer import CompressionType, Writer
+
+from flexbt import __version__
+from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA, schema
+
+_JSON = json.JSONEncoder(separators=(",", ":"), check_circular=False)
+STATUS_LETTER = {"SUCCESS": "S", "FAILURE": "F", "RUNNING": "R", "INVALID": "-"}
+PROFILE = "flexbt"
+
+
+@dataclass(frozen=True)
+class RecorderOptions:
+    flush_interval: float = 1.0   # s of wall time between flushes (bounds the loss on a kill)
+    images: bool = True           # camera images at each perceive (JPEG)
+    jpeg_quality: int = 80
+    chunk_size: int = 4 * 1024 * 1024
+
+    def __post_init__(self) -> None:
+        if self.flush_interval <= 0:
+            raise ValueError(f"flush_interval must be > 0, got {self.flush_interval}")
+        if not 1 <= self.jpeg_quality <= 100:
+            raise ValueError(f"jpeg_quality must be in 1..100, got {self.jpeg_quality}")
+
+
+def default_path(mission: str, folder: str | Path = "recordings") -> Path:
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S-%f")
+    return Path(folder) / f"{mission}-{stamp}.mcap"
+
+
+def stamp(t: float) -> dict[str, int]:
+    ns = round(t * 1e9)
+    return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
+
+
+def _quat(wxyz: Any) -> dict[str, float]:
+    w, x, y, z = np.round(np.asarray(wxyz, float), 6).tolist()
+    return {"x": x, "y": y, "z": z, "w": w}
+
+
+def _vec(p: Any, digits: int = 5) -> dict[str, float]:
+    x, y, z = np.round(np.asarray(p, float)[:3], digits).tolist()
+    return {"x": x, "y": y, "z": z}
+
+
+def _frame_fmt(child: str, xyz: str, xyzw: str) -> str:
+    """A FrameTransform template: %d sec, %d nsec, then the numbers in ``xyz`` and ``xyzw``."""
+    t = dict(zip("xyz", xyz.split(","), strict=True))
+    r = dict(zip("xyzw", xyzw.split(","), strict=True))
+    return ('{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":"world","child_frame_id":'
+            + json.dumps(child) + ',"translation":{' + ",".join(f'"{k}":{v}' for k, v in t.items())
+            + '},"rotation":{' + ",".join(f'"{k}":{v}' for k, v in r.items()) + "}}")
+
+
+def file_hash(*paths: Path) -> str:
+    h = hashlib.sha256()
+    for p in paths:
+        if p is not None and Path(p).is_file():
+            h.update(Path(p).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def tree_nodes(root: py_trees.behaviour.Behaviour) -> list[py_trees.behaviour.Behaviour]:
+    """Pre-order: a node's id is its index here (stable for one tree definition)."""
+    out: list[py_trees.behaviour.Behaviour] = []
+
+    def walk(node: py_trees.behaviour.Behaviour) -> None:
+        out.append(node)
+        for child in node.children:
+            walk(child)
+
+    walk(root)
+    return out
+
+
+def describe_nodes(root: py_trees.behaviour.Behaviour) -> list[dict[str, Any]]:
+    nodes = tree_nodes(root)
+    index = {id(n): i for i, n in enumerate(nodes)}
+    return [{"id": i, "parent": index.get(id(n.parent), -1) if n.parent else -1,
+             "name": n.name, "kind": type(n).__name__, "skill": getattr(n, "NAME", ""),
+             "params": _plain(getattr(n, "params", {}))} for i, n in enumerate(nodes)]
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (str, int, float, bool)) or value is None:
+        return value
+    return str(value)
+
+
+class Recorder:
+    """``start(executive)``, then every tick is written; ``finish(result)`` closes the file."""
+
+    def __init__(self, path: str | Path, options: RecorderOptions | None = None,
+                 command_line: list[str] | None = None) -> None:
+        self.path = Path(path)
+        self.options = options or RecorderOptions()
+        self.command_line = list(sys.argv if command_line is None else command_line)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._file: IO[bytes] = open(self.path, "wb")  # noqa: SIM115 (closed in finish)
+        self._writer = Writer(self._file, chunk_size=self.options.chunk_size,
+                              compression=CompressionType.ZSTD)
+        self._writer.start(profile=PROFILE, library=f"flexbt {__version__}")
+        self._channels: dict[str, int] = {}
+        self._schemas: dict[str, int] = {}
+        self._last_flush = time.perf_counter()
+        self._executive: Any = None
+        self._nodes: list[py_trees.behaviour.Behaviour] = []
+        self._world_time = 0.0
+        self.finished = False
+        self.messages = 0
+        self.tick = 0
+
+    # --- channels --------------------------------------------------------------------------------
+    def _channel(self, topic: str, schema_name: str | None = None) -> int:
+        if topic not in self._channels:
+            name = schema_name or CHANNELS[topic]
+            if name not in self._schemas:
+                self._schemas[name] = self._writer.register_schema(
+                    name=name, encoding="jsonschema", data=json.dumps(schema(name)).encode())
+            self._channels[topic] = self._writer.register_channel(
+                topic=topic, message_encoding="json", schema_id=self._schemas[name])
+        return self._channels[topic]
+
+    def write(self, topic: str, message: dict[str, Any], t: float | None = None,
+              schema_name: str | None = None) -> None:
+        t = self._world_time if t is None else t
+        ns = round(t * 1e9)
+        self._writer.add_message(self._channel(topic, schema_name), log_time=ns, publish_time=ns,
+                                 data=_JSON.encode(message).encode())
+        self.messages += 1
+
+    def write_raw(self, topic: str, text: str, ns: int) -> None:
+        self._writer.add_message(self._channel(topic), log_time=ns, publish_time=ns,
+                                 data=text.encode())
+        self.messages += 1
+
+    # --- lifecycle -------------------------------------------------------------------------------
+    def start(self, executive: Any, command: str = "", steps: list[dict[str, Any]] | None = None
+              ) -> None:
+        self._executive = executive
+        world, mission = executive.world, executive.mission
+        self._world_time = world.time
+        robot = world.robot
+        self._metadata(executive)
+        for label, path in (("robot model", robot.spec.model_path),
+                            ("robot config", robot.spec.config_path),
+                            ("scene config", world.scene.config_path)):
+            self._attach(label, Path(path))
+        self._nodes = tree_nodes(executive.tree.root)
+        self.write("/flexbt/tree", {"mission": mission.name, "source": mission.text,
+                                    "command": command, "nodes": describe_nodes(
+                                        executive.tree.root)})
+        if command:
+            self.write("/flexbt/command", {"time": world.time, "text": command,
+                                           "steps": steps or []})
+        self._joints = [j for j in range(world.model.njnt)
+                        if world.model.joint(j).name.startswith(robot.prefix)
+                        and int(world.model.jnt_type[j]) in (int(mujoco.mjtJoint.mjJNT_HINGE),
+                                                              int(mujoco.mjtJoint.mjJNT_SLIDE))]
+        self._joint_names = [world.model.joint(j).name for j in self._joints]
+        self._joint_fmt = ('{"timestamp":{"sec":%d,"nsec":%d},"joints":[' + ",".join(
+            '{"name":' + json.dumps(n) + ',"position":%.6f,"velocity":%.5f}'
+            for n in self._joint_names) + "]}")
+        self._tf_fmt = (_frame_fmt(f"{robot.prefix}base", "%.5f,%.5f,0.0", "0.0,0.0,%.6f,%.6f")
+                        + "," + _frame_fmt(f"{robot.prefix}tcp", "%.5f,%.5f,%.5f",
+                                           "%.6f,%.6f,%.6f,%.6f"))
+        self._qadr = np.array([world.model.jnt_qposadr[j] for j in self._joints], int)
+        self._dadr = np.array([world.model.jnt_dofadr[j] for j in self._joints], int)
+        self._object_names = list(world.scene.spawn)
+        self._object_ids = np.array([world.model.body(n).id for n in self._object_names], int)
+        self._object_last = np.full((len(self._object_names), 7), np.inf)
+        world.events.subscribe(self.on_event)
+        executive.observers.append(self.observe)
+        for topic in CHANNELS:  # every channel is listed, even one that stays empty
+            self._channel(topic)
+        self.log(f"mission '{mission.name}' started (robot {robot.spec.name}, scene "
+                 f"{world.scene.name}, seed {world.seed})")
+        self._flush()
+
+    def _metadata(self, executive: Any) -> None:
+        world, mission = executive.world, executive.mission
+        spec = world.robot.spec
+        self._writer.add_metadata("flexbt", {
+            "version": __version__, "mission": mission.name, "mission_path": str(mission.source),
+            "mission_hash": hashlib.sha256(mission.text.encode()).hexdigest()[:16],
+            "robot": spec.name, "robot_hash": file_hash(spec.model_path, spec.config_path,
+                                                        spec.motion_config),
+            "scene": world.scene.name, "scene_hash": file_hash(world.scene.config_path,
+                                                               world.scene.model_path),
+            "seed": str(world.seed), "rate_hz": f"{executive.rate:g}",
+            "realtime": str(executive.realtime).lower(),
+            "timestep": f"{world.timestep:g}", "time_limit_s": f"{mission.time_limit:g}",
+            "command_line": json.dumps(self.command_line),
+            "started": datetime.now(UTC).isoformat(timespec="seconds"),
+        })
+
+    def _attach(self, label: str, path: Path) -> None:
+        if path.is_file():
+            now = time.time_ns()
+            media = "application/xml" if path.suffix in (".xml", ".urdf") else "application/yaml"
+            self._writer.add_attachment(create_time=now, log_time=0, name=f"{label}: {path.name}",
+                                        media_type=media, data=path.read_bytes())
+
+    def observe(self, executive: Any) -> None:
+        """Per tick: statuses, active path, feedback; joint states; frames."""
+        world = executive.world
+        t = self._world_time = world.time
+        self.tick = executive.ticks
+        letters, active, feedback = [], [], {}
+        for i, node in enumerate(self._nodes):
+            status = node.status.name
+            letters.append(STATUS_LETTER[status])
+            if status == "RUNNING":
+                active.append(i)
+            if node.feedback_message and status != "INVALID":
+                feedback[str(i)] = node.feedback_message
+        d = world.data
+        state_hash = zlib.crc32(d.qpos.tobytes() + d.qvel.tobytes())
+        self.write("/flexbt/tick", {"tick": self.tick, "time": round(t, 6),
+                                    "status": executive.tree.root.status.name,
+                                    "statuses": "".join(letters), "active": active,
+                                    "feedback": feedback, "state_hash": state_hash})
+        # the two per-tick streams are formatted from templates: json.dumps costs 3x more
+        ns = round(t * 1e9)
+        sec, nsec = divmod(ns, 1_000_000_000)
+        joint_values = np.empty(2 * len(self._qadr))
+        joint_values[0::2] = d.qpos[self._qadr]
+        joint_values[1::2] = d.qvel[self._dadr]
+        self.write_raw("/joint_states", self._joint_fmt % (sec, nsec, *joint_values), ns)
+        self.write_raw("/tf", self._frames(world, sec, nsec), ns)
+        if time.perf_counter() - self._last_flush >= self.options.flush_interval:
+            self._flush()
+
+    def _frames(self, world: Any, sec: int, nsec: int) -> str:
+        """The base and TCP every tick; an object's true pose when it moved (or first)."""
+        robot = world.robot
+        x, y, yaw = robot.base_pose()
+        pos, rot = robot.tcp_pose()
+        tcp_q = np.empty(4)
+        mujoco.mju_mat2Quat(tcp_q, np.ascontiguousarray(rot).reshape(-1))
+        text = self._tf_fmt % (sec, nsec, x, y, np.sin(yaw / 2), np.cos(yaw / 2),
+                               sec, nsec, *pos, *tcp_q[1:], tcp_q[0])
+        d = world.data
+        now = np.concatenate([d.xpos[self._object_ids], d.xquat[self._object_ids]], axis=1)
+        moved = np.max(np.abs(now - self._object_last), axis=1) > 1e-4
+        if moved.any():
+            self._object_last[moved] = now[moved]
+            ts = {"sec": sec, "nsec": nsec}
+            text += "".join("," + _JSON.encode({
+                "timestamp": ts, "parent_frame_id": "world",
+                "child_frame_id": f"truth/{self._object_names[k]}",
+                "translation": _vec(now[k, :3]), "rotation": _quat(now[k, 3:])})
+                for k in np.flatnonzero(moved))
+        return '{"transforms":[' + text + "]}"
+
+    # --- events ----------------------------------------------------------------------------------
+    def on_event(self, topic: str, payload: dict[str, Any]) -> None:
+        handler = getattr(self, f"_on_{topic}", None)
+        if handler is not None:
+            handler(**payload)
+
+    def _on_skill(self, node: str, skill: str, event: str, reason: str,
+                  params: dict[str, Any]) -> None:
+        t = self._world_time = self._executive.world.time
+        self.write("/flexbt/skill_events", {"tick": self._executive.ticks, "time": round(t, 6),
+                                            "node": node, "skill": skill, "event": event,
+                                            "reason": reason if event == "failure" else "",
+                                            "params": _plain(params)})
+        if event == "failure":
+            self.log(f"{node} failed: {reason}", level="warning", name=node)
+
+    def _on_log(self, text: str, level: str = "info") -> None:
+        self.log(text, level)
+
+    def log(self, text: str, level: str = "info", name: str = "flexbt") -> None:
+        levels = {"debug": 1, "info": 2, "warning": 3, "error": 4, "fatal": 5}
+        t = self._executive.world.time if self._executive else self._world_time
+        self.write("/log", {"timestamp": stamp(t), "level": levels.get(level, 2),
+                            "message": text, "name": name, "file": "", "line": 0}, t)
+
+    def _on_fault(self, fault: str, kind: str, params: dict[str, Any]) -> None:
+        t = self._executive.world.time
+        self.write("/flexbt/faults", {"time": round(t, 6), "fault": fault, "kind": kind,
+                                      "params": _plain(params)}, t)
+        self.log(f"fault injected: {fault}", level="warning", name="faults")
+
+    def _on_arm_motion(self, motion: Any, robot: str, model: Any, state: Any) -> None:
+        t = self._executive.world.time
+        traj = motion.trajectory
+        times = [*np.arange(0.0, traj.duration, 0.05).tolist(), traj.duration]
+        samples = [[round(s, 3), np.round(traj.sample(s)[0], 5).tolist()] for s in times]
+        waypoints = [] if motion.plan is None else [
+            [round(float(v), 5) for v in w] for w in motion.plan.waypoints]
+        self.write("/motion/arm", {"time": round(t, 6), "robot": robot,
+                                   "joints": list(self._executive.world.robot.spec.arm.joints),
+                                   "waypoints": waypoints, "samples": samples,
+                                   "duration": traj.duration,
+                                   "planner": getattr(motion.plan, "planner", "cartesian")}, t)
+        points = []
+        for _, q_arm in samples[:: max(1, len(samples) // 50)]:
+            q = model.configuration(np.array(q_arm), state.base_pose, state.q_head,
+                                    state.gripper_width)
+            points.append(_vec(model.frame_pose(q, model.spec.tcp).translation, 4))
+        self._line(f"{robot}/arm_path", points, (0.1, 0.6, 1.0), t)
+
+    def _on_base_path(self, plan: Any, robot: str) -> None:
+        t = self._executive.world.time
+        waypoints = [[round(float(v), 4) for v in w] for w in plan.waypoints]
+        self.write("/motion/base", {"time": round(t, 6), "robot": robot,
+                                    "waypoints": waypoints}, t)
+        self._line(f"{robot}/base_path", [{"x": w[0], "y": w[1], "z": 0.01} for w in waypoints],
+                   (1.0, 0.6, 0.1), t)
+
+    def _line(self, entity: str, points: list[dict[str, float]], rgb: tuple[float, ...],
+              t: float) -> None:
+        identity = {"position": {"x": 0, "y": 0, "z": 0},
+                    "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}}
+        colour = {"r": rgb[0], "g": rgb[1], "b": rgb[2], "a": 1.0}
+        self.write("/markers", {"deletions": [], "entities": [{
+            "timestamp": stamp(t), "frame_id": "world", "id": entity, "lifetime": stamp(0.0),
+            "frame_locked": False, "metadata": [], "cubes": [], "texts": [],
+            "lines": [{"type": 0, "pose": identity, "thickness": 0.01, "scale_invariant": False,
+                       "points": points, "color": colour, "colors": [], "indices": []}]}]}, t)
+
+    def _on_look(self, look: Any, changed: list[str], world_model: Any) -> None:
+        import cv2
+
+        t = self._executive.world.time
+        ts = stamp(t)
+        if self.options.images:
+            ok, jpeg = cv2.imencode(".jpg", look.image.rgb[:, :, ::-1],
+                                    [cv2.IMWRITE_JPEG_QUALITY, self.options.jpeg_quality])
+            if ok:
+                self.write(f"/camera/{look.camera}/compressed", {
+                    "timestamp": ts, "frame_id": f"camera/{look.camera}",
+                    "data": base64.b64encode(jpeg.tobytes()).decode(), "format": "jpeg"}, t,
+                    IMAGE_SCHEMA)
+        dets = [{"name": d.name, "class": d.cls, "colour": d.colour,
+                 "position": [round(float(v), 4) for v in d.position],
+                 "yaw": None if d.yaw is None else round(float(d.yaw), 4),
+                 "size": [round(float(v), 4) for v in d.size],
+                 "confidence": round(float(d.confidence), 3), "tag": d.tag}
+                for d in look.detections]
+        self.write("/perception/detections", {"time": round(t, 6), "camera": look.camera,
+                                              "detections": dets,
+                                              "render_ms": round(look.render_ms, 2),
+                                              "detect_ms": round(look.detect_ms, 2)}, t)
+        self._on_world_model(world_model, changed)
+
+    def _on_world_model(self, world_model: Any, changed: list[str]) -> None:
+        t = self._executive.world.time
+        ts = stamp(t)
+        objects = [{"name": e.name, "class": e.cls, "colour": e.colour,
+                    "position": [round(float(v), 4) for v in e.position],
+                    "yaw": None if e.yaw is None else round(float(e.yaw), 4),
+                    "time": round(e.time, 3), "moved": e.moved, "seen": e.seen,
+                    "source": e.camera} for e in world_model.objects.values()]
+        self.write("/flexbt/world_model", {"time": round(t, 6), "changed": changed,
+                                           "objects": objects}, t)
+        transforms = []
+        for e in world_model.objects.values():
+            yaw = e.yaw or 0.0
+            transforms.append({"timestamp": ts, "parent_frame_id": "world",
+                               "child_frame_id": f"estimate/{e.name}",
+                               "translation": _vec(e.position),
+                               "rotation": {"x": 0.0, "y": 0.0, "z": round(np.sin(yaw / 2), 6),
+                                            "w": round(np.cos(yaw / 2), 6)}})
+        if transforms:
+            self.write("/tf", {"transforms": transforms}, t)
+
+    # --- end -------------------------------------------------------------------------------------
+    def _flush(self) -> None:
+        self._writer.flush()
+        self._file.flush()
+        self._last_flush = time.perf_counter()
+
+    def finish(self, result: Any = None, error: str = "") -> None:
+        """Write the outcome and close the file (safe to call twice)."""
+        if self.finished:
+            return
+        self.finished = True
+        if self._executive is not None:
+            self._executive.world.events.unsubscribe(self.on_event)
+        outcome: dict[str, Any] = {"status": "error" if error else "unknown", "error": error}
+        if result is not None:
+            outcome.update(result.to_json())
+            outcome["error"] = error
+        elif self._executive is not None:
+            outcome.update(ticks=self._executive.ticks, sim_time_s=self._executive.world.time)
+        self.write("/flexbt/outcome", outcome)
+        ended = outcome["status"] + (f": {error}" if error else "")
+        self.log(f"mission ended: {ended}", "info" if outcome["status"] == "success" else "error")
+        self._writer.finish()
+        self._file.close()

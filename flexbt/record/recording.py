@@ -1,0 +1,158 @@
+"""Recording: an MCAP file read back, finished or not.
+
+One pass with a stream reader: a file whose writer was killed keeps its completed chunks, and
+reading stops at the first incomplete record (``complete`` is then false and ``problem`` says why).
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import zstandard
+from mcap.exceptions import EndOfFile
+from mcap.records import Attachment, Channel, Chunk, Footer, Header, Message, Metadata, Schema
+from mcap.stream_reader import StreamReader
+
+from flexbt.errors import FlexbtError
+
+
+def _records(data: bytes) -> list[object]:
+    out = []
+    try:
+        for record in StreamReader(io.BytesIO(data), skip_magic=True).records:
+            out.append(record)
+    except EndOfFile:  # a chunk holds no footer: its end is the end of the stream
+        pass
+    return out
+
+
+@dataclass(frozen=True)
+class Entry:
+    topic: str
+    time: float          # s of simulated time (the message's log time)
+    data: dict[str, Any]
+
+
+@dataclass
+class Recording:
+    path: Path
+    profile: str = ""
+    entries: list[Entry] = field(default_factory=list)
+    metadata: dict[str, dict[str, str]] = field(default_factory=dict)
+    attachments: dict[str, bytes] = field(default_factory=dict)
+    schemas: dict[str, str] = field(default_factory=dict)   # topic -> schema name
+    complete: bool = False
+    problem: str = ""
+    skipped_chunks: int = 0
+    _schema_names: dict[int, str] = field(default_factory=dict, repr=False)
+    _topics: dict[int, str] = field(default_factory=dict, repr=False)
+    _orphans: list[Message] = field(default_factory=list, repr=False)
+
+    @classmethod
+    def open(cls, path: str | Path) -> Recording:
+        path = Path(path)
+        if not path.is_file():
+            raise FlexbtError(f"{path}: no such recording")
+        rec = cls(path)
+        with open(path, "rb") as f:
+            try:
+                for record in StreamReader(f, emit_chunks=True).records:
+                    if isinstance(record, Chunk):
+                        rec._chunk(record)
+                    else:
+                        rec._record(record)
+            except Exception as exc:
+                rec.problem = f"{type(exc).__name__}: {exc}".rstrip(": ")
+        if rec.profile == "" and not rec.entries:
+            raise FlexbtError(f"{path}: not an MCAP recording ({rec.problem or 'empty'})")
+        if rec.profile not in ("flexbt", ""):
+            raise FlexbtError(f"{path}: an MCAP file, but not a flexbt recording (profile "
+                              f"'{rec.profile}')")
+        for m in rec._orphans:
+            if m.channel_id in rec._topics:
+                rec.entries.append(Entry(rec._topics[m.channel_id], m.log_time / 1e9,
+                                         json.loads(m.data)))
+        rec._orphans.clear()
+        if rec.problem == "EndOfFile":
+            rec.problem = "the file ends mid-record (the run was cut short)"
+        if rec.complete and rec.skipped_chunks:
+            rec.complete = False
+        if not rec.complete and not rec.problem:
+            rec.problem = "the file ends before its footer (the run did not finish)"
+        rec.entries.sort(key=lambda e: e.time)  # stable: ticks keep their order
+        return rec
+
+    def _chunk(self, chunk: Chunk) -> None:
+        """One chunk's records; a damaged chunk is skipped (and said), the rest still read."""
+        try:
+            data = chunk.data
+            if chunk.compression == "zstd":
+                data = zstandard.ZstdDecompressor().decompress(
+                    data, max_output_size=chunk.uncompressed_size)
+            elif chunk.compression:
+                raise ValueError(f"unsupported chunk compression '{chunk.compression}'")
+            if chunk.uncompressed_crc and zlib.crc32(data) != chunk.uncompressed_crc:
+                raise ValueError("CRC mismatch")
+            records = _records(data)
+        except Exception as exc:
+            self.skipped_chunks += 1
+            self.problem = self.problem or f"a damaged chunk was skipped ({type(exc).__name__})"
+            return
+        for record in records:
+            self._record(record)
+
+    def _record(self, record: object) -> None:
+        if isinstance(record, Header):
+            self.profile = record.profile
+        elif isinstance(record, Schema):
+            self._schema_names[record.id] = record.name
+        elif isinstance(record, Channel):
+            self._topics[record.id] = record.topic
+            self.schemas[record.topic] = self._schema_names.get(record.schema_id, "")
+        elif isinstance(record, Message):
+            topic = self._topics.get(record.channel_id)
+            if topic is not None:
+                self.entries.append(Entry(topic, record.log_time / 1e9, json.loads(record.data)))
+            else:  # its channel was in a damaged chunk: the summary may name it again
+                self._orphans.append(record)
+        elif isinstance(record, Metadata):
+            self.metadata[record.name] = dict(record.metadata)
+        elif isinstance(record, Attachment):
+            self.attachments[record.name] = bytes(record.data)
+        elif isinstance(record, Footer):
+            self.complete = True
+
+    # --- views -----------------------------------------------------------------------------------
+    def topic(self, topic: str) -> list[Entry]:
+        return [e for e in self.entries if e.topic == topic]
+
+    def first(self, topic: str) -> dict[str, Any] | None:
+        for e in self.entries:
+            if e.topic == topic:
+                return e.data
+        return None
+
+    @property
+    def info(self) -> dict[str, str]:
+        return self.metadata.get("flexbt", {})
+
+    @property
+    def tree(self) -> dict[str, Any]:
+        tree = self.first("/flexbt/tree")
+        if tree is None:
+            raise FlexbtError(f"{self.path}: the recording holds no tree definition "
+                              f"({self.problem or 'it was cut short'})")
+        return tree
+
+    @property
+    def ticks(self) -> list[dict[str, Any]]:
+        return [e.data for e in self.topic("/flexbt/tick")]
+
+    @property
+    def outcome(self) -> dict[str, Any] | None:
+        return self.first("/flexbt/outcome")

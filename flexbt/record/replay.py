@@ -1,0 +1,236 @@
+"""What a recording says: a summary, the state at a tick, one node's history, and where two runs
+(a recording and its re-simulation, or two recordings) first differ."""
+
+from __future__ import annotations
+
+import bisect
+from pathlib import Path
+from typing import Any
+
+from flexbt.errors import FlexbtError
+from flexbt.record.recording import Recording
+
+STATUS_NAME = {"S": "SUCCESS", "F": "FAILURE", "R": "RUNNING", "-": "INVALID"}
+
+
+def status_of(rec: Recording) -> str:
+    outcome = rec.outcome
+    if outcome is not None:
+        return str(outcome.get("status", "unknown"))
+    return "incomplete"
+
+
+def timeline(rec: Recording) -> list[dict[str, Any]]:
+    """One row per skill execution: start, end, result and the reason of a failure."""
+    rows: list[dict[str, Any]] = []
+    open_rows: dict[str, dict[str, Any]] = {}
+    for e in rec.topic("/flexbt/skill_events"):
+        d = e.data
+        if d["event"] == "start":
+            row = {"node": d["node"], "skill": d["skill"], "start": d["time"], "end": None,
+                   "result": "running", "reason": ""}
+            rows.append(row)
+            open_rows[d["node"]] = row
+        elif d["node"] in open_rows:
+            row = open_rows.pop(d["node"])
+            row.update(end=d["time"], result=d["event"], reason=d.get("reason", ""))
+    return rows
+
+
+def failures(rec: Recording) -> list[dict[str, Any]]:
+    out = [{"node": e.data["node"], "skill": e.data["skill"], "reason": e.data["reason"],
+            "time": e.data["time"], "tick": e.data["tick"]}
+           for e in rec.topic("/flexbt/skill_events") if e.data["event"] == "failure"]
+    outcome = rec.outcome or {}
+    for f in outcome.get("failures", []):  # the mission's own (time limit, interrupt)
+        if not any(o["node"] == f["node"] and o["reason"] == f["reason"] for o in out):
+            out.append({"node": f["node"], "skill": "", "reason": f["reason"],
+                        "time": float(f["time"]), "tick": None})
+    if outcome.get("error"):
+        out.append({"node": rec.tree.get("mission", ""), "skill": "", "reason":
+                    outcome["error"], "time": rec.entries[-1].time, "tick": None})
+    return out
+
+
+def summary(rec: Recording) -> dict[str, Any]:
+    ticks = rec.ticks
+    outcome = rec.outcome or {}
+    return {
+        "status": status_of(rec), "ticks": len(ticks),
+        "duration_s": ticks[-1]["time"] if ticks else 0.0,
+        "complete": rec.complete, "problem": rec.problem,
+        "mission": rec.tree["mission"], "seed": rec.info.get("seed"),
+        "robot": rec.info.get("robot"), "scene": rec.info.get("scene"),
+        "flexbt_version": rec.info.get("version"),
+        "wall_time_s": outcome.get("wall_time_s"),
+        "failures": failures(rec), "timeline": timeline(rec),
+        "faults": [e.data for e in rec.topic("/flexbt/faults")],
+        "expectations": outcome.get("expectations", []),
+        "images": sum(1 for e in rec.entries if e.topic.startswith("/camera/")),
+    }
+
+
+def tick_index(rec: Recording, tick: int | None = None, time: float | None = None) -> int:
+    ticks = rec.ticks
+    if not ticks:
+        raise FlexbtError(f"{rec.path}: the recording holds no ticks")
+    if tick is not None:
+        numbers = [t["tick"] for t in ticks]
+        if tick not in numbers:
+            raise FlexbtError(f"--tick {tick}: the recording has ticks {numbers[0]}.."
+                              f"{numbers[-1]}")
+        return numbers.index(tick)
+    assert time is not None
+    times = [t["time"] for t in ticks]
+    if time < times[0] or time > times[-1]:
+        raise FlexbtError(f"--time {time:g}: the recording covers {times[0]:.2f}.."
+                          f"{times[-1]:.2f} s")
+    return max(0, bisect.bisect_right(times, time) - 1)
+
+
+def state_at(rec: Recording, index: int) -> dict[str, Any]:
+    """The tree (statuses, feedback) and the robot (joints, frames) at the ``index``-th tick."""
+    tick = rec.ticks[index]
+    nodes = rec.tree["nodes"]
+    statuses = tick["statuses"]
+    tree = [{"id": n["id"], "parent": n["parent"], "name": n["name"], "kind": n["kind"],
+             "status": STATUS_NAME[statuses[n["id"]]] if n["id"] < len(statuses) else "INVALID",
+             "feedback": tick["feedback"].get(str(n["id"]), "")} for n in nodes]
+    joints = _at(rec, "/joint_states", tick["time"])
+    frames: dict[str, list[float]] = {}
+    for e in rec.entries:  # each frame's latest transform (objects are sent when they move)
+        if e.time > tick["time"] + 1e-9:
+            break
+        if e.topic == "/tf":
+            for f in e.data["transforms"]:
+                frames[f["child_frame_id"]] = [f["translation"][k] for k in "xyz"]
+    return {"tick": tick["tick"], "time": tick["time"], "status": tick["status"],
+            "active": [nodes[i]["name"] for i in tick["active"]], "tree": tree,
+            "joints": {j["name"]: j["position"] for j in (joints or {}).get("joints", [])},
+            "frames": frames}
+
+
+def _at(rec: Recording, topic: str, time: float) -> dict[str, Any] | None:
+    best = None
+    for e in rec.entries:
+        if e.topic == topic:
+            if e.time > time + 1e-9:
+                break
+            best = e.data
+    return best
+
+
+def node_history(rec: Recording, name: str) -> list[dict[str, Any]]:
+    """Each change of one node's status or feedback, tick by tick."""
+    nodes = rec.tree["nodes"]
+    ids = [n["id"] for n in nodes if n["name"] == name]
+    if not ids:
+        names = ", ".join(n["name"] for n in nodes)
+        raise FlexbtError(f"unknown node '{name}'; nodes are: {names}")
+    i = ids[0]
+    out, last = [], None
+    for t in rec.ticks:
+        now = (t["statuses"][i], t["feedback"].get(str(i), ""))
+        if now != last:
+            out.append({"tick": t["tick"], "time": t["time"], "status": STATUS_NAME[now[0]],
+                        "feedback": now[1]})
+            last = now
+    return out
+
+
+def changes(rec: Recording) -> list[int]:
+    """Indices of ticks where any node's status changed (for stepping)."""
+    ticks = rec.ticks
+    return [k for k in range(1, len(ticks)) if ticks[k]["statuses"] != ticks[k - 1]["statuses"]]
+
+
+# --- comparing runs ------------------------------------------------------------------------------
+def first_difference(a: list[dict[str, Any]], b: list[dict[str, Any]]) -> int | None:
+    """The index of the first tick whose simulated state or statuses differ."""
+    for k, (x, y) in enumerate(zip(a, b, strict=False)):
+        if (x.get("state_hash") != y.get("state_hash") or x["statuses"] != y["statuses"]
+                or abs(x["time"] - y["time"]) > 1e-9):
+            return k
+    return None if len(a) == len(b) else min(len(a), len(b))
+
+
+def describe_difference(rec_a: Recording, ticks_a: list[dict[str, Any]],
+                        joints_b: dict[float, dict[str, float]] | None,
+                        ticks_b: list[dict[str, Any]], k: int) -> dict[str, Any]:
+    if k >= len(ticks_a) or k >= len(ticks_b):
+        shorter = "first" if len(ticks_a) < len(ticks_b) else "second"
+        return {"tick": k + 1, "time": (ticks_a if k < len(ticks_a) else ticks_b)[k]["time"],
+                "detail": f"the {shorter} run ends after {k} ticks"}
+    x, y = ticks_a[k], ticks_b[k]
+    nodes = rec_a.tree["nodes"]
+    differing = [f"{nodes[i]['name']}: {STATUS_NAME[s]} vs {STATUS_NAME[t]}"
+                 for i, (s, t) in enumerate(zip(x["statuses"], y["statuses"], strict=False))
+                 if s != t and i < len(nodes)]
+    detail = "; ".join(differing) if differing else "simulated state differs"
+    out: dict[str, Any] = {"tick": x["tick"], "time": x["time"], "detail": detail}
+    if joints_b is not None:
+        ja = {j["name"]: j["position"] for j in (_at(rec_a, "/joint_states", x["time"]) or {})
+              .get("joints", [])}
+        jb = joints_b.get(round(y["time"], 6), {})
+        diffs = {n: abs(ja[n] - jb[n]) for n in ja if n in jb}
+        if diffs:
+            worst = max(diffs, key=diffs.__getitem__)
+            out["max_joint_difference"] = {"joint": worst, "difference": diffs[worst]}
+    return out
+
+
+def joints_by_time(rec: Recording) -> dict[float, dict[str, float]]:
+    return {round(e.time, 6): {j["name"]: j["position"] for j in e.data["joints"]}
+            for e in rec.topic("/joint_states")}
+
+
+def diff(a: Recording, b: Recording) -> dict[str, Any]:
+    ta, tb = a.ticks, b.ticks
+    k = first_difference(ta, tb)
+    out: dict[str, Any] = {"a": str(a.path), "b": str(b.path), "ticks_a": len(ta),
+                           "ticks_b": len(tb), "diverged": k is not None}
+    if k is not None:
+        out["first_difference"] = describe_difference(a, ta, joints_by_time(b), tb, k)
+    return out
+
+
+def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | None = None
+               ) -> dict[str, Any]:
+    """Run the recorded mission again from its seed and inputs (into a fresh recording) and
+    compare the two tick by tick."""
+    import tempfile
+
+    from flexbt.record.recorder import Recorder
+    from flexbt.trees.executive import Executive
+    from flexbt.trees.loader import load_mission
+    from flexbt.trees.registry import SkillRegistry
+
+    info = rec.info
+    if not info:
+        raise FlexbtError(f"{rec.path}: the recording has no flexbt metadata to re-simulate from")
+    tree = rec.tree
+    mission = load_mission(Path(info["mission_path"]), SkillRegistry.default(skills),
+                           text=tree["source"])
+    executive = Executive(mission, rate=float(info["rate_hz"]), seed=int(info["seed"]))
+    with tempfile.TemporaryDirectory() as tmp:
+        path = record or Path(tmp) / "resim.mcap"
+        recorder = Recorder(path, command_line=["flexbt", "replay", "--resim", str(rec.path)])
+        recorder.start(executive, tree.get("command", ""))
+        limit = len(rec.ticks)
+        executive.observers.append(lambda ex: _stop_after(ex, limit))
+        result = None
+        try:
+            result = executive.run()
+        finally:
+            recorder.finish(result)
+        again = Recording.open(path)
+    out = diff(rec, again)
+    out["ticks_compared"] = min(len(rec.ticks), len(again.ticks))
+    out["resim_status"] = result.status
+    return out
+
+
+def _stop_after(executive: Any, ticks: int) -> None:
+    # the original run may have been cut short: compare no further than it got
+    if executive.ticks >= ticks and executive.tree.root.status.name == "RUNNING":
+        executive.mission.time_limit = min(executive.mission.time_limit, executive.world.time)

@@ -1,0 +1,71 @@
+import json
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from flexbt.record.recorder import Recorder, RecorderOptions
+from flexbt.record.recording import Recording
+from flexbt.record.schemas import CHANNELS
+
+_json = st.recursive(
+    st.none() | st.booleans() | st.integers(-2**53, 2**53) | st.text(max_size=20)
+    | st.floats(allow_nan=False, allow_infinity=False),
+    lambda children: st.lists(children, max_size=4)
+    | st.dictionaries(st.text(max_size=8), children, max_size=4), max_leaves=12)
+
+
+@settings(max_examples=25, deadline=None)
+@given(messages=st.lists(st.tuples(st.sampled_from(sorted(CHANNELS)),
+                                   st.floats(0, 1e4, allow_nan=False),
+                                   st.dictionaries(st.text(max_size=8), _json, max_size=4)),
+                         max_size=30))
+def test_what_is_written_reads_back_equal(tmp_path_factory, messages):
+    path = tmp_path_factory.mktemp("prop") / "p.mcap"
+    recorder = Recorder(path, command_line=["test"])
+    for topic, t, data in messages:
+        recorder.write(topic, data, t)
+    recorder._writer.finish()  # no outcome message: exactly what was written
+    recorder._file.close()
+    rec = Recording.open(path)
+    assert rec.complete
+    got = sorted((e.topic, e.time, json.dumps(e.data, sort_keys=True)) for e in rec.entries)
+    want = sorted((topic, round(t * 1e9) / 1e9, json.dumps(json.loads(json.dumps(data)),
+                                                           sort_keys=True))
+                  for topic, t, data in messages)
+    assert got == want
+
+
+def test_options_are_checked():
+    import pytest
+
+    with pytest.raises(ValueError, match="flush_interval"):
+        RecorderOptions(flush_interval=0)
+
+
+def test_a_run_records_tree_ticks_joints_frames_and_metadata(recorded):
+    path, result = recorded
+    rec = Recording.open(path)
+    assert rec.complete and rec.problem == ""
+    assert len(rec.ticks) == result.ticks
+    assert rec.info["seed"] == "2" and rec.info["mission"] == "short"
+    assert {"robot_hash", "scene_hash", "version", "command_line"} <= set(rec.info)
+    assert any(name.startswith("robot model") for name in rec.attachments)
+    assert rec.schemas["/joint_states"] == "foxglove.JointStates"
+    assert rec.schemas["/tf"] == "foxglove.FrameTransforms"
+    assert rec.schemas["/camera/head/compressed"] == "foxglove.CompressedImage"
+    assert rec.schemas["/log"] == "foxglove.Log"
+    assert rec.schemas["/markers"] == "foxglove.SceneUpdate"
+    tree = rec.tree
+    assert [n["name"] for n in tree["nodes"]] == ["sequence", "navigate", "perceive"]
+    assert "perceive" in tree["source"]
+    last = rec.ticks[-1]
+    assert last["statuses"] == "SSS" and last["status"] == "SUCCESS"
+    joints = rec.topic("/joint_states")[-1].data["joints"]
+    assert any(j["name"].endswith("joint1") for j in joints)
+    detections = rec.first("/perception/detections")
+    assert detections is not None and any(d["name"] == "red_cup"
+                                          for d in detections["detections"])
+    events = [(e.data["node"], e.data["event"]) for e in rec.topic("/flexbt/skill_events")]
+    assert events == [("navigate", "start"), ("navigate", "success"), ("perceive", "start"),
+                      ("perceive", "success")]
+    assert rec.outcome["status"] == "success"
