@@ -14,14 +14,6 @@ from flexbt.trees.loader import load_mission
 DEMO = robots_dir().parent / "trees" / "pick_and_place.tree"
 
 
-def parse_seeds(text: str) -> list[int]:
-    """'0..49' or '3' or '1,4,9'."""
-    if ".." in text:
-        lo, hi = text.split("..", 1)
-        return list(range(int(lo), int(hi) + 1))
-    return [int(s) for s in text.split(",")]
-
-
 def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> dict[str, object]:
     seeds = seeds or [0]
     mission = load_mission(mission_path)

@@ -15,6 +15,7 @@ import py_trees
 
 from flexbt import yamlio
 from flexbt.errors import ConfigError, FlexbtError
+from flexbt.seeds import read_seeds
 from flexbt.trees.decorators import SimTimeout
 from flexbt.trees.expect import Expectation, read_expectations
 from flexbt.trees.faults import Fault, read_faults
@@ -23,7 +24,7 @@ from flexbt.trees.registry import SkillRegistry
 COMPOSITES = ("sequence", "selector", "fallback", "parallel")
 INCLUDE = "include"
 DECORATORS = ("retry", "timeout", "repeat", "inverter", "force_success", "force_failure")
-_TOP_KEYS = ("mission", "tree", "expect", "faults")
+_TOP_KEYS = ("mission", "tree", "expect", "faults", "seeds")
 
 
 @dataclass
@@ -38,6 +39,7 @@ class Mission:
     expectations: list[Expectation] = field(default_factory=list)
     text: str = ""
     faults: list[Fault] = field(default_factory=list)
+    seeds: list[int] | None = None  # the seeds `flexbt test` runs it over (None: just `seed`)
 
 
 def load_mission(path: str | Path, registry: SkillRegistry | None = None,
@@ -67,7 +69,9 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None,
         root=root, expectations=read_expectations(data.get("expect") or [], str(path)),
         text=path.read_text(encoding="utf-8") if text is None else text,
         faults=read_faults(data.get("faults") or [], str(path),
-                           set(registry.skills) | {n.name for n in root.iterate()}))
+                           set(registry.skills) | {n.name for n in root.iterate()}),
+        seeds=None if "seeds" not in data else read_seeds(data["seeds"],
+                                                          yamlio.where(data, "seeds") or str(path)))
 
 
 class _Builder:

@@ -30,11 +30,6 @@ def test_flawed_part_fails_with_the_reason(tmp_path):
     assert "marks" in result.failures[-1]["reason"]
 
 
-def test_inspection_loop_sets_the_flawed_part_aside():
-    result = Executive(load_mission(TREES / "inspection_loop.tree")).run()
-    assert result.ok, (result.failures, result.expectations)
-
-
 def test_unknown_defect_kind_lists_the_kinds(tmp_path):
     from flexbt.paths import scenes_dir
 

@@ -12,7 +12,7 @@ from flexbt.trees.loader import load_mission
 TREE = Path(__file__).resolve().parents[2] / "trees" / "pick_and_place.tree"
 
 
-@pytest.mark.parametrize("seed", [0, 3])
+@pytest.mark.parametrize("seed", [3])  # seed 0 runs as trees/pick_and_place.tree (pytest plugin)
 def test_pick_and_place_succeeds(seed):
     result = Executive(load_mission(TREE), seed=seed).run()
     assert result.ok, (result.failures, result.expectations)

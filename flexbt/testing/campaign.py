@@ -1,0 +1,169 @@
+"""Campaign: missions x seeds in worker processes (or on a Ray cluster), with statistics."""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+import time
+from collections import Counter
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from flexbt import yamlio
+from flexbt.errors import ConfigError
+from flexbt.testing.trial import Trial, TrialResult, run_trial
+
+
+def discover(paths: Iterable[str | Path]) -> list[Path]:
+    """The ``.tree`` files with ``expect:`` under ``paths`` (files or folders), sorted."""
+    found: list[Path] = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            found += [f for f in sorted(p.rglob("*.tree")) if has_expectations(f)]
+        elif p.suffix == ".tree" and p.is_file():
+            found.append(p)
+        elif not p.exists():
+            raise ConfigError(f"{p}: no such file or folder")
+        else:
+            raise ConfigError(f"{p}: not a .tree mission")
+    return found
+
+
+def has_expectations(path: Path) -> bool:
+    try:
+        data = yamlio.load(path)
+    except ConfigError:
+        return True  # let the run say what is wrong with it
+    return isinstance(data, dict) and bool(data.get("expect"))
+
+
+def mission_seeds(path: Path) -> list[int]:
+    """The seeds a mission names (``seeds:``), else its one ``mission: seed:``."""
+    from flexbt.seeds import read_seeds
+
+    data = yamlio.load(path)
+    if isinstance(data, dict) and "seeds" in data:
+        return read_seeds(data["seeds"], yamlio.where(data, "seeds") or str(path))
+    meta = data.get("mission") if isinstance(data, dict) else None
+    return [int(meta.get("seed", 0))] if isinstance(meta, dict) else [0]
+
+
+@dataclass(frozen=True)
+class CampaignOptions:
+    workers: int = 0              # 0: the number of cores
+    record_dir: str = ""          # "" : no recordings
+    keep_all: bool = False
+    ray_address: str = ""         # run on a Ray cluster ("local": a local Ray instance)
+    skills: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.workers < 0:
+            raise ConfigError(f"-j {self.workers}: give a number of workers >= 1")
+
+    @property
+    def n_workers(self) -> int:
+        return self.workers or (os.cpu_count() or 1)
+
+
+def run_campaign(trials: list[Trial], options: CampaignOptions,
+                 progress: Callable[[TrialResult], None] | None = None) -> list[TrialResult]:
+    """Every trial, in parallel; results in the order of ``trials``."""
+    if options.ray_address:
+        results = _run_ray(trials, options, progress)
+    elif options.n_workers == 1 or len(trials) == 1:
+        results = []
+        for t in trials:
+            results.append(run_trial(t))
+            if progress:
+                progress(results[-1])
+    else:
+        results = _run_pool(trials, options, progress)
+    order = {(t.mission, t.seed): k for k, t in enumerate(trials)}
+    return sorted(results, key=lambda r: order[(r.mission, r.seed)])
+
+
+def _run_pool(trials: list[Trial], options: CampaignOptions,
+              progress: Callable[[TrialResult], None] | None) -> list[TrialResult]:
+    # spawn: each worker starts clean (no GL context or OMPL state inherited through fork)
+    ctx = multiprocessing.get_context("spawn")
+    results = []
+    with ctx.Pool(min(options.n_workers, len(trials)), maxtasksperchild=None) as pool:
+        for r in pool.imap_unordered(run_trial, trials):
+            results.append(r)
+            if progress:
+                progress(r)
+    return results
+
+
+def _run_ray(trials: list[Trial], options: CampaignOptions,
+             progress: Callable[[TrialResult], None] | None) -> list[TrialResult]:
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError("--ray needs Ray: pip install 'flexbt[ray]'") from None
+    if not ray.is_initialized():
+        if options.ray_address == "local":
+            ray.init(num_cpus=options.n_workers, include_dashboard=False,
+                     log_to_driver=False)
+        else:
+            ray.init(address=options.ray_address, log_to_driver=False)
+    remote = ray.remote(num_cpus=1)(run_trial)
+    pending = [remote.remote(t) for t in trials]
+    results = []
+    while pending:
+        done, pending = ray.wait(pending, num_returns=1)
+        r = ray.get(done[0])
+        results.append(r)
+        if progress:
+            progress(r)
+    return results
+
+
+# --- statistics ----------------------------------------------------------------------------------
+def wilson(successes: int, trials: int, z: float = 1.959964) -> tuple[float, float]:
+    """Wilson score interval for a success rate (95% by default)."""
+    if trials == 0:
+        return 0.0, 1.0
+    p = successes / trials
+    denom = 1 + z * z / trials
+    centre = (p + z * z / (2 * trials)) / denom
+    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denom
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def percentile(values: list[float], q: float) -> float:
+    if not values:
+        return 0.0
+    s = sorted(values)
+    k = (len(s) - 1) * q
+    lo, hi = math.floor(k), math.ceil(k)
+    return s[lo] + (s[hi] - s[lo]) * (k - lo)
+
+
+def stats(results: list[TrialResult], wall_s: float, workers: int) -> dict[str, Any]:
+    n = len(results)
+    ok = sum(r.ok for r in results)
+    lo, hi = wilson(ok, n)
+    sims = [r.sim_time_s for r in results]
+    return {
+        "trials": n, "successes": ok, "rate": ok / n if n else 0.0,
+        "rate_ci95": [lo, hi],
+        "sim_time_mean_s": sum(sims) / n if n else 0.0,
+        "sim_time_p95_s": percentile(sims, 0.95),
+        "failures": dict(Counter(r.failure_class for r in results if not r.ok)),
+        "wall_time_s": wall_s, "workers": workers,
+        "missions_per_minute": n / wall_s * 60.0 if wall_s > 0 else 0.0,
+        "failed": [{"mission": r.mission, "seed": r.seed, "class": r.failure_class,
+                    "reason": r.reason, "recording": r.recording} for r in results if not r.ok],
+    }
+
+
+def timed_campaign(trials: list[Trial], options: CampaignOptions,
+                   progress: Callable[[TrialResult], None] | None = None
+                   ) -> tuple[list[TrialResult], float]:
+    start = time.perf_counter()
+    results = run_campaign(trials, options, progress)
+    return results, time.perf_counter() - start
