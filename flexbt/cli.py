@@ -318,6 +318,21 @@ def cmd_bench_record(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_bench_latency(args: argparse.Namespace) -> int:
+    from flexbt.bench.latency import bench_latency
+
+    result = bench_latency(args.repeats, args.seed)
+    if args.json:
+        _print_json(result)
+    else:
+        print(f"from Enter to the first actuator command: median "
+              f"{result['latency_ms_median']:.0f} ms, p95 {result['latency_ms_p95']:.0f} ms "
+              f"({result['samples']} commands)")
+        for text, ms in result["commands"].items():
+            print(f"  {ms:6.0f} ms  {text}")
+    return EXIT_OK
+
+
 def cmd_bench_perceive(args: argparse.Namespace) -> int:
     from flexbt.bench.perceive import bench_perceive
 
@@ -442,25 +457,109 @@ def cmd_run(args: argparse.Namespace) -> int:
     if not args.json and console.is_terminal:
         executive.observers.append(_live_view(executive))
     result = run_mission(executive, recorder)
-    if args.json:
+    _report_run(mission.name, result, recorder, args.json)
+    return _exit_code(result)
+
+
+def _report_run(name: str, result, recorder, as_json: bool, extra: dict | None = None) -> None:
+    if as_json:
         out = result.to_json()
         out["recording"] = None if recorder is None else str(recorder.path)
+        out.update(extra or {})
         _print_json(out)
-    else:
-        verdict = "[green]success[/]" if result.ok else "[red]failure[/]"
-        console.print(f"mission '{mission.name}': {verdict} (tree {result.status}), "
-                      f"{result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s "
-                      f"(real-time factor {result.rtf:.1f}, {result.ticks} ticks)")
-        for e in result.expectations:
-            mark = "[green]ok[/]" if e["ok"] else "[red]FAILED[/]"
-            console.print(f"  {mark} {e['expectation']}: {e['measured']}", highlight=False)
-        for f in result.failures:
-            console.print(f"  [red]{f['node']}[/] failed at t={f['time']} s: {f['reason']}",
-                          highlight=False)
-        if recorder is not None:
-            console.print(f"recording: {recorder.path} (open it with: flexbt replay "
-                          f"{recorder.path})", highlight=False)
+        return
+    verdict = "[green]success[/]" if result.ok else "[red]failure[/]"
+    console.print(f"mission '{name}': {verdict} (tree {result.status}), "
+                  f"{result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s "
+                  f"(real-time factor {result.rtf:.1f}, {result.ticks} ticks)")
+    for e in result.expectations:
+        mark = "[green]ok[/]" if e["ok"] else "[red]FAILED[/]"
+        console.print(f"  {mark} {e['expectation']}: {e['measured']}", highlight=False)
+    for f in result.failures:
+        console.print(f"  [red]{f['node']}[/] failed at t={f['time']} s: {f['reason']}",
+                      highlight=False)
+    if recorder is not None:
+        console.print(f"recording: {recorder.path} (open it with: flexbt replay "
+                      f"{recorder.path})", highlight=False)
+
+
+# --- do ------------------------------------------------------------------------------------
+def cmd_do(args: argparse.Namespace) -> int:
+    from flexbt.language.mission import save_mission, tree_spec
+    from flexbt.language.session import CommandSession
+
+    if not args.text and not args.audio:
+        raise FlexbtError('give a command in quotes (flexbt do "pick up the red cup") or '
+                          "--audio FILE.wav")
+    session = CommandSession(args.robot, args.scene, args.seed, _registry(args))
+    transcript = None
+    text = args.text or ""
+    if args.audio:
+        from flexbt.language.voice import transcribe
+
+        transcript = transcribe(args.audio, session.lexicon)
+        text = transcript
+        if not args.json:
+            console.print(f"heard: [bold]{transcript}[/]", highlight=False)
+    parse = session.parse(text)
+    if not parse.ok:
+        message = parse.error or f"ambiguous: {parse.question.text}; say which (nothing ran)"
+        if args.json:
+            _print_json({"text": text, "transcript": transcript, "error": parse.error,
+                         "question": None if parse.question is None else parse.question.text,
+                         "options": [] if parse.question is None else
+                         [o[0] for o in parse.question.options], "steps": []})
+        else:
+            if parse.pointer:
+                err_console.print(parse.pointer, highlight=False, markup=False)
+            err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+        return EXIT_BAD_INPUT
+    steps = [s.to_json() for s in parse.steps]
+    if args.save:
+        save_mission(args.save, session.mission_text(parse))
+    if parse.stop or not parse.steps:
+        if args.json:
+            _print_json({"text": text, "transcript": transcript, "steps": [], "stop": True})
+        else:
+            print("nothing is running: nothing to stop" if parse.stop else
+                  "nothing to do: it is so already")
+        return EXIT_OK
+    mission = session.build(parse)  # checked before anything moves
+    if args.dry_run:
+        if args.json:
+            _print_json({"text": text, "transcript": transcript, "steps": steps,
+                         "tree": tree_spec(parse.steps)})
+        else:
+            import py_trees
+
+            print(py_trees.display.unicode_tree(mission.root, show_status=False))
+            if args.save:
+                print(f"saved {args.save} (run it with: flexbt run {args.save})")
+        return EXIT_OK
+    recorder = _recorder(args, "command")
+    executive = session.start(parse)
+    if not args.json and console.is_terminal:
+        executive.observers.append(_live_view(executive))
+    result = run_mission(executive, recorder, text, steps)
+    _report_run(mission.name, result, recorder, args.json, {"text": text, "steps": steps,
+                                                            "transcript": transcript})
+    session.close()
     return _exit_code(result)
+
+
+def cmd_shell(args: argparse.Namespace) -> int:
+    import os
+
+    from flexbt.language.session import CommandSession
+    from flexbt.shell import Shell
+
+    session = CommandSession(args.robot, args.scene, args.seed, _registry(args))
+    record_dir = None if args.no_record else (args.record_dir or os.environ.get(
+        "FLEXBT_RECORDINGS", "recordings"))
+    try:
+        return Shell(session, console, record_dir).loop()
+    finally:
+        session.close()
 
 
 def _exit_code(result) -> int:
@@ -857,6 +956,27 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_perceive)
 
+    p = sub.add_parser("shell", help="an interactive session: type commands, see trees run")
+    _add_world_args(p)
+    p.add_argument("--skills", action="append", metavar="DIR", help="a folder of your own skills")
+    p.add_argument("--record-dir", metavar="DIR", help="where each command's recording goes "
+                   "(default: recordings/, or $FLEXBT_RECORDINGS)")
+    p.add_argument("--no-record", action="store_true", help="start with recording off")
+    p.set_defaults(func=cmd_shell)
+
+    p = sub.add_parser("do", help="run one command in English or Chinese (typed or spoken)")
+    p.add_argument("text", nargs="?", default="", help='the command, e.g. "pick up the red cup '
+                   'and put it on the tray" or "把红色杯子放到托盘上"')
+    p.add_argument("--audio", metavar="FILE.wav", help="a spoken command (16 kHz mono WAV, "
+                   "English)")
+    p.add_argument("--dry-run", action="store_true", help="parse and print the tree; move nothing")
+    p.add_argument("--save", metavar="FILE.tree", help="also save the command as a mission file")
+    _add_world_args(p)
+    p.add_argument("--skills", action="append", metavar="DIR", help="a folder of your own skills")
+    _add_record_args(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_do)
+
     p = sub.add_parser("test", help="run .tree missions with expect: as tests, over seeds")
     p.add_argument("paths", nargs="*", help=".tree files or folders (default: trees/)")
     p.add_argument("--seeds", help="N, N..M or N,M,... (default: each mission's seeds:, else "
@@ -928,6 +1048,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_mission)
 
+    p = bench_sub.add_parser("latency", help="from Enter to the first actuator command")
+    p.add_argument("--repeats", type=int, default=3, help="runs of each command (default: 3)")
+    p.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_latency)
+
     p = bench_sub.add_parser("record", help="the demo mission with and without recording")
     p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
     p.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
@@ -965,6 +1091,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         err_console.print("interrupted")
         return 130
+    except BrokenPipeError:  # the reader went away (| head): nothing more to say
+        sys.stderr.close()
+        return EXIT_OK
 
 
 if __name__ == "__main__":

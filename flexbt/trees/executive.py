@@ -52,13 +52,19 @@ class RunResult:
 
 class Executive:
     def __init__(self, mission: Mission, world: World | None = None, rate: float = 50.0,
-                 realtime: bool = False, seed: int | None = None) -> None:
+                 realtime: bool = False, seed: int | None = None,
+                 context: SkillContext | None = None) -> None:
+        """A fresh world is reset to the mission's seed (or ``seed``); with a ``context`` (a
+        live session: the shell), its world goes on from where it is, beliefs included."""
         self.mission = mission
-        self.world = world or World(mission.robot, mission.scene)
-        self.world.reset(mission.seed if seed is None else seed)
+        if context is not None:
+            self.world = context.world
+        else:
+            self.world = world or World(mission.robot, mission.scene)
+            self.world.reset(mission.seed if seed is None else seed)
         self.rate = rate
         self.realtime = realtime
-        self.context = SkillContext.for_world(self.world)
+        self.context = context or SkillContext.for_world(self.world)
         self.tree = py_trees.trees.BehaviourTree(mission.root)
         self.tree.setup(context=self.context)
         self.steps_per_tick = max(1, round(1.0 / (rate * self.world.timestep)))
@@ -79,6 +85,7 @@ class Executive:
 
     def run(self) -> RunResult:
         start_wall = time.perf_counter()
+        start_sim = self.world.time
         interrupted = False
         status = Status.RUNNING
         try:
@@ -91,7 +98,7 @@ class Executive:
                     observer(self)
                 if status != Status.RUNNING:
                     break
-                if self.world.time >= self.mission.time_limit:
+                if self.world.time - start_sim >= self.mission.time_limit:
                     self.tree.interrupt()
                     self.failures.append({"node": self.mission.name, "reason":
                                           f"mission time limit {self.mission.time_limit:g} s",
@@ -100,7 +107,7 @@ class Executive:
                     break
                 self.world.step(self.steps_per_tick)
                 if self.realtime:
-                    ahead = self.world.time - (time.perf_counter() - start_wall)
+                    ahead = self.world.time - start_sim - (time.perf_counter() - start_wall)
                     if ahead > 0:
                         time.sleep(ahead)  # pacing to the wall clock, between ticks
         except KeyboardInterrupt:
@@ -111,7 +118,7 @@ class Executive:
                                   "time": f"{self.world.time:.2f}"})
         wall = time.perf_counter() - start_wall
         name = "success" if status == Status.SUCCESS else "failure"
-        expectations = [evaluate(e, self.world, name, self.world.time)
-                        for e in self.mission.expectations]
-        return RunResult(name, self.world.time, wall, self.ticks, self.failures, expectations,
+        sim = self.world.time - start_sim
+        expectations = [evaluate(e, self.world, name, sim) for e in self.mission.expectations]
+        return RunResult(name, sim, wall, self.ticks, self.failures, expectations,
                          interrupted, self.faults.log)

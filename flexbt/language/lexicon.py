@@ -1,0 +1,157 @@
+"""Lexicon: the closed vocabulary of one world, built from the skill registry, the object database
+and the scene's locations (plus the few function words of each language).
+
+Every entry maps a phrase (lower case; Chinese as written) to a token kind and value. Nothing here
+names a particular object or location: those come from the scene.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from flexbt.scene.spec import SceneSpec
+
+# intent -> (phrases, the skill the intent needs)
+VERBS: dict[str, tuple[tuple[str, ...], str]] = {
+    "pick": (("pick up", "pick", "grab", "take", "get", "lift", "拿起", "抓起", "捡起", "拿", "取",
+              "抓"), "grasp"),
+    "put": (("put down", "put", "place", "drop", "set", "leave", "放到", "放在", "放进", "放入",
+             "放"), "place"),
+    "bring": (("bring me", "bring", "fetch", "hand me", "拿过来", "拿给我", "带给我", "递给我",
+               "带过来"), "grasp"),
+    "go": (("go to", "go", "move to", "drive to", "navigate to", "head to", "come to", "return to",
+            "移动到", "前往", "开到", "回到", "去", "到"), "navigate"),
+    "find": (("look for", "search for", "find", "locate", "找到", "寻找", "找"), "perceive"),
+    "inspect": (("inspect", "check", "examine", "检查", "质检"), "inspect"),
+    "change_tool": (("change the tool to", "change tool to", "change the tool", "change tool",
+                     "switch tool to", "switch tool", "swap tool", "更换工具", "换工具", "换成"),
+                    "change_tool"),
+    "stop": (("stop", "halt", "abort", "停止", "停下", "停"), ""),
+}
+COLOUR_ZH = {"red": ("红色", "红"), "green": ("绿色", "绿"), "blue": ("蓝色", "蓝"),
+             "yellow": ("黄色", "黄"), "orange": ("橙色", "橙", "橘色"), "white": ("白色", "白"),
+             "black": ("黑色", "黑"), "purple": ("紫色", "紫"), "grey": ("灰色", "灰")}
+CLASS_WORDS = {"cup": ("cups", "mug", "mugs", "杯子", "杯"),
+               "box": ("boxes", "block", "blocks", "cube", "cubes", "盒子", "方块", "箱子"),
+               "cylinder": ("cylinders", "can", "cans", "圆柱体", "圆柱", "罐子")}
+PLURALS = {"cups", "mugs", "boxes", "blocks", "cubes", "cylinders", "cans", "ones", "things",
+           "objects", "parts"}
+ANY_CLASS = ("object", "objects", "thing", "things", "part", "parts", "one", "ones", "item",
+             "东西", "物体", "零件", "物品")
+ATTRS = {"left": ("left", "leftmost", "左边", "左"), "right": ("right", "rightmost", "右边", "右"),
+         "small": ("small", "smaller", "smallest", "little", "小"),
+         "big": ("big", "bigger", "biggest", "large", "larger", "largest", "tall", "大")}
+ALL = ("all of", "all", "every", "each", "所有的", "所有", "全部", "都")
+PRONOUNS = ("it", "them", "that one", "that", "this one", "它们", "它", "那个", "这个")
+CONJ = ("and then", "after that", "and", "then", "afterwards", "然后", "接着", "之后", "再", "并且",
+        "并", ",", ";", "，", "；", "。")
+STOP_WORDS = ("please", "could you", "could", "would you", "would", "can you", "can", "will you",
+              "kindly", "robot", "hey", "now", "the", "a", "an", "to", "me", "for", "of", "up",
+              "on", "in", "into", "onto", "at", "from", "near", "over", "there", "here", "you",
+              "thanks", "thank you", "i", "want", "need", "lets", "let's", "over there", "back",
+              "请", "帮我", "帮忙", "麻烦", "你", "能", "可以", "一下", "把", "将", "的", "上面",
+              "上", "里面", "里", "中", "吧", "呢", "吗", "啊", "个", "在", "从", "给", "我",
+              "谢谢", "好", "!", "?", ".", "！", "？", "、")
+LOCATION_ZH = {"station": ("工位", "工作台", "站"), "tray": ("托盘",), "shelf": ("货架", "架子"),
+               "bin": ("料箱", "箱"), "home": ("原点", "起点", "家")}
+LEVEL_WORDS = {"low": ("low", "lower", "bottom", "下层", "下"), "high": ("high", "upper", "top",
+                                                                          "上层")}
+TOOL_WORDS = ("gripper", "suction", "vacuum", "夹爪", "吸盘")
+
+
+@dataclass(frozen=True)
+class Entry:
+    kind: str    # verb, object, class, colour, location, attr, all, pronoun, conj, stop, tool
+    value: str
+
+
+@dataclass
+class Lexicon:
+    entries: dict[str, list[Entry]] = field(default_factory=dict)
+    verbs_available: set[str] = field(default_factory=set)
+    scene: SceneSpec | None = None
+
+    def add(self, phrase: str, kind: str, value: str) -> None:
+        phrase = normalize(phrase)
+        if not phrase:
+            return
+        bucket = self.entries.setdefault(phrase, [])
+        entry = Entry(kind, value)
+        if entry not in bucket:
+            bucket.append(entry)
+
+    @property
+    def phrases(self) -> list[str]:
+        return sorted(self.entries, key=len, reverse=True)
+
+    def words(self) -> list[str]:
+        """The vocabulary (for completion, suggestions and the speech grammar)."""
+        return sorted(p for p, es in self.entries.items() if any(e.kind != "stop" for e in es))
+
+    @classmethod
+    def build(cls, scene: SceneSpec, skills: set[str]) -> Lexicon:
+        lex = cls(scene=scene)
+        for intent, (phrases, skill) in VERBS.items():
+            if skill and skill not in skills:
+                continue  # a verb whose skill is not registered is not understood
+            lex.verbs_available.add(intent)
+            for p in phrases:
+                lex.add(p, "verb", intent)
+        db = scene.objects
+        if db is not None:
+            colours = {o.colour for o in db.objects.values()}
+            classes = {o.cls for o in db.objects.values()}
+            for name in db.objects:
+                lex.add(name, "object", name)
+                lex.add(name.replace("_", " "), "object", name)
+            for c in colours:
+                lex.add(c, "colour", c)
+                for zh in COLOUR_ZH.get(c, ()):
+                    lex.add(zh, "colour", c)
+            for c in classes:
+                lex.add(c, "class", c)
+                for w in CLASS_WORDS.get(c, ()):
+                    lex.add(w, "class", c)
+            for w in ANY_CLASS:
+                lex.add(w, "class", "*")
+        for name in scene.locations:
+            for phrase in location_phrases(name):
+                lex.add(phrase, "location", name)
+        for attr, words in ATTRS.items():
+            for w in words:
+                lex.add(w, "attr", attr)
+        for kind, words in (("all", ALL), ("pronoun", PRONOUNS), ("conj", CONJ),
+                            ("stop", STOP_WORDS), ("tool", TOOL_WORDS)):
+            for w in words:
+                lex.add(w, kind, w)
+        return lex
+
+
+def normalize(text: str) -> str:
+    text = text.lower().replace("_", " ").replace("-", " ").replace("’", "'")
+    return re.sub(r"\s+", " ", text).strip()
+
+
+def location_phrases(name: str) -> list[str]:
+    """'station_a' -> station a, station_a, a station, 工位a, a站, ...; 'shelf_low' -> low shelf,
+    bottom shelf, 下层货架, ...; a bare group word ('station', 'shelf') is added too, and names
+    every location it starts (so that 'the shelf' is asked about)."""
+    parts = name.split("_")
+    out = [name, " ".join(parts)]
+    head, rest = parts[0], parts[1:]
+    zh_heads = LOCATION_ZH.get(head, ())
+    out.append(head)
+    out += list(zh_heads)
+    if rest:
+        tail = " ".join(rest)
+        levels = next((ws for lv, ws in LEVEL_WORDS.items() if tail == lv), ())
+        for word in (tail, *levels):
+            if word.isascii() and len(word) > 1:  # not "a station": "a" is an article
+                out += [f"{word} {head}", f"{head} {word}"]
+            for zh in zh_heads:
+                out += [f"{zh}{word}"] if word.isascii() else [f"{word}{zh}", f"{zh}{word}"]
+        if len(tail) == 1:  # "a站", "a号工位"
+            for zh in zh_heads:
+                out += [f"{tail}{zh}", f"{tail}号{zh}"]
+    return list(dict.fromkeys(out))

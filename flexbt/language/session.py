@@ -1,0 +1,95 @@
+"""CommandSession: one live world that commands run on, one after another, keeping its state
+(what the robot holds, what it believes, where it stands) between them."""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from flexbt.language.lexicon import Lexicon
+from flexbt.language.mission import mission_text
+from flexbt.language.parser import CommandParser, Parse, Step
+from flexbt.language.view import SceneView
+from flexbt.sim import World
+from flexbt.trees.context import SkillContext
+from flexbt.trees.executive import Executive, RunResult
+from flexbt.trees.loader import Mission, load_mission
+from flexbt.trees.registry import SkillRegistry
+
+
+class CommandSession:
+    def __init__(self, robot: str = "flexmm", scene: str = "cell", seed: int = 0,
+                 registry: SkillRegistry | None = None, rate: float = 50.0) -> None:
+        self.registry = registry or SkillRegistry.default()
+        self.world = World(robot, scene)
+        self.robot_name, self.scene_name = robot, scene
+        self.rate = rate
+        self.lexicon = Lexicon.build(self.world.scene, set(self.registry.skills))
+        self.parser = CommandParser(self.lexicon)
+        self.referents: list[str] = []
+        self.last_command = ""
+        self.last_steps: list[Step] = []
+        self.last_mission: Mission | None = None
+        self.executive: Executive | None = None
+        self._tmp = tempfile.TemporaryDirectory()
+        self.reset(seed)
+
+    # --- state -----------------------------------------------------------------------------------
+    def reset(self, seed: int | None = None) -> None:
+        self.seed = self.seed if seed is None else seed
+        self.world.reset(self.seed)
+        self.context = SkillContext.for_world(self.world)
+        self.referents = []
+        self.at: str | None = self._location_of_robot()
+        self.history: list[tuple[str, list[Step]]] = []  # the commands run since the reset
+
+    def _location_of_robot(self) -> str | None:
+        x, y, _ = self.world.robot.base_pose()
+        for name, loc in self.world.scene.locations.items():
+            if loc.base_pose is not None and abs(loc.base_pose[0] - x) < 0.1 and \
+                    abs(loc.base_pose[1] - y) < 0.1:
+                return name
+        return None
+
+    def view(self) -> SceneView:
+        wm = self.context.perception.world_model if self.context.perception else None
+        return SceneView(self.world.scene, wm, self.context.held, self.at, self.referents)
+
+    # --- commands --------------------------------------------------------------------------------
+    def parse(self, text: str) -> Parse:
+        return self.parser.parse(text, self.view())
+
+    def mission_text(self, parse: Parse, name: str = "command") -> str:
+        return mission_text(parse.steps, parse.text, self.robot_name, self.scene_name,
+                            self.seed, name)
+
+    def build(self, parse: Parse) -> Mission:
+        """The command's tree, checked (as a .tree file would be) before anything moves."""
+        text = self.mission_text(parse)
+        path = Path(self._tmp.name) / "command.tree"
+        return load_mission(path, self.registry, text=text)
+
+    def start(self, parse: Parse, observers: list[Any] | None = None) -> Executive:
+        mission = self.build(parse)
+        self.last_command, self.last_steps, self.last_mission = parse.text, parse.steps, mission
+        self.executive = Executive(mission, rate=self.rate, context=self.context)
+        self.executive.observers.extend(observers or [])
+        return self.executive
+
+    def finish(self, parse: Parse, result: RunResult) -> None:
+        """After a run: what the next command's "it" means, and where the robot is now."""
+        self.referents = list(parse.referents)
+        self.at = self._location_of_robot()
+        self.history.append((parse.text, list(parse.steps)))
+
+    def session_text(self) -> str:
+        """Every command since the reset, as one mission that replays them from that reset."""
+        steps = [s for _, ss in self.history for s in ss]
+        command = " / ".join(t for t, _ in self.history)
+        return mission_text(steps, command, self.robot_name, self.scene_name, self.seed,
+                            "session")
+
+    def close(self) -> None:
+        self.world.close()
+        self._tmp.cleanup()

@@ -1,0 +1,60 @@
+"""WorldView implementations: what the parser may know (never ground truth).
+
+Where an object is: where the robot last saw or put it (its world model), else where the scene
+says it is kept (its spawn location).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from flexbt.errors import FlexbtError
+from flexbt.scene.spec import SceneSpec
+
+
+@dataclass
+class SceneView:
+    scene: SceneSpec
+    world_model: Any = None        # a WorldModel, when there is a live world
+    held_object: str | None = None
+    at: str | None = "home"
+    referents: list[str] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        if self.scene.objects is None:
+            raise FlexbtError(f"scene '{self.scene.name}' has no object database: commands "
+                              f"about objects need one")
+
+    def object_names(self) -> list[str]:
+        return [n for n in self.scene.objects.objects if n in self.scene.spawn]
+
+    def spec(self, name: str) -> Any:
+        return self.scene.objects.get(name)
+
+    def position(self, name: str) -> np.ndarray | None:
+        if self.world_model is not None and name in self.world_model.objects:
+            return self.world_model.objects[name].position
+        return None
+
+    def where(self, name: str) -> str | None:
+        if self.held_object == name:
+            return None
+        p = self.position(name)
+        if p is not None:
+            for loc_name, loc in self.scene.locations.items():
+                if loc.contains_xy(p, 0.02):
+                    return loc_name
+        region = self.scene.spawn_regions.get(self.scene.spawn.get(name, ""))
+        return region.location if region is not None else None
+
+    def robot_at(self) -> str | None:
+        return self.at
+
+    def held(self) -> str | None:
+        return self.held_object
+
+    def last_referents(self) -> list[str]:
+        return list(self.referents)

@@ -1,0 +1,230 @@
+"""``flexbt shell``: a live session on one world, one command after another.
+
+Typed commands (English or Chinese) become trees that are shown and then run; the world keeps its
+state between commands. Meta-commands start with ':'. Ctrl-C halts a running mission and comes
+back to the prompt; Ctrl-D leaves.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from pathlib import Path
+
+import py_trees
+from rich.console import Console
+
+from flexbt.errors import FlexbtError
+from flexbt.language.mission import save_mission
+from flexbt.language.parser import Parse
+from flexbt.language.session import CommandSession
+
+META = {":help": "this help", ":tree": "the last command's tree", ":objects": "the world model",
+        ":locations": "the scene's locations",
+        ":save FILE.tree": "the commands since the last reset, as a mission",
+        ":reset [seed]": "a fresh world", ":record on|off": "record each command (MCAP)",
+        ":listen FILE.wav": "a spoken command (English)", ":quit": "leave (or Ctrl-D)"}
+
+
+def history_path() -> Path:
+    state = Path(os.environ.get("XDG_STATE_HOME") or Path.home() / ".local" / "state")
+    return state / "flexbt" / "history"
+
+
+class Shell:
+    def __init__(self, session: CommandSession, console: Console | None = None,
+                 record_dir: str | None = None) -> None:
+        self.session = session
+        self.console = console or Console()
+        self.record = record_dir is not None
+        self.record_dir = record_dir or os.environ.get("FLEXBT_RECORDINGS", "recordings")
+        self.pending: Parse | None = None   # a command waiting for an answer to its question
+        self.last_result = None
+        self.done = False
+
+    # --- input -----------------------------------------------------------------------------------
+    def completions(self) -> list[str]:
+        return sorted(set(self.session.lexicon.words()) | {m.split()[0] for m in META})
+
+    def handle(self, line: str, ask: Callable[[str], str] | None = None) -> None:
+        """One line: a meta-command, an answer to a question, or a command."""
+        line = line.strip()
+        if not line:
+            return
+        if self.pending is not None and line.isdigit():
+            question = self.pending.question
+            self.pending = None
+            try:
+                line = question.answer(int(line))
+            except ValueError as exc:
+                self.console.print(f"[red]{exc}[/]")
+                return
+        elif self.pending is not None:
+            self.pending = None  # a new command instead of an answer
+        if line.startswith(":"):
+            self.meta(line)
+            return
+        self.command(line)
+
+    def meta(self, line: str) -> None:
+        word, _, rest = line.partition(" ")
+        rest = rest.strip()
+        s = self.session
+        if word in (":quit", ":q", ":exit"):
+            self.done = True
+        elif word == ":help":
+            for k, v in META.items():
+                self.console.print(f"  [bold]{k}[/]  {v}", highlight=False)
+            self.console.print("  anything else is a command, e.g. 'pick up the red cup and put "
+                               "it on the tray' or '把蓝色杯子放到A料箱'", highlight=False)
+        elif word == ":tree":
+            if s.last_mission is None:
+                self.console.print("no command has run yet")
+            else:
+                self.console.print(py_trees.display.unicode_tree(s.last_mission.root,
+                                                                 show_status=True),
+                                   highlight=False, markup=False)
+        elif word == ":objects":
+            self.objects()
+        elif word == ":locations":
+            for name, loc in s.world.scene.locations.items():
+                self.console.print(f"  {name} ({loc.kind})" + (" <- robot" if name == s.at
+                                                               else ""), highlight=False)
+        elif word == ":save":
+            if not rest:
+                self.console.print("[red]:save needs a file name ending in .tree[/]")
+            elif not s.history:
+                self.console.print("[red]nothing to save: no command has run since the "
+                                   "reset[/]")
+            else:
+                path = save_mission(rest, s.session_text())
+                self.console.print(f"saved {path} (run it with: flexbt run {path})",
+                                   highlight=False)
+        elif word == ":reset":
+            try:
+                seed = int(rest) if rest else None
+            except ValueError:
+                self.console.print(f"[red]:reset takes a seed (a number), not '{rest}'[/]")
+                return
+            s.reset(seed)
+            self.console.print(f"world reset (seed {s.seed})")
+        elif word == ":record":
+            if rest not in ("on", "off"):
+                self.console.print(f"recording is {'on' if self.record else 'off'}; "
+                                   f":record on|off")
+            else:
+                self.record = rest == "on"
+                self.console.print(f"recording {rest}" + (f" (into {self.record_dir})"
+                                                          if self.record else ""))
+        elif word == ":listen":
+            self.listen(rest)
+        else:
+            self.console.print(f"[red]unknown meta-command '{word}'; meta-commands are: "
+                               f"{', '.join(m.split()[0] for m in META)}[/]", highlight=False)
+
+    def objects(self) -> None:
+        s = self.session
+        wm = s.context.perception.world_model if s.context.perception else None
+        if wm is None or not wm.objects:
+            self.console.print("the robot has not seen anything yet (objects it knows of: "
+                               f"{', '.join(s.view().object_names())})", highlight=False)
+        for e in (wm.objects.values() if wm else []):
+            held = " (held)" if s.context.held == e.name else ""
+            self.console.print(f"  {e.name}: {e.colour} {e.cls} at ({e.position[0]:.2f}, "
+                               f"{e.position[1]:.2f}, {e.position[2]:.2f}) on "
+                               f"{s.view().where(e.name) or '-'}, seen {e.seen}x, t={e.time:.1f} s"
+                               f"{held}", highlight=False)
+
+    def listen(self, path: str) -> None:
+        from flexbt.language.voice import transcribe
+
+        if not path:
+            self.console.print("[red]:listen needs a WAV file[/]")
+            return
+        try:
+            text = transcribe(path, self.session.lexicon)
+        except FlexbtError as exc:
+            self.console.print(f"[red]{exc}[/]", highlight=False)
+            return
+        self.console.print(f"heard: [bold]{text}[/]", highlight=False)
+        self.command(text)
+
+    # --- commands --------------------------------------------------------------------------------
+    def command(self, text: str) -> None:
+        s = self.session
+        parse = s.parse(text)
+        if parse.question is not None:
+            self.pending = parse
+            self.console.print(f"[yellow]{parse.question.text}[/] (answer with a number)",
+                               highlight=False)
+            return
+        if parse.error:
+            if parse.pointer:
+                self.console.print(parse.pointer, highlight=False, markup=False)
+            self.console.print(f"[red]{parse.error}[/]; nothing ran", highlight=False)
+            return
+        if parse.stop:
+            self.console.print("stopped: nothing is running")
+            return
+        if not parse.steps:
+            self.console.print("nothing to do: it is so already")
+            return
+        try:
+            executive = s.start(parse)
+        except FlexbtError as exc:
+            self.console.print(f"[red]{exc}[/]", highlight=False)
+            return
+        self.console.print(py_trees.display.unicode_tree(executive.tree.root, show_status=False),
+                           highlight=False, markup=False)
+        recorder = None
+        if self.record:
+            from flexbt.record.recorder import Recorder, default_path
+
+            recorder = Recorder(default_path("shell", self.record_dir))
+        from flexbt.cli import _live_view, run_mission
+
+        if self.console.is_terminal:
+            executive.observers.append(_live_view(executive))
+        result = run_mission(executive, recorder, parse.text,
+                             [st.to_json() for st in parse.steps])
+        s.finish(parse, result)
+        self.last_result = result
+        colour = "green" if result.ok else "red"
+        self.console.print(f"[{colour}]{'done' if result.ok else 'failed'}[/] in "
+                           f"{result.sim_time_s:.1f} s simulated ({result.wall_time_s:.1f} s)",
+                           highlight=False)
+        for f in result.failures:
+            self.console.print(f"  [red]{f['node']}[/]: {f['reason']}", highlight=False)
+        if recorder is not None:
+            self.console.print(f"  recording: {recorder.path}", highlight=False)
+
+    # --- loop ------------------------------------------------------------------------------------
+    def loop(self) -> int:
+        self.console.print(f"flexbt shell: robot {self.session.robot_name} in scene "
+                           f"{self.session.scene_name} (seed {self.session.seed}). :help for "
+                           f"help, Ctrl-D to leave.")
+        read = self._reader()
+        while not self.done:
+            try:
+                line = read()
+            except EOFError:
+                break
+            except KeyboardInterrupt:
+                continue  # at the prompt: a fresh line
+            self.handle(line)
+        return 0
+
+    def _reader(self) -> Callable[[], str]:
+        import sys
+
+        if not sys.stdin.isatty():
+            return input
+        from prompt_toolkit import PromptSession
+        from prompt_toolkit.completion import WordCompleter
+        from prompt_toolkit.history import FileHistory
+
+        path = history_path()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        prompt = PromptSession(history=FileHistory(str(path)),
+                               completer=WordCompleter(self.completions(), sentence=True))
+        return lambda: prompt.prompt("flexbt> ")
