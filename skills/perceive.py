@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import py_trees
+
 from flexbt.motion.executor import RUNNING, SUCCEEDED
 from skills.manipulation import arm_to
 from skills.skill import Param, Skill, Status
@@ -17,7 +19,8 @@ class Perceive(Skill):
               Param("cls", str, "", "a class (cup, box, cylinder)"),
               Param("colour", str, "", "a colour (red, blue, ...)"),
               Param("camera", str, "head", "the camera to look with"),
-              Param("tilt", float, 0.8, "head tilt for the picture (rad)"))
+              Param("tilt", float, 0.8, "head tilt for the picture (rad)"),
+              Param("as", str, "", "blackboard key to write the found object's name to"))
     TIME_LIMIT = 10.0
 
     def start(self) -> None:
@@ -58,6 +61,9 @@ class Perceive(Skill):
                 p["camera"], p["object"] or None, p["cls"] or None, p["colour"] or None))
         names = ", ".join(o.name for o in fresh)
         self.feedback_message = f"found {names}"
+        if p["as"]:  # the best one, for later skills to read as "{key}"
+            best = max(fresh, key=lambda o: o.confidence)
+            py_trees.blackboard.Blackboard.set(p["as"], best.name)
         return Status.SUCCESS
 
     def cancel(self) -> None:

@@ -8,6 +8,7 @@ status; ``terminate()`` cancels cleanly. A skill that fails returns FAILURE and 
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -18,6 +19,13 @@ from flexbt.trees.context import SkillContext
 
 REQUIRED = object()
 Status = py_trees.common.Status
+_REF = re.compile(r"^\{([A-Za-z_][A-Za-z0-9_]*)\}$")  # "{key}": read from the blackboard
+
+
+def blackboard_key(value: Any) -> str | None:
+    """The key of a blackboard reference ("{target}"), else None."""
+    m = _REF.match(value) if isinstance(value, str) else None
+    return m.group(1) if m else None
 
 
 @dataclass(frozen=True)
@@ -33,6 +41,8 @@ class Param:
         return self.default is REQUIRED
 
     def check(self, value: Any, skill: str) -> Any:
+        if blackboard_key(value) is not None:
+            return value  # checked when the skill starts and reads it
         if self.type is float and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
         if not isinstance(value, self.type) or (self.type is not bool and isinstance(value,
@@ -59,6 +69,7 @@ class Skill(py_trees.behaviour.Behaviour):
         self.params = self.check_params(params)
         self.context: SkillContext | None = None
         self._started = 0.0
+        self._bad_ref = ""
 
     @classmethod
     def check_params(cls, params: dict[str, Any]) -> dict[str, Any]:
@@ -89,10 +100,33 @@ class Skill(py_trees.behaviour.Behaviour):
     def initialise(self) -> None:
         self._started = self.ctx.time
         self.feedback_message = ""
+        self._given = getattr(self, "_given", None) or dict(self.params)
+        self.params, self._bad_ref = self._resolve(self._given)
         self._emit("start")
-        self.start()
+        if not self._bad_ref:
+            self.start()
+
+    def _resolve(self, given: dict[str, Any]) -> tuple[dict[str, Any], str]:
+        """Blackboard references ("{key}") replaced by their values, checked like literals."""
+        out, known = dict(given), {p.name: p for p in self.PARAMS}
+        for name, value in given.items():
+            key = blackboard_key(value)
+            if key is None:
+                continue
+            try:
+                found = py_trees.blackboard.Blackboard.get(key)
+            except KeyError:
+                return out, (f"parameter '{name}' reads '{{{key}}}' from the blackboard, but "
+                             f"nothing has written '{key}' yet")
+            try:
+                out[name] = known[name].check(found, self.NAME)
+            except FlexbtError as exc:
+                return out, f"blackboard '{key}': {exc}"
+        return out, ""
 
     def update(self) -> Status:
+        if self._bad_ref:
+            return self.fail(self._bad_ref)
         if self.ctx.time - self._started > self.TIME_LIMIT:
             return self.fail(f"took longer than {self.TIME_LIMIT:g} s")
         return self.step()

@@ -52,12 +52,13 @@ STOP_WORDS = ("please", "could you", "could", "would you", "would", "can you", "
               "thanks", "thank you", "i", "want", "need", "lets", "let's", "over there", "back",
               "请", "帮我", "帮忙", "麻烦", "你", "能", "可以", "一下", "把", "将", "的", "上面",
               "上", "里面", "里", "中", "吧", "呢", "吗", "啊", "个", "在", "从", "给", "我",
-              "谢谢", "好", "!", "?", ".", "！", "？", "、")
+              "谢谢", "好", "为", "成", "：", ":", "!", "?", ".", "！", "？", "、")
 LOCATION_ZH = {"station": ("工位", "工作台", "站"), "tray": ("托盘",), "shelf": ("货架", "架子"),
                "bin": ("料箱", "箱"), "home": ("原点", "起点", "家")}
 LEVEL_WORDS = {"low": ("low", "lower", "bottom", "下层", "下"), "high": ("high", "upper", "top",
                                                                           "上层")}
-TOOL_WORDS = ("gripper", "suction", "vacuum", "夹爪", "吸盘")
+TOOL_WORDS = {"gripper": ("gripper", "夹爪", "抓手"),
+              "suction": ("suction", "suction cup", "suction tool", "vacuum", "吸盘", "真空吸盘")}
 
 
 @dataclass(frozen=True)
@@ -121,8 +122,12 @@ class Lexicon:
         for attr, words in ATTRS.items():
             for w in words:
                 lex.add(w, "attr", attr)
+        if scene.tools is not None:
+            for tool in scene.tools.slots:
+                for w in (tool, *TOOL_WORDS.get(tool, ())):
+                    lex.add(w, "tool", tool)
         for kind, words in (("all", ALL), ("pronoun", PRONOUNS), ("conj", CONJ),
-                            ("stop", STOP_WORDS), ("tool", TOOL_WORDS)):
+                            ("stop", STOP_WORDS)):
             for w in words:
                 lex.add(w, kind, w)
         return lex

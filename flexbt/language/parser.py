@@ -366,8 +366,16 @@ class _Expander:
             self._add("inspect", object=name)
 
     def _change_tool(self, clause: _Clause, later: list[_Clause]) -> None:
+        stand = self.scene.tools
+        if stand is None:
+            raise ParseError("this cell has no tool stand", clause.verb)
         if not clause.tools:
-            raise ParseError("change to which tool? Say its name", clause.verb)
+            raise ParseError(f"change to which tool? Tools are: {', '.join(stand.slots)}",
+                             clause.verb)
+        if self.held is not None:
+            raise ParseError(f"I am holding {self.held}: put it down before changing the tool",
+                             clause.verb)
+        self._drive(stand.location)
         self._add("change_tool", tool=clause.tools[-1].value)
 
     def _stop(self, clause: _Clause, later: list[_Clause]) -> None:

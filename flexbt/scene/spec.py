@@ -43,6 +43,16 @@ class SpawnRegion:
 
 
 @dataclass(frozen=True)
+class ToolStand:
+    """A quick-change tool stand: one slot (x, y on the stand's surface) per tool."""
+
+    location: str
+    slots: dict[str, tuple[float, float]]
+    mounted: str            # the tool on the robot at reset
+    dock_height: float = 0.03  # TCP height above the surface when docked (m)
+
+
+@dataclass(frozen=True)
 class SceneSpec:
     name: str
     description: str
@@ -55,6 +65,7 @@ class SceneSpec:
     spawn: dict[str, str] = field(default_factory=dict)
     objects: ObjectDatabase | None = None
     defects: dict[str, str] = field(default_factory=dict)  # truth: which parts are flawed
+    tools: ToolStand | None = None
 
     def location(self, name: str) -> Location:
         if name not in self.locations:
@@ -94,7 +105,7 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
     path = resolve_scene(str(name_or_path))
     top = Section(yamlio.load(path), "scene", str(path))
     top.check_keys(("name", "description", "model", "objects", "robot_mount", "robot_start",
-                    "locations", "spawn_regions", "spawn", "defects"))
+                    "locations", "spawn_regions", "spawn", "defects", "tools"))
     model_path = (path.parent / top.str("model")).resolve()
     if not model_path.is_file():
         raise ConfigError(f"{top.data.where('model') if hasattr(top.data, 'where') else path}: "
@@ -126,6 +137,8 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
         if kind not in DEFECTS:
             raise defects_sec.error(obj_name, str(UnknownNameError("defect", kind, DEFECTS)))
         defects[str(obj_name)] = kind
+    tools = _read_tools(Section(top.mapping("tools"), "tools", str(path)), locations) \
+        if top.has("tools") else None
     return SceneSpec(
         name=top.str("name"),
         description=top.str("description", ""),
@@ -138,7 +151,26 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
         spawn=spawn,
         objects=objects,
         defects=defects,
+        tools=tools,
     )
+
+
+def _read_tools(sec: Section, locations: dict[str, Location]) -> ToolStand:
+    sec.check_keys(("location", "slots", "mounted", "dock_height"))
+    loc_name = sec.str("location")
+    if loc_name not in locations or locations[loc_name].center is None:
+        raise sec.error("location", str(UnknownNameError(
+            "location with a surface", loc_name, [n for n, lc in locations.items()
+                                                 if lc.center is not None])))
+    slots_sec = Section(sec.mapping("slots"), f"{sec.what}.slots", sec.source)
+    slots = {str(n): slots_sec.numbers(n, 2) for n in slots_sec.data}
+    if not slots:
+        raise sec.error("slots", "give at least one tool slot: NAME: [x, y]")
+    mounted = sec.str("mounted")
+    if mounted not in slots:
+        raise sec.error("mounted", str(UnknownNameError("tool", mounted, slots)))
+    return ToolStand(loc_name, slots, mounted,  # type: ignore[arg-type]
+                     sec.number("dock_height", 0.03))
 
 
 def _read_location(name: str, sec: Section) -> Location:

@@ -134,6 +134,20 @@ class World:
         self.data.qvel[dof:dof + 6] = 0.0
         mujoco.mj_forward(self.model, self.data)
 
+    def place_body(self, name: str, x: float, y: float) -> None:
+        """Set a free-standing scene body (not a robot, not an object: a cart) down at ``x, y``,
+        at rest (fault injection: someone parked it in the way)."""
+        free = [self.model.body(self.model.jnt_bodyid[j]).name for j in range(self.model.njnt)
+                if int(self.model.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_FREE)]
+        movable = [b for b in free if b not in self.scene.spawn]
+        if name not in movable:
+            raise UnknownNameError("movable fixture", name, movable)
+        jid = int(self.model.body_jntadr[self.model.body(name).id])
+        adr, dof = self.model.jnt_qposadr[jid], self.model.jnt_dofadr[jid]
+        self.data.qpos[adr:adr + 2] = (x, y)
+        self.data.qvel[dof:dof + 6] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
     def add_controller(self, controller: Controller) -> None:
         """Run ``controller()`` before every physics step (trajectory samplers, monitors)."""
         self._controllers.append(controller)

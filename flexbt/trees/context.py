@@ -19,13 +19,15 @@ class SkillContext:
     log: list[tuple[float, str]] = field(default_factory=list)
     held: str | None = None          # the object in the gripper
     held_drop: float = 0.0           # TCP height above the held object's bottom (m)
+    tool: str | None = None          # the quick-change tool mounted on the flange
 
     @classmethod
     def for_world(cls, world: World) -> SkillContext:
         robot = world.robot
         motion = MotionPipeline(world, robot)
         perception = PerceptionSession(world, robot, motion.model) if world.scene.objects else None
-        return cls(world, robot, motion, perception)
+        tools = world.scene.tools
+        return cls(world, robot, motion, perception, tool=tools.mounted if tools else None)
 
     @property
     def time(self) -> float:

@@ -59,7 +59,8 @@ class Executive:
         self.mission = mission
         if context is not None:
             self.world = context.world
-        else:
+        else:  # a fresh run: nothing on the blackboard from an earlier one
+            py_trees.blackboard.Blackboard.clear()
             self.world = world or World(mission.robot, mission.scene)
             self.world.reset(mission.seed if seed is None else seed)
         self.rate = rate

@@ -2,7 +2,8 @@
 
 ``move`` sets an object down elsewhere (someone moved it: the only write of a position outside
 ``World.reset``, through ``World.reset_object``); ``push`` applies a force to an object for a
-moment (a knock: physics moves it); ``gripper_open`` forces the jaws open (a dropped part).
+moment (a knock: physics moves it); ``gripper_open`` forces the jaws open (a dropped part);
+``block`` parks a scene body (the cell's cart) at a point, in the way of the robot.
 Each fires at a simulated time (``at: T``) or when a node of a given skill, or of a given
 name, starts (``when: grasp``).
 """
@@ -17,7 +18,7 @@ import numpy as np
 from flexbt import yamlio
 from flexbt.errors import ConfigError
 
-KINDS = ("move", "push", "gripper_open")
+KINDS = ("move", "push", "gripper_open", "block")
 
 
 @dataclass
@@ -34,7 +35,9 @@ class Fault:
         trigger = f"at t={self.at:g} s" if self.at is not None else f"when {self.when} starts"
         what = {"push": f"push {self.params.get('object')} with {self.params.get('force')} N",
                 "move": f"move {self.params.get('object')} by {self.params.get('by')} m",
-                "gripper_open": "force the gripper open"}[self.kind]
+                "gripper_open": "force the gripper open",
+                "block": f"block the way at {self.params.get('position')} with the "
+                         f"{self.params.get('with', 'cart')}"}[self.kind]
         return f"{what} {trigger}"
 
 
@@ -57,6 +60,10 @@ def read_faults(items: Any, source: str, skills: set[str]) -> list[Fault]:
                               f"nodes are: {', '.join(sorted(skills))}")
         if kind == "push" and ("object" not in params or "force" not in params):
             raise ConfigError(f"{where}: push needs 'object:' and 'force: [fx, fy, fz]' (N)")
+        if kind == "block" and "position" not in params:
+            raise ConfigError(f"{where}: block needs 'position: [x, y]' (m, world) and "
+                              f"optionally "
+                              f"'with:' (a movable scene body; default cart)")
         if kind == "move" and ("object" not in params or "by" not in params):
             raise ConfigError(f"{where}: move needs 'object:' and 'by: [dx, dy]' (m)")
         out.append(Fault(kind, dict(params), None if at is None else float(at), when, where))
@@ -101,6 +108,9 @@ class FaultInjector:
         elif fault.kind == "move":
             dx, dy = (float(v) for v in fault.params["by"])
             world.reset_object(fault.params["object"], dx, dy)
+        elif fault.kind == "block":
+            x, y = (float(v) for v in fault.params["position"])
+            world.place_body(str(fault.params.get("with", "cart")), x, y)
         else:
             world.robot.set_gripper(world.robot.spec.gripper.open_width)
         self.log.append({"fault": fault.describe(), "time": f"{world.time:.2f}"})

@@ -190,3 +190,9 @@ def test_size_attribute_picks_the_extreme():
     assert PARSER.parse("pick the small cup", SceneView(SCENE)).question is not None
     assert steps("pick the big one on station a")[-1] == ("grasp", "red_cup")
     assert steps("拿起A站上最小的东西".replace("最", ""))[-1] == ("grasp", "yellow_box")
+
+
+@pytest.mark.parametrize("text", ["change tool to suction", "change the tool to the suction cup",
+                                  "换工具为吸盘", "请更换工具：吸盘", "switch tool to vacuum"])
+def test_change_tool(text):
+    assert steps(text) == [("navigate", "tool_stand"), ("change_tool", "suction")]

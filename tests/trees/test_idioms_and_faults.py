@@ -83,3 +83,23 @@ def test_gripper_forced_open_drops_the_part_and_says_so(tmp_path):
     assert result.status == "failure"
     reasons = " ".join(f["reason"] for f in result.failures)
     assert "no longer between the fingers" in reasons or "not holding" in reasons
+
+
+def test_a_blocked_path_fails_with_the_reason_and_does_not_hang(tmp_path):
+    path = _write(tmp_path, "mission: {time_limit: 60}\ntree:\n  navigate: {to: station_b}\n"
+                  "faults:\n  - block: {position: [0.3, -0.5]}\n    at: 0.3\n")
+    result = Executive(load_mission(path)).run()
+    assert result.status == "failure" and result.sim_time_s < 30
+    assert "blocked" in result.failures[-1]["reason"]
+    assert "block the way at [0.3, -0.5] with the cart" in result.faults[0]["fault"]
+
+
+def test_block_needs_a_position_and_a_movable_body(tmp_path):
+    path = _write(tmp_path, "tree:\n  wait: {seconds: 1}\nfaults:\n  - block: {}\n    at: 0.1\n")
+    with pytest.raises(ConfigError, match=r"m.tree:4:5: block needs 'position: \[x, y\]'"):
+        load_mission(path)
+    from flexbt.errors import UnknownNameError
+    from flexbt.sim import World
+
+    with pytest.raises(UnknownNameError, match="movable fixtures are: cart"):
+        World().place_body("station_a", 0.0, 0.0)

@@ -57,6 +57,23 @@
       <geom class="leg" pos="-0.3 -0.45 0.3625"/>
     </body>
 
+    <!-- cart: a heavy trolley parked out of the way; the "block" fault rolls it into a path -->
+    <body name="cart" pos="-2.6 -2.6 0.31">
+      <freejoint name="cart"/>
+      <geom name="cart_body" type="box" size="0.25 0.25 0.3" mass="400" friction="1.5 0.01 0.001" rgba="0.55 0.45 0.3 1"/>
+    </body>
+
+    <!-- tool_stand: a small table with two quick-change docks (gripper, suction) -->
+    <body name="tool_stand" pos="-1.25 0 0">
+      <geom name="tool_stand_top" class="fixture" size="0.2 0.3 0.02" pos="0 0 0.73" material="table_top"/>
+      <geom class="leg" pos="0.15 0.25 0.3625"/>
+      <geom class="leg" pos="0.15 -0.25 0.3625"/>
+      <geom class="leg" pos="-0.15 0.25 0.3625"/>
+      <geom class="leg" pos="-0.15 -0.25 0.3625"/>
+      <geom name="dock_gripper" type="cylinder" size="0.04 0.005" pos="0.05 0.15 0.755" rgba="0.2 0.2 0.25 1" contype="0" conaffinity="0"/>
+      <geom name="dock_suction" type="cylinder" size="0.04 0.005" pos="0.05 -0.15 0.755" rgba="0.2 0.2 0.25 1" contype="0" conaffinity="0"/>
+    </body>
+
     <!-- station_b: the same table, carrying the tray -->
     <body name="station_b" pos="1.25 -0.9 0">
       <geom name="station_b_top" class="fixture" size="0.35 0.5 0.02" pos="0 0 0.73" material="table_top"/>

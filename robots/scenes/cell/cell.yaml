@@ -36,6 +36,10 @@ locations:
     kind: container
     surface: {center: [-0.6, -1.75, 0.61], half_extents: [0.13, 0.13]}
     base_pose: [-0.6, -1.0, -1.5708]
+  tool_stand:
+    kind: surface
+    surface: {center: [-1.25, 0.0, 0.75], half_extents: [0.2, 0.3]}
+    base_pose: [-0.55, 0.0, 3.1416]
   bin_b:
     kind: container
     surface: {center: [-0.1, -1.75, 0.61], half_extents: [0.13, 0.13]}
@@ -43,6 +47,13 @@ locations:
 
 # Spawn regions: objects are placed at random (seeded) inside these boxes on the surface,
 # with random yaw, never overlapping.
+# quick-change tools: a slot on the tool stand for each; the robot starts with the gripper
+tools:
+  location: tool_stand
+  slots: {gripper: [-1.2, 0.15], suction: [-1.2, -0.15]}
+  mounted: gripper
+  dock_height: 0.04
+
 spawn_regions:
   station_a: {location: station_a, half_extents: [0.12, 0.3], center_offset: [-0.15, 0.0]}
   station_b: {location: station_b, half_extents: [0.12, 0.15], center_offset: [-0.15, 0.22]}

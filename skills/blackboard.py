@@ -1,0 +1,22 @@
+"""set: write a value to the blackboard, for later skills to read as "{key}"."""
+
+from __future__ import annotations
+
+import py_trees
+
+from skills.skill import Param, Skill, Status
+
+
+class Set(Skill):
+    NAME = "set"
+    DOC = 'write a value to the blackboard (later parameters read it as "{key}")'
+    PARAMS = (Param("key", str, doc="the blackboard key"),
+              Param("value", str, doc="the value (a name, a location, ...)"))
+
+    def step(self) -> Status:
+        py_trees.blackboard.Blackboard.set(self.params["key"], self.params["value"])
+        self.feedback_message = f"{self.params['key']} = {self.params['value']}"
+        return Status.SUCCESS
+
+
+SKILLS = [Set]
