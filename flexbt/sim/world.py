@@ -125,14 +125,11 @@ class World:
 
     def reset_object(self, name: str, dx: float, dy: float) -> None:
         """Set one object down ``dx, dy`` from where it stands, at rest (fault injection:
-        someone moved it). Besides ``reset``, the only place that writes a position."""
+        someone moved it). Besides ``reset``, the only places that write a position are this
+        and ``place_body``."""
         if name not in self.scene.spawn:
             raise UnknownNameError("object", name, self.scene.spawn)
-        joint = self.model.joint(name)
-        adr, dof = self.model.jnt_qposadr[joint.id], self.model.jnt_dofadr[joint.id]
-        self.data.qpos[adr:adr + 2] += (dx, dy)
-        self.data.qvel[dof:dof + 6] = 0.0
-        mujoco.mj_forward(self.model, self.data)
+        self._set_down(name, lambda xy: xy + np.array([dx, dy]))
 
     def place_body(self, name: str, x: float, y: float) -> None:
         """Set a free-standing scene body (not a robot, not an object: a cart) down at ``x, y``,
@@ -142,9 +139,13 @@ class World:
         movable = [b for b in free if b not in self.scene.spawn]
         if name not in movable:
             raise UnknownNameError("movable fixture", name, movable)
-        jid = int(self.model.body_jntadr[self.model.body(name).id])
+        self._set_down(name, lambda xy: np.array([x, y]))
+
+    def _set_down(self, body: str, where: Callable[[np.ndarray], np.ndarray]) -> None:
+        """Move a free body's x, y to ``where(x, y)``, at rest."""
+        jid = int(self.model.body_jntadr[self.model.body(body).id])
         adr, dof = self.model.jnt_qposadr[jid], self.model.jnt_dofadr[jid]
-        self.data.qpos[adr:adr + 2] = (x, y)
+        self.data.qpos[adr:adr + 2] = where(self.data.qpos[adr:adr + 2].copy())
         self.data.qvel[dof:dof + 6] = 0.0
         mujoco.mj_forward(self.model, self.data)
 
