@@ -28,9 +28,7 @@ def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> 
         sim += result.sim_time_s
         wall += result.wall_time_s
         if not result.ok:
-            why = "; ".join(f"{f['node']}: {f['reason']}" for f in result.failures) or \
-                ", ".join(e["expectation"] for e in result.expectations if not e["ok"])
-            failures.append(f"seed {seed}: {why}")
+            failures.append(f"seed {seed}: {result.reason}")
     world = World(mission.robot, mission.scene)  # the same scene, stepped with no tree
     world.reset(seeds[0])
     steps = round(sim / len(seeds) / world.timestep)

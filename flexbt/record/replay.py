@@ -216,11 +216,9 @@ def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | Non
         path = record or Path(tmp) / "resim.mcap"
         recorder = Recorder(path, command_line=["flexbt", "replay", "--resim", str(rec.path)])
         recorder.start(executive, tree.get("command", ""))
-        limit = len(rec.ticks)
-        executive.observers.append(lambda ex: _stop_after(ex, limit))
         result = None
         try:
-            result = executive.run()
+            result = executive.run(max_ticks=len(rec.ticks))
         finally:
             recorder.finish(result)
         again = Recording.open(path)
@@ -228,9 +226,3 @@ def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | Non
     out["ticks_compared"] = min(len(rec.ticks), len(again.ticks))
     out["resim_status"] = result.status
     return out
-
-
-def _stop_after(executive: Any, ticks: int) -> None:
-    # the original run may have been cut short: compare no further than it got
-    if executive.ticks >= ticks and executive.tree.root.status.name == "RUNNING":
-        executive.mission.time_limit = min(executive.mission.time_limit, executive.world.time)

@@ -31,18 +31,10 @@ class TrialResult:
     failure_class: str = ""
     recording: str = ""
     error: str = ""
+    reason: str = ""           # why it failed (RunResult.reason, or the error)
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
-
-    @property
-    def reason(self) -> str:
-        if self.error:
-            return self.error
-        bits = [f"{f['node']}: {f['reason']}" for f in self.failures]
-        bits += [f"expected {e['expectation']}, measured {e['measured']}"
-                 for e in self.expectations if not e["ok"]]
-        return "; ".join(bits) or "failed"
 
 
 def run_trial(trial: Trial) -> TrialResult:
@@ -61,7 +53,8 @@ def run_trial(trial: Trial) -> TrialResult:
             tuple(Path(d) for d in trial.skills)))
     except FlexbtError as exc:
         return TrialResult(trial.mission, name, trial.seed, False, "error", 0.0,
-                           time.perf_counter() - start, error=str(exc), failure_class="bad input")
+                           time.perf_counter() - start, error=str(exc), failure_class="bad input",
+                           reason=str(exc))
     executive = Executive(mission, seed=trial.seed)
     recorder = None
     if trial.record_dir:
@@ -78,7 +71,8 @@ def run_trial(trial: Trial) -> TrialResult:
         executive.world.close()
     out = TrialResult(trial.mission, mission.name, trial.seed, result.ok,
                       "success" if result.ok else "failure", result.sim_time_s,
-                      result.wall_time_s, result.failures, result.expectations)
+                      result.wall_time_s, result.failures, result.expectations,
+                      reason=result.reason)
     if recorder is not None:
         if result.ok and not trial.keep_all:
             recorder.path.unlink(missing_ok=True)

@@ -39,6 +39,14 @@ class RunResult:
         return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else 0.0
 
     @property
+    def reason(self) -> str:
+        """Why it failed: the failed nodes' reasons and the expectations that did not hold."""
+        bits = [f"{f['node']}: {f['reason']}" for f in self.failures]
+        bits += [f"expected {e['expectation']}, measured {e['measured']}"
+                 for e in self.expectations if not e["ok"]]
+        return "; ".join(bits) or ("" if self.ok else "failed")
+
+    @property
     def ok(self) -> bool:
         return self.status == "success" and all(e["ok"] for e in self.expectations)
 
@@ -84,7 +92,9 @@ class Executive:
                 self.failures.append({"node": node.name, "reason": node.feedback_message,
                                       "time": f"{self.world.time:.2f}"})
 
-    def run(self) -> RunResult:
+    def run(self, max_ticks: int | None = None) -> RunResult:
+        """Tick until the tree ends (or, with ``max_ticks``, stop after that many ticks with
+        the tree still running: a re-simulation goes no further than its recording did)."""
         start_wall = time.perf_counter()
         start_sim = self.world.time
         interrupted = False
@@ -97,7 +107,8 @@ class Executive:
                 self._record_failures()
                 for observer in self.observers:
                     observer(self)
-                if status != Status.RUNNING:
+                if status != Status.RUNNING or (max_ticks is not None and
+                                                self.ticks >= max_ticks):
                     break
                 if self.world.time - start_sim >= self.mission.time_limit:
                     self.tree.interrupt()
