@@ -16,6 +16,7 @@ from rich.table import Table
 
 from flexbt import __version__
 from flexbt.errors import FlexbtError
+from flexbt.running import STATUS_MARKS, exit_code, live_view, run_mission
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 PLAN_RESOLUTION = 0.05  # PlannerOptions' default, without importing OMPL for --help
@@ -408,38 +409,6 @@ def _recorder(args: argparse.Namespace, name: str):
     return Recorder(path)
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM: halts the tree like Ctrl-C, so the recording is finished."""
-
-
-_TERMINATED: list[bool] = []
-
-
-def _on_sigterm(signum, frame) -> None:
-    _TERMINATED.append(True)
-    raise Terminated()
-
-
-def run_mission(executive, recorder, command: str = "", steps=None):
-    """Run with the recorder attached; the file is finished whatever happens."""
-    import signal
-
-    previous = signal.signal(signal.SIGTERM, _on_sigterm)
-    try:
-        if recorder is not None:
-            recorder.start(executive, command, steps)
-        result = executive.run()
-    except BaseException as exc:
-        if recorder is not None:
-            recorder.finish(error=f"{type(exc).__name__}: {exc}")
-        raise
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-    if recorder is not None:
-        recorder.finish(result)
-    return result
-
-
 def cmd_run(args: argparse.Namespace) -> int:
     import os
 
@@ -455,10 +424,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.viewer:
         executive.observers.append(_viewer(executive))
     if not args.json and console.is_terminal:
-        executive.observers.append(_live_view(executive))
+        executive.observers.append(live_view(executive, console))
     result = run_mission(executive, recorder)
     _report_run(mission.name, result, recorder, args.json)
-    return _exit_code(result)
+    return exit_code(result)
 
 
 def _report_run(name: str, result, recorder, as_json: bool, extra: dict | None = None) -> None:
@@ -539,12 +508,12 @@ def cmd_do(args: argparse.Namespace) -> int:
     recorder = _recorder(args, "command")
     executive = session.start(parse)
     if not args.json and console.is_terminal:
-        executive.observers.append(_live_view(executive))
+        executive.observers.append(live_view(executive, console))
     result = run_mission(executive, recorder, text, steps)
     _report_run(mission.name, result, recorder, args.json, {"text": text, "steps": steps,
                                                             "transcript": transcript})
     session.close()
-    return _exit_code(result)
+    return exit_code(result)
 
 
 def cmd_shell(args: argparse.Namespace) -> int:
@@ -560,13 +529,6 @@ def cmd_shell(args: argparse.Namespace) -> int:
         return Shell(session, console, record_dir).loop()
     finally:
         session.close()
-
-
-def _exit_code(result) -> int:
-    """0 success, 1 failed, 130 Ctrl-C, 143 SIGTERM."""
-    if result.interrupted:
-        return 143 if _TERMINATED else 130
-    return EXIT_OK if result.ok else EXIT_FAILED
 
 
 # --- test ----------------------------------------------------------------------------------
@@ -771,14 +733,13 @@ def _print_summary(info: dict) -> None:
 def _print_state(state: dict) -> None:
     from rich.tree import Tree
 
-    marks = {"SUCCESS": "[green]✔[/]", "FAILURE": "[red]✘[/]", "RUNNING": "[yellow]…[/]",
-             "INVALID": "[dim]·[/]"}
     root = Tree(f"tick {state['tick']}  t={state['time']:.2f} s  {state['status']}")
     branches: dict[int, Tree] = {}
     for n in state["tree"]:
         parent = branches.get(n["parent"], root)
         fb = f" [dim]{n['feedback']}[/]" if n["feedback"] else ""
-        branches[n["id"]] = parent.add(f"{marks[n['status']]} {n['name']}{fb}", highlight=False)
+        branches[n["id"]] = parent.add(f"{STATUS_MARKS[n['status']]} {n['name']}{fb}",
+                                       highlight=False)
     console.print(root)
     joints = ", ".join(f"{k.split('/')[-1]}={v:.3f}" for k, v in state["joints"].items())
     console.print(f"joints: {joints}", highlight=False)
@@ -844,46 +805,6 @@ def _viewer(executive):
             handle.sync()
 
     return sync
-
-
-def _live_view(executive):
-    """A live view (rich): the tree with statuses, the running skill and its feedback, simulated
-    time and real-time factor; refreshed every 10 ticks (a terminal only)."""
-    import time as _time
-
-    import py_trees
-    from rich.live import Live
-    from rich.tree import Tree
-
-    marks = {py_trees.common.Status.SUCCESS: "[green]✔[/]",
-             py_trees.common.Status.FAILURE: "[red]✘[/]",
-             py_trees.common.Status.RUNNING: "[yellow]…[/]",
-             py_trees.common.Status.INVALID: "[dim]·[/]"}
-    live = Live(console=console, refresh_per_second=8, transient=False)
-    start = _time.perf_counter()
-
-    def render(ex):
-        def add(branch, node):
-            fb = f" [dim]{node.feedback_message}[/]" if node.feedback_message else ""
-            sub = branch.add(f"{marks[node.status]} {node.name}{fb}", highlight=False)
-            for child in node.children:
-                add(sub, child)
-
-        wall = _time.perf_counter() - start
-        root = Tree(f"[bold]{ex.mission.name}[/]  t={ex.world.time:.1f} s  "
-                    f"real-time factor {ex.world.time / max(wall, 1e-9):.1f}")
-        add(root, ex.tree.root)
-        return root
-
-    def show(ex) -> None:
-        if ex.ticks == 1:
-            live.start()
-        if ex.ticks % 10 == 0 or ex.tree.root.status != py_trees.common.Status.RUNNING:
-            live.update(render(ex))
-        if ex.tree.root.status != py_trees.common.Status.RUNNING:
-            live.stop()
-
-    return show
 
 
 # --- parser ----------------------------------------------------------------------------------

@@ -18,6 +18,7 @@ from flexbt.errors import FlexbtError
 from flexbt.language.mission import save_mission
 from flexbt.language.parser import Parse
 from flexbt.language.session import CommandSession
+from flexbt.running import live_view, run_mission
 
 META = {":help": "this help", ":tree": "the last command's tree", ":objects": "the world model",
         ":locations": "the scene's locations",
@@ -181,10 +182,8 @@ class Shell:
             from flexbt.record.recorder import Recorder, default_path
 
             recorder = Recorder(default_path("shell", self.record_dir))
-        from flexbt.cli import _live_view, run_mission
-
         if self.console.is_terminal:
-            executive.observers.append(_live_view(executive))
+            executive.observers.append(live_view(executive, self.console))
         result = run_mission(executive, recorder, parse.text,
                              [st.to_json() for st in parse.steps])
         s.finish(parse, result)
