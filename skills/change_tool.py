@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from skills.manipulation import DOWN, Steps, StepsSkill, arm_to
+from skills.manipulation import DOWN, Steps, StepsSkill
 from skills.skill import Param
 
 APPROACH = 0.12    # m above the dock for the approach and the retreat
@@ -55,9 +55,13 @@ class ChangeTool(StepsSkill):
         s = Steps(ctx, [])
         s.steps = [*self._dock(s, stand.slots[ctx.tool], z, "open", "release " + ctx.tool),
                    *self._dock(s, stand.slots[want], z, "close", "couple " + want),
-                   ("home", self._home(s))]
-        self.want = want
+                   ("home", s.move(lambda: ctx.motion.plan_to_named(ctx.robot.state(), "home"))),
+                   ("mounted", lambda: self._mounted(want))]
         self.steps = s
+
+    def _mounted(self, tool: str) -> None:
+        self.ctx.tool = tool
+        self.ctx.world.events.emit("log", text=f"tool changed to {tool}", level="info")
 
     def _dock(self, s: Steps, xy: tuple[float, float], z: float, coupling: str, label: str):
         ctx = self.ctx
@@ -74,34 +78,10 @@ class ChangeTool(StepsSkill):
                                                               APPROACH))),
         ]
 
-    def _home(self, s: Steps):
-        started = [False]
-
-        def step() -> str | None:
-            if not started[0]:
-                started[0] = True
-                s.executor, reason = arm_to(self.ctx, "home")
-                if reason:
-                    return reason
-                if s.executor is None:
-                    return None
-            if s.executor.status == "running":
-                return "running"
-            ok = s.executor.status == "succeeded"
-            reason = s.executor.reason
-            s.executor = None
-            return None if ok else reason
-
-        return step
-
     def label(self) -> str:
         return f"change tool to {self.params['tool']}"
 
     def done(self) -> str:
-        ctx = self.ctx
-        if getattr(self, "want", None):
-            ctx.tool = self.want
-            ctx.world.events.emit("log", text=f"tool changed to {self.want}", level="info")
         return self.done_message
 
 

@@ -66,7 +66,8 @@ class Skill(py_trees.behaviour.Behaviour):
 
     def __init__(self, name: str | None = None, **params: Any) -> None:
         super().__init__(name or self.NAME)
-        self.params = self.check_params(params)
+        self.given = self.check_params(params)  # as configured ("{key}" references unread)
+        self.params = dict(self.given)           # as this execution uses them
         self.context: SkillContext | None = None
         self._started = 0.0
         self._bad_ref = ""
@@ -100,8 +101,7 @@ class Skill(py_trees.behaviour.Behaviour):
     def initialise(self) -> None:
         self._started = self.ctx.time
         self.feedback_message = ""
-        self._given = getattr(self, "_given", None) or dict(self.params)
-        self.params, self._bad_ref = self._resolve(self._given)
+        self.params, self._bad_ref = self._resolve(self.given)
         self._emit("start")
         if not self._bad_ref:
             self.start()

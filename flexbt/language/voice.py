@@ -7,8 +7,8 @@ show before anything runs.
 
 from __future__ import annotations
 
+import re
 import wave
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -27,10 +27,9 @@ SPOKEN = {"pick": ("pick up", "grab", "take"), "put": ("put", "place", "drop"),
           "stop": ("stop",)}
 
 
-def grammar(lexicon: Lexicon, known: Callable[[str], bool] = lambda w: True) -> str:
+def grammar(lexicon: Lexicon) -> str:
     """A JSGF grammar of English commands over this world's vocabulary, one rule per intent
-    (phrases with a word that ``known`` rejects, i.e. not in the speech dictionary, are left
-    out)."""
+    (the decoding process drops the alternatives with a word its dictionary lacks)."""
     scene = lexicon.scene
     colours, classes = set(), set()
     if scene is not None and scene.objects is not None:
@@ -43,7 +42,7 @@ def grammar(lexicon: Lexicon, known: Callable[[str], bool] = lambda w: True) -> 
                         and len(es) == 1})
 
     def alt(phrases) -> str:
-        return " | ".join(p for p in sorted(phrases) if all(known(w) for w in p.split()))
+        return " | ".join(sorted(phrases))
 
     intents = [i for i in SPOKEN if i in lexicon.verbs_available]
     rules = {
@@ -132,8 +131,6 @@ def _decode(pcm: Path, jsgf: Path) -> str:
     for letter, phones in LETTERS.items():  # "station a" is said "ay", not "uh"
         decoder.add_word(f"{letter}(9)", phones, False)
     # the grammar was written with every word allowed: keep only what the dictionary knows
-    import re
-
     text = jsgf.read_text(encoding="utf-8")
 
     def keep(line: str) -> str:
