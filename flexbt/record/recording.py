@@ -52,6 +52,7 @@ class Recording:
     _schema_names: dict[int, str] = field(default_factory=dict, repr=False)
     _topics: dict[int, str] = field(default_factory=dict, repr=False)
     _orphans: list[Message] = field(default_factory=list, repr=False)
+    _by_topic: dict[str, list[Entry]] = field(default_factory=dict, repr=False)
 
     @classmethod
     def open(cls, path: str | Path) -> Recording:
@@ -85,6 +86,8 @@ class Recording:
         if not rec.complete and not rec.problem:
             rec.problem = "the file ends before its footer (the run did not finish)"
         rec.entries.sort(key=lambda e: e.time)  # stable: ticks keep their order
+        for e in rec.entries:
+            rec._by_topic.setdefault(e.topic, []).append(e)
         return rec
 
     def _chunk(self, chunk: Chunk) -> None:
@@ -129,13 +132,11 @@ class Recording:
 
     # --- views -----------------------------------------------------------------------------------
     def topic(self, topic: str) -> list[Entry]:
-        return [e for e in self.entries if e.topic == topic]
+        return self._by_topic.get(topic, [])
 
     def first(self, topic: str) -> dict[str, Any] | None:
-        for e in self.entries:
-            if e.topic == topic:
-                return e.data
-        return None
+        entries = self.topic(topic)
+        return entries[0].data if entries else None
 
     @property
     def info(self) -> dict[str, str]:

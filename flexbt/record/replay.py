@@ -98,12 +98,11 @@ def state_at(rec: Recording, index: int) -> dict[str, Any]:
              "feedback": tick["feedback"].get(str(n["id"]), "")} for n in nodes]
     joints = _at(rec, "/joint_states", tick["time"])
     frames: dict[str, list[float]] = {}
-    for e in rec.entries:  # each frame's latest transform (objects are sent when they move)
+    for e in rec.topic("/tf"):  # each frame's latest transform (objects: when they move)
         if e.time > tick["time"] + 1e-9:
             break
-        if e.topic == "/tf":
-            for f in e.data["transforms"]:
-                frames[f["child_frame_id"]] = [f["translation"][k] for k in "xyz"]
+        for f in e.data["transforms"]:
+            frames[f["child_frame_id"]] = [f["translation"][k] for k in "xyz"]
     return {"tick": tick["tick"], "time": tick["time"], "status": tick["status"],
             "active": [nodes[i]["name"] for i in tick["active"]], "tree": tree,
             "joints": {j["name"]: j["position"] for j in (joints or {}).get("joints", [])},
@@ -111,13 +110,10 @@ def state_at(rec: Recording, index: int) -> dict[str, Any]:
 
 
 def _at(rec: Recording, topic: str, time: float) -> dict[str, Any] | None:
-    best = None
-    for e in rec.entries:
-        if e.topic == topic:
-            if e.time > time + 1e-9:
-                break
-            best = e.data
-    return best
+    """The last message on ``topic`` at or before ``time``."""
+    entries = rec.topic(topic)
+    k = bisect.bisect_right([e.time for e in entries], time + 1e-9)
+    return entries[k - 1].data if k else None
 
 
 def node_history(rec: Recording, name: str) -> list[dict[str, Any]]:
