@@ -46,9 +46,8 @@ class ChangeTool(StepsSkill):
             self.steps = Steps(ctx, [])
             return
         loc = ctx.world.scene.locations[stand.location]
-        base = ctx.robot.base_pose()
-        if loc.base_pose is None or np.linalg.norm(base[:2] - np.array(loc.base_pose[:2])) > \
-                AT_STAND:
+        dist = loc.base_distance(ctx.robot.base_pose())
+        if dist is None or dist > AT_STAND:
             self.reason = f"not at the tool stand: navigate to {stand.location} first"
             return
         z = loc.center[2] + stand.dock_height

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from skills.skill import Param, Skill, Status
 
 
@@ -32,10 +30,9 @@ class At(Skill):
 
     def step(self) -> Status:
         loc = self.ctx.world.scene.location(self.params["location"])
-        if loc.base_pose is None:
+        dist = loc.base_distance(self.ctx.robot.base_pose())
+        if dist is None:
             return self.fail(f"location '{loc.name}' has no base pose")
-        pose = self.ctx.robot.base_pose()
-        dist = float(np.linalg.norm(pose[:2] - np.array(loc.base_pose[:2])))
         if dist > self.params["tolerance"]:
             return self.fail(f"{dist:.2f} m from {loc.name}")
         return Status.SUCCESS

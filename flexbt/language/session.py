@@ -45,10 +45,10 @@ class CommandSession:
         self.history: list[tuple[str, list[Step]]] = []  # the commands run since the reset
 
     def _location_of_robot(self) -> str | None:
-        x, y, _ = self.world.robot.base_pose()
+        xy = self.world.robot.base_pose()
         for name, loc in self.world.scene.locations.items():
-            if loc.base_pose is not None and abs(loc.base_pose[0] - x) < 0.1 and \
-                    abs(loc.base_pose[1] - y) < 0.1:
+            dist = loc.base_distance(xy)
+            if dist is not None and dist < 0.1:
                 return name
         return None
 

@@ -27,6 +27,12 @@ class Location:
     half_extents: tuple[float, float] | None = None
     base_pose: tuple[float, float, float] | None = None  # x, y, yaw where the robot stands
 
+    def base_distance(self, xy: np.ndarray) -> float | None:
+        """How far ``xy`` (a base position) is from where the robot stands here, if anywhere."""
+        if self.base_pose is None:
+            return None
+        return float(np.linalg.norm(np.asarray(xy[:2]) - np.asarray(self.base_pose[:2])))
+
     def contains_xy(self, xy: np.ndarray, margin: float = 0.0) -> bool:
         if self.center is None or self.half_extents is None:
             return False
