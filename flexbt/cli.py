@@ -541,6 +541,7 @@ def cmd_test(args: argparse.Namespace) -> int:
         CampaignOptions,
         discover,
         mission_seeds,
+        per_mission,
         stats,
         timed_campaign,
     )
@@ -577,7 +578,7 @@ def cmd_test(args: argparse.Namespace) -> int:
 
         write_junit(results, args.junit)
     if args.json:
-        summary["per_mission"] = _per_mission(results)
+        summary["per_mission"] = per_mission(results)
         _print_json(summary)
     else:
         _print_test_summary(results, summary, args)
@@ -586,19 +587,6 @@ def cmd_test(args: argparse.Namespace) -> int:
     if args.min_rate is not None:
         return EXIT_OK if summary["rate"] >= args.min_rate else EXIT_FAILED
     return EXIT_OK if summary["successes"] == summary["trials"] else EXIT_FAILED
-
-
-def _per_mission(results) -> dict:
-    out: dict[str, dict] = {}
-    for r in results:
-        m = out.setdefault(r.name, {"trials": 0, "successes": 0, "sim_time_s": 0.0})
-        m["trials"] += 1
-        m["successes"] += int(r.ok)
-        m["sim_time_s"] += r.sim_time_s
-    for m in out.values():
-        m["rate"] = m["successes"] / m["trials"]
-        m["sim_time_mean_s"] = m.pop("sim_time_s") / m["trials"]
-    return out
 
 
 def _progress(total: int):
@@ -619,10 +607,12 @@ def _progress(total: int):
 
 
 def _print_test_summary(results, summary: dict, args: argparse.Namespace) -> None:
+    from flexbt.testing.campaign import per_mission
+
     table = Table(title="flexbt test", title_justify="left")
     for col in ("mission", "trials", "passed", "rate", "sim time mean s"):
         table.add_column(col, justify="right" if col != "mission" else "left")
-    for name, m in _per_mission(results).items():
+    for name, m in per_mission(results).items():
         colour = "green" if m["successes"] == m["trials"] else "red"
         table.add_row(name, str(m["trials"]), f"[{colour}]{m['successes']}[/]",
                       f"{m['rate'] * 100:.1f}%", f"{m['sim_time_mean_s']:.1f}")

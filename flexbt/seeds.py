@@ -11,20 +11,20 @@ from flexbt.errors import ConfigError
 def parse_seeds(text: str) -> list[int]:
     """'0..49', '3' or '1,4,9' -> seeds; a ValueError names what was wrong."""
     text = str(text).strip()
+    parts = text.split("..", 1) if ".." in text else text.split(",")
     try:
-        if ".." in text:
-            lo, hi = (int(v) for v in text.split("..", 1))
-            if hi < lo:
-                raise ValueError(f"'{text}': the range ends before it starts")
-            return list(range(lo, hi + 1))
-        seeds = [int(s) for s in text.split(",") if s.strip()]
-    except ValueError as exc:
-        if "range ends" in str(exc):
-            raise
+        numbers = [int(p) for p in parts if p.strip()]
+    except ValueError:
         raise ValueError(f"'{text}': give N, N..M or N,M,...") from None
-    if not seeds or any(s < 0 for s in seeds):
+    if ".." in text:
+        if len(numbers) != 2:
+            raise ValueError(f"'{text}': give N, N..M or N,M,...")
+        if numbers[1] < numbers[0]:
+            raise ValueError(f"'{text}': the range ends before it starts")
+        numbers = list(range(numbers[0], numbers[1] + 1))
+    if not numbers or any(n < 0 for n in numbers):
         raise ValueError(f"'{text}': seeds are whole numbers >= 0")
-    return seeds
+    return numbers
 
 
 def read_seeds(value: Any, where: str) -> list[int]:

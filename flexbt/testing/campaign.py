@@ -161,6 +161,20 @@ def stats(results: list[TrialResult], wall_s: float, workers: int) -> dict[str, 
     }
 
 
+def per_mission(results: list[TrialResult]) -> dict[str, dict[str, Any]]:
+    """Trials, successes, rate and mean simulated time of each mission."""
+    out: dict[str, dict[str, Any]] = {}
+    for r in results:
+        m = out.setdefault(r.name, {"trials": 0, "successes": 0, "sim_time_s": 0.0})
+        m["trials"] += 1
+        m["successes"] += int(r.ok)
+        m["sim_time_s"] += r.sim_time_s
+    for m in out.values():
+        m["rate"] = m["successes"] / m["trials"]
+        m["sim_time_mean_s"] = m.pop("sim_time_s") / m["trials"]
+    return out
+
+
 def timed_campaign(trials: list[Trial], options: CampaignOptions,
                    progress: Callable[[TrialResult], None] | None = None
                    ) -> tuple[list[TrialResult], float]:
