@@ -7,6 +7,7 @@ from typing import Any
 
 import yaml
 
+from flexbt.errors import FlexbtError
 from flexbt.language.parser import Step
 
 
@@ -26,8 +27,6 @@ def mission_text(steps: list[Step], command: str, robot: str, scene: str, seed: 
 
 
 def save_mission(path: str | Path, text: str) -> Path:
-    from flexbt.errors import FlexbtError
-
     path = Path(path)
     if path.suffix != ".tree":
         raise FlexbtError(f"{path}: a mission file ends in .tree")
