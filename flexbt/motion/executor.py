@@ -1,8 +1,9 @@
 """TrajectoryExecutor: plays a joint trajectory through a robot's arm actuators.
 
-It samples the trajectory every physics step (as a world controller), watches the tracking error,
-and can halt: a jerk-limited stop from the current reference state (Ruckig's velocity interface).
-It never blocks: callers step the world and read :attr:`status`.
+It feeds the trajectory's reference to the servos every physics step (as a world controller; the
+reference is sampled once, at the physics rate, when the motion starts, so a step costs an index),
+watches the tracking error, and can halt: a jerk-limited stop from the current reference state
+(Ruckig's velocity interface). It never blocks: callers step the world and read :attr:`status`.
 """
 
 from __future__ import annotations
@@ -45,10 +46,7 @@ class TrajectoryExecutor:
         self.reason = ""
         self.max_tracking_error = 0.0
         self._t0 = 0.0
-        self._ref = (trajectory.waypoints[0].copy(), np.zeros(trajectory.dof),
-                     np.zeros(trajectory.dof))
         self._stop: JointTrajectory | None = None
-        self._stop_t0 = 0.0
 
     def start(self) -> None:
         self._t0 = self.world.time
@@ -59,36 +57,53 @@ class TrajectoryExecutor:
             self.reason = (f"the trajectory starts {gap.max():.3f} rad away from the arm "
                            f"({joint}); plan from the current configuration")
             return
+        self._play(self.trajectory, self._t0)
         self.world.add_controller(self._control)
 
     @property
     def elapsed(self) -> float:
         return self.world.time - self._t0
 
+    def _play(self, trajectory: JointTrajectory, t0: float) -> None:
+        """Sample ``trajectory`` at the physics rate from ``t0``: the servo commands and the
+        reference positions, one row per step."""
+        dt = self.world.timestep
+        times = np.arange(int(np.ceil(trajectory.duration / dt)) + 1) * dt
+        q, dq, _ = trajectory.sample_many(times)
+        self._playing, self._play_t0, self._play_dt = trajectory, t0, dt
+        self._q_tab = q
+        self._ctrl_tab = self.robot.arm_commands(q, dq)
+        self._data, self._qadr, self._act = self.world.data, self.robot.arm_qadr, \
+            self.robot.arm_act
+
+    def _index(self) -> int:
+        i = round((self._data.time - self._play_t0) / self._play_dt)
+        return min(max(i, 0), len(self._q_tab) - 1)
+
+    def _reference(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self._playing.sample(self._data.time - self._play_t0)
+
     def _finish(self, status: str, reason: str = "") -> None:
         self.status, self.reason = status, reason
-        self.robot.set_arm_target(self._ref[0])  # hold where the reference stopped
+        self.robot.set_arm_target(self._q_tab[self._index()])  # hold where the reference stopped
         self.world.remove_controller(self._control)
 
     def _control(self) -> None:
+        i = self._index()
+        self._data.ctrl[self._act] = self._ctrl_tab[i]
+        t = self._data.time - self._play_t0
         if self._stop is not None:
-            t = self.world.time - self._stop_t0
-            self._ref = self._stop.sample(t)
-            self.robot.set_arm_target(self._ref[0], self._ref[1])
             if t >= self._stop.duration:
                 self._finish(HALTED, self.reason or "halted")
             return
-        t = self.elapsed
-        self._ref = self.trajectory.sample(t)
-        q_ref, dq_ref, _ = self._ref
-        self.robot.set_arm_target(q_ref, dq_ref)
-        q = self.robot.arm_q()
-        err = np.abs(q - q_ref)
-        worst = int(np.argmax(err))
-        self.max_tracking_error = max(self.max_tracking_error, float(err[worst]))
-        if err[worst] > self.options.tracking_tolerance:
+        err = np.abs(self._data.qpos[self._qadr] - self._q_tab[i])
+        worst = int(err.argmax())
+        e = float(err[worst])
+        if e > self.max_tracking_error:
+            self.max_tracking_error = e
+        if e > self.options.tracking_tolerance:
             joint = self.robot.spec.arm.joints[worst]
-            self._finish(FAILED, f"tracking error {err[worst]:.3f} rad on {joint} at "
+            self._finish(FAILED, f"tracking error {e:.3f} rad on {joint} at "
                          f"t={t:.2f} s (tolerance {self.options.tracking_tolerance} rad): "
                          "blocked or overloaded")
             return
@@ -103,8 +118,8 @@ class TrajectoryExecutor:
         """Decelerate to a stop within the velocity, acceleration and jerk limits."""
         if self.status != RUNNING or self._stop is not None:
             return
-        self._stop = stop_trajectory(*self._ref, self.limits)
-        self._stop_t0 = self.world.time
+        self._stop = stop_trajectory(*self._reference(), self.limits)
+        self._play(self._stop, self.world.time)
         self.reason = reason
 
     def cancel(self) -> None:

@@ -85,6 +85,20 @@ class JointTrajectory:
         s = self.scale
         return np.array(q), np.array(dq) / s, np.array(ddq) / s**2
 
+    def sample_many(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`sample` at each of ``times``: arrays of shape (len(times), dof)."""
+        times = np.asarray(times, float)
+        if not self.segments:
+            z = np.zeros((len(times), self.dof))
+            return np.tile(self.waypoints[-1], (len(times), 1)), z, z.copy()
+        u = np.clip(times / self.scale, 0.0, self._starts[-1])
+        ks = np.minimum(np.searchsorted(self._starts, u, side="right") - 1,
+                        len(self.segments) - 1)
+        local = (u - self._starts[ks]).tolist()
+        rows = [self.segments[k].at_time(t) for k, t in zip(ks.tolist(), local, strict=True)]
+        q, dq, ddq = (np.array([r[i] for r in rows]) for i in range(3))
+        return q, dq / self.scale, ddq / self.scale**2
+
     def times(self, dt: float) -> np.ndarray:
         return np.append(np.arange(0.0, self.duration, dt), self.duration)
 

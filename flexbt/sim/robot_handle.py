@@ -79,6 +79,10 @@ class RobotHandle:
         ctrl = q if dq is None else q + self._arm_ff * np.asarray(dq, float)
         self._d.ctrl[self.arm_act] = ctrl
 
+    def arm_commands(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """The servo commands :meth:`set_arm_target` would send, for rows of targets."""
+        return np.clip(q, self.arm_lower, self.arm_upper) + self._arm_ff * dq
+
     def arm_target(self) -> np.ndarray:
         return self._d.ctrl[self.arm_act].copy()
 

@@ -16,6 +16,7 @@ from flexbt.events import EventBus
 from flexbt.robot.spec import RobotSpec, load_robot_spec
 from flexbt.scene.spec import SceneSpec, load_scene_spec
 from flexbt.sim.builder import RobotPlacement, build_model
+from flexbt.sim.offscreen import OffscreenRenderer
 from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.state import CameraImage, Intrinsics
 
@@ -37,7 +38,7 @@ class World:
         self.robots = {placement.instance: RobotHandle(placement.instance, robot_spec,
                                                        self.model, self.data)}
         self._controllers: list[Controller] = []
-        self._renderers: dict[tuple[int, int], mujoco.Renderer] = {}
+        self._renderers: dict[tuple[int, int], OffscreenRenderer] = {}
         self.events = EventBus()  # what happens in a run, for observers (the recorder)
         self.seed = 0
         self.reset(0)
@@ -184,26 +185,18 @@ class World:
         width = width or (cam_spec.width if cam_spec else 640)
         height = height or (cam_spec.height if cam_spec else 480)
         depth = (cam_spec.depth if cam_spec else False) if depth is None else depth
-        renderer = self._renderer(width, height)
-        renderer.update_scene(self.data, camera=cid)
-        rgb = renderer.render().copy()
-        depth_img = None
-        if depth:
-            renderer.enable_depth_rendering()
-            renderer.update_scene(self.data, camera=cid)
-            depth_img = renderer.render().astype(np.float32)
-            renderer.disable_depth_rendering()
+        rgb, depth_img = self._renderer(width, height).render(self.data, cid, depth)
         return CameraImage(camera=camera, time=self.time, rgb=rgb, depth=depth_img,
                            intrinsics=self.intrinsics(camera, width, height))
 
-    def _renderer(self, width: int, height: int) -> mujoco.Renderer:
+    def _renderer(self, width: int, height: int) -> OffscreenRenderer:
         key = (width, height)
         if key not in self._renderers:
             vis = self.model.vis.global_
             if width > vis.offwidth or height > vis.offheight:
                 raise FlexbtError(f"image {width}x{height} is larger than the scene's offscreen "
                                   f"buffer {vis.offwidth}x{vis.offheight}")
-            self._renderers[key] = mujoco.Renderer(self.model, height, width)
+            self._renderers[key] = OffscreenRenderer(self.model, width, height)
         return self._renderers[key]
 
     def close(self) -> None:

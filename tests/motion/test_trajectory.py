@@ -55,6 +55,17 @@ def test_positions_stay_within_the_joint_limits(waypoints):
         assert np.all(q >= lower - 1e-9) and np.all(q <= upper + 1e-9)
 
 
+@settings(max_examples=25, deadline=None)
+@given(_waypoints, st.floats(1.0, 3.0))
+def test_sampling_many_times_equals_sampling_each(waypoints, stretch):
+    traj = time_parameterize(waypoints, LIMITS).stretched(stretch)
+    times = np.append(traj.times(0.002), traj.duration + 0.5)  # past the end: clamped
+    many = traj.sample_many(times)
+    for i, t in enumerate(times):
+        for k, one in enumerate(traj.sample(t)):
+            np.testing.assert_allclose(many[k][i], one, atol=1e-12)
+
+
 def test_passes_waypoints():
     w = np.array([[0, 0, 0], [0.5, 0.1, 0], [1.0, 0.3, 0.1], [1.0, 1.0, 0.1]])
     traj = time_parameterize(w, LIMITS)

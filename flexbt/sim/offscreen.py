@@ -1,0 +1,100 @@
+"""OffscreenRenderer: camera images from one model, in a GL context shared by the process.
+
+``mujoco.Renderer`` makes a GL context per renderer, and under a software rasteriser (llvmpipe,
+what headless CI has) a fresh context costs about 0.2 s before its first frame: once per world,
+per mission, per campaign trial. Here each thread keeps one context and a renderer only makes
+MuJoCo's render context for its model (about 0.02 s), with an offscreen buffer of its own size.
+The images are the same as ``mujoco.Renderer``'s (a test compares them).
+"""
+
+from __future__ import annotations
+
+import threading
+
+import mujoco
+import numpy as np
+
+from flexbt.errors import FlexbtError
+
+_local = threading.local()
+
+
+def _shared_context(width: int, height: int) -> object | None:
+    """This thread's GL context (None where MuJoCo has no headless GL: a viewer's own)."""
+    from mujoco import gl_context
+
+    if getattr(gl_context, "GLContext", None) is None:
+        return None
+    ctx = getattr(_local, "context", None)
+    if ctx is None:
+        ctx = _local.context = gl_context.GLContext(width, height)
+    ctx.make_current()
+    return ctx
+
+
+class OffscreenRenderer:
+    def __init__(self, model: mujoco.MjModel, width: int, height: int,
+                 max_geom: int = 10000) -> None:
+        if width <= 0 or height <= 0:
+            raise FlexbtError(f"image size must be positive, got {width}x{height}")
+        self.model, self.width, self.height = model, width, height
+        self._context = _shared_context(width, height)
+        vis = model.vis.global_
+        saved = vis.offwidth, vis.offheight
+        vis.offwidth, vis.offheight = width, height  # the buffer this renderer needs, no larger
+        try:
+            self._mjr = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+        finally:
+            vis.offwidth, vis.offheight = saved
+        self._scene = mujoco.MjvScene(model, maxgeom=max_geom)
+        self._option = mujoco.MjvOption()
+        self._rect = mujoco.MjrRect(0, 0, width, height)
+        self._mjr.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
+
+    def render(self, data: mujoco.MjData, camera: int, depth: bool = False
+               ) -> tuple[np.ndarray, np.ndarray | None]:
+        """RGB (H, W, 3) uint8 and, if asked, metric depth (H, W) float32 along the optical axis."""
+        if self._mjr is None:
+            raise FlexbtError("render after close")
+        if self._context is not None:
+            self._context.make_current()  # type: ignore[attr-defined]
+        cam = mujoco.MjvCamera()
+        cam.type, cam.fixedcamid = mujoco.mjtCamera.mjCAMERA_FIXED, camera
+        mujoco.mjv_updateScene(self.model, data, self._option, None, cam,
+                               mujoco.mjtCatBit.mjCAT_ALL.value, self._scene)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._mjr)
+        mujoco.mjr_render(self._rect, self._scene, self._mjr)
+        rgb = np.empty((self.height, self.width, 3), np.uint8)
+        mujoco.mjr_readPixels(rgb, None, self._rect, self._mjr)
+        if not depth:
+            return np.flipud(rgb).copy(), None
+        # depth from a pass without multisampling's resolve (as mujoco.Renderer does): the
+        # resolved depth buffer is off by a fraction of a pixel
+        flags = self._scene.flags
+        saved = flags.copy()
+        flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
+        try:
+            mujoco.mjr_render(self._rect, self._scene, self._mjr)
+        finally:
+            np.copyto(flags, saved)
+        z = np.empty((self.height, self.width), np.float32)
+        mujoco.mjr_readPixels(None, z, self._rect, self._mjr)
+        return np.flipud(rgb).copy(), self._metric(np.flipud(z))
+
+    def _metric(self, z: np.ndarray) -> np.ndarray:
+        """Depth-buffer values to metres (MuJoCo's zero-far depth map)."""
+        extent = self.model.stat.extent
+        near = np.float32(self.model.vis.map.znear * extent)
+        far = np.float32(self.model.vis.map.zfar * extent)
+        if self._scene.camera[0].orthographic:
+            return (far - z.astype(np.float64) * (far - near)).astype(np.float32)
+        c = np.float32(-0.5) * (-(far + near) / (far - near)) - np.float32(0.5)
+        d = np.float32(-0.5) * (-(np.float32(2) * far * near) / (far - near))
+        return (d / (z.astype(np.float64) + c)).astype(np.float32)
+
+    def close(self) -> None:
+        if self._mjr is not None:
+            if self._context is not None:
+                self._context.make_current()  # type: ignore[attr-defined]
+            self._mjr.free()
+            self._mjr = None
