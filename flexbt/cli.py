@@ -593,7 +593,8 @@ def _progress(total: int):
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
     bar = Progress("[progress.description]{task.description}", BarColumn(),
-                   MofNCompleteColumn(), TimeElapsedColumn(), console=console, transient=True)
+                   MofNCompleteColumn(), TimeElapsedColumn(), console=console, transient=True,
+                   auto_refresh=False)  # no refresh thread: workers can be forked safely
     task = bar.add_task("missions", total=total)
     failed = [0]
     bar.start()
@@ -601,6 +602,7 @@ def _progress(total: int):
     def update(result) -> None:
         failed[0] += int(not result.ok)
         bar.update(task, advance=1, description=f"missions ({failed[0]} failed)")
+        bar.refresh()
 
     update.done = bar.stop  # type: ignore[attr-defined]
     return update
@@ -955,7 +957,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_bench_plan)
     p = bench_sub.add_parser("mission", help="the demo mission: real-time factor and seeds")
     p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
-    p.add_argument("--seeds", default="0", help="N, N..M or N,M,... (default: 0)")
+    p.add_argument("--seeds", default="0..2", help="N, N..M or N,M,... (default: 0..2)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_mission)
 

@@ -15,12 +15,12 @@ DEMO = robots_dir().parent / "trees" / "pick_and_place.tree"
 
 
 def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> dict[str, object]:
-    seeds = seeds or [0]
+    seeds = seeds or [0, 1, 2]
     mission = load_mission(mission_path)
     # warm up once: the renderer's GL context and the compiled checker's cache load (about 1 s,
     # once per process) are not per-mission costs
     Executive(load_mission(mission_path), seed=seeds[0]).run()
-    outcomes, sim, wall = [], 0.0, 0.0
+    outcomes, sim, wall, wall_sim_only = [], 0.0, 0.0, 0.0
     failures = []
     for seed in seeds:
         result = Executive(load_mission(mission_path), seed=seed).run()
@@ -29,13 +29,15 @@ def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> 
         wall += result.wall_time_s
         if not result.ok:
             failures.append(f"seed {seed}: {result.reason}")
-    world = World(mission.robot, mission.scene)  # the same scene, stepped with no tree
-    world.reset(seeds[0])
-    steps = round(sim / len(seeds) / world.timestep)
-    start = time.perf_counter()
-    world.step(steps)
-    sim_only = steps * world.timestep / (time.perf_counter() - start)
-    rtf_mission = sim / wall
+        # right after it, the same scene and seed stepped as long with no tree: the two
+        # alternate, so a machine's drift in speed falls on both
+        world = World(mission.robot, mission.scene)
+        world.reset(seed)
+        steps = round(result.sim_time_s / world.timestep)
+        start = time.perf_counter()
+        world.step(steps)
+        wall_sim_only += time.perf_counter() - start
+    rtf_mission, sim_only = sim / wall, sim / wall_sim_only
     return {"rtf_mission": rtf_mission, "rtf_sim_only": sim_only,
             "overhead_ratio": rtf_mission / sim_only, "mission": mission.name,
             "seeds": len(seeds), "successes": int(sum(outcomes)),

@@ -62,15 +62,15 @@ class IKSolver:
     def _errors(self, q: np.ndarray, target: pin.SE3, free_axis: bool
                 ) -> tuple[np.ndarray, np.ndarray]:
         """Error twist in the TCP frame and the matching Jacobian rows (arm columns)."""
-        pin.forwardKinematics(self.model, self.data, q)
+        pin.computeJointJacobians(self.model, self.data, q)  # forward kinematics included
         pose = pin.updateFramePlacement(self.model, self.data, self.robot.tcp_frame)
         err = pin.log6(pose.actInv(target)).vector
-        jac = pin.computeFrameJacobian(self.model, self.data, q, self.robot.tcp_frame,
-                                       pin.LOCAL)[:, self.v_idx]
+        jac = pin.getFrameJacobian(self.model, self.data, self.robot.tcp_frame,
+                                   pin.LOCAL)[:, self.v_idx]
         if free_axis:  # any rotation about the tool axis is as good
-            tool_z_target = target.rotation[:, 2]
-            tool_z_now = pose.rotation[:, 2]
-            axis_err = pose.rotation.T @ np.cross(tool_z_now, tool_z_target)
+            (a1, a2, a3), (b1, b2, b3) = pose.rotation[:, 2], target.rotation[:, 2]
+            cross = np.array([a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1])
+            axis_err = pose.rotation.T @ cross
             err = np.concatenate([err[:3], axis_err[:2]])
             jac = jac[:5]
         return err, jac

@@ -197,14 +197,15 @@ class BaseFollower:
         pose = self.robot.base_pose()
         goal = self.path[-1]
         # advance along the path: the nearest point ahead of the last one
-        window = self.path[self._progress:self._progress + 50, :2]
-        self._progress += int(np.argmin(np.linalg.norm(window - pose[:2], axis=1)))
-        ahead = self._progress
-        while ahead < len(self.path) - 1 and np.linalg.norm(
-                self.path[ahead, :2] - pose[:2]) < opts.lookahead:
-            ahead += 1
+        rest = self.path[self._progress:, :2] - pose[:2]
+        dist = np.hypot(rest[:, 0], rest[:, 1])
+        nearest = int(np.argmin(dist[:50]))
+        self._progress += nearest
+        # the first point from the nearest on that is a lookahead away (else the goal)
+        far = np.flatnonzero(dist[nearest:-1] >= opts.lookahead)
+        ahead = self._progress + (int(far[0]) if len(far) else len(dist) - 1 - nearest)
         target = self.path[ahead]
-        dist_goal = float(np.linalg.norm(goal[:2] - pose[:2]))
+        dist_goal = float(dist[-1])
         yaw_err = float((goal[2] - pose[2] + np.pi) % (2 * np.pi) - np.pi)
         if dist_goal < opts.position_tolerance and abs(yaw_err) < opts.yaw_tolerance:
             self._finish(SUCCEEDED)

@@ -9,6 +9,7 @@ The images are the same as ``mujoco.Renderer``'s (a test compares them).
 
 from __future__ import annotations
 
+import os
 import threading
 
 import mujoco
@@ -17,6 +18,13 @@ import numpy as np
 from flexbt.errors import FlexbtError
 
 _local = threading.local()
+_gl_pid: list[int] = []   # the processes (this one, or the one it was forked from) that used GL
+
+
+def gl_used() -> bool:
+    """Has this process, or one it was forked from, made a GL context? Its driver's threads
+    do not survive a fork: a child forked after that hangs in its first GL call."""
+    return bool(_gl_pid)
 
 
 def _shared_context(width: int, height: int) -> object | None:
@@ -25,9 +33,13 @@ def _shared_context(width: int, height: int) -> object | None:
 
     if getattr(gl_context, "GLContext", None) is None:
         return None
-    ctx = getattr(_local, "context", None)
-    if ctx is None:
-        ctx = _local.context = gl_context.GLContext(width, height)
+    # a process forked from one that rendered inherits its context object, which is not valid
+    # here: keyed by process
+    pid, ctx = getattr(_local, "context", (None, None))
+    if ctx is None or pid != os.getpid():
+        _gl_pid.append(os.getpid())
+        ctx = gl_context.GLContext(width, height)
+        _local.context = os.getpid(), ctx
     ctx.make_current()
     return ctx
 

@@ -7,6 +7,8 @@ Joint positions are written only by :meth:`reset_to`, which the world calls from
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -41,8 +43,12 @@ class RobotHandle:
         self.grip_act = (self._actuators((spec.gripper.actuator,))[0] if spec.gripper else -1)
         self._tcp_site, self._tcp_body = self._frame(spec.tcp)
         self._base_mode = "velocity"
-        self._base_cmd = np.zeros(3)      # body-frame twist target, or world pose target
-        self._base_vel = np.zeros(3)      # the ramped world-frame velocity being commanded
+        self._base_cmd = [0.0, 0.0, 0.0]  # body-frame twist target, or world pose target
+        self._base_vel = [0.0, 0.0, 0.0]  # the ramped world-frame velocity being commanded
+        if spec.base:
+            self._base_vmax = tuple(float(v) for v in spec.base.velocity_limits)
+            self._base_dv = tuple(float(a) * model.opt.timestep
+                                  for a in spec.base.acceleration_limits)
 
     # --- name lookup -------------------------------------------------------------------------
     def _id(self, obj: mujoco.mjtObj, name: str) -> int:
@@ -90,14 +96,15 @@ class RobotHandle:
         """Twist target, in the base frame (like ``cmd_vel``) or the world frame."""
         if frame not in ("base", "world"):
             raise FlexbtError(f"unknown frame '{frame}'; frames are: base, world")
-        cmd = np.array([vx, vy, wz], float)
+        cmd = [float(vx), float(vy), float(wz)]
         if frame == "world":
-            cmd[:2] = _rot2(-self.base_pose()[2]) @ cmd[:2]
+            c, s = math.cos(self.base_pose()[2]), math.sin(self.base_pose()[2])
+            cmd[:2] = [c * cmd[0] + s * cmd[1], -s * cmd[0] + c * cmd[1]]
         self._base_mode, self._base_cmd = "velocity", cmd
 
     def set_base_target(self, x: float, y: float, yaw: float) -> None:
         """World pose target, reached by a limited P controller on the velocity servos."""
-        self._base_mode, self._base_cmd = "pose", np.array([x, y, yaw], float)
+        self._base_mode, self._base_cmd = "pose", [float(x), float(y), float(yaw)]
 
     def set_gripper(self, width: float, force: float | None = None) -> None:
         """Jaw gap target (m); closing on an object squeezes with at most ``force`` (N)."""
@@ -115,25 +122,26 @@ class RobotHandle:
 
     # --- per-step control --------------------------------------------------------------------
     def pre_step(self) -> None:
+        # runs every physics step: plain floats, since numpy's per-call cost on three numbers
+        # would be most of a step's
         if self.spec.base is None:
             return
-        if self._base_mode == "velocity" and not self._base_cmd.any() and \
-                not self._base_vel.any():
+        cmd, vel = self._base_cmd, self._base_vel
+        if self._base_mode == "velocity" and not any(cmd) and not any(vel):
             return  # standing still: nothing to ramp
-        base = self.spec.base
-        pose = self.base_pose()
+        x, y, yaw = self._d.qpos[self.base_qadr].tolist()
         if self._base_mode == "pose":
-            err = self._base_cmd - pose
-            err[2] = (err[2] + np.pi) % (2 * np.pi) - np.pi
-            want = 2.0 * err  # world frame
+            want = [2.0 * (cmd[0] - x), 2.0 * (cmd[1] - y),
+                    2.0 * ((cmd[2] - yaw + math.pi) % (2 * math.pi) - math.pi)]
         else:
-            want = self._base_cmd.copy()
-            want[:2] = _rot2(pose[2]) @ want[:2]
-        vmax = np.array(base.velocity_limits)
-        want = np.clip(want, -vmax, vmax)
-        dv = np.array(base.acceleration_limits) * self._m.opt.timestep
-        self._base_vel = self._base_vel + np.clip(want - self._base_vel, -dv, dv)
-        self._d.ctrl[self.base_act] = self._base_vel
+            c, s = math.cos(yaw), math.sin(yaw)
+            want = [c * cmd[0] - s * cmd[1], s * cmd[0] + c * cmd[1], cmd[2]]
+        new = []
+        for w, v, vmax, dv in zip(want, vel, self._base_vmax, self._base_dv, strict=True):
+            w = min(max(w, -vmax), vmax)
+            new.append(v + min(max(w - v, -dv), dv))
+        self._base_vel = new
+        self._d.ctrl[self.base_act] = new
 
     # --- state -------------------------------------------------------------------------------
     def base_pose(self) -> np.ndarray:
@@ -185,11 +193,7 @@ class RobotHandle:
         if self.spec.gripper is not None:
             d.qpos[self.grip_qadr] = self.spec.gripper.open_width / 2
             self.set_gripper(self.spec.gripper.open_width)
-        self._base_mode, self._base_cmd, self._base_vel = "velocity", np.zeros(3), np.zeros(3)
+        self._base_mode, self._base_cmd, self._base_vel = "velocity", [0.0] * 3, [0.0] * 3
         if self.spec.base is not None:
             d.ctrl[self.base_act] = 0.0
 
-
-def _rot2(theta: float) -> np.ndarray:
-    c, s = np.cos(theta), np.sin(theta)
-    return np.array([[c, -s], [s, c]])

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 import multiprocessing
 import os
+import sys
+import threading
 import time
 from collections import Counter
 from collections.abc import Callable, Iterable
@@ -85,10 +87,40 @@ def run_campaign(trials: list[Trial], options: CampaignOptions,
     return sorted(results, key=lambda r: order[(r.mission, r.seed)])
 
 
+def warm_up() -> None:
+    """Import the executive and load the compiled collision checker in this process: done once,
+    before a campaign, so that workers forked from it start warm (each would spend about 2 s)."""
+    import numpy as np
+    import pinocchio as pin
+
+    import flexbt.trees.executive  # noqa: F401  (the skills, the motion and perception stacks)
+    from flexbt.motion.spheres import SphereChecker
+    from flexbt.robot.model import RobotModel
+    from flexbt.robot.spec import load_robot_spec
+    from flexbt.trees.registry import SkillRegistry
+
+    SkillRegistry.default()
+    robot = RobotModel(load_robot_spec("flexmm"))
+    q = pin.neutral(robot.model)
+    checker = SphereChecker(robot, [], q, [])
+    arm = np.asarray(q[robot.arm_idx], float)
+    checker.is_valid(arm)
+    checker.motion_valid(arm, arm, 0.1)
+
+
+def _start_method() -> str:
+    # fork from the warm parent where that is safe: Linux, no other thread that could hold a
+    # lock across the fork, and no GL driver state (its threads are not forked)
+    from flexbt.sim.offscreen import gl_used
+
+    if sys.platform.startswith("linux") and threading.active_count() == 1 and not gl_used():
+        return "fork"
+    return "spawn"
+
+
 def _run_pool(trials: list[Trial], options: CampaignOptions,
               progress: Callable[[TrialResult], None] | None) -> list[TrialResult]:
-    # spawn: each worker starts clean (no GL context or OMPL state inherited through fork)
-    ctx = multiprocessing.get_context("spawn")
+    ctx = multiprocessing.get_context(_start_method())
     results = []
     with ctx.Pool(min(options.n_workers, len(trials)), maxtasksperchild=None) as pool:
         for r in pool.imap_unordered(run_trial, trials):
@@ -178,6 +210,8 @@ def per_mission(results: list[TrialResult]) -> dict[str, dict[str, Any]]:
 def timed_campaign(trials: list[Trial], options: CampaignOptions,
                    progress: Callable[[TrialResult], None] | None = None
                    ) -> tuple[list[TrialResult], float]:
+    if not options.ray_address:
+        warm_up()  # outside the timing, with one worker as with several
     start = time.perf_counter()
     results = run_campaign(trials, options, progress)
     return results, time.perf_counter() - start

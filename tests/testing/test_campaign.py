@@ -86,6 +86,39 @@ def test_campaign_in_two_workers_equals_one(missions):
     assert one[2].failure_class == "expectation not met"
 
 
+def test_workers_run_a_mission_as_this_process_does():
+    """Workers (forked, or spawned where this process has rendered) give the same outcome."""
+    from flexbt.paths import robots_dir
+
+    demo = str(robots_dir().parent / "trees" / "pick_and_place.tree")
+    trials = [Trial(demo, s) for s in (3, 4)]
+    here = run_campaign(trials[:1], CampaignOptions(workers=1)) + \
+        run_campaign(trials[1:], CampaignOptions(workers=1))
+    forked = run_campaign(trials, CampaignOptions(workers=2))
+    assert [(r.ok, r.sim_time_s) for r in here] == [(r.ok, r.sim_time_s) for r in forked]
+    assert all(r.ok for r in here)
+
+
+def test_workers_are_forked_only_with_no_other_thread_and_no_gl(monkeypatch):
+    import threading
+
+    from flexbt.sim import offscreen
+    from flexbt.testing.campaign import _start_method
+
+    monkeypatch.setattr(offscreen, "_gl_pid", [])
+    assert _start_method() == ("fork" if threading.active_count() == 1 else "spawn")
+    stop = threading.Event()
+    t = threading.Thread(target=stop.wait)
+    t.start()
+    try:
+        assert _start_method() == "spawn"
+    finally:
+        stop.set()
+        t.join()
+    monkeypatch.setattr(offscreen, "_gl_pid", [1])
+    assert _start_method() == "spawn"
+
+
 def test_flexbt_test_json_junit_and_kept_recording(missions, tmp_path, capsys):
     junit = tmp_path / "out" / "junit.xml"
     code = main(["test", str(missions), "-j", "1", "--stats", "--json", "--junit", str(junit),
