@@ -12,6 +12,7 @@ from skills.skill import Param
 APPROACH = 0.10      # m above the grasp for the approach and the lift
 GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
 CLEARANCE = 0.012    # m of jaw opening beyond the object on each side
+MOVED = 0.015        # m: seen this far from where it was perceived, it has moved
 
 
 class Grasp(StepsSkill):
@@ -54,6 +55,7 @@ class Grasp(StepsSkill):
             ("open", s.gripper(open_width)),
             ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre,
                                                                  self.free_axis))),
+            ("verify", self._verify),
             ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
                                                                  [0, 0, -1], APPROACH))),
             ("close", s.gripper(0.0, self.params["force"])),
@@ -64,6 +66,20 @@ class Grasp(StepsSkill):
         ]
         self.steps = s
         self.feedback_message = f"grasping {name}"
+
+    def _verify(self) -> str | None:
+        """Above the object, before going down to it: if the wrist camera sees it somewhere else
+        than it was perceived, it has moved. (Not seeing it proves nothing this close: the
+        descent and the hold check go on.)"""
+        ctx, name = self.ctx, self.params["object"]
+        if "wrist" not in ctx.robot.spec.cameras or ctx.perception is None:
+            return None
+        before = ctx.perception.world_model.objects[name].position.copy()
+        seen = [d for d in ctx.perception.look("wrist").detections if d.name == name]
+        moved = float(np.linalg.norm(seen[0].position[:2] - before[:2])) if seen else 0.0
+        if moved > MOVED:
+            return f"{name} has moved {moved * 1000:.0f} mm since it was perceived"
+        return None
 
     def _check_hold(self) -> str | None:
         """Something is between the fingers, about as wide as the object."""

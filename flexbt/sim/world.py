@@ -132,6 +132,45 @@ class World:
             raise UnknownNameError("object", name, self.scene.spawn)
         self._set_down(name, lambda xy: xy + np.array([dx, dy]))
 
+    def object_fits(self, name: str, dx: float, dy: float) -> bool:
+        """Would the object, set down ``dx, dy`` from where it stands, stand on a fixture as it
+        does now, clear of the robots and the other objects (and not sunk in)? The world is left
+        as it was."""
+        if name not in self.scene.spawn:
+            raise UnknownNameError("object", name, self.scene.spawn)
+        m, d = self.model, self.data
+        body = m.body(name).id
+        movers = self._free_bodies() | {i for i in range(m.nbody) if m.body(i).name.startswith(
+            tuple(h.prefix for h in self.robots.values()))}
+        drop_now = self._drop(body, movers)
+        saved = d.qpos.copy(), d.qvel.copy()
+        self._set_down(name, lambda xy: xy + np.array([dx, dy]))
+        drop = self._drop(body, movers)
+        clear = True
+        for c in d.contact[:d.ncon]:
+            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+            if body in (b1, b2) and c.dist < (0.0 if (b2 if b1 == body else b1) in movers
+                                              else -0.003):
+                clear = False
+                break
+        d.qpos[:], d.qvel[:] = saved
+        mujoco.mj_forward(m, d)
+        return clear and drop is not None and drop_now is not None and drop <= drop_now + 0.01
+
+    def _free_bodies(self) -> set[int]:
+        m = self.model
+        return {int(m.jnt_bodyid[j]) for j in range(m.njnt)
+                if int(m.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_FREE)}
+
+    def _drop(self, body: int, movers: set[int]) -> float | None:
+        """How far below the body's origin the fixture under it is (None: no fixture)."""
+        geom = np.array([-1], np.int32)
+        dist = mujoco.mj_ray(self.model, self.data, self.data.xpos[body], np.array([0, 0, -1.0]),
+                             None, 1, body, geom)
+        if dist < 0 or int(self.model.geom_bodyid[geom[0]]) in movers:
+            return None
+        return float(dist)
+
     def place_body(self, name: str, x: float, y: float) -> None:
         """Set a free-standing scene body (not a robot, not an object: a cart) down at ``x, y``,
         at rest (fault injection: someone parked it in the way)."""

@@ -29,6 +29,7 @@ class Fault:
     when: str | None
     where: str
     fired: bool = False
+    due: bool = False      # triggered, waiting for its moment (a move waits for a clear spot)
     until: float = 0.0
 
     def describe(self) -> str:
@@ -95,9 +96,17 @@ class FaultInjector:
                     world.data.xfrc_applied[world.model.body(fault.params["object"]).id] = 0.0
                 continue
             if (fault.at is not None and now >= fault.at) or (fault.when in starting):
+                fault.due = True
+            if not fault.due:
+                continue
+            if fault.kind != "move":
                 self._fire(fault, world)
+                continue
+            offset = _free_offset(world, fault)
+            if offset is not None:  # else wait: the robot stands where it would go
+                self._fire(fault, world, offset)
 
-    def _fire(self, fault: Fault, world: Any) -> None:
+    def _fire(self, fault: Fault, world: Any, offset: tuple[float, float] | None = None) -> None:
         fault.fired = True
         if fault.kind == "push":
             name = fault.params["object"]
@@ -105,13 +114,28 @@ class FaultInjector:
             force = np.array(fault.params["force"], float)
             world.data.xfrc_applied[body, :3] = force  # at its centre: tall things may tip
             fault.until = world.time + float(fault.params.get("duration", 0.1))
-        elif fault.kind == "move":
-            dx, dy = (float(v) for v in fault.params["by"])
-            world.reset_object(fault.params["object"], dx, dy)
+        elif fault.kind == "move" and offset is not None:
+            world.reset_object(fault.params["object"], *offset)
         elif fault.kind == "block":
             x, y = (float(v) for v in fault.params["position"])
             world.place_body(str(fault.params.get("with", "cart")), x, y)
         else:
             world.robot.set_gripper(world.robot.spec.gripper.open_width)
-        self.log.append({"fault": fault.describe(), "time": f"{world.time:.2f}"})
+        entry = {"fault": fault.describe(), "time": f"{world.time:.2f}"}
+        if offset is not None and not np.allclose(offset, fault.params["by"]):
+            entry["moved_by"] = f"[{offset[0]:.3f}, {offset[1]:.3f}]"
+        self.log.append(entry)
         world.events.emit("fault", fault=fault.describe(), kind=fault.kind, params=fault.params)
+
+
+def _free_offset(world: Any, fault: Fault) -> tuple[float, float] | None:
+    """The move's offset, or the same distance turned by the least angle (30 degree steps) to
+    where the object fits: a person moving a cup puts it beside the box, not into it. None
+    while no such spot is clear."""
+    dx, dy = (float(v) for v in fault.params["by"])
+    for turn in (0, 30, -30, 60, -60, 90, -90, 120, -120, 150, -150, 180):
+        c, s = np.cos(np.radians(turn)), np.sin(np.radians(turn))
+        offset = (c * dx - s * dy, s * dx + c * dy)
+        if world.object_fits(fault.params["object"], *offset):
+            return offset
+    return None

@@ -174,3 +174,17 @@ def test_gripper_force_is_limited(world):
     assert peak <= 20.0 + 1e-9
     robot.set_gripper(0.0, force=1e6)  # clamped to the gripper's rating
     assert world.model.actuator_forcerange[act][1] == robot.spec.gripper.max_force
+
+
+def test_an_object_fits_beside_others_not_into_them_nor_in_the_air(world):
+    world.reset(14)  # the red cup stands 0.1 m from the green box here
+    poses = GroundTruth(world).object_poses()
+    cup, box = poses["red_cup"].position, poses["green_box"].position
+    before = world.data.qpos.copy()
+    into_box = box[:2] - cup[:2]
+    assert not world.object_fits("red_cup", *into_box)
+    assert not world.object_fits("red_cup", 5.0, 0.0)  # off the table: nothing beneath
+    assert world.object_fits("red_cup", *(-0.5 * into_box / np.linalg.norm(into_box) * 0.1))
+    np.testing.assert_array_equal(world.data.qpos, before)  # the world is left as it was
+    with pytest.raises(UnknownNameError, match="unknown object 'mug'"):
+        world.object_fits("mug", 0.0, 0.0)

@@ -70,7 +70,8 @@ def test_object_moved_during_the_approach_is_recovered():
     result = Executive(load_mission(TREES / "moved_during_approach.tree")).run()
     assert result.ok, (result.failures, result.expectations)
     assert result.faults and "move red_cup" in result.faults[0]["fault"]
-    assert any("nothing held" in f["reason"] for f in result.failures)  # it did go wrong
+    # it did go wrong, and the wrist camera saw it before the fingers closed on nothing
+    assert any("red_cup has moved" in f["reason"] for f in result.failures)
 
 
 def test_gripper_forced_open_drops_the_part_and_says_so(tmp_path):
