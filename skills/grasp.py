@@ -6,6 +6,7 @@ import numpy as np
 import pinocchio as pin
 
 from flexbt.motion.obstacle import Obstacle
+from flexbt.motion.pipeline import ArmMotion
 from skills.manipulation import DOWN, Steps, StepsSkill
 from skills.skill import Param
 
@@ -48,13 +49,17 @@ class Grasp(StepsSkill):
             yaw = est.yaw + (0.0 if self.spec.size[1] <= self.spec.size[0] else np.pi / 2)
             rot = pin.rpy.rpyToMatrix(0, 0, yaw) @ DOWN  # the jaws close across the narrow side
         self.free_axis = self.spec.shape != "box"
-        self.pre = pin.SE3(rot, np.array([*est.position[:2], self.grasp_z + APPROACH]))
+        at = np.array([*est.position[:2], self.grasp_z + APPROACH])
+        self.pre = pin.SE3(rot, at)
+        # parallel jaws: a box held turned half a turn about the tool axis is the same grasp,
+        # and may be the one the wrist reaches
+        self.alternatives = [] if self.free_axis else [
+            pin.SE3(pin.rpy.rpyToMatrix(0, 0, np.pi) @ rot, at)]
         s = Steps(ctx, [])
         open_width = min(ctx.robot.spec.gripper.open_width, width + 2 * CLEARANCE)
         s.steps = [
             ("open", s.gripper(open_width)),
-            ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre,
-                                                                 self.free_axis))),
+            ("approach", s.move(self._plan_approach)),
             ("verify", self._verify),
             ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
                                                                  [0, 0, -1], APPROACH))),
@@ -66,6 +71,17 @@ class Grasp(StepsSkill):
         ]
         self.steps = s
         self.feedback_message = f"grasping {name}"
+
+    def _plan_approach(self) -> ArmMotion:
+        """To above the object; the first of the equivalent grasps that plans."""
+        ctx = self.ctx
+        first = None
+        for pose in [self.pre, *self.alternatives]:
+            motion = ctx.motion.plan_to_pose(ctx.robot.state(), pose, self.free_axis)
+            if motion.success:
+                return motion
+            first = first or motion
+        return first
 
     def _verify(self) -> str | None:
         """Above the object, before going down to it: if the wrist camera sees it somewhere else
