@@ -31,6 +31,11 @@ class Grasp(StepsSkill):
         if ctx.held is not None:
             self.reason = f"already holding {ctx.held}"
             return
+        stand = ctx.world.scene.tools
+        if stand is not None and ctx.tool != stand.mounted:
+            self.reason = (f"the {ctx.tool} tool is mounted: grasping needs the {stand.mounted} "
+                           f"(change_tool first)")
+            return
         wm = ctx.perception.world_model if ctx.perception else None
         if wm is None or name not in wm.objects:
             known = ", ".join(sorted(wm.objects)) if wm else "(none)"

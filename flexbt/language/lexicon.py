@@ -123,7 +123,7 @@ class Lexicon:
             for w in words:
                 lex.add(w, "attr", attr)
         if scene.tools is not None:
-            for tool in scene.tools.slots:
+            for tool in scene.tools.names:
                 for w in (tool, *TOOL_WORDS.get(tool, ())):
                     lex.add(w, "tool", tool)
         for kind, words in (("all", ALL), ("pronoun", PRONOUNS), ("conj", CONJ),

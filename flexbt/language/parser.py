@@ -370,7 +370,7 @@ class _Expander:
         if stand is None:
             raise ParseError("this cell has no tool stand", clause.verb)
         if not clause.tools:
-            raise ParseError(f"change to which tool? Tools are: {', '.join(stand.slots)}",
+            raise ParseError(f"change to which tool? Tools are: {', '.join(stand.names)}",
                              clause.verb)
         if self.held is not None:
             raise ParseError(f"I am holding {self.held}: put it down before changing the tool",

@@ -37,24 +37,42 @@ class CollisionChecker:
                  padding: float = 0.0) -> None:
         self.robot = robot
         self.model = robot.model
-        self.geom_model = robot.collision_model.copy()
-        self.n_robot_geoms = len(self.geom_model.geometryObjects)
-        self.obstacles = tuple(obstacles)
+        self.n_robot_geoms = len(robot.collision_model.geometryObjects)
+        self.self_pairs = self_collision_pairs(robot, filter_options)
+        self.data = self.model.createData()
+        self.padding = padding  # distance kept from obstacles (not between the robot's links)
+        self._held: dict[str, tuple[Obstacle, str, pin.SE3, tuple[str, ...]]] = {}
+        self._build(tuple(obstacles))
+        self.checks = 0
+
+    def _build(self, obstacles: tuple[Obstacle, ...]) -> None:
+        self.geom_model = self.robot.collision_model.copy()
+        self.obstacles = obstacles
         for obs in self.obstacles:
             self.geom_model.addGeometryObject(
                 pin.GeometryObject(f"obstacle/{obs.name}", 0, 0, obs.placement(), obs.geometry()))
-        self.self_pairs = self_collision_pairs(robot, filter_options)
         for i, j in self.self_pairs:
             self.geom_model.addCollisionPair(pin.CollisionPair(i, j))
         for j in range(self.n_robot_geoms, len(self.geom_model.geometryObjects)):
             for i in range(self.n_robot_geoms):
                 if self.geom_model.geometryObjects[i].parentJoint != 0:
                     self.geom_model.addCollisionPair(pin.CollisionPair(i, j))
-        self.data = self.model.createData()
-        self.padding = padding  # distance kept from obstacles (not between the robot's links)
         self.attached: dict[str, int] = {}
+        for name, (shape, frame, placement, touching) in self._held.items():
+            self._attach(name, shape, frame, placement, touching)
         self._rebuild_data()
-        self.checks = 0
+
+    # --- obstacles that come and go (a tool set in its stand) ---------------------------------
+    def add_obstacle(self, obstacle: Obstacle) -> None:
+        if any(o.name == obstacle.name for o in self.obstacles):
+            raise FlexbtError(f"obstacle '{obstacle.name}' is already there")
+        self._build((*self.obstacles, obstacle))
+
+    def remove_obstacle(self, name: str) -> None:
+        names = [o.name for o in self.obstacles]
+        if name not in names:
+            raise UnknownNameError("obstacle", name, names)
+        self._build(tuple(o for o in self.obstacles if o.name != name))
 
     # --- a held object ------------------------------------------------------------------------
     def attach(self, name: str, shape: Obstacle, frame: str, placement: pin.SE3,
@@ -66,6 +84,12 @@ class CollisionChecker:
         """
         if name in self.attached:
             raise FlexbtError(f"'{name}' is already attached; attached: {', '.join(self.attached)}")
+        self._attach(name, shape, frame, placement, touching)
+        self._held[name] = (shape, frame, placement, touching)
+        self._rebuild_data()
+
+    def _attach(self, name: str, shape: Obstacle, frame: str, placement: pin.SE3,
+                touching: tuple[str, ...]) -> None:
         fid = self.robot.frame_id(frame)
         f = self.model.frames[fid]
         objs = self.geom_model.geometryObjects
@@ -86,12 +110,12 @@ class CollisionChecker:
                 continue
             self.geom_model.addCollisionPair(pin.CollisionPair(i, gid))
         self.attached[name] = gid
-        self._rebuild_data()
 
     def detach(self, name: str) -> None:
         if name not in self.attached:
             raise UnknownNameError("attached object", name, self.attached)
         gid = self.attached.pop(name)
+        del self._held[name]
         self.geom_model.removeGeometryObject(f"attached/{name}")
         # indices above the removed one shift down by one
         self.attached = {k: (v - 1 if v > gid else v) for k, v in self.attached.items()}

@@ -49,13 +49,26 @@ class SpawnRegion:
 
 
 @dataclass(frozen=True)
+class ToolSlot:
+    """A tool waiting on the stand: a body of the scene, taken by the jaws at its handle."""
+
+    at: tuple[float, float]     # x, y on the stand's surface
+    body: str                   # the tool's body in the scene's model
+    handle_diameter: float      # m: the jaws close to this
+    handle_top: float           # m above the surface
+
+
+@dataclass(frozen=True)
 class ToolStand:
-    """A quick-change tool stand: one slot (x, y on the stand's surface) per tool."""
+    """A quick-change tool stand: the robot's own tool (the jaws) and the tools in its slots."""
 
     location: str
-    slots: dict[str, tuple[float, float]]
-    mounted: str            # the tool on the robot at reset
-    dock_height: float = 0.03  # TCP height above the surface when docked (m)
+    mounted: str                # the robot's own tool, mounted at reset: it has no slot
+    slots: dict[str, ToolSlot] = field(default_factory=dict)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return (self.mounted, *self.slots)
 
 
 @dataclass(frozen=True)
@@ -162,21 +175,26 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
 
 
 def _read_tools(sec: Section, locations: dict[str, Location]) -> ToolStand:
-    sec.check_keys(("location", "slots", "mounted", "dock_height"))
+    sec.check_keys(("location", "slots", "mounted"))
     loc_name = sec.str("location")
     if loc_name not in locations or locations[loc_name].center is None:
         raise sec.error("location", str(UnknownNameError(
             "location with a surface", loc_name, [n for n, lc in locations.items()
                                                  if lc.center is not None])))
-    slots_sec = Section(sec.mapping("slots"), f"{sec.what}.slots", sec.source)
-    slots = {str(n): slots_sec.numbers(n, 2) for n in slots_sec.data}
-    if not slots:
-        raise sec.error("slots", "give at least one tool slot: NAME: [x, y]")
     mounted = sec.str("mounted")
-    if mounted not in slots:
-        raise sec.error("mounted", str(UnknownNameError("tool", mounted, slots)))
-    return ToolStand(loc_name, slots, mounted,  # type: ignore[arg-type]
-                     sec.number("dock_height", 0.03))
+    slots_sec = Section(sec.mapping("slots"), f"{sec.what}.slots", sec.source)
+    slots = {}
+    for name in slots_sec.data:
+        one = Section(slots_sec.mapping(name), f"{slots_sec.what}.{name}", sec.source)
+        one.check_keys(("at", "body", "handle"))
+        handle = Section(one.mapping("handle"), f"{one.what}.handle", sec.source)
+        handle.check_keys(("diameter", "top"))
+        slots[str(name)] = ToolSlot(one.numbers("at", 2), one.str("body"),  # type: ignore[arg-type]
+                                    handle.number("diameter", positive=True),
+                                    handle.number("top", positive=True))
+    if mounted in slots:
+        raise sec.error("mounted", f"'{mounted}' is the robot's own tool: it has no slot")
+    return ToolStand(loc_name, mounted, slots)
 
 
 def _read_location(name: str, sec: Section) -> Location:

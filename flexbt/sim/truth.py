@@ -36,8 +36,10 @@ class GroundTruth:
     def object_pose(self, name: str) -> Pose:
         m, d = self._world.model, self._world.data
         bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
-        if bid < 0 or name not in self._world.scene.spawn:
-            raise UnknownNameError("object", name, self.object_names())
+        tools = self._world.scene.tools
+        bodies = [s.body for s in tools.slots.values()] if tools else []
+        if bid < 0 or (name not in self._world.scene.spawn and name not in bodies):
+            raise UnknownNameError("object", name, self.object_names() + bodies)
         return Pose(d.xpos[bid].copy(), d.xquat[bid].copy())
 
     def object_poses(self) -> dict[str, Pose]:

@@ -34,6 +34,7 @@ class World:
         self.scene = scene if isinstance(scene, SceneSpec) else load_scene_spec(scene)
         placement = RobotPlacement(instance or robot_spec.name, robot_spec)
         self.model = build_model(self.scene, [placement])
+        self._check_tools()
         self.data = mujoco.MjData(self.model)
         self.robots = {placement.instance: RobotHandle(placement.instance, robot_spec,
                                                        self.model, self.data)}
@@ -42,6 +43,14 @@ class World:
         self.events = EventBus()  # what happens in a run, for observers (the recorder)
         self.seed = 0
         self.reset(0)
+
+    def _check_tools(self) -> None:
+        free = {self.model.body(b).name for b in self._free_bodies()}
+        for name, slot in (self.scene.tools.slots.items() if self.scene.tools else ()):
+            if slot.body not in free:
+                raise FlexbtError(f"scene '{self.scene.name}': tool '{name}' names body "
+                                  f"'{slot.body}', which is not a free body of the scene; free "
+                                  f"bodies are: {', '.join(sorted(free))}")
 
     # --- structure ---------------------------------------------------------------------------
     @property

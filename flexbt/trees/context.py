@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from flexbt.motion.obstacle import Obstacle
 from flexbt.motion.pipeline import MotionPipeline
 from flexbt.perception.session import PerceptionSession
 from flexbt.sim.robot_handle import RobotHandle
@@ -27,6 +28,8 @@ class SkillContext:
         motion = MotionPipeline(world, robot)
         perception = PerceptionSession(world, robot, motion.model) if world.scene.objects else None
         tools = world.scene.tools
+        for name in (tools.slots if tools else ()):
+            motion.checker.add_obstacle(docked_tool(world, name))
         return cls(world, robot, motion, perception, tool=tools.mounted if tools else None)
 
     @property
@@ -37,3 +40,15 @@ class SkillContext:
     def say(self, text: str) -> None:
         self.log.append((self.time, text))
         self.world.events.emit("log", text=text, level="info")
+
+
+DOCKED_RADIUS = 0.045  # m: a tool standing in its slot, with room for where it was set down
+
+
+def docked_tool(world: World, tool: str) -> Obstacle:
+    """A tool standing in its slot on the stand: the cell's layout tells where, not perception."""
+    stand = world.scene.tools
+    slot = stand.slots[tool]
+    surface = float(world.scene.locations[stand.location].center[2])
+    return Obstacle(slot.body, "cylinder", (DOCKED_RADIUS, slot.handle_top),
+                    (slot.at[0], slot.at[1], surface + slot.handle_top / 2))

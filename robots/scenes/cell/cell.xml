@@ -70,8 +70,16 @@
       <geom class="leg" pos="0.15 -0.25 0.3625"/>
       <geom class="leg" pos="-0.15 0.25 0.3625"/>
       <geom class="leg" pos="-0.15 -0.25 0.3625"/>
-      <geom name="dock_gripper" type="cylinder" size="0.04 0.005" pos="0.05 0.15 0.755" rgba="0.2 0.2 0.25 1" contype="0" conaffinity="0"/>
-      <geom name="dock_suction" type="cylinder" size="0.04 0.005" pos="0.05 -0.15 0.755" rgba="0.2 0.2 0.25 1" contype="0" conaffinity="0"/>
+      <geom name="dock_suction" type="cylinder" size="0.045 0.002" pos="0.05 -0.15 0.752" rgba="0.2 0.2 0.25 1" contype="0" conaffinity="0"/>
+    </body>
+
+    <!-- suction_tool: a quick-change tool waiting in its dock; the jaws take it by its handle
+         (friction holds it, as any part) and set it back -->
+    <body name="suction_tool" pos="-1.2 -0.15 0.75">
+      <freejoint name="suction_tool"/>
+      <geom name="suction_tool_cup" type="cylinder" size="0.03 0.008" pos="0 0 0.008" mass="0.05" rgba="0.15 0.15 0.15 1"/>
+      <geom name="suction_tool_body" type="cylinder" size="0.035 0.012" pos="0 0 0.028" mass="0.12" rgba="0.35 0.38 0.45 1"/>
+      <geom name="suction_tool_handle" type="cylinder" size="0.02 0.035" pos="0 0 0.075" mass="0.08" friction="1.2 0.01 0.001" rgba="0.8 0.8 0.82 1"/>
     </body>
 
     <!-- station_b: the same table, carrying the tray -->

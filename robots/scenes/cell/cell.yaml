@@ -47,12 +47,13 @@ locations:
 
 # Spawn regions: objects are placed at random (seeded) inside these boxes on the surface,
 # with random yaw, never overlapping.
-# quick-change tools: a slot on the tool stand for each; the robot starts with the gripper
+# quick-change tools: the robot's own jaws (mounted at the start) and tools that wait in a slot on
+# the tool stand, each a body of the scene that the jaws take by its handle
 tools:
   location: tool_stand
-  slots: {gripper: [-1.2, 0.15], suction: [-1.2, -0.15]}
   mounted: gripper
-  dock_height: 0.04
+  slots:   # at: x, y on the stand; handle: its diameter and the height of its top (m)
+    suction: {at: [-1.2, -0.15], body: suction_tool, handle: {diameter: 0.04, top: 0.11}}
 
 spawn_regions:
   station_a: {location: station_a, half_extents: [0.12, 0.3], center_offset: [-0.15, 0.0]}
