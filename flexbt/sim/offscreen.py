@@ -37,6 +37,11 @@ def _shared_context(width: int, height: int) -> object | None:
     # here: keyed by process
     pid, ctx = getattr(_local, "context", (None, None))
     if ctx is None or pid != os.getpid():
+        backend = os.environ.get("MUJOCO_GL", "glfw")
+        if backend == "glfw" and not os.environ.get("DISPLAY"):
+            raise FlexbtError("no display for MuJoCo's GLFW rendering: headless rendering needs "
+                              "MUJOCO_GL=egl (or osmesa) before mujoco is imported; import "
+                              "flexbt first, or export MUJOCO_GL=egl")
         _gl_pid.append(os.getpid())
         ctx = gl_context.GLContext(width, height)
         _local.context = os.getpid(), ctx

@@ -57,3 +57,13 @@ def test_render_after_close_is_an_error(scene):
     r.close()
     with pytest.raises(FlexbtError, match="after close"):
         r.render(data, 0)
+
+
+def test_glfw_without_a_display_is_a_clear_error(scene, monkeypatch):
+    from flexbt.sim import offscreen
+
+    monkeypatch.setenv("MUJOCO_GL", "glfw")
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.setattr(offscreen, "_local", __import__("threading").local())
+    with pytest.raises(FlexbtError, match="headless rendering needs MUJOCO_GL=egl"):
+        OffscreenRenderer(scene[0], 32, 32)
