@@ -14,6 +14,7 @@ APPROACH = 0.10      # m above the grasp for the approach and the lift
 GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
 CLEARANCE = 0.012    # m of jaw opening beyond the object on each side
 MOVED = 0.015        # m: seen this far from where it was perceived, it has moved
+NEIGHBOURS = 0.25    # m: perceived objects this near the one grasped may be in the hand's way
 
 
 class Grasp(StepsSkill):
@@ -50,9 +51,17 @@ class Grasp(StepsSkill):
         top = est.position[2] + self.spec.height / 2
         self.grasp_z = top - GRIP_BELOW_TOP
         rot = DOWN
+        self.jaw_width, self.quarter = width, False
         if self.spec.shape == "box" and est.yaw is not None:
             yaw = est.yaw + (0.0 if self.spec.size[1] <= self.spec.size[0] else np.pi / 2)
-            rot = pin.rpy.rpyToMatrix(0, 0, yaw) @ DOWN  # the jaws close across the narrow side
+            rot = _turned(yaw)  # the jaws close across the narrow side
+            wide = float(max(self.spec.size[0], self.spec.size[1]))
+            # where the hand would meet a neighbour, across the wide side if that fits the jaws
+            if wide <= ctx.robot.spec.gripper.open_width - 0.004 and \
+                    self._meets_neighbour(name, rot) and \
+                    not self._meets_neighbour(name, _turned(yaw + np.pi / 2)):
+                rot, self.jaw_width, self.quarter = _turned(yaw + np.pi / 2), wide, True
+        width = self.jaw_width
         self.free_axis = self.spec.shape != "box"
         at = np.array([*est.position[:2], self.grasp_z + APPROACH])
         self.pre = pin.SE3(rot, at)
@@ -76,6 +85,28 @@ class Grasp(StepsSkill):
         ]
         self.steps = s
         self.feedback_message = f"grasping {name}"
+
+    def _meets_neighbour(self, name: str, rot: np.ndarray) -> bool:
+        """Would the hand, closing on ``name`` with the jaws turned so, meet a perceived object
+        beside it? (IK at the grasp with the neighbours as obstacles, for the moment.)"""
+        ctx = self.ctx
+        wm = ctx.perception.world_model
+        target = wm.objects[name].position
+        near = [_obstacle(ctx, o) for o in wm.objects.values() if o.name != name and
+                np.linalg.norm(o.position[:2] - target[:2]) < NEIGHBOURS]
+        near = [o for o in near if o is not None]
+        if not near:
+            return False
+        checker = ctx.motion.checker
+        for obstacle in near:
+            checker.add_obstacle(obstacle)
+        try:
+            pose = pin.SE3(rot, np.array([target[0], target[1], self.grasp_z]))
+            result = ctx.motion.ik.solve(pose, ctx.motion.configuration(ctx.robot.state()))
+            return not result.success and "only in collision" in result.reason
+        finally:
+            for obstacle in near:
+                checker.remove_obstacle(obstacle.name)
 
     def _plan_approach(self) -> ArmMotion:
         """To above the object; the first of the equivalent grasps that plans."""
@@ -105,7 +136,7 @@ class Grasp(StepsSkill):
     def _check_hold(self) -> str | None:
         """Something is between the fingers, about as wide as the object."""
         gap = self.ctx.robot.gripper_width()
-        expect = self.spec.grasp.width
+        expect = self.jaw_width
         if gap < 0.3 * expect:
             return f"the fingers closed to {gap * 1000:.0f} mm: nothing held (expected about " \
                    f"{expect * 1000:.0f} mm)"
@@ -120,7 +151,7 @@ class Grasp(StepsSkill):
         bottom_drop = self.spec.height - GRIP_BELOW_TOP  # TCP above the object's bottom
         centre = pin.SE3(np.eye(3), np.array([0.0, 0.0, self.spec.height / 2 - GRIP_BELOW_TOP]))
         size = self.spec.size
-        if self.spec.shape == "box" and size[1] > size[0]:  # held turned a quarter
+        if self.spec.shape == "box" and (size[1] > size[0]) != self.quarter:  # turned a quarter
             size = (size[1], size[0], size[2])
         shape = (Obstacle(self.spec.name, "box", tuple(size), (0, 0, 0))
                  if self.spec.shape == "box" else
@@ -135,6 +166,23 @@ class Grasp(StepsSkill):
 
     def done(self) -> str:
         return f"holding {self.params['object']}"
+
+
+def _turned(yaw: float) -> np.ndarray:
+    return pin.rpy.rpyToMatrix(0, 0, yaw) @ DOWN
+
+
+def _obstacle(ctx, est) -> Obstacle | None:
+    """A perceived object as an obstacle: its database shape at the estimated pose."""
+    if est.name not in ctx.world.scene.objects.objects:
+        return None
+    spec = ctx.world.scene.objects.get(est.name)
+    yaw = est.yaw or 0.0
+    quat = (float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2)))
+    pos = tuple(float(v) for v in est.position)
+    if spec.shape == "box":
+        return Obstacle(f"neighbour/{est.name}", "box", tuple(spec.size), pos, quat)
+    return Obstacle(f"neighbour/{est.name}", "cylinder", (spec.size[0] / 2, spec.size[1]), pos)
 
 
 def _touching(ctx) -> tuple[str, ...]:
