@@ -15,7 +15,7 @@ import pinocchio as pin
 from flexbt.motion.obstacle import Obstacle
 from flexbt.scene.spec import ToolSlot
 from flexbt.trees.context import docked_tool
-from skills.manipulation import DOWN, Steps, StepsSkill
+from skills.manipulation import DOWN, Steps, StepsSkill, jaw_geometries
 from skills.skill import Param
 
 APPROACH = 0.12    # m above the handle for the approach and the retreat
@@ -112,16 +112,14 @@ class ChangeTool(StepsSkill):
         centre = pin.SE3(np.eye(3), np.array([0.0, 0.0, length / 2 - BELOW_TOP]))
         shape = Obstacle(slot.body, "cylinder", (TOOL_RADIUS, length), (0, 0, 0))
         ctx.motion.checker.attach(slot.body, shape, ctx.robot.spec.tcp, centre,
-                                  touching=_jaws(ctx))
+                                  touching=jaw_geometries(ctx))
         ctx.tool = tool
         ctx.world.events.emit("log", text=f"tool changed to {tool}", level="info")
         return None
 
     def _dismounted(self, tool: str, own: str) -> None:
         ctx = self.ctx
-        body = ctx.world.scene.tools.slots[tool].body
-        if body in ctx.motion.checker.attached:
-            ctx.motion.checker.detach(body)
+        ctx.motion.checker.detach(ctx.world.scene.tools.slots[tool].body)
         ctx.tool = own
         ctx.world.events.emit("log", text=f"tool {tool} set back; {own} mounted", level="info")
 
@@ -130,12 +128,6 @@ class ChangeTool(StepsSkill):
 
     def done(self) -> str:
         return self.done_message
-
-
-def _jaws(ctx) -> tuple[str, ...]:
-    names = [o.name for o in ctx.motion.model.collision_model.geometryObjects]
-    spec = ctx.robot.spec.gripper
-    return tuple(n for n in names if n.startswith(("finger", "hand")) or n in (spec.pads or ()))
 
 
 SKILLS = [ChangeTool]

@@ -7,7 +7,7 @@ import pinocchio as pin
 
 from flexbt.motion.obstacle import Obstacle
 from flexbt.motion.pipeline import ArmMotion
-from skills.manipulation import DOWN, Steps, StepsSkill
+from skills.manipulation import DOWN, Steps, StepsSkill, jaw_geometries
 from skills.skill import Param
 
 APPROACH = 0.10      # m above the grasp for the approach and the lift
@@ -58,8 +58,7 @@ class Grasp(StepsSkill):
             wide = float(max(self.spec.size[0], self.spec.size[1]))
             # where the hand would meet a neighbour, across the wide side if that fits the jaws
             if wide <= ctx.robot.spec.gripper.open_width - 0.004 and \
-                    self._meets_neighbour(name, rot) and \
-                    not self._meets_neighbour(name, _turned(yaw + np.pi / 2)):
+                    self._meets_neighbour(name, [rot, _turned(yaw + np.pi / 2)]) == [True, False]:
                 rot, self.jaw_width, self.quarter = _turned(yaw + np.pi / 2), wide, True
         width = self.jaw_width
         self.free_axis = self.spec.shape != "box"
@@ -86,9 +85,10 @@ class Grasp(StepsSkill):
         self.steps = s
         self.feedback_message = f"grasping {name}"
 
-    def _meets_neighbour(self, name: str, rot: np.ndarray) -> bool:
-        """Would the hand, closing on ``name`` with the jaws turned so, meet a perceived object
-        beside it? (IK at the grasp with the neighbours as obstacles, for the moment.)"""
+    def _meets_neighbour(self, name: str, rotations: list[np.ndarray]) -> list[bool]:
+        """For each way of turning the jaws: would the hand, closing on ``name``, meet a
+        perceived object beside it? (IK at the grasp, with the neighbours as obstacles for the
+        moment.) Stops at the first that is clear."""
         ctx = self.ctx
         wm = ctx.perception.world_model
         target = wm.objects[name].position
@@ -96,17 +96,17 @@ class Grasp(StepsSkill):
                 np.linalg.norm(o.position[:2] - target[:2]) < NEIGHBOURS]
         near = [o for o in near if o is not None]
         if not near:
-            return False
-        checker = ctx.motion.checker
-        for obstacle in near:
-            checker.add_obstacle(obstacle)
-        try:
-            pose = pin.SE3(rot, np.array([target[0], target[1], self.grasp_z]))
-            result = ctx.motion.ik.solve(pose, ctx.motion.configuration(ctx.robot.state()))
-            return not result.success and "only in collision" in result.reason
-        finally:
-            for obstacle in near:
-                checker.remove_obstacle(obstacle.name)
+            return [False]
+        out = []
+        q = ctx.motion.configuration(ctx.robot.state())
+        with ctx.motion.checker.with_obstacles(near):
+            for rot in rotations:
+                pose = pin.SE3(rot, np.array([target[0], target[1], self.grasp_z]))
+                result = ctx.motion.ik.solve(pose, q)
+                out.append(not result.success and "only in collision" in result.reason)
+                if not out[-1]:
+                    break
+        return out
 
     def _plan_approach(self) -> ArmMotion:
         """To above the object; the first of the equivalent grasps that plans."""
@@ -158,7 +158,7 @@ class Grasp(StepsSkill):
                  Obstacle(self.spec.name, "cylinder", (size[0] / 2, size[1]), (0, 0, 0)))
         # in the TCP frame the tool axis points down: the object's centre is along +z
         ctx.motion.checker.attach(self.spec.name, shape, ctx.robot.spec.tcp, centre,
-                                  touching=_touching(ctx))
+                                  touching=jaw_geometries(ctx))
         ctx.held, ctx.held_drop = self.spec.name, bottom_drop
 
     def label(self) -> str:
@@ -183,13 +183,6 @@ def _obstacle(ctx, est) -> Obstacle | None:
     if spec.shape == "box":
         return Obstacle(f"neighbour/{est.name}", "box", tuple(spec.size), pos, quat)
     return Obstacle(f"neighbour/{est.name}", "cylinder", (spec.size[0] / 2, spec.size[1]), pos)
-
-
-def _touching(ctx) -> tuple[str, ...]:
-    names = [o.name for o in ctx.motion.model.collision_model.geometryObjects]
-    spec = ctx.robot.spec.gripper
-    finger_geoms = tuple(n for n in names if n.startswith("finger") or n in (spec.pads or ()))
-    return finger_geoms + tuple(n for n in names if n.startswith("hand"))
 
 
 SKILLS = [Grasp]

@@ -17,6 +17,13 @@ GRIP_STILL = 2e-4                  # m: "still" (contact jitter is smaller than 
 GRIP_MAX_WAIT = 1.5                # s: then the hold check decides
 
 
+def jaw_geometries(ctx: SkillContext) -> tuple[str, ...]:
+    """The collision geometries of the fingers, pads and hand: what a held thing touches."""
+    names = [o.name for o in ctx.motion.model.collision_model.geometryObjects]
+    pads = ctx.robot.spec.gripper.pads or ()
+    return tuple(n for n in names if n.startswith(("finger", "hand")) or n in pads)
+
+
 def arm_to(ctx: SkillContext, pose: str, tolerance: float = -1.0
            ) -> tuple[TrajectoryExecutor | None, str]:
     """Start moving the arm to a named pose: (executor, "") or (None, reason); (None, "") when

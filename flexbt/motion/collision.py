@@ -10,6 +10,8 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -73,6 +75,16 @@ class CollisionChecker:
         if name not in names:
             raise UnknownNameError("obstacle", name, names)
         self._build(tuple(o for o in self.obstacles if o.name != name))
+
+    @contextmanager
+    def with_obstacles(self, obstacles: list[Obstacle]) -> Iterator[None]:
+        """For a moment (a check of a grasp among its neighbours), with these obstacles too."""
+        before = self.obstacles
+        self._build((*before, *obstacles))
+        try:
+            yield
+        finally:
+            self._build(before)
 
     # --- a held object ------------------------------------------------------------------------
     def attach(self, name: str, shape: Obstacle, frame: str, placement: pin.SE3,

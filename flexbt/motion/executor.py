@@ -47,6 +47,7 @@ class TrajectoryExecutor:
         self.max_tracking_error = 0.0
         self._t0 = 0.0
         self._stop: JointTrajectory | None = None
+        self._data, self._qadr, self._act = world.data, robot.arm_qadr, robot.arm_act
 
     def start(self) -> None:
         self._t0 = self.world.time
@@ -73,8 +74,6 @@ class TrajectoryExecutor:
         self._playing, self._play_t0, self._play_dt = trajectory, t0, dt
         self._q_tab = q
         self._ctrl_tab = self.robot.arm_commands(q, dq)
-        self._data, self._qadr, self._act = self.world.data, self.robot.arm_qadr, \
-            self.robot.arm_act
 
     def _index(self) -> int:
         i = round((self._data.time - self._play_t0) / self._play_dt)

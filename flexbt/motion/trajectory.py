@@ -76,14 +76,8 @@ class JointTrajectory:
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position, velocity and acceleration at time ``t`` (clamped to the trajectory)."""
-        if not self.segments:
-            z = np.zeros(self.dof)
-            return self.waypoints[-1].copy(), z, z
-        u = min(max(t / self.scale, 0.0), self._starts[-1])
-        k = min(int(np.searchsorted(self._starts, u, side="right")) - 1, len(self.segments) - 1)
-        q, dq, ddq = self.segments[k].at_time(u - self._starts[k])
-        s = self.scale
-        return np.array(q), np.array(dq) / s, np.array(ddq) / s**2
+        q, dq, ddq = self.sample_many(np.array([t]))
+        return q[0], dq[0], ddq[0]
 
     def sample_many(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`sample` at each of ``times``: arrays of shape (len(times), dof)."""
@@ -206,4 +200,5 @@ def time_parameterize(waypoints: np.ndarray, limits: Limits,
 
 def max_tcp_speed(traj: JointTrajectory, tcp_speed: Callable[[np.ndarray, np.ndarray], float],
                   dt: float = 0.01) -> float:
-    return max((tcp_speed(*traj.sample(t)[:2]) for t in traj.times(dt)), default=0.0)
+    q, dq, _ = traj.sample_many(traj.times(dt))
+    return max((tcp_speed(a, b) for a, b in zip(q, dq, strict=True)), default=0.0)

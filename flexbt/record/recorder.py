@@ -316,7 +316,8 @@ class Recorder:
         t = self._executive.world.time
         traj = motion.trajectory
         times = [*np.arange(0.0, traj.duration, 0.05).tolist(), traj.duration]
-        samples = [[round(s, 3), np.round(traj.sample(s)[0], 5).tolist()] for s in times]
+        q = np.round(traj.sample_many(np.array(times))[0], 5).tolist()
+        samples = [[round(s, 3), row] for s, row in zip(times, q, strict=True)]
         waypoints = [] if motion.plan is None else [
             [round(float(v), 5) for v in w] for w in motion.plan.waypoints]
         self.write("/motion/arm", {"time": round(t, 6), "robot": robot,

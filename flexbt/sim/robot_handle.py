@@ -81,11 +81,11 @@ class RobotHandle:
     # --- commands ----------------------------------------------------------------------------
     def set_arm_target(self, q: np.ndarray, dq: np.ndarray | None = None) -> None:
         """Position target (clamped to the joint ranges), with an optional velocity reference."""
-        q = np.clip(np.asarray(q, float), self.arm_lower, self.arm_upper)
-        ctrl = q if dq is None else q + self._arm_ff * np.asarray(dq, float)
-        self._d.ctrl[self.arm_act] = ctrl
+        q = np.asarray(q, float)
+        self._d.ctrl[self.arm_act] = self.arm_commands(q, 0.0 if dq is None else
+                                                       np.asarray(dq, float))
 
-    def arm_commands(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    def arm_commands(self, q: np.ndarray, dq: np.ndarray | float) -> np.ndarray:
         """The servo commands :meth:`set_arm_target` would send, for rows of targets."""
         return np.clip(q, self.arm_lower, self.arm_upper) + self._arm_ff * dq
 

@@ -183,9 +183,9 @@ class World:
     def place_body(self, name: str, x: float, y: float) -> None:
         """Set a free-standing scene body (not a robot, not an object: a cart) down at ``x, y``,
         at rest (fault injection: someone parked it in the way)."""
-        free = [self.model.body(self.model.jnt_bodyid[j]).name for j in range(self.model.njnt)
-                if int(self.model.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_FREE)]
-        movable = [b for b in free if b not in self.scene.spawn]
+        tools = [t.body for t in self.scene.tools.slots.values()] if self.scene.tools else []
+        free = sorted(self.model.body(b).name for b in self._free_bodies())
+        movable = [b for b in free if b not in self.scene.spawn and b not in tools]
         if name not in movable:
             raise UnknownNameError("movable fixture", name, movable)
         self._set_down(name, lambda xy: np.array([x, y]))

@@ -114,8 +114,8 @@ class FaultInjector:
             force = np.array(fault.params["force"], float)
             world.data.xfrc_applied[body, :3] = force  # at its centre: tall things may tip
             fault.until = world.time + float(fault.params.get("duration", 0.1))
-        elif fault.kind == "move" and offset is not None:
-            world.reset_object(fault.params["object"], *offset)
+        elif fault.kind == "move":
+            world.reset_object(fault.params["object"], *offset)  # type: ignore[misc]
         elif fault.kind == "block":
             x, y = (float(v) for v in fault.params["position"])
             world.place_body(str(fault.params.get("with", "cart")), x, y)

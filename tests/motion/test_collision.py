@@ -105,3 +105,26 @@ def test_attach_names_unknown_geometry(flexmm_model):
     checker = CollisionChecker(flexmm_model)
     with pytest.raises(FlexbtError, match="unknown robot geometry 'thumb'; robot geometrys are"):
         checker.attach("box", shape, "tcp", at_tcp, touching=("thumb",))
+
+
+def test_obstacles_come_and_go_and_a_held_object_stays(flexmm_model):
+    q = _q(flexmm_model)
+    tcp = flexmm_model.tcp_pose(q).translation
+    shape, at_tcp = _held_box()
+    plate = Obstacle("plate", "box", (0.3, 0.3, 0.01), (tcp[0], tcp[1], tcp[2] - 0.028))
+    crate = Obstacle("crate", "box", (0.1, 0.1, 0.1), tuple(tcp))
+    checker = CollisionChecker(flexmm_model)
+    checker.attach("box", shape, "tcp", at_tcp,
+                   touching=("pad_left", "pad_right", "finger_left_c", "finger_right_c"))
+    assert checker.is_valid(q)
+    checker.add_obstacle(plate)  # the held box meets it: the attachment survived the rebuild
+    assert checker.describe_collision(q) == "obstacle/plate with attached/box"
+    with pytest.raises(FlexbtError, match="obstacle 'plate' is already there"):
+        checker.add_obstacle(plate)
+    checker.remove_obstacle("plate")
+    assert checker.is_valid(q)
+    with checker.with_obstacles([crate]):
+        assert not checker.is_valid(q)
+    assert checker.is_valid(q) and [o.name for o in checker.obstacles] == []
+    with pytest.raises(FlexbtError, match="unknown obstacle 'plate'; obstacles are: "):
+        checker.remove_obstacle("plate")

@@ -57,13 +57,22 @@ def test_positions_stay_within_the_joint_limits(waypoints):
 
 @settings(max_examples=25, deadline=None)
 @given(_waypoints, st.floats(1.0, 3.0))
-def test_sampling_many_times_equals_sampling_each(waypoints, stretch):
+def test_sampling_many_times_equals_ruckigs_segments(waypoints, stretch):
     traj = time_parameterize(waypoints, LIMITS).stretched(stretch)
     times = np.append(traj.times(0.002), traj.duration + 0.5)  # past the end: clamped
     many = traj.sample_many(times)
+    if not traj.segments:  # nothing to move: it stays at the last waypoint
+        np.testing.assert_array_equal(many[0], np.tile(traj.waypoints[-1], (len(times), 1)))
+        assert not many[1].any() and not many[2].any()
+        return
+    starts = np.concatenate([[0.0], np.cumsum([seg.duration for seg in traj.segments])])
     for i, t in enumerate(times):
-        for k, one in enumerate(traj.sample(t)):
-            np.testing.assert_allclose(many[k][i], one, atol=1e-12)
+        u = min(t / stretch, starts[-1])
+        k = min(int(np.searchsorted(starts, u, side="right")) - 1, len(traj.segments) - 1)
+        q, dq, ddq = (np.array(v) for v in traj.segments[k].at_time(u - starts[k]))
+        for k2, want in enumerate((q, dq / stretch, ddq / stretch**2)):
+            np.testing.assert_allclose(many[k2][i], want, atol=1e-12)
+        np.testing.assert_allclose(traj.sample(t)[0], q, atol=1e-12)
 
 
 def test_passes_waypoints():
