@@ -1,15 +1,27 @@
 """``flexbt bench mission``: the demo mission's real-time factor against plain stepping of the
-same scene in the same process, and its success over a range of seeds."""
+same scene in the same process, and its success over a range of seeds.
+
+Two baselines, each stepped right after its mission (so a machine's drift falls on all three):
+- ``rtf_sim_only``: the same scene and seed stepped with the mission's own actuator commands,
+  replayed step by step with no tree (the same physics, bit for bit: checked). What the executive
+  adds on top of that is its overhead: ``overhead_ratio``.
+- ``rtf_sim_idle``: the same scene stepped with the robot standing still. A working robot's
+  physics costs more than an idle one's (contacts while grasping, a moving arm), so
+  ``overhead_ratio_idle`` also counts that, not only the executive.
+"""
 
 from __future__ import annotations
 
 import time
 from pathlib import Path
 
+import numpy as np
+
+from flexbt.errors import FlexbtError
 from flexbt.paths import robots_dir
 from flexbt.sim import World
 from flexbt.trees.executive import Executive
-from flexbt.trees.loader import load_mission
+from flexbt.trees.loader import Mission, load_mission
 
 DEMO = robots_dir().parent / "trees" / "pick_and_place.tree"
 
@@ -17,28 +29,47 @@ DEMO = robots_dir().parent / "trees" / "pick_and_place.tree"
 def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> dict[str, object]:
     seeds = seeds or [0, 1, 2]
     mission = load_mission(mission_path)
+    if mission.faults:
+        raise FlexbtError(f"{mission_path}: a mission with faults cannot be replayed as plain "
+                          "stepping (a fault moves objects); bench one without 'faults:'")
     # warm up once: the renderer's GL context and the compiled checker's cache load (about 1 s,
     # once per process) are not per-mission costs
     Executive(load_mission(mission_path), seed=seeds[0]).run()
-    outcomes, sim, wall, wall_sim_only = [], 0.0, 0.0, 0.0
+    outcomes, sim, wall, wall_replay, wall_idle = [], 0.0, 0.0, 0.0, 0.0
     failures = []
     for seed in seeds:
-        result = Executive(load_mission(mission_path), seed=seed).run()
+        world = World(mission.robot, mission.scene)
+        world.control_log = []
+        result = Executive(load_mission(mission_path), world=world, seed=seed).run()
         outcomes.append(result.ok)
         sim += result.sim_time_s
         wall += result.wall_time_s
         if not result.ok:
             failures.append(f"seed {seed}: {result.reason}")
-        # right after it, the same scene and seed stepped as long with no tree: the two
-        # alternate, so a machine's drift in speed falls on both
-        world = World(mission.robot, mission.scene)
-        world.reset(seed)
-        steps = round(result.sim_time_s / world.timestep)
+        wall_replay += _replay(mission, seed, world)
+        idle = World(mission.robot, mission.scene)
+        idle.reset(seed)
         start = time.perf_counter()
-        world.step(steps)
-        wall_sim_only += time.perf_counter() - start
-    rtf_mission, sim_only = sim / wall, sim / wall_sim_only
+        idle.step(sum(len(ctrl) for ctrl, _ in world.control_log))
+        wall_idle += time.perf_counter() - start
+    rtf_mission, sim_only, sim_idle = sim / wall, sim / wall_replay, sim / wall_idle
     return {"rtf_mission": rtf_mission, "rtf_sim_only": sim_only,
-            "overhead_ratio": rtf_mission / sim_only, "mission": mission.name,
+            "overhead_ratio": rtf_mission / sim_only, "rtf_sim_idle": sim_idle,
+            "overhead_ratio_idle": rtf_mission / sim_idle, "mission": mission.name,
             "seeds": len(seeds), "successes": int(sum(outcomes)),
             "sim_time_mean_s": sim / len(seeds), "failures": failures}
+
+
+def _replay(mission: Mission, seed: int, run: World) -> float:
+    """Step a fresh world with ``run``'s logged controls; the wall time it took. It must end
+    where the run ended, or it was not the same physics."""
+    world = World(mission.robot, mission.scene)
+    world.reset(seed)
+    start = time.perf_counter()
+    world.replay(run.control_log or [])
+    elapsed = time.perf_counter() - start
+    gap = float(np.abs(world.data.qpos - run.data.qpos).max())
+    if gap > 0.0:
+        raise FlexbtError(f"replaying the mission's controls ended {gap:.3g} from where the "
+                          "mission ended: something besides the actuators moved the world")
+    return elapsed

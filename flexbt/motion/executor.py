@@ -59,7 +59,7 @@ class TrajectoryExecutor:
                            f"({joint}); plan from the current configuration")
             return
         self._play(self.trajectory, self._t0)
-        self.world.add_controller(self._control)
+        self.world.add_batch_controller(self)
 
     @property
     def elapsed(self) -> float:
@@ -82,36 +82,63 @@ class TrajectoryExecutor:
     def _reference(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return self._playing.sample(self._data.time - self._play_t0)
 
-    def _finish(self, status: str, reason: str = "") -> None:
+    def _finish(self, status: str, reason: str = "", index: int | None = None) -> None:
         self.status, self.reason = status, reason
-        self.robot.set_arm_target(self._q_tab[self._index()])  # hold where the reference stopped
-        self.world.remove_controller(self._control)
+        # hold where the reference stopped
+        self.robot.set_arm_target(self._q_tab[self._index() if index is None else index])
+        self.world.remove_batch_controller(self)
 
-    def _control(self) -> None:
+    # --- as the world's batch controller --------------------------------------------------------
+    def control_step(self) -> None:
+        """One physics step: its reference to the servos, then the checks."""
         i = self._index()
         self._data.ctrl[self._act] = self._ctrl_tab[i]
-        t = self._data.time - self._play_t0
+        self._check(self._data.qpos[self._qadr][None], np.array([self._data.time]),
+                    np.array([i]))
+
+    def commands(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """The servo commands for the next ``n`` steps."""
+        i = self._index()
+        rows = np.minimum(np.arange(i, i + n), len(self._ctrl_tab) - 1)
+        return self._act, self._ctrl_tab[rows]
+
+    def observe(self, qpos: np.ndarray, times: np.ndarray) -> None:
+        """After stepping ahead: the checks, on the joint positions each step started from."""
+        rows = np.clip(np.rint((times - self._play_t0) / self._play_dt).astype(int), 0,
+                       len(self._q_tab) - 1)
+        self._check(qpos[:, self._qadr], times, rows)
+
+    def _check(self, q: np.ndarray, times: np.ndarray, rows: np.ndarray) -> None:
+        """Tracking, halting and arrival, step by step (rows of ``q`` at ``times``, their
+        references at ``rows`` of the table); the first step that ends the motion ends it."""
+        t = times - self._play_t0
         if self._stop is not None:
-            if t >= self._stop.duration:
-                self._finish(HALTED, self.reason or "halted")
+            done = np.flatnonzero(t >= self._stop.duration)
+            if done.size:
+                self._finish(HALTED, self.reason or "halted", int(rows[done[0]]))
             return
-        err = np.abs(self._data.qpos[self._qadr] - self._q_tab[i])
-        worst = int(err.argmax())
-        e = float(err[worst])
-        if e > self.max_tracking_error:
-            self.max_tracking_error = e
-        if e > self.options.tracking_tolerance:
-            joint = self.robot.spec.arm.joints[worst]
-            self._finish(FAILED, f"tracking error {e:.3f} rad on {joint} at "
-                         f"t={t:.2f} s (tolerance {self.options.tracking_tolerance} rad): "
-                         "blocked or overloaded")
+        err = np.abs(q - self._q_tab[rows])
+        worst = err.max(axis=1)
+        opts = self.options
+        over = worst > opts.tracking_tolerance
+        ended = t >= self.trajectory.duration
+        arrived = ended & (worst <= opts.goal_tolerance)
+        late = t >= self.trajectory.duration + opts.settle_time
+        events = np.flatnonzero(over | arrived | late)
+        k = int(events[0]) if events.size else len(worst) - 1
+        self.max_tracking_error = max(self.max_tracking_error, float(worst[:k + 1].max()))
+        if not events.size:
             return
-        if t >= self.trajectory.duration:
-            if err.max() <= self.options.goal_tolerance:
-                self._finish(SUCCEEDED)
-            elif t >= self.trajectory.duration + self.options.settle_time:
-                self._finish(FAILED, f"did not settle at the goal: error {err.max():.3f} rad "
-                             f"after {self.options.settle_time} s")
+        if over[k]:
+            joint = self.robot.spec.arm.joints[int(err[k].argmax())]
+            self._finish(FAILED, f"tracking error {worst[k]:.3f} rad on {joint} at "
+                         f"t={t[k]:.2f} s (tolerance {opts.tracking_tolerance} rad): "
+                         "blocked or overloaded", int(rows[k]))
+        elif arrived[k]:
+            self._finish(SUCCEEDED, index=int(rows[k]))
+        else:
+            self._finish(FAILED, f"did not settle at the goal: error {worst[k]:.3f} rad "
+                         f"after {opts.settle_time} s", int(rows[k]))
 
     def halt(self, reason: str = "halted") -> None:
         """Decelerate to a stop within the velocity, acceleration and jerk limits."""

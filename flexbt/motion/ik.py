@@ -10,12 +10,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 import pinocchio as pin
 
 from flexbt.errors import FlexbtError
 from flexbt.motion.collision import CollisionChecker
 from flexbt.robot.model import RobotModel
+
+# a descent checked every _WINDOW iterations that is still more than _STUCK_ERROR (m + rad) off
+# and has not shrunk its error to _PROGRESS of the last check's is at a joint limit or in a local
+# minimum: the next start is a better use of the iterations
+_WINDOW, _STUCK_ERROR, _PROGRESS = 20, 0.05, 0.8
 
 
 @dataclass(frozen=True)
@@ -79,17 +85,22 @@ class IKSolver:
                                                                                   float, float]:
         opts = self.options
         idx = self.robot.arm_idx
-        for _ in range(opts.max_iterations):
+        q = q.copy()
+        window = np.inf
+        for k in range(opts.max_iterations):
             err, jac = self._errors(q, target, free_axis)
-            pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+            pos_err, rot_err = _error_norms(err)
             if pos_err < opts.position_tolerance and rot_err < opts.rotation_tolerance:
                 return q, pos_err, rot_err
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + opts.damping * np.eye(len(err)), err)
-            scale = max(1.0, float(np.max(np.abs(dq))) / opts.max_step)
-            q = q.copy()
-            q[idx] = np.clip(q[idx] + dq / scale, self.lower, self.upper)
+            if k % _WINDOW == 0:  # far off and hardly closer than a window ago: stuck
+                total = pos_err + rot_err
+                if total > _STUCK_ERROR and total > _PROGRESS * window:
+                    return q, pos_err, rot_err
+                window = total
+            q[idx] = _dls_step(jac, err, opts.damping, opts.max_step, q[idx], self.lower,
+                               self.upper)
         err, _ = self._errors(q, target, free_axis)
-        return q, float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+        return q, *_error_norms(err)
 
     def solve(self, target: pin.SE3, q_current: np.ndarray, free_axis: bool = False) -> IKResult:
         """``q_current``: the full configuration (fixes base, head, gripper; seeds the arm)."""
@@ -160,3 +171,61 @@ class IKSolver:
             q = q_next
             path.append(q[idx].copy())
         return np.array(path), ""
+
+
+# --- compiled kernels -----------------------------------------------------------------------
+@numba.njit(cache=True)
+def _error_norms(err):
+    pos = np.sqrt(err[0] * err[0] + err[1] * err[1] + err[2] * err[2])
+    rot = 0.0
+    for i in range(3, err.shape[0]):
+        rot += err[i] * err[i]
+    return pos, np.sqrt(rot)
+
+
+@numba.njit(cache=True)
+def _dls_step(jac, err, damping, max_step, q_arm, lower, upper):
+    """Damped least squares: q + J^T (J J^T + damping I)^-1 err, no joint moving more than
+    ``max_step``, within the limits (Cholesky of the small SPD system, by hand: numpy's solve
+    costs more in its call than in its arithmetic here)."""
+    m, n = jac.shape
+    a = np.empty((m, m))
+    for i in range(m):
+        for j in range(i + 1):
+            acc = 0.0
+            for k in range(n):
+                acc += jac[i, k] * jac[j, k]
+            a[i, j] = acc
+        a[i, i] += damping
+    for j in range(m):
+        acc = a[j, j]
+        for k in range(j):
+            acc -= a[j, k] * a[j, k]
+        a[j, j] = np.sqrt(acc)
+        for i in range(j + 1, m):
+            acc = a[i, j]
+            for k in range(j):
+                acc -= a[i, k] * a[j, k]
+            a[i, j] = acc / a[j, j]
+    y = np.empty(m)
+    for i in range(m):
+        acc = err[i]
+        for k in range(i):
+            acc -= a[i, k] * y[k]
+        y[i] = acc / a[i, i]
+    for i in range(m - 1, -1, -1):
+        acc = y[i]
+        for k in range(i + 1, m):
+            acc -= a[k, i] * y[k]
+        y[i] = acc / a[i, i]
+    dq = np.zeros(n)
+    biggest = 0.0
+    for k in range(n):
+        for i in range(m):
+            dq[k] += jac[i, k] * y[i]
+        biggest = max(biggest, abs(dq[k]))
+    scale = max(1.0, biggest / max_step)
+    out = np.empty(n)
+    for k in range(n):
+        out[k] = min(max(q_arm[k] + dq[k] / scale, lower[k]), upper[k])
+    return out

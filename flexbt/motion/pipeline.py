@@ -109,6 +109,12 @@ class MotionPipeline:
         plan = planner.plan(state.q_arm, np.asarray(goal, float))
         if not plan.success:
             return ArmMotion(False, plan.reason, plan, goal=np.asarray(goal, float))
+        if fast is not None:  # clear of the spheres is clear of what they contain: exact only
+            exact = valid     # where the spheres are in doubt
+
+            def valid(q_arm: np.ndarray) -> bool:
+                return fast.is_valid(q_arm) or exact(q_arm)
+
         traj = time_parameterize(plan.waypoints, self.limits, self.config.trajectory, valid,
                                  self.tcp_speed(q_full))
         return ArmMotion(True, "", plan, traj, np.asarray(goal, float))

@@ -121,6 +121,12 @@ class RobotHandle:
         self._d.ctrl[self.head_act] = (pan, tilt)
 
     # --- per-step control --------------------------------------------------------------------
+    @property
+    def idle(self) -> bool:
+        """Nothing to do per step: the base (if any) stands, commanded to stand."""
+        return self.spec.base is None or (self._base_mode == "velocity" and
+                                          not any(self._base_cmd) and not any(self._base_vel))
+
     def pre_step(self) -> None:
         # runs every physics step: plain floats, since numpy's per-call cost on three numbers
         # would be most of a step's

@@ -7,6 +7,7 @@ through actuators and physics. Ground truth lives in :mod:`flexbt.sim.truth`, fo
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Protocol
 
 import mujoco
 import numpy as np
@@ -21,6 +22,18 @@ from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.state import CameraImage, Intrinsics
 
 Controller = Callable[[], None]
+
+
+class BatchController(Protocol):
+    """A per-step controller whose commands for the next steps are known ahead (a trajectory's
+    reference): the world takes them for several steps at once and hands back the joint
+    positions each step started from, for its checks, so that a step costs no Python call."""
+
+    def control_step(self) -> None: ...   # one step's commands, as a plain controller
+
+    def commands(self, n: int) -> tuple[np.ndarray, np.ndarray]: ...  # actuators, n x k
+
+    def observe(self, qpos: np.ndarray, times: np.ndarray) -> None: ...  # n x nq, before each
 _SPAWN_MARGIN = 0.02   # free space kept between spawned objects (m)
 _SPAWN_TRIES = 2000
 
@@ -39,8 +52,13 @@ class World:
         self.robots = {placement.instance: RobotHandle(placement.instance, robot_spec,
                                                        self.model, self.data)}
         self._controllers: list[Controller] = []
+        self._batched: list[BatchController] = []
         self._renderers: dict[tuple[int, int], OffscreenRenderer] = {}
         self.events = EventBus()  # what happens in a run, for observers (the recorder)
+        # when a list: the actuator commands (steps x nu) and force ranges of every stepping
+        # are appended (a run's controls, for replaying its physics without the executive: the
+        # benchmark)
+        self.control_log: list[tuple[np.ndarray, np.ndarray]] | None = None
         self.seed = 0
         self.reset(0)
 
@@ -206,15 +224,62 @@ class World:
         if controller in self._controllers:
             self._controllers.remove(controller)
 
+    def add_batch_controller(self, controller: BatchController) -> None:
+        """A controller whose next commands are known ahead (see :class:`BatchController`)."""
+        self._batched.append(controller)
+
+    def remove_batch_controller(self, controller: BatchController) -> None:
+        if controller in self._batched:
+            self._batched.remove(controller)
+
     def step(self, n: int = 1) -> None:
-        m, d = self.model, self.data
         handles = list(self.robots.values())
+        if n > 1 and not self._controllers and all(h.idle for h in handles):
+            self._step_ahead(n)
+            return
+        m, d = self.model, self.data
         for _ in range(n):
             for handle in handles:
                 handle.pre_step()
             for controller in self._controllers:
                 controller()
+            for batched in list(self._batched):
+                batched.control_step()
+            if self.control_log is not None:
+                self.control_log.append((d.ctrl[None].copy(), m.actuator_forcerange.copy()))
             mujoco.mj_step(m, d)
+
+    def _step_ahead(self, n: int) -> None:
+        """``n`` steps, each with the commands the batch controllers gave for it ahead (the
+        others hold), then their checks on the joint positions each step started from."""
+        m, d = self.model, self.data
+        if not self._batched and self.control_log is None:
+            mujoco.mj_step(m, d, n)  # nothing changes between the steps
+            return
+        ctrl = np.repeat(d.ctrl[None], n, axis=0)
+        for batched in self._batched:
+            actuators, rows = batched.commands(n)
+            ctrl[:, actuators] = rows
+        if self.control_log is not None:
+            self.control_log.append((ctrl, m.actuator_forcerange.copy()))
+        qpos, times = np.empty((n, m.nq)), np.empty(n)
+        for k in range(n):  # a loop of plain steps costs less than mujoco.rollout's copies
+            qpos[k] = d.qpos
+            times[k] = d.time
+            d.ctrl[:] = ctrl[k]
+            mujoco.mj_step(m, d)
+        for batched in list(self._batched):
+            batched.observe(qpos, times)
+
+    def replay(self, controls: list[tuple[np.ndarray, np.ndarray]]) -> None:
+        """Step with logged actuator commands and force ranges (see ``control_log``): the same
+        physics as the run that logged them, with nothing else."""
+        m, d = self.model, self.data
+        for ctrl, limits in controls:
+            m.actuator_forcerange[:] = limits
+            for row in ctrl:
+                d.ctrl[:] = row
+                mujoco.mj_step(m, d)
 
     def step_for(self, seconds: float) -> None:
         self.step(max(1, round(seconds / self.timestep)))
@@ -228,14 +293,25 @@ class World:
                depth: bool | None = None) -> CameraImage:
         """RGB (and metric depth) from one camera, headless."""
         cid = self._camera_id(camera)
-        cam_spec = next((h.spec.cameras[camera] for h in self.robots.values()
-                         if camera in h.spec.cameras), None)
-        width = width or (cam_spec.width if cam_spec else 640)
-        height = height or (cam_spec.height if cam_spec else 480)
-        depth = (cam_spec.depth if cam_spec else False) if depth is None else depth
+        spec_w, spec_h, spec_depth = self._camera_format(camera)
+        width, height = width or spec_w, height or spec_h
+        depth = spec_depth if depth is None else depth
         rgb, depth_img = self._renderer(width, height).render(self.data, cid, depth)
         return CameraImage(camera=camera, time=self.time, rgb=rgb, depth=depth_img,
                            intrinsics=self.intrinsics(camera, width, height))
+
+    def prepare_camera(self, camera: str) -> None:
+        """Make the camera's render context now (its textures and buffers: tens of ms under a
+        software rasteriser), so that its first image costs no more than the next."""
+        self._camera_id(camera)
+        width, height, _ = self._camera_format(camera)
+        self._renderer(width, height)
+
+    def _camera_format(self, camera: str) -> tuple[int, int, bool]:
+        """A robot camera's image size and depth, from its spec; a scene camera's default."""
+        spec = next((h.spec.cameras[camera] for h in self.robots.values()
+                     if camera in h.spec.cameras), None)
+        return (spec.width, spec.height, spec.depth) if spec else (640, 480, False)
 
     def _renderer(self, width: int, height: int) -> OffscreenRenderer:
         key = (width, height)

@@ -94,6 +94,7 @@ def warm_up() -> None:
     import pinocchio as pin
 
     import flexbt.trees.executive  # noqa: F401  (the skills, the motion and perception stacks)
+    from flexbt.motion.ik import IKSolver
     from flexbt.motion.spheres import SphereChecker
     from flexbt.robot.model import RobotModel
     from flexbt.robot.spec import load_robot_spec
@@ -106,6 +107,7 @@ def warm_up() -> None:
     arm = np.asarray(q[robot.arm_idx], float)
     checker.is_valid(arm)
     checker.motion_valid(arm, arm, 0.1)
+    IKSolver(robot).solve(robot.tcp_pose(q), q)  # its compiled step, too
 
 
 def _start_method() -> str:

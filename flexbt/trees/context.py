@@ -27,6 +27,9 @@ class SkillContext:
         robot = world.robot
         motion = MotionPipeline(world, robot)
         perception = PerceptionSession(world, robot, motion.model) if world.scene.objects else None
+        if perception is not None:  # at setup, not at a skill's first look
+            for camera in robot.spec.cameras:
+                world.prepare_camera(camera)
         tools = world.scene.tools
         for name in (tools.slots if tools else ()):
             motion.checker.add_obstacle(docked_tool(world, name))

@@ -6,6 +6,7 @@ observers (the live view, a recorder). A KeyboardInterrupt halts the tree safely
 
 from __future__ import annotations
 
+import gc
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -83,9 +84,10 @@ class Executive:
             self.observers.append(self.faults)
         self.failures: list[dict[str, str]] = []
         self.ticks = 0
+        self._nodes = list(self.tree.root.iterate())  # a mission's tree keeps its shape
 
     def _record_failures(self) -> None:
-        for node in self.tree.root.iterate():
+        for node in self._nodes:
             if node.status == Status.FAILURE and node.feedback_message and not any(
                     f["node"] == node.name and f["reason"] == node.feedback_message
                     for f in self.failures):
@@ -99,6 +101,10 @@ class Executive:
         start_sim = self.world.time
         interrupted = False
         status = Status.RUNNING
+        # what is alive now (the libraries, the models) is left out of the garbage collector's
+        # passes until the run ends: a full pass over it costs 0.05-0.15 s, and a run's own
+        # garbage does not need it
+        gc.freeze()
         try:
             while status == Status.RUNNING:
                 self.tree.tick()
@@ -128,6 +134,8 @@ class Executive:
             interrupted, status = True, Status.FAILURE
             self.failures.append({"node": self.mission.name, "reason": "interrupted (Ctrl-C)",
                                   "time": f"{self.world.time:.2f}"})
+        finally:
+            gc.unfreeze()
         wall = time.perf_counter() - start_wall
         name = "success" if status == Status.SUCCESS else "failure"
         sim = self.world.time - start_sim

@@ -38,10 +38,10 @@ cameras:
     width: 640
     height: 480
     depth: true
-  wrist:
+  wrist:                 # checks the object from above before a grasp: a quarter of the pixels
     name: wrist_camera
-    width: 640
-    height: 480
+    width: 320
+    height: 240
     depth: true
 
 named_poses:

@@ -11,7 +11,7 @@
   <size memory="20M"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
-    <quality shadowsize="2048"/>
+    <quality shadowsize="1024"/>
     <global offwidth="1920" offheight="1080" azimuth="135" elevation="-30"/>
   </visual>
 
