@@ -42,6 +42,10 @@ class RobotHandle:
         self.grip_qadr = self._qadr(spec.gripper.joints) if spec.gripper else np.zeros(0, int)
         self.grip_act = (self._actuators((spec.gripper.actuator,))[0] if spec.gripper else -1)
         self._tcp_site, self._tcp_body = self._frame(spec.tcp)
+        # views of the base's joint positions and servo commands, for the per-step ramp (a
+        # fancy index costs more than the ramp's arithmetic)
+        self._base_q = _view(data.qpos, self.base_qadr)
+        self._base_u = _view(data.ctrl, self.base_act)
         self._base_mode = "velocity"
         self._base_cmd = [0.0, 0.0, 0.0]  # body-frame twist target, or world pose target
         self._base_vel = [0.0, 0.0, 0.0]  # the ramped world-frame velocity being commanded
@@ -135,7 +139,8 @@ class RobotHandle:
         cmd, vel = self._base_cmd, self._base_vel
         if self._base_mode == "velocity" and not any(cmd) and not any(vel):
             return  # standing still: nothing to ramp
-        x, y, yaw = self._d.qpos[self.base_qadr].tolist()
+        q = self._base_q if self._base_q is not None else self._d.qpos[self.base_qadr]
+        x, y, yaw = q.tolist()
         if self._base_mode == "pose":
             want = [2.0 * (cmd[0] - x), 2.0 * (cmd[1] - y),
                     2.0 * ((cmd[2] - yaw + math.pi) % (2 * math.pi) - math.pi)]
@@ -147,7 +152,10 @@ class RobotHandle:
             w = min(max(w, -vmax), vmax)
             new.append(v + min(max(w - v, -dv), dv))
         self._base_vel = new
-        self._d.ctrl[self.base_act] = new
+        if self._base_u is not None:
+            self._base_u[:] = new
+        else:
+            self._d.ctrl[self.base_act] = new
 
     # --- state -------------------------------------------------------------------------------
     def base_pose(self) -> np.ndarray:
@@ -203,3 +211,10 @@ class RobotHandle:
         if self.spec.base is not None:
             d.ctrl[self.base_act] = 0.0
 
+
+
+def _view(array: np.ndarray, index: np.ndarray) -> np.ndarray | None:
+    """``array[index]`` as a view (written through) where the indices are consecutive."""
+    if len(index) and np.all(np.diff(index) == 1):
+        return array[int(index[0]):int(index[-1]) + 1]
+    return None

@@ -38,10 +38,10 @@ cameras:
     width: 640
     height: 480
     depth: true
-  wrist:                 # checks the object from above before a grasp: a quarter of the pixels
+  wrist:
     name: wrist_camera
-    width: 320
-    height: 240
+    width: 640
+    height: 480
     depth: true
 
 named_poses:
