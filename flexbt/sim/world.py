@@ -263,11 +263,12 @@ class World:
         if self.control_log is not None:
             self.control_log.append((ctrl, m.actuator_forcerange.copy()))
         qpos, times = np.empty((n, m.nq)), np.empty(n)
-        for k in range(n):  # a loop of plain steps costs less than mujoco.rollout's copies
-            qpos[k] = d.qpos
+        qpos_now, ctrl_now, step = d.qpos, d.ctrl, mujoco.mj_step  # views: no lookups per step
+        for k, row in enumerate(ctrl):  # plain steps cost less than mujoco.rollout's copies
+            qpos[k] = qpos_now
             times[k] = d.time
-            d.ctrl[:] = ctrl[k]
-            mujoco.mj_step(m, d)
+            ctrl_now[:] = row
+            step(m, d)
         for batched in list(self._batched):
             batched.observe(qpos, times)
 

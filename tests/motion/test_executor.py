@@ -82,3 +82,60 @@ def test_trajectory_must_start_at_the_arm(world):
     ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim)
     ex.start()
     assert ex.status == FAILED and "starts 2.500 rad away from the arm (joint1)" in ex.reason
+
+
+def _run_ahead(world, executor, steps=10, max_ticks=3000):
+    """As the executive steps: several steps at a time, the references taken ahead."""
+    executor.start()
+    for _ in range(max_ticks):
+        if executor.status != "running":
+            break
+        world.step(steps)
+    return executor.status
+
+
+def test_stepping_ahead_tracks_as_stepping_one_by_one(world):
+    spec = world.robot.spec
+    lim = _limits(spec)
+    path = np.array([spec.named_pose(p) for p in ("home", "ready", "look")])
+    traj = time_parameterize(path, lim)
+    ex = TrajectoryExecutor(world, world.robot, traj, lim)
+    assert _run(world, ex) == SUCCEEDED
+    one_by_one, finished = world.robot.state().q_arm, ex.elapsed
+    world.reset(0)
+    ahead = TrajectoryExecutor(world, world.robot, traj, lim)
+    assert _run_ahead(world, ahead) == SUCCEEDED, ahead.reason
+    # the same commands step for step: the arm ends where it did, the end seen within a tick
+    np.testing.assert_allclose(world.robot.state().q_arm, one_by_one, atol=1e-3)
+    assert finished <= ahead.elapsed <= finished + 10 * world.timestep + 1e-9
+    assert ahead.max_tracking_error == pytest.approx(ex.max_tracking_error, rel=1e-6)
+
+
+def test_stepping_ahead_reports_a_tracking_failure_at_its_step(world):
+    from flexbt.motion.executor import ExecutionOptions
+
+    spec = world.robot.spec
+    lim = _limits(spec)
+    path = np.array([spec.named_pose("home"), spec.named_pose("look")])
+    opts = ExecutionOptions(tracking_tolerance=1e-3)
+    ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim, opts)
+    assert _run(world, ex) == FAILED
+    world.reset(0)
+    ahead = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim, opts)
+    assert _run_ahead(world, ahead) == FAILED
+    assert ahead.reason == ex.reason  # the same step, joint and error
+
+
+def test_a_replayed_control_log_is_the_same_physics(world):
+    spec = world.robot.spec
+    lim = _limits(spec)
+    path = np.array([spec.named_pose("home"), spec.named_pose("look")])
+    world.control_log = []
+    ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim)
+    _run_ahead(world, ex)
+    world.step(7)
+    log, end = world.control_log, world.data.qpos.copy()
+    world.control_log = None
+    world.reset(0)
+    world.replay(log)
+    np.testing.assert_array_equal(world.data.qpos, end)
