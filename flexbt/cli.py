@@ -297,8 +297,9 @@ def cmd_bench_mission(args: argparse.Namespace) -> int:
     else:
         print(f"{result['mission']}: {result['successes']}/{result['seeds']} seeds succeeded; "
               f"real-time factor {result['rtf_mission']:.1f} with the tree, "
-              f"{result['rtf_sim_only']:.1f} stepping alone (ratio "
-              f"{result['overhead_ratio']:.2f})")
+              f"{result['rtf_sim_only']:.1f} replaying its commands alone (ratio "
+              f"{result['overhead_ratio']:.2f}), {result['rtf_sim_idle']:.1f} with the robot "
+              f"idle (ratio {result['overhead_ratio_idle']:.2f})")
         for f in result["failures"]:
             print(f"  {f}")
     return EXIT_OK

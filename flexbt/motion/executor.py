@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from ruckig import ControlInterface, InputParameter, Result, Ruckig, Trajectory
 
@@ -75,9 +76,10 @@ class TrajectoryExecutor:
         self._q_tab = q
         self._ctrl_tab = self.robot.arm_commands(q, dq)
 
-    def _index(self) -> int:
-        i = round((self._data.time - self._play_t0) / self._play_dt)
-        return min(max(i, 0), len(self._q_tab) - 1)
+    def _index(self, time: float | None = None) -> int:
+        """The table's row for the step at ``time`` (now)."""
+        t = self._data.time if time is None else time
+        return self._row(round((t - self._play_t0) / self._play_dt))
 
     def _reference(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return self._playing.sample(self._data.time - self._play_t0)
@@ -93,52 +95,52 @@ class TrajectoryExecutor:
         """One physics step: its reference to the servos, then the checks."""
         i = self._index()
         self._data.ctrl[self._act] = self._ctrl_tab[i]
-        self._check(self._data.qpos[self._qadr][None], np.array([self._data.time]),
-                    np.array([i]))
+        self._check(self._data.qpos[None], np.array([self._data.time]), i)
+
+    def horizon(self) -> int:
+        return 1 << 30  # the whole reference is known: any number of steps
 
     def commands(self, n: int) -> tuple[np.ndarray, np.ndarray]:
         """The servo commands for the next ``n`` steps."""
-        i = self._index()
-        rows = np.minimum(np.arange(i, i + n), len(self._ctrl_tab) - 1)
-        return self._act, self._ctrl_tab[rows]
+        i, table = self._index(), self._ctrl_tab
+        if i + n <= len(table):
+            return self._act, table[i:i + n]
+        return self._act, table[np.minimum(np.arange(i, i + n), len(table) - 1)]
 
     def observe(self, qpos: np.ndarray, times: np.ndarray) -> None:
         """After stepping ahead: the checks, on the joint positions each step started from."""
-        rows = np.clip(np.rint((times - self._play_t0) / self._play_dt).astype(int), 0,
-                       len(self._q_tab) - 1)
-        self._check(qpos[:, self._qadr], times, rows)
+        self._check(qpos, times, self._index(float(times[0])))
 
-    def _check(self, q: np.ndarray, times: np.ndarray, rows: np.ndarray) -> None:
-        """Tracking, halting and arrival, step by step (rows of ``q`` at ``times``, their
-        references at ``rows`` of the table); the first step that ends the motion ends it."""
-        t = times - self._play_t0
+    def _check(self, qpos: np.ndarray, times: np.ndarray, first: int) -> None:
+        """Tracking, halting and arrival, step by step (full joint positions ``qpos`` at
+        ``times``, their references from row ``first`` of the table on); the first step that
+        ends the motion ends it."""
+        t0 = self._play_t0
         if self._stop is not None:
-            done = np.flatnonzero(t >= self._stop.duration)
+            done = np.flatnonzero(times - t0 >= self._stop.duration)
             if done.size:
-                self._finish(HALTED, self.reason or "halted", int(rows[done[0]]))
+                k = int(done[0])
+                self._finish(HALTED, self.reason or "halted", self._row(first + k))
             return
-        err = np.abs(q - self._q_tab[rows])
-        worst = err.max(axis=1)
         opts = self.options
-        over = worst > opts.tracking_tolerance
-        ended = t >= self.trajectory.duration
-        arrived = ended & (worst <= opts.goal_tolerance)
-        late = t >= self.trajectory.duration + opts.settle_time
-        events = np.flatnonzero(over | arrived | late)
-        k = int(events[0]) if events.size else len(worst) - 1
-        self.max_tracking_error = max(self.max_tracking_error, float(worst[:k + 1].max()))
-        if not events.size:
-            return
-        if over[k]:
-            joint = self.robot.spec.arm.joints[int(err[k].argmax())]
-            self._finish(FAILED, f"tracking error {worst[k]:.3f} rad on {joint} at "
-                         f"t={t[k]:.2f} s (tolerance {opts.tracking_tolerance} rad): "
-                         "blocked or overloaded", int(rows[k]))
-        elif arrived[k]:
-            self._finish(SUCCEEDED, index=int(rows[k]))
-        else:
-            self._finish(FAILED, f"did not settle at the goal: error {worst[k]:.3f} rad "
-                         f"after {opts.settle_time} s", int(rows[k]))
+        k, kind, worst, joint, peak = _first_event(
+            qpos, self._qadr, self._q_tab, first, times - t0, self.trajectory.duration,
+            opts.tracking_tolerance, opts.goal_tolerance, opts.settle_time)
+        self.max_tracking_error = max(self.max_tracking_error, peak)
+        row, t = self._row(first + k), float(times[k] - t0)
+        if kind == _TRACKING:
+            name = self.robot.spec.arm.joints[joint]
+            self._finish(FAILED, f"tracking error {worst:.3f} rad on {name} at "
+                         f"t={t:.2f} s (tolerance {opts.tracking_tolerance} rad): "
+                         "blocked or overloaded", row)
+        elif kind == _ARRIVED:
+            self._finish(SUCCEEDED, index=row)
+        elif kind == _LATE:
+            self._finish(FAILED, f"did not settle at the goal: error {worst:.3f} rad "
+                         f"after {opts.settle_time} s", row)
+
+    def _row(self, i: int) -> int:
+        return min(max(i, 0), len(self._q_tab) - 1)
 
     def halt(self, reason: str = "halted") -> None:
         """Decelerate to a stop within the velocity, acceleration and jerk limits."""
@@ -171,3 +173,32 @@ def stop_trajectory(q: np.ndarray, dq: np.ndarray, ddq: np.ndarray, limits: Limi
         raise FlexbtError(f"Ruckig could not compute a stop ({result})")
     end = np.array(traj.at_time(traj.duration)[0])
     return JointTrajectory([traj], np.array([q, end]))
+
+
+# --- compiled kernel ------------------------------------------------------------------------
+_NONE, _TRACKING, _ARRIVED, _LATE = 0, 1, 2, 3
+
+
+@numba.njit(cache=True)
+def _first_event(qpos, qadr, q_tab, first, t, duration, tracking_tol, goal_tol, settle):
+    """The first step (of ``qpos``'s rows, referenced from table row ``first`` on) that ends
+    the motion, and how: off track, arrived, or too late to settle; its worst joint error and
+    joint; the largest error up to it."""
+    last = q_tab.shape[0] - 1
+    peak = 0.0
+    for k in range(qpos.shape[0]):
+        row = min(max(first + k, 0), last)
+        worst, joint = 0.0, 0
+        for j in range(qadr.shape[0]):
+            e = abs(qpos[k, qadr[j]] - q_tab[row, j])
+            if e > worst:
+                worst, joint = e, j
+        peak = max(peak, worst)
+        if worst > tracking_tol:
+            return k, _TRACKING, worst, joint, peak
+        if t[k] >= duration:
+            if worst <= goal_tol:
+                return k, _ARRIVED, worst, joint, peak
+            if t[k] >= duration + settle:
+                return k, _LATE, worst, joint, peak
+    return qpos.shape[0] - 1, _NONE, 0.0, 0, peak

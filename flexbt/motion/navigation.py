@@ -159,6 +159,10 @@ def _solve_se2(planner: BasePlanner, q_full: np.ndarray, start: np.ndarray, goal
     return out
 
 
+_PERIOD = 0.01  # s: a base controller at 100 Hz; the base's own servo loop ramps between
+_NO_ACTUATORS = np.zeros(0, int)  # it commands the base's ramp, not the servos
+
+
 class BaseFollower:
     """Drives the base along a planned path (a world controller; never blocks)."""
 
@@ -172,27 +176,42 @@ class BaseFollower:
         self._progress = 0
         self._best_dist = np.inf
         self._last_progress_t = 0.0
-        self._calls = 0
-        self._every = max(1, round(0.01 / world.timestep))
+        self._every = max(1, round(_PERIOD / world.timestep))  # steps between updates
+        self._due = 0  # steps until the next update
 
     def start(self) -> None:
         self._last_progress_t = self.world.time
-        self.world.add_controller(self._control)
+        self._due = 0
+        self.world.add_batch_controller(self)
 
     def _finish(self, status: str, reason: str = "") -> None:
         self.status, self.reason = status, reason
         self.robot.set_base_velocity(0.0, 0.0, 0.0)
-        self.world.remove_controller(self._control)
+        self.world.remove_batch_controller(self)
+
+    # --- as the world's batch controller: an update every _PERIOD, the base's ramp between ---
+    def control_step(self) -> None:
+        if self._due == 0:
+            self._update()
+        self._due = (self._due - 1) % self._every
+
+    def horizon(self) -> int:
+        return self._due or self._every
+
+    def commands(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        if self._due == 0:
+            self._update()
+        self._due = (self._due - n) % self._every
+        return _NO_ACTUATORS, np.zeros((n, 0))
+
+    def observe(self, qpos: np.ndarray, times: np.ndarray) -> None:
+        pass  # its checks are its updates'
 
     def halt(self, reason: str = "halted") -> None:
         if self.status == RUNNING:
             self._finish(FAILED, reason)
 
-    def _control(self) -> None:
-        # a base controller at 100 Hz: the base's own servo loop ramps between updates
-        self._calls += 1
-        if (self._calls - 1) % self._every:
-            return
+    def _update(self) -> None:
         opts = self.options
         pose = self.robot.base_pose()
         goal = self.path[-1]

@@ -132,15 +132,35 @@ class RobotHandle:
                                           not any(self._base_cmd) and not any(self._base_vel))
 
     def pre_step(self) -> None:
-        # runs every physics step: plain floats, since numpy's per-call cost on three numbers
-        # would be most of a step's
-        if self.spec.base is None:
-            return
-        cmd, vel = self._base_cmd, self._base_vel
-        if self._base_mode == "velocity" and not any(cmd) and not any(vel):
+        """One physics step of the base's ramp, from where the base is."""
+        if self.idle:
             return  # standing still: nothing to ramp
         q = self._base_q if self._base_q is not None else self._d.qpos[self.base_qadr]
+        self._base_vel = self._ramp(*q.tolist())
+        if self._base_u is not None:
+            self._base_u[:] = self._base_vel
+        else:
+            self._d.ctrl[self.base_act] = self._base_vel
+
+    def base_commands(self, n: int) -> np.ndarray | None:
+        """The ramp's servo commands for the next ``n`` steps (None when standing still), from
+        where the base is and where those commands will take it (the servos follow them
+        closely): what a base controller sends between its updates."""
+        if self.idle:
+            return None
+        q = self._base_q if self._base_q is not None else self._d.qpos[self.base_qadr]
         x, y, yaw = q.tolist()
+        dt = float(self._m.opt.timestep)
+        rows = []
+        for _ in range(n):
+            vel = self._base_vel = self._ramp(x, y, yaw)
+            rows.append(vel)
+            x, y, yaw = x + vel[0] * dt, y + vel[1] * dt, yaw + vel[2] * dt
+        return np.array(rows)
+
+    def _ramp(self, x: float, y: float, yaw: float) -> list[float]:
+        # plain floats: numpy's per-call cost on three numbers would be most of a step's
+        cmd, vel = self._base_cmd, self._base_vel
         if self._base_mode == "pose":
             want = [2.0 * (cmd[0] - x), 2.0 * (cmd[1] - y),
                     2.0 * ((cmd[2] - yaw + math.pi) % (2 * math.pi) - math.pi)]
@@ -151,11 +171,7 @@ class RobotHandle:
         for w, v, vmax, dv in zip(want, vel, self._base_vmax, self._base_dv, strict=True):
             w = min(max(w, -vmax), vmax)
             new.append(v + min(max(w - v, -dv), dv))
-        self._base_vel = new
-        if self._base_u is not None:
-            self._base_u[:] = new
-        else:
-            self._d.ctrl[self.base_act] = new
+        return new
 
     # --- state -------------------------------------------------------------------------------
     def base_pose(self) -> np.ndarray:

@@ -31,6 +31,8 @@ class BatchController(Protocol):
 
     def control_step(self) -> None: ...   # one step's commands, as a plain controller
 
+    def horizon(self) -> int: ...   # steps it can be given at once from now (its next update)
+
     def commands(self, n: int) -> tuple[np.ndarray, np.ndarray]: ...  # actuators, n x k
 
     def observe(self, qpos: np.ndarray, times: np.ndarray) -> None: ...  # n x nq, before each
@@ -234,8 +236,12 @@ class World:
 
     def step(self, n: int = 1) -> None:
         handles = list(self.robots.values())
-        if n > 1 and not self._controllers and all(h.idle for h in handles):
-            self._step_ahead(n)
+        if n > 1 and not self._controllers:
+            done = 0
+            while done < n:
+                k = min([n - done] + [b.horizon() for b in self._batched])
+                self._step_ahead(k, handles)
+                done += k
             return
         m, d = self.model, self.data
         for _ in range(n):
@@ -249,17 +255,23 @@ class World:
                 self.control_log.append((d.ctrl[None].copy(), m.actuator_forcerange.copy()))
             mujoco.mj_step(m, d)
 
-    def _step_ahead(self, n: int) -> None:
-        """``n`` steps, each with the commands the batch controllers gave for it ahead (the
-        others hold), then their checks on the joint positions each step started from."""
+    def _step_ahead(self, n: int, handles: list[RobotHandle]) -> None:
+        """``n`` steps, each with the commands the batch controllers and the bases' ramps gave
+        for it ahead (the other servos hold), then the controllers' checks on the joint
+        positions each step started from."""
         m, d = self.model, self.data
-        if not self._batched and self.control_log is None:
+        idle = all(h.idle for h in handles)
+        if idle and not self._batched and self.control_log is None:
             mujoco.mj_step(m, d, n)  # nothing changes between the steps
             return
         ctrl = np.repeat(d.ctrl[None], n, axis=0)
-        for batched in self._batched:
+        for batched in list(self._batched):
             actuators, rows = batched.commands(n)
             ctrl[:, actuators] = rows
+        for handle in handles:  # after the controllers: a base controller may have spoken
+            rows = handle.base_commands(n)
+            if rows is not None:
+                ctrl[:, handle.base_act] = rows
         if self.control_log is not None:
             self.control_log.append((ctrl, m.actuator_forcerange.copy()))
         qpos, times = np.empty((n, m.nq)), np.empty(n)

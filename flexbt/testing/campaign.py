@@ -94,6 +94,7 @@ def warm_up() -> None:
     import pinocchio as pin
 
     import flexbt.trees.executive  # noqa: F401  (the skills, the motion and perception stacks)
+    from flexbt.motion.executor import _first_event as first_event
     from flexbt.motion.ik import IKSolver
     from flexbt.motion.spheres import SphereChecker
     from flexbt.robot.model import RobotModel
@@ -108,6 +109,8 @@ def warm_up() -> None:
     checker.is_valid(arm)
     checker.motion_valid(arm, arm, 0.1)
     IKSolver(robot).solve(robot.tcp_pose(q), q)  # its compiled step, too
+    first_event(np.zeros((1, 1)), np.zeros(1, np.int64), np.zeros((1, 1)), 0, np.zeros(1),
+                1.0, 0.1, 0.1, 1.0)  # and the executor's check
 
 
 def _start_method() -> str:

@@ -94,6 +94,16 @@ class Executive:
                 self.failures.append({"node": node.name, "reason": node.feedback_message,
                                       "time": f"{self.world.time:.2f}"})
 
+    def _tick(self) -> None:
+        tree = self.tree
+        if tree.visitors or tree.pre_tick_handlers or tree.post_tick_handlers:
+            tree.tick()
+            return
+        # what BehaviourTree.tick does without visitors or handlers, less its walk over every
+        # node for visitors that are not there
+        tree.root.tick_once()
+        tree.count += 1
+
     def run(self, max_ticks: int | None = None) -> RunResult:
         """Tick until the tree ends (or, with ``max_ticks``, stop after that many ticks with
         the tree still running: a re-simulation goes no further than its recording did)."""
@@ -107,7 +117,7 @@ class Executive:
         gc.freeze()
         try:
             while status == Status.RUNNING:
-                self.tree.tick()
+                self._tick()
                 self.ticks += 1
                 status = self.tree.root.status
                 self._record_failures()
