@@ -140,11 +140,14 @@ class CollisionChecker:
             for k, pair in enumerate(self.geom_model.collisionPairs):
                 if "obstacle/" in (objs[pair.first].name[:9], objs[pair.second].name[:9]):
                     self.geom_data.collisionRequests[k].security_margin = self.padding
+        # a broad phase (coal's dynamic AABB tree) over the same pairs, margins and all: the
+        # same answers, without the narrow phase for pairs whose boxes are apart
+        self._broadphase = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
+            self.model, self.geom_model, self.geom_data)
 
     def in_collision(self, q: np.ndarray) -> bool:
         self.checks += 1
-        return pin.computeCollisions(self.model, self.data, self.geom_model, self.geom_data, q,
-                                     True)
+        return pin.computeCollisions(self.model, self.data, self._broadphase, q, True)
 
     def is_valid(self, q: np.ndarray) -> bool:
         return not self.in_collision(q)

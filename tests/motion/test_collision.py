@@ -128,3 +128,30 @@ def test_obstacles_come_and_go_and_a_held_object_stays(flexmm_model):
     assert checker.is_valid(q) and [o.name for o in checker.obstacles] == []
     with pytest.raises(FlexbtError, match="unknown obstacle 'plate'; obstacles are: "):
         checker.remove_obstacle("plate")
+
+
+def test_the_broad_phase_answers_as_every_pair_does(cell):
+    """Random arm configurations and base poses near the fixtures, with a padding and a held
+    box: the broad phase (which skips pairs whose boxes are apart) agrees with the pair-by-pair
+    check every time, the padding included."""
+    import pinocchio as pin
+
+    world, model, _ = cell
+    from flexbt.motion.scene_obstacles import fixed_obstacles
+
+    checker = CollisionChecker(model, fixed_obstacles(world.model), padding=0.05)
+    shape, placement = _held_box()
+    checker.attach("box", shape, "tcp", placement,
+                   touching=("pad_left", "pad_right", "finger_left_c", "finger_right_c"))
+    rng = np.random.default_rng(7)
+    spec = model.spec
+    data = model.model.createData()
+    hits = 0
+    for _ in range(400):
+        q = model.configuration(rng.uniform(spec.arm.lower, spec.arm.upper),
+                                rng.uniform([-2.0, -2.0, -np.pi], [2.0, 2.0, np.pi]))
+        every_pair = pin.computeCollisions(model.model, data, checker.geom_model,
+                                           checker.geom_data, q, True)
+        assert checker.in_collision(q) == every_pair
+        hits += every_pair
+    assert 50 < hits < 350  # both answers were tested
