@@ -188,3 +188,24 @@ def test_an_object_fits_beside_others_not_into_them_nor_in_the_air(world):
     np.testing.assert_array_equal(world.data.qpos, before)  # the world is left as it was
     with pytest.raises(UnknownNameError, match="unknown object 'mug'"):
         world.object_fits("mug", 0.0, 0.0)
+
+
+@pytest.mark.parametrize("command", ["twist", "pose"])
+def test_base_ramp_computed_ahead_drives_as_step_by_step(world, command):
+    """A tick's base commands computed ahead (from where they take the base) drive it where
+    the per-step ramp (from where the base is) does."""
+    ends = []
+    for ahead in (False, True):
+        world.reset(0)
+        if command == "twist":
+            world.robot.set_base_velocity(0.3, 0.1, 0.6)
+        else:
+            world.robot.set_base_target(0.4, -0.3, 0.8)
+        for _ in range(150):  # 3 s
+            if ahead:
+                world.step(10)
+            else:
+                for _ in range(10):
+                    world.step()
+        ends.append(world.robot.base_pose())
+    np.testing.assert_allclose(ends[1], ends[0], atol=1e-4)
