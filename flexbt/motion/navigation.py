@@ -164,7 +164,7 @@ _NO_ACTUATORS = np.zeros(0, int)  # it commands the base's ramp, not the servos
 
 
 class BaseFollower:
-    """Drives the base along a planned path (a world controller; never blocks)."""
+    """Drives the base along a planned path (a batch controller of the world; never blocks)."""
 
     def __init__(self, world: World, robot: RobotHandle, waypoints: np.ndarray,
                  options: NavigationOptions = NavigationOptions()) -> None:

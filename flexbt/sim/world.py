@@ -36,6 +36,8 @@ class BatchController(Protocol):
     def commands(self, n: int) -> tuple[np.ndarray, np.ndarray]: ...  # actuators, n x k
 
     def observe(self, qpos: np.ndarray, times: np.ndarray) -> None: ...  # n x nq, before each
+
+
 _SPAWN_MARGIN = 0.02   # free space kept between spawned objects (m)
 _SPAWN_TRIES = 2000
 
