@@ -36,7 +36,7 @@ def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> 
     # once per process) are not per-mission costs
     Executive(load_mission(mission_path), seed=seeds[0]).run()
     outcomes, sim, wall, wall_replay, wall_idle = [], 0.0, 0.0, 0.0, 0.0
-    failures = []
+    failures, per_seed = [], []
     for seed in seeds:
         world = World(mission.robot, mission.scene)
         world.control_log = []
@@ -46,18 +46,23 @@ def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> 
         wall += result.wall_time_s
         if not result.ok:
             failures.append(f"seed {seed}: {result.reason}")
-        wall_replay += _replay(mission, seed, world)
+        replay = _replay(mission, seed, world)
         idle = World(mission.robot, mission.scene)
         idle.reset(seed)
         start = time.perf_counter()
         idle.step(sum(len(ctrl) for ctrl, _ in world.control_log))
-        wall_idle += time.perf_counter() - start
+        idle_s = time.perf_counter() - start
+        wall_replay, wall_idle = wall_replay + replay, wall_idle + idle_s
+        per_seed.append({"seed": seed, "rtf_mission": result.rtf,
+                         "rtf_sim_only": result.sim_time_s / replay,
+                         "rtf_sim_idle": result.sim_time_s / idle_s,
+                         "overhead_ratio": replay / result.wall_time_s})
     rtf_mission, sim_only, sim_idle = sim / wall, sim / wall_replay, sim / wall_idle
     return {"rtf_mission": rtf_mission, "rtf_sim_only": sim_only,
             "overhead_ratio": rtf_mission / sim_only, "rtf_sim_idle": sim_idle,
             "overhead_ratio_idle": rtf_mission / sim_idle, "mission": mission.name,
             "seeds": len(seeds), "successes": int(sum(outcomes)),
-            "sim_time_mean_s": sim / len(seeds), "failures": failures}
+            "sim_time_mean_s": sim / len(seeds), "failures": failures, "per_seed": per_seed}
 
 
 def _replay(mission: Mission, seed: int, run: World) -> float:

@@ -17,6 +17,9 @@ def test_a_short_mission_is_benched_against_its_replay(tmp_path):
     assert result["overhead_ratio_idle"] == pytest.approx(result["rtf_mission"] /
                                                           result["rtf_sim_idle"])
     assert 0 < result["overhead_ratio"] < 1.5
+    (seed,) = result["per_seed"]  # one seed: its figures are the totals'
+    assert seed["seed"] == 0
+    assert seed["overhead_ratio"] == pytest.approx(result["overhead_ratio"])
 
 
 def test_a_mission_with_faults_cannot_be_replayed(tmp_path):
