@@ -91,12 +91,6 @@ class TrajectoryExecutor:
         self.world.remove_batch_controller(self)
 
     # --- as the world's batch controller --------------------------------------------------------
-    def control_step(self) -> None:
-        """One physics step: its reference to the servos, then the checks."""
-        i = self._index()
-        self._data.ctrl[self._act] = self._ctrl_tab[i]
-        self._check(self._data.qpos[None], np.array([self._data.time]), i)
-
     def horizon(self) -> int:
         return 1 << 30  # the whole reference is known: any number of steps
 

@@ -190,11 +190,6 @@ class BaseFollower:
         self.world.remove_batch_controller(self)
 
     # --- as the world's batch controller: an update every _PERIOD, the base's ramp between ---
-    def control_step(self) -> None:
-        if self._due == 0:
-            self._update()
-        self._due = (self._due - 1) % self._every
-
     def horizon(self) -> int:
         return self._due or self._every
 

@@ -1,7 +1,8 @@
 """RobotHandle: one robot in the world, driven only through its actuators.
 
-Commands set actuator controls; a per-step controller turns base velocity or pose targets into the
-base's velocity servos, ramped within the base's acceleration limits (what a base controller does).
+Commands set actuator controls; the base's ramp turns base velocity or pose targets into the
+velocity servos' commands, step by step within the base's acceleration limits (what a base
+controller does; the world asks for them a run of steps at a time, :meth:`base_commands`).
 Joint positions are written only by :meth:`reset_to`, which the world calls from ``reset``.
 """
 
@@ -42,10 +43,6 @@ class RobotHandle:
         self.grip_qadr = self._qadr(spec.gripper.joints) if spec.gripper else np.zeros(0, int)
         self.grip_act = (self._actuators((spec.gripper.actuator,))[0] if spec.gripper else -1)
         self._tcp_site, self._tcp_body = self._frame(spec.tcp)
-        # views of the base's joint positions and servo commands, for the per-step ramp (a
-        # fancy index costs more than the ramp's arithmetic)
-        self._base_q = _view(data.qpos, self.base_qadr)
-        self._base_u = _view(data.ctrl, self.base_act)
         self._base_mode = "velocity"
         self._base_cmd = [0.0, 0.0, 0.0]  # body-frame twist target, or world pose target
         self._base_vel = [0.0, 0.0, 0.0]  # the ramped world-frame velocity being commanded
@@ -124,23 +121,12 @@ class RobotHandle:
             raise FlexbtError(f"robot '{self.instance}' has no head")
         self._d.ctrl[self.head_act] = (pan, tilt)
 
-    # --- per-step control --------------------------------------------------------------------
+    # --- the base's ramp -----------------------------------------------------------------------
     @property
     def idle(self) -> bool:
         """Nothing to do per step: the base (if any) stands, commanded to stand."""
         return self.spec.base is None or (self._base_mode == "velocity" and
                                           not any(self._base_cmd) and not any(self._base_vel))
-
-    def pre_step(self) -> None:
-        """One physics step of the base's ramp, from where the base is."""
-        if self.idle:
-            return  # standing still: nothing to ramp
-        q = self._base_q if self._base_q is not None else self._d.qpos[self.base_qadr]
-        self._base_vel = self._ramp(*q.tolist())
-        if self._base_u is not None:
-            self._base_u[:] = self._base_vel
-        else:
-            self._d.ctrl[self.base_act] = self._base_vel
 
     def base_commands(self, n: int) -> np.ndarray | None:
         """The ramp's servo commands for the next ``n`` steps (None when standing still), from
@@ -148,8 +134,7 @@ class RobotHandle:
         closely): what a base controller sends between its updates."""
         if self.idle:
             return None
-        q = self._base_q if self._base_q is not None else self._d.qpos[self.base_qadr]
-        x, y, yaw = q.tolist()
+        x, y, yaw = self._d.qpos[self.base_qadr].tolist()
         dt = float(self._m.opt.timestep)
         rows = []
         for _ in range(n):
@@ -180,7 +165,7 @@ class RobotHandle:
         return self._d.qpos[self.base_qadr].copy()
 
     def arm_q(self) -> np.ndarray:
-        """Arm joint positions (cheap: for per-step controllers)."""
+        """Arm joint positions (no state object built: cheap)."""
         return self._d.qpos[self.arm_qadr]
 
     def gripper_width(self) -> float:
@@ -226,11 +211,3 @@ class RobotHandle:
         self._base_mode, self._base_cmd, self._base_vel = "velocity", [0.0] * 3, [0.0] * 3
         if self.spec.base is not None:
             d.ctrl[self.base_act] = 0.0
-
-
-
-def _view(array: np.ndarray, index: np.ndarray) -> np.ndarray | None:
-    """``array[index]`` as a view (written through) where the indices are consecutive."""
-    if len(index) and np.all(np.diff(index) == 1):
-        return array[int(index[0]):int(index[-1]) + 1]
-    return None

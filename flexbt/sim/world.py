@@ -21,15 +21,12 @@ from flexbt.sim.offscreen import OffscreenRenderer
 from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.state import CameraImage, Intrinsics
 
-Controller = Callable[[], None]
-
 
 class BatchController(Protocol):
-    """A per-step controller whose commands for the next steps are known ahead (a trajectory's
-    reference): the world takes them for several steps at once and hands back the joint
-    positions each step started from, for its checks, so that a step costs no Python call."""
-
-    def control_step(self) -> None: ...   # one step's commands, as a plain controller
+    """A controller whose servo commands for the next steps are known ahead (a trajectory's
+    reference, a base follower between its updates): the world takes them for several steps at
+    once and hands back the joint positions each step started from, for its checks, so that a
+    physics step costs no Python call of its own."""
 
     def horizon(self) -> int: ...   # steps it can be given at once from now (its next update)
 
@@ -55,7 +52,6 @@ class World:
         self.data = mujoco.MjData(self.model)
         self.robots = {placement.instance: RobotHandle(placement.instance, robot_spec,
                                                        self.model, self.data)}
-        self._controllers: list[Controller] = []
         self._batched: list[BatchController] = []
         self._renderers: dict[tuple[int, int], OffscreenRenderer] = {}
         self.events = EventBus()  # what happens in a run, for observers (the recorder)
@@ -220,16 +216,8 @@ class World:
         self.data.qvel[dof:dof + 6] = 0.0
         mujoco.mj_forward(self.model, self.data)
 
-    def add_controller(self, controller: Controller) -> None:
-        """Run ``controller()`` before every physics step (trajectory samplers, monitors)."""
-        self._controllers.append(controller)
-
-    def remove_controller(self, controller: Controller) -> None:
-        if controller in self._controllers:
-            self._controllers.remove(controller)
-
     def add_batch_controller(self, controller: BatchController) -> None:
-        """A controller whose next commands are known ahead (see :class:`BatchController`)."""
+        """Feed the servos from ``controller`` while stepping (see :class:`BatchController`)."""
         self._batched.append(controller)
 
     def remove_batch_controller(self, controller: BatchController) -> None:
@@ -237,25 +225,13 @@ class World:
             self._batched.remove(controller)
 
     def step(self, n: int = 1) -> None:
+        """``n`` physics steps, in runs as long as every controller's horizon allows."""
         handles = list(self.robots.values())
-        if n > 1 and not self._controllers:
-            done = 0
-            while done < n:
-                k = min([n - done] + [b.horizon() for b in self._batched])
-                self._step_ahead(k, handles)
-                done += k
-            return
-        m, d = self.model, self.data
-        for _ in range(n):
-            for handle in handles:
-                handle.pre_step()
-            for controller in self._controllers:
-                controller()
-            for batched in list(self._batched):
-                batched.control_step()
-            if self.control_log is not None:
-                self.control_log.append((d.ctrl[None].copy(), m.actuator_forcerange.copy()))
-            mujoco.mj_step(m, d)
+        done = 0
+        while done < n:
+            k = min([n - done] + [b.horizon() for b in self._batched])
+            self._step_ahead(k, handles)
+            done += k
 
     def _step_ahead(self, n: int, handles: list[RobotHandle]) -> None:
         """``n`` steps, each with the commands the batch controllers and the bases' ramps gave

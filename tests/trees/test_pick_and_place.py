@@ -18,13 +18,9 @@ def test_pick_and_place_succeeds(seed):
     assert result.ok, (result.failures, result.expectations)
 
 
-def test_the_grasp_holds_by_friction(tmp_path):
+def test_the_grasp_holds_by_friction(pick):
     """Grasp and lift: the cup rises with the hand, between the pads, and nothing welds it."""
-    path = tmp_path / "lift.tree"
-    path.write_text("tree:\n  sequence:\n    - navigate: {to: station_a}\n"
-                    "    - perceive: {object: red_cup}\n    - grasp: {object: red_cup}\n"
-                    "    - wait: {seconds: 2.0}\n")
-    executive = Executive(load_mission(path))
+    executive = pick("red_cup", then="    - wait: {seconds: 2.0}\n")
     before = GroundTruth(executive.world).object_pose("red_cup").position.copy()
     result = executive.run()
     assert result.status == "success", result.failures
