@@ -8,9 +8,11 @@ towards a look-ahead point on the path, never blocks, and reports a blocked base
 from __future__ import annotations
 
 import itertools
+import math
 import time
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
@@ -210,16 +212,9 @@ class BaseFollower:
         opts = self.options
         pose = self.robot.base_pose()
         goal = self.path[-1]
-        # advance along the path: the nearest point ahead of the last one
-        rest = self.path[self._progress:, :2] - pose[:2]
-        dist = np.hypot(rest[:, 0], rest[:, 1])
-        nearest = int(np.argmin(dist[:50]))
-        self._progress += nearest
-        # the first point from the nearest on that is a lookahead away (else the goal)
-        far = np.flatnonzero(dist[nearest:-1] >= opts.lookahead)
-        ahead = self._progress + (int(far[0]) if len(far) else len(dist) - 1 - nearest)
+        self._progress, ahead, dist_goal = _track(self.path, self._progress, pose[0], pose[1],
+                                                  opts.lookahead)
         target = self.path[ahead]
-        dist_goal = float(dist[-1])
         yaw_err = float((goal[2] - pose[2] + np.pi) % (2 * np.pi) - np.pi)
         if dist_goal < opts.position_tolerance and abs(yaw_err) < opts.yaw_tolerance:
             self._finish(SUCCEEDED)
@@ -238,6 +233,26 @@ class BaseFollower:
         elif self.world.time - self._last_progress_t > opts.stuck_time:
             self._finish(FAILED, f"the base is blocked at ({pose[0]:.2f}, {pose[1]:.2f}): no "
                          f"progress for {opts.stuck_time:g} s, {dist_goal:.2f} m from the goal")
+
+
+@numba.njit(cache=True)
+def _track(path, progress, x, y, lookahead):
+    """Along ``path`` from the point ``progress``: the nearest of the next 50 points (the new
+    progress), the first point from it on that is ``lookahead`` away (else the goal), and the
+    distance to the goal."""
+    n = path.shape[0] - progress
+    nearest, best = 0, np.inf
+    for i in range(min(50, n)):
+        d = math.hypot(path[progress + i, 0] - x, path[progress + i, 1] - y)
+        if d < best:
+            nearest, best = i, d
+    ahead = progress + n - 1
+    for i in range(nearest, n - 1):
+        if math.hypot(path[progress + i, 0] - x, path[progress + i, 1] - y) >= lookahead:
+            ahead = progress + i
+            break
+    goal = math.hypot(path[-1, 0] - x, path[-1, 1] - y)
+    return progress + nearest, ahead, goal
 
 
 def _densify(waypoints: np.ndarray, step: float) -> np.ndarray:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import mujoco
+import numba
 import numpy as np
 
 from flexbt.errors import FlexbtError
@@ -47,9 +48,8 @@ class RobotHandle:
         self._base_cmd = [0.0, 0.0, 0.0]  # body-frame twist target, or world pose target
         self._base_vel = [0.0, 0.0, 0.0]  # the ramped world-frame velocity being commanded
         if spec.base:
-            self._base_vmax = tuple(float(v) for v in spec.base.velocity_limits)
-            self._base_dv = tuple(float(a) * model.opt.timestep
-                                  for a in spec.base.acceleration_limits)
+            self._base_vmax = np.array(spec.base.velocity_limits, float)
+            self._base_dv = np.array(spec.base.acceleration_limits, float) * model.opt.timestep
 
     # --- name lookup -------------------------------------------------------------------------
     def _id(self, obj: mujoco.mjtObj, name: str) -> int:
@@ -134,29 +134,12 @@ class RobotHandle:
         closely): what a base controller sends between its updates."""
         if self.idle:
             return None
-        x, y, yaw = self._d.qpos[self.base_qadr].tolist()
-        dt = float(self._m.opt.timestep)
-        rows = []
-        for _ in range(n):
-            vel = self._base_vel = self._ramp(x, y, yaw)
-            rows.append(vel)
-            x, y, yaw = x + vel[0] * dt, y + vel[1] * dt, yaw + vel[2] * dt
-        return np.array(rows)
-
-    def _ramp(self, x: float, y: float, yaw: float) -> list[float]:
-        # plain floats: numpy's per-call cost on three numbers would be most of a step's
-        cmd, vel = self._base_cmd, self._base_vel
-        if self._base_mode == "pose":
-            want = [2.0 * (cmd[0] - x), 2.0 * (cmd[1] - y),
-                    2.0 * ((cmd[2] - yaw + math.pi) % (2 * math.pi) - math.pi)]
-        else:
-            c, s = math.cos(yaw), math.sin(yaw)
-            want = [c * cmd[0] - s * cmd[1], s * cmd[0] + c * cmd[1], cmd[2]]
-        new = []
-        for w, v, vmax, dv in zip(want, vel, self._base_vmax, self._base_dv, strict=True):
-            w = min(max(w, -vmax), vmax)
-            new.append(v + min(max(w - v, -dv), dv))
-        return new
+        x, y, yaw = self._d.qpos[self.base_qadr]
+        vel = np.array(self._base_vel, float)
+        rows = _ramp(n, self._base_mode == "pose", x, y, yaw, np.array(self._base_cmd, float),
+                     vel, self._base_vmax, self._base_dv, float(self._m.opt.timestep))
+        self._base_vel = vel.tolist()
+        return rows
 
     # --- state -------------------------------------------------------------------------------
     def base_pose(self) -> np.ndarray:
@@ -211,3 +194,26 @@ class RobotHandle:
         self._base_mode, self._base_cmd, self._base_vel = "velocity", [0.0] * 3, [0.0] * 3
         if self.spec.base is not None:
             d.ctrl[self.base_act] = 0.0
+
+
+# --- compiled kernel ------------------------------------------------------------------------
+@numba.njit(cache=True)
+def _ramp(n, pose_mode, x, y, yaw, cmd, vel, vmax, dv, dt):
+    """``n`` steps of the ramp from ``vel`` (updated in place) toward the twist ``cmd`` (body
+    frame), or toward the pose ``cmd`` (P control), each step's within the per-step velocity
+    change ``dv`` and the limits ``vmax``; the base assumed to follow the commands."""
+    rows = np.empty((n, 3))
+    want = np.empty(3)
+    for k in range(n):
+        if pose_mode:
+            want[0], want[1] = 2.0 * (cmd[0] - x), 2.0 * (cmd[1] - y)
+            want[2] = 2.0 * ((cmd[2] - yaw + math.pi) % (2 * math.pi) - math.pi)
+        else:
+            c, s = math.cos(yaw), math.sin(yaw)
+            want[0], want[1], want[2] = c * cmd[0] - s * cmd[1], s * cmd[0] + c * cmd[1], cmd[2]
+        for j in range(3):
+            w = min(max(want[j], -vmax[j]), vmax[j])
+            vel[j] = vel[j] + min(max(w - vel[j], -dv[j]), dv[j])
+            rows[k, j] = vel[j]
+        x, y, yaw = x + vel[0] * dt, y + vel[1] * dt, yaw + vel[2] * dt
+    return rows

@@ -242,7 +242,8 @@ class World:
         if idle and not self._batched and self.control_log is None:
             mujoco.mj_step(m, d, n)  # nothing changes between the steps
             return
-        ctrl = np.repeat(d.ctrl[None], n, axis=0)
+        ctrl = np.empty((n, m.nu))
+        ctrl[:] = d.ctrl  # every servo holds unless a controller or a ramp speaks
         for batched in list(self._batched):
             actuators, rows = batched.commands(n)
             ctrl[:, actuators] = rows
