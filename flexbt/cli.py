@@ -299,7 +299,9 @@ def cmd_bench_mission(args: argparse.Namespace) -> int:
               f"real-time factor {result['rtf_mission']:.1f} with the tree, "
               f"{result['rtf_sim_only']:.1f} replaying its commands alone (ratio "
               f"{result['overhead_ratio']:.2f}), {result['rtf_sim_idle']:.1f} with the robot "
-              f"idle (ratio {result['overhead_ratio_idle']:.2f})")
+              f"idle (ratio {result['overhead_ratio_idle']:.2f}); camera renders "
+              f"{result['render_s_mean']:.2f} s a mission (ratio without them "
+              f"{result['overhead_ratio_no_render']:.2f})")
         for f in result["failures"]:
             print(f"  {f}")
     return EXIT_OK

@@ -8,6 +8,10 @@ Two baselines, each stepped right after its mission (so a machine's drift falls 
 - ``rtf_sim_idle``: the same scene stepped with the robot standing still. A working robot's
   physics costs more than an idle one's (contacts while grasping, a moving arm), so
   ``overhead_ratio_idle`` also counts that, not only the executive.
+
+``render_s_mean`` is the wall time per mission spent rendering the camera images (the robot's
+looks; under software GL most of the overhead), and ``overhead_ratio_no_render`` the overhead
+ratio with that time left out of the mission's wall time: what the rest of the executive costs.
 """
 
 from __future__ import annotations
@@ -36,10 +40,16 @@ def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> 
     # once per process) are not per-mission costs
     Executive(load_mission(mission_path), seed=seeds[0]).run()
     outcomes, sim, wall, wall_replay, wall_idle = [], 0.0, 0.0, 0.0, 0.0
-    failures, per_seed = [], []
+    failures, per_seed, render = [], [], [0.0]
+
+    def count_renders(topic: str, payload: dict) -> None:
+        if topic == "look":
+            render[0] += payload["look"].render_ms / 1000
+
     for seed in seeds:
         world = World(mission.robot, mission.scene)
         world.control_log = []
+        world.events.subscribe(count_renders)
         result = Executive(load_mission(mission_path), world=world, seed=seed).run()
         outcomes.append(result.ok)
         sim += result.sim_time_s
@@ -60,7 +70,9 @@ def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> 
     rtf_mission, sim_only, sim_idle = sim / wall, sim / wall_replay, sim / wall_idle
     return {"rtf_mission": rtf_mission, "rtf_sim_only": sim_only,
             "overhead_ratio": rtf_mission / sim_only, "rtf_sim_idle": sim_idle,
-            "overhead_ratio_idle": rtf_mission / sim_idle, "mission": mission.name,
+            "overhead_ratio_idle": rtf_mission / sim_idle,
+            "render_s_mean": render[0] / len(seeds),
+            "overhead_ratio_no_render": wall_replay / (wall - render[0]), "mission": mission.name,
             "seeds": len(seeds), "successes": int(sum(outcomes)),
             "sim_time_mean_s": sim / len(seeds), "failures": failures, "per_seed": per_seed}
 

@@ -17,6 +17,8 @@ def test_a_short_mission_is_benched_against_its_replay(tmp_path):
     assert result["overhead_ratio_idle"] == pytest.approx(result["rtf_mission"] /
                                                           result["rtf_sim_idle"])
     assert 0 < result["overhead_ratio"] < 1.5
+    assert result["render_s_mean"] == 0.0  # no look in this mission
+    assert result["overhead_ratio_no_render"] == pytest.approx(result["overhead_ratio"])
     (seed,) = result["per_seed"]  # one seed: its figures are the totals'
     assert seed["seed"] == 0
     assert seed["overhead_ratio"] == pytest.approx(result["overhead_ratio"])
@@ -30,3 +32,13 @@ def test_a_mission_with_faults_cannot_be_replayed(tmp_path):
                     "    when: navigate\n")
     with pytest.raises(FlexbtError, match="cannot be replayed"):
         bench_mission(path, [0])
+
+
+def test_the_time_spent_rendering_is_reported(tmp_path):
+    path = tmp_path / "look.tree"
+    path.write_text("mission: {seed: 0, time_limit: 30}\ntree:\n  sequence:\n"
+                    "    - navigate: {to: station_a}\n    - perceive: {object: red_cup}\n")
+    result = bench_mission(path, [0])
+    assert result["successes"] == 1
+    assert 0 < result["render_s_mean"] < 5
+    assert result["overhead_ratio_no_render"] > result["overhead_ratio"]
