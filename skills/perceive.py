@@ -58,13 +58,27 @@ class Perceive(Skill):
         fresh = [o for o in found if o.time >= look.image.time]
         if not fresh:
             return self.fail(self.ctx.perception.missing(
-                p["camera"], p["object"] or None, p["cls"] or None, p["colour"] or None))
+                p["camera"], p["object"] or None, p["cls"] or None, p["colour"] or None)
+                + self._unidentified(look.detections))
         names = ", ".join(o.name for o in fresh)
         self.feedback_message = f"found {names}"
         if p["as"]:  # the best one, for later skills to read as "{key}"
             best = max(fresh, key=lambda o: o.confidence)
             py_trees.blackboard.Blackboard.set(p["as"], best.name)
         return Status.SUCCESS
+
+    def _unidentified(self, detections: list) -> str:
+        """What was seen instead: objects of the wanted colour that fit no database entry (one
+        lying on its side, a part the database lacks)."""
+        p, objects = self.params, self.ctx.world.scene.objects
+        colour = p["colour"] or (objects.objects[p["object"]].colour
+                                 if p["object"] in objects.objects else "")
+        seen = [d for d in detections if d.name == "unknown" and colour in ("", d.colour)]
+        if not seen:
+            return ""
+        what = f"{colour} object" if colour else "object"
+        where = ", ".join("({:.2f}, {:.2f}, {:.2f})".format(*d.position) for d in seen)
+        return f"; an unidentified {what} is at {where} (knocked over, or not in the database)"
 
     def cancel(self) -> None:
         if getattr(self, "arm", None) is not None:

@@ -104,3 +104,17 @@ def test_block_needs_a_position_and_a_movable_body(tmp_path):
 
     with pytest.raises(UnknownNameError, match="movable fixtures are: cart"):
         World().place_body("station_a", 0.0, 0.0)
+
+
+def test_an_object_knocked_over_is_reported_as_unidentified(tmp_path):
+    # a light push tips the cup onto its side: it is no cup shape any more, but it is there
+    path = _write(tmp_path, "mission: {seed: 0, time_limit: 40}\ntree:\n  sequence:\n"
+                  "    - navigate: {to: station_a}\n    - wait: {seconds: 2}\n"
+                  "    - perceive: {object: red_cup}\n"
+                  "faults:\n  - push: {object: red_cup, force: [2, 0, 0], duration: 0.1}\n"
+                  "    when: wait\n")
+    result = Executive(load_mission(path)).run()
+    assert result.status == "failure"
+    reason = result.failures[-1]["reason"]
+    assert reason.startswith("no red_cup in view of the head camera; an unidentified red "
+                             "object is at (1.2"), reason
