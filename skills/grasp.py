@@ -120,16 +120,15 @@ class Grasp(StepsSkill):
         return first
 
     def _verify(self) -> str | None:
-        """Above the object, before going down to it: the wrist camera, which looks at where it
-        was perceived, must see it there; seen elsewhere, or not at all, it has moved."""
+        """Above the object, before going down to it: if the wrist camera sees it somewhere else
+        than it was perceived, it has moved. (Not seeing it proves nothing this close: the
+        descent and the hold check go on.)"""
         ctx, name = self.ctx, self.params["object"]
         if "wrist" not in ctx.robot.spec.cameras or ctx.perception is None:
             return None
         before = ctx.perception.world_model.objects[name].position.copy()
         seen = [d for d in ctx.perception.look("wrist").detections if d.name == name]
-        if not seen:
-            return f"the wrist camera does not see {name} where it was perceived: it has moved"
-        moved = float(np.linalg.norm(seen[0].position[:2] - before[:2]))
+        moved = float(np.linalg.norm(seen[0].position[:2] - before[:2])) if seen else 0.0
         if moved > MOVED:
             return f"{name} has moved {moved * 1000:.0f} mm since it was perceived"
         return None

@@ -26,14 +26,3 @@ def test_the_wrist_camera_sees_the_object_before_the_descent(pick):
     executive.world.events.subscribe(on)
     assert executive.run().status == "success"
     assert seen and "red_cup" in seen[0]
-
-
-def test_an_object_the_wrist_camera_does_not_see_has_moved(pick):
-    # moved 30 cm when the grasp starts: out of the wrist camera's view above where it stood
-    executive = pick("red_cup", seed=1, then="faults:\n  - move: {object: red_cup, "
-                     "by: [0.0, 0.3]}\n    when: grasp\n")
-    result = executive.run()
-    assert result.status == "failure"
-    assert result.failures[-1]["reason"] == ("verify: the wrist camera does not see red_cup "
-                                             "where it was perceived: it has moved")
-    assert executive.context.robot.gripper_width() > 0.05  # it did not go down and close
