@@ -291,7 +291,8 @@ def cmd_bench_mission(args: argparse.Namespace) -> int:
         seeds = parse_seeds(args.seeds)
     except ValueError as exc:
         raise FlexbtError(f"--seeds {exc}") from None
-    result = bench_mission(Path(args.mission) if args.mission else DEMO, seeds)
+    result = bench_mission(Path(args.mission) if args.mission else DEMO, seeds,
+                           args.repeats)
     if args.json:
         _print_json(result)
     else:
@@ -961,6 +962,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = bench_sub.add_parser("mission", help="the demo mission: real-time factor and seeds")
     p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
     p.add_argument("--seeds", default="0..2", help="N, N..M or N,M,... (default: 0..2)")
+    p.add_argument("--repeats", type=int, default=1,
+                   help="runs of each seed; the fastest kept (default: 1)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_mission)
 

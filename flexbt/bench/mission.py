@@ -30,8 +30,13 @@ from flexbt.trees.loader import Mission, load_mission
 DEMO = robots_dir().parent / "trees" / "pick_and_place.tree"
 
 
-def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> dict[str, object]:
+def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None,
+                  repeats: int = 1) -> dict[str, object]:
+    """``repeats`` runs of each seed's mission and baselines, the fastest of each kept (as
+    ``timeit`` does: on a shared machine the slower runs measure the neighbours)."""
     seeds = seeds or [0, 1, 2]
+    if repeats < 1:
+        raise FlexbtError(f"--repeats must be at least 1, got {repeats}")
     mission = load_mission(mission_path)
     if mission.faults:
         raise FlexbtError(f"{mission_path}: a mission with faults cannot be replayed as plain "
@@ -39,42 +44,56 @@ def bench_mission(mission_path: Path = DEMO, seeds: list[int] | None = None) -> 
     # warm up once: the renderer's GL context and the compiled checker's cache load (about 1 s,
     # once per process) are not per-mission costs
     Executive(load_mission(mission_path), seed=seeds[0]).run()
-    outcomes, sim, wall, wall_replay, wall_idle = [], 0.0, 0.0, 0.0, 0.0
-    failures, per_seed, render = [], [], [0.0]
-
-    def count_renders(topic: str, payload: dict) -> None:
-        if topic == "look":
-            render[0] += payload["look"].render_ms / 1000
-
-    for seed in seeds:
-        world = World(mission.robot, mission.scene)
-        world.control_log = []
-        world.events.subscribe(count_renders)
-        result = Executive(load_mission(mission_path), world=world, seed=seed).run()
-        outcomes.append(result.ok)
-        sim += result.sim_time_s
-        wall += result.wall_time_s
-        if not result.ok:
-            failures.append(f"seed {seed}: {result.reason}")
-        replay = _replay(mission, seed, world)
-        idle = World(mission.robot, mission.scene)
-        idle.reset(seed)
-        start = time.perf_counter()
-        idle.step(sum(len(ctrl) for ctrl, _ in world.control_log))
-        idle_s = time.perf_counter() - start
-        wall_replay, wall_idle = wall_replay + replay, wall_idle + idle_s
-        per_seed.append({"seed": seed, "rtf_mission": result.rtf,
-                         "rtf_sim_only": result.sim_time_s / replay,
-                         "rtf_sim_idle": result.sim_time_s / idle_s,
-                         "overhead_ratio": replay / result.wall_time_s})
+    runs = [_bench_seed(mission_path, mission, seed, repeats) for seed in seeds]
+    sim = sum(r["sim"] for r in runs)
+    wall, wall_replay = sum(r["wall"] for r in runs), sum(r["replay"] for r in runs)
+    wall_idle, render = sum(r["idle"] for r in runs), sum(r["render"] for r in runs)
     rtf_mission, sim_only, sim_idle = sim / wall, sim / wall_replay, sim / wall_idle
     return {"rtf_mission": rtf_mission, "rtf_sim_only": sim_only,
             "overhead_ratio": rtf_mission / sim_only, "rtf_sim_idle": sim_idle,
             "overhead_ratio_idle": rtf_mission / sim_idle,
-            "render_s_mean": render[0] / len(seeds),
-            "overhead_ratio_no_render": wall_replay / (wall - render[0]), "mission": mission.name,
-            "seeds": len(seeds), "successes": int(sum(outcomes)),
-            "sim_time_mean_s": sim / len(seeds), "failures": failures, "per_seed": per_seed}
+            "render_s_mean": render / len(seeds),
+            "overhead_ratio_no_render": wall_replay / (wall - render), "mission": mission.name,
+            "seeds": len(seeds), "repeats": repeats,
+            "successes": sum(r["ok"] for r in runs), "sim_time_mean_s": sim / len(seeds),
+            "failures": [r["failure"] for r in runs if r["failure"]],
+            "per_seed": [{"seed": r["seed"], "rtf_mission": r["sim"] / r["wall"],
+                          "rtf_sim_only": r["sim"] / r["replay"],
+                          "rtf_sim_idle": r["sim"] / r["idle"],
+                          "overhead_ratio": r["replay"] / r["wall"]} for r in runs]}
+
+
+def _bench_seed(mission_path: Path, mission: Mission, seed: int, repeats: int
+                ) -> dict[str, object]:
+    """One seed: the mission, then right away its replay and the idle scene (so that drift in
+    the machine's speed falls on all three), ``repeats`` times; the fastest of each."""
+    walls, replays, idles, renders, ends = [], [], [], [], set()
+    for _ in range(repeats):
+        render = [0.0]
+
+        def count_renders(topic: str, payload: dict, render: list[float] = render) -> None:
+            if topic == "look":
+                render[0] += payload["look"].render_ms / 1000
+
+        world = World(mission.robot, mission.scene)
+        world.control_log = []
+        world.events.subscribe(count_renders)
+        result = Executive(load_mission(mission_path), world=world, seed=seed).run()
+        ends.add((result.sim_time_s, world.data.qpos.tobytes()))
+        walls.append(result.wall_time_s)
+        renders.append(render[0])
+        replays.append(_replay(mission, seed, world))
+        idle = World(mission.robot, mission.scene)
+        idle.reset(seed)
+        start = time.perf_counter()
+        idle.step(sum(len(ctrl) for ctrl, _ in world.control_log))
+        idles.append(time.perf_counter() - start)
+    if len(ends) > 1:
+        raise FlexbtError(f"seed {seed}: the same mission ended in {len(ends)} different states "
+                          "over the repeats: not deterministic")
+    return {"seed": seed, "ok": result.ok, "sim": result.sim_time_s, "wall": min(walls),
+            "replay": min(replays), "idle": min(idles), "render": min(renders),
+            "failure": "" if result.ok else f"seed {seed}: {result.reason}"}
 
 
 def _replay(mission: Mission, seed: int, run: World) -> float:

@@ -42,3 +42,12 @@ def test_the_time_spent_rendering_is_reported(tmp_path):
     assert result["successes"] == 1
     assert 0 < result["render_s_mean"] < 5
     assert result["overhead_ratio_no_render"] > result["overhead_ratio"]
+
+
+def test_repeats_keep_the_fastest_run_of_the_same_mission(tmp_path):
+    path = tmp_path / "short.tree"
+    path.write_text("mission: {seed: 0, time_limit: 30}\ntree:\n  home: {}\n")
+    result = bench_mission(path, [0], repeats=2)  # and it checks that both ended alike
+    assert result["repeats"] == 2 and result["successes"] == 1
+    with pytest.raises(FlexbtError, match="at least 1"):
+        bench_mission(path, [0], repeats=0)
