@@ -96,9 +96,11 @@ def warm_up() -> None:
     import flexbt.trees.executive  # noqa: F401  (the skills, the motion and perception stacks)
     from flexbt.motion.executor import _first_event as first_event
     from flexbt.motion.ik import IKSolver
+    from flexbt.motion.navigation import _track as track
     from flexbt.motion.spheres import SphereChecker
     from flexbt.robot.model import RobotModel
     from flexbt.robot.spec import load_robot_spec
+    from flexbt.sim.robot_handle import _ramp as ramp
     from flexbt.trees.registry import SkillRegistry
 
     SkillRegistry.default()
@@ -111,6 +113,8 @@ def warm_up() -> None:
     IKSolver(robot).solve(robot.tcp_pose(q), q)  # its compiled step, too
     first_event(np.zeros((1, 1)), np.zeros(1, np.int64), np.zeros((1, 1)), 0, np.zeros(1),
                 1.0, 0.1, 0.1, 1.0)  # and the executor's check
+    ramp(1, False, 0.0, 0.0, 0.0, np.zeros(3), np.zeros(3), np.ones(3), np.ones(3), 0.002)
+    track(np.zeros((2, 3)), 0, 0.0, 0.0, 0.1)  # and the base's ramp and path tracking
 
 
 def _start_method() -> str:
