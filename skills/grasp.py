@@ -13,6 +13,8 @@ from skills.skill import Param
 APPROACH = 0.10      # m above the grasp for the approach and the lift
 GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
 CLEARANCE = 0.012    # m of jaw opening beyond the object on each side
+SUPPORT_GAP = 0.002  # m: a held object's model ends this far above the surface it stood on
+SUPPORT_REACH = 0.03  # m: a surface this far above an object's modelled bottom is under it
 MOVED = 0.015        # m: seen this far from where it was perceived, it has moved
 NEIGHBOURS = 0.25    # m: perceived objects this near the one grasped may be in the hand's way
 
@@ -149,17 +151,39 @@ class Grasp(StepsSkill):
     def _attach(self) -> None:
         ctx = self.ctx
         bottom_drop = self.spec.height - GRIP_BELOW_TOP  # TCP above the object's bottom
-        centre = pin.SE3(np.eye(3), np.array([0.0, 0.0, self.spec.height / 2 - GRIP_BELOW_TOP]))
+        height = self._held_height()
+        centre = pin.SE3(np.eye(3), np.array([0.0, 0.0, height / 2 - GRIP_BELOW_TOP]))
         size = self.spec.size
         if self.spec.shape == "box" and (size[1] > size[0]) != self.quarter:  # turned a quarter
             size = (size[1], size[0], size[2])
-        shape = (Obstacle(self.spec.name, "box", tuple(size), (0, 0, 0))
+        shape = (Obstacle(self.spec.name, "box", (size[0], size[1], height), (0, 0, 0))
                  if self.spec.shape == "box" else
-                 Obstacle(self.spec.name, "cylinder", (size[0] / 2, size[1]), (0, 0, 0)))
+                 Obstacle(self.spec.name, "cylinder", (size[0] / 2, height), (0, 0, 0)))
         # in the TCP frame the tool axis points down: the object's centre is along +z
         ctx.motion.checker.attach(self.spec.name, shape, ctx.robot.spec.tcp, centre,
                                   touching=jaw_geometries(ctx))
         ctx.held, ctx.held_drop = self.spec.name, bottom_drop
+
+    def _held_height(self) -> float:
+        """The held object's height for the collision model, from its top (where the fingers
+        hold it) down: all of it, unless that would reach into the surface it stands on (it was
+        perceived lower than it stands, tilted, say: every motion would then start in collision
+        with the surface); then down to just above the surface."""
+        top = float(self.ctx.robot.tcp_pose()[0][2]) + GRIP_BELOW_TOP
+        bottom = top - self.spec.height
+        support = self._support_top(self.ctx.perception.world_model.objects[
+            self.spec.name].position, bottom)
+        if support is None or bottom >= support:
+            return self.spec.height
+        return top - support - SUPPORT_GAP
+
+    def _support_top(self, xy: np.ndarray, bottom: float) -> float | None:
+        """The top of the cell's surface under ``xy`` that an object with its bottom at
+        ``bottom`` stands on (the highest one not far above it), if any."""
+        tops = [loc.center[2] for loc in self.ctx.world.scene.locations.values()
+                if loc.kind in ("surface", "container") and loc.contains_xy(xy)
+                and loc.center[2] <= bottom + SUPPORT_REACH]
+        return max(tops) if tops else None
 
     def label(self) -> str:
         return f"grasp {self.params['object']}"

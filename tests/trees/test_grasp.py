@@ -1,6 +1,11 @@
 """grasp: the grasp chosen where a neighbour is in the way; the wrist camera's check."""
 
+from pathlib import Path
+
 import pytest
+
+from flexbt.trees.executive import Executive
+from flexbt.trees.loader import load_mission
 
 
 def test_a_box_with_a_cup_beside_it_is_taken_across_its_wide_side(pick):
@@ -26,3 +31,13 @@ def test_the_wrist_camera_sees_the_object_before_the_descent(pick):
     executive.world.events.subscribe(on)
     assert executive.run().status == "success"
     assert seen and "red_cup" in seen[0]
+
+
+def test_a_box_perceived_lower_than_it_stands_is_lifted_clear_of_its_station():
+    # restock_shelf, seed 35: the yellow box stands tilted and is perceived 9 mm low; held, its
+    # full height below the fingers reached 9 mm into the station's top, so the lift and every
+    # motion after it "started in collision". Its model now ends just above the surface.
+    tree = Path(__file__).parents[2] / "trees" / "restock_shelf.tree"
+    result = Executive(load_mission(tree), seed=35).run()
+    assert result.ok, result.failures
+    assert not any("attached/yellow_box" in f["reason"] for f in result.failures)
