@@ -45,8 +45,8 @@ class RobotHandle:
         self.grip_act = (self._actuators((spec.gripper.actuator,))[0] if spec.gripper else -1)
         self._tcp_site, self._tcp_body = self._frame(spec.tcp)
         self._base_mode = "velocity"
-        self._base_cmd = [0.0, 0.0, 0.0]  # body-frame twist target, or world pose target
-        self._base_vel = [0.0, 0.0, 0.0]  # the ramped world-frame velocity being commanded
+        self._base_cmd = np.zeros(3)  # body-frame twist target, or world pose target
+        self._base_vel = np.zeros(3)  # the ramped world-frame velocity being commanded
         if spec.base:
             self._base_vmax = np.array(spec.base.velocity_limits, float)
             self._base_dv = np.array(spec.base.acceleration_limits, float) * model.opt.timestep
@@ -99,13 +99,14 @@ class RobotHandle:
             raise FlexbtError(f"unknown frame '{frame}'; frames are: base, world")
         cmd = [float(vx), float(vy), float(wz)]
         if frame == "world":
-            c, s = math.cos(self.base_pose()[2]), math.sin(self.base_pose()[2])
+            yaw = float(self.base_pose()[2])
+            c, s = math.cos(yaw), math.sin(yaw)
             cmd[:2] = [c * cmd[0] + s * cmd[1], -s * cmd[0] + c * cmd[1]]
-        self._base_mode, self._base_cmd = "velocity", cmd
+        self._base_mode, self._base_cmd = "velocity", np.array(cmd)
 
     def set_base_target(self, x: float, y: float, yaw: float) -> None:
         """World pose target, reached by a limited P controller on the velocity servos."""
-        self._base_mode, self._base_cmd = "pose", [float(x), float(y), float(yaw)]
+        self._base_mode, self._base_cmd = "pose", np.array([x, y, yaw], float)
 
     def set_gripper(self, width: float, force: float | None = None) -> None:
         """Jaw gap target (m); closing on an object squeezes with at most ``force`` (N)."""
@@ -126,7 +127,7 @@ class RobotHandle:
     def idle(self) -> bool:
         """Nothing to do per step: the base (if any) stands, commanded to stand."""
         return self.spec.base is None or (self._base_mode == "velocity" and
-                                          not any(self._base_cmd) and not any(self._base_vel))
+                                          not self._base_cmd.any() and not self._base_vel.any())
 
     def base_commands(self, n: int) -> np.ndarray | None:
         """The ramp's servo commands for the next ``n`` steps (None when standing still), from
@@ -135,11 +136,9 @@ class RobotHandle:
         if self.idle:
             return None
         x, y, yaw = self._d.qpos[self.base_qadr]
-        vel = np.array(self._base_vel, float)
-        rows = _ramp(n, self._base_mode == "pose", x, y, yaw, np.array(self._base_cmd, float),
-                     vel, self._base_vmax, self._base_dv, float(self._m.opt.timestep))
-        self._base_vel = vel.tolist()
-        return rows
+        # the ramp carries self._base_vel along (in place) to the last step's velocity
+        return _ramp(n, self._base_mode == "pose", x, y, yaw, self._base_cmd, self._base_vel,
+                     self._base_vmax, self._base_dv, float(self._m.opt.timestep))
 
     # --- state -------------------------------------------------------------------------------
     def base_pose(self) -> np.ndarray:
@@ -191,7 +190,7 @@ class RobotHandle:
         if self.spec.gripper is not None:
             d.qpos[self.grip_qadr] = self.spec.gripper.open_width / 2
             self.set_gripper(self.spec.gripper.open_width)
-        self._base_mode, self._base_cmd, self._base_vel = "velocity", [0.0] * 3, [0.0] * 3
+        self._base_mode, self._base_cmd, self._base_vel = "velocity", np.zeros(3), np.zeros(3)
         if self.spec.base is not None:
             d.ctrl[self.base_act] = 0.0
 

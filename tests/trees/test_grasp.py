@@ -7,6 +7,8 @@ import pytest
 from flexbt.trees.executive import Executive
 from flexbt.trees.loader import load_mission
 
+TREES = Path(__file__).resolve().parents[2] / "trees"
+
 
 def test_a_box_with_a_cup_beside_it_is_taken_across_its_wide_side(pick):
     # seed 9: the red cup stands 13 cm from the yellow box, where the palm would go for the
@@ -37,7 +39,6 @@ def test_a_box_perceived_lower_than_it_stands_is_lifted_clear_of_its_station():
     # restock_shelf, seed 35: the yellow box stands tilted and is perceived 9 mm low; held, its
     # full height below the fingers reached 9 mm into the station's top, so the lift and every
     # motion after it "started in collision". Its model now ends just above the surface.
-    tree = Path(__file__).parents[2] / "trees" / "restock_shelf.tree"
-    result = Executive(load_mission(tree), seed=35).run()
+    result = Executive(load_mission(TREES / "restock_shelf.tree"), seed=35).run()
     assert result.ok, result.failures
     assert not any("attached/yellow_box" in f["reason"] for f in result.failures)
