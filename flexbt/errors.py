@@ -21,6 +21,11 @@ class ModelError(FlexbtError):
     """A model file (MJCF or URDF) that MuJoCo or Pinocchio could not load."""
 
 
+class InvalidValueError(FlexbtError, ValueError):
+    """A value outside what it may be (a seed range, an option's bounds); the message says what
+    it may be. Also a ``ValueError``, for callers that validate numbers."""
+
+
 class UnknownNameError(FlexbtError):
     """A name (robot, scene, camera, joint, location, ...) that is not defined."""
 

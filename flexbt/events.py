@@ -1,15 +1,91 @@
-"""EventBus: what happened inside a run (plans, images, skill events, faults, log lines), for
-observers such as the recorder. Emitting costs nothing when nobody listens."""
+"""Events: what happens inside a run (plans, images, skill transitions, faults, log lines), one
+frozen dataclass each, for observers such as the recorder, which dispatch on the type.
+
+Emitting costs nothing when nobody listens. A new kind of event is one dataclass here and one
+handler in each observer that wants it (the recorder's table, ``Recorder.HANDLERS``).
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
-Listener = Callable[[str, dict[str, Any]], None]
+
+@dataclass(frozen=True)
+class Event:
+    """Base of every event."""
+
+
+@dataclass(frozen=True)
+class SkillEvent(Event):
+    """A skill started, succeeded, failed or was halted."""
+
+    node: str
+    skill: str
+    event: str          # "start", "success", "failure", "halted"
+    reason: str
+    params: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class LogEvent(Event):
+    """A line for the run's log."""
+
+    text: str
+    level: str = "info"
+
+
+@dataclass(frozen=True)
+class FaultEvent(Event):
+    """A declared fault was injected."""
+
+    fault: str
+    kind: str
+    params: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class ArmMotionEvent(Event):
+    """An arm motion starts executing (its plan and timed trajectory)."""
+
+    motion: Any         # motion.pipeline.ArmMotion
+    robot: str
+    model: Any          # robot.model.RobotModel
+    state: Any          # sim.state.RobotState where it starts
+
+
+@dataclass(frozen=True)
+class BasePathEvent(Event):
+    """A base path starts being followed."""
+
+    plan: Any           # motion.navigation.BasePlan
+    robot: str
+
+
+@dataclass(frozen=True)
+class WorldModelEvent(Event):
+    """What the robot believes changed (a placed object, say)."""
+
+    world_model: Any    # perception.world_model.WorldModel
+    changed: list[str]
+
+
+@dataclass(frozen=True)
+class LookEvent(Event):
+    """A camera image was taken and its detections fused into the world model."""
+
+    look: Any           # perception.session.Look
+    changed: list[str]
+    world_model: Any
+
+
+Listener = Callable[[Event], None]
 
 
 class EventBus:
+    """Listeners called, in order, with every event emitted."""
+
     def __init__(self) -> None:
         self._listeners: list[Listener] = []
 
@@ -24,6 +100,6 @@ class EventBus:
     def active(self) -> bool:
         return bool(self._listeners)
 
-    def emit(self, topic: str, **payload: Any) -> None:
+    def emit(self, event: Event) -> None:
         for listener in self._listeners:
-            listener(topic, payload)
+            listener(event)

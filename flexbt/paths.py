@@ -15,3 +15,29 @@ def robots_dir() -> Path:
 
 def scenes_dir() -> Path:
     return robots_dir() / "scenes"
+
+
+def skills_dir() -> Path:
+    """The built-in ``skills/`` folder (imported as :mod:`flexbt.builtin_skills`)."""
+    installed = _PACKAGE / "_data" / "skills"
+    return installed if installed.is_dir() else _PACKAGE.parent / "skills"
+
+
+def builtin_configs(folder: Path) -> dict[str, Path]:
+    """The configs of a folder of built-ins: ``<folder>/<name>/<name>.yaml``, by name."""
+    return {cfg.stem: cfg for cfg in sorted(folder.glob("*/*.yaml")) if cfg.stem == cfg.parent.name}
+
+
+def resolve_config(kind: str, name_or_path: str, folder: Path) -> Path:
+    """A built-in's name (from ``folder``), or the path of a config YAML of that kind."""
+    from flexbt.errors import ConfigError, UnknownNameError
+
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml"):
+        if not path.is_file():
+            raise ConfigError(f"{path}: {kind} config not found")
+        return path
+    found = builtin_configs(folder)
+    if name_or_path not in found:
+        raise UnknownNameError(kind, name_or_path, found)
+    return found[name_or_path]

@@ -5,25 +5,25 @@ from __future__ import annotations
 
 from typing import Any
 
-from flexbt.errors import ConfigError
+from flexbt.errors import ConfigError, InvalidValueError
 
 
 def parse_seeds(text: str) -> list[int]:
-    """'0..49', '3' or '1,4,9' -> seeds; a ValueError names what was wrong."""
+    """'0..49', '3' or '1,4,9' -> seeds; an InvalidValueError names what was wrong."""
     text = str(text).strip()
     parts = text.split("..", 1) if ".." in text else text.split(",")
     try:
         numbers = [int(p) for p in parts if p.strip()]
     except ValueError:
-        raise ValueError(f"'{text}': give N, N..M or N,M,...") from None
+        raise InvalidValueError(f"'{text}': give N, N..M or N,M,...") from None
     if ".." in text:
         if len(numbers) != 2:
-            raise ValueError(f"'{text}': give N, N..M or N,M,...")
+            raise InvalidValueError(f"'{text}': give N, N..M or N,M,...")
         if numbers[1] < numbers[0]:
-            raise ValueError(f"'{text}': the range ends before it starts")
+            raise InvalidValueError(f"'{text}': the range ends before it starts")
         numbers = list(range(numbers[0], numbers[1] + 1))
     if not numbers or any(n < 0 for n in numbers):
-        raise ValueError(f"'{text}': seeds are whole numbers >= 0")
+        raise InvalidValueError(f"'{text}': seeds are whole numbers >= 0")
     return numbers
 
 

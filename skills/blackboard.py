@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import py_trees
 
-from skills.skill import Param, Skill, Status
+from flexbt.skill import Param, Skill, Status
 
 
 class Set(Skill):

@@ -12,11 +12,13 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from flexbt.events import LogEvent
+from flexbt.motion.frames import DOWN
 from flexbt.motion.obstacle import Obstacle
 from flexbt.scene.spec import ToolSlot
-from flexbt.trees.context import docked_tool
-from skills.manipulation import DOWN, Steps, StepsSkill, jaw_geometries
-from skills.skill import Param
+from flexbt.skill import Param, Steps, StepsSkill, docked_tool
+
+from .manipulation import jaw_geometries
 
 APPROACH = 0.12    # m above the handle for the approach and the retreat
 AT_STAND = 0.15    # m: how close to the stand's base pose counts as standing there
@@ -36,10 +38,10 @@ class ChangeTool(StepsSkill):
         self.steps = None
         self.reason = ""
         ctx = self.ctx
-        stand = ctx.world.scene.tools
+        stand = ctx.scene.tools
         want = self.params["tool"]
         if stand is None:
-            self.reason = f"scene '{ctx.world.scene.name}' has no tool stand"
+            self.reason = f"scene '{ctx.scene.name}' has no tool stand"
             return
         if want not in stand.names:
             self.reason = f"unknown tool '{want}'; tools are: {', '.join(stand.names)}"
@@ -52,7 +54,7 @@ class ChangeTool(StepsSkill):
             self.done_message = f"tool {want} is already mounted"
             self.steps = Steps(ctx, [])
             return
-        loc = ctx.world.scene.locations[stand.location]
+        loc = ctx.scene.locations[stand.location]
         dist = loc.base_distance(ctx.robot.base_pose())
         if dist is None or dist > AT_STAND:
             self.reason = f"not at the tool stand: navigate to {stand.location} first"
@@ -98,7 +100,7 @@ class ChangeTool(StepsSkill):
         return [*self._moves(s, slot, tool, ("release " + tool, s.gripper(width)),
                              ("dismounted", lambda: self._dismounted(tool, own))),
                 ("docked", lambda: self.ctx.motion.checker.add_obstacle(
-                    docked_tool(self.ctx.world, tool)))]
+                    docked_tool(self.ctx.scene, tool)))]
 
     def _mounted(self, tool: str, slot: ToolSlot) -> str | None:
         ctx = self.ctx
@@ -114,14 +116,14 @@ class ChangeTool(StepsSkill):
         ctx.motion.checker.attach(slot.body, shape, ctx.robot.spec.tcp, centre,
                                   touching=jaw_geometries(ctx))
         ctx.tool = tool
-        ctx.world.events.emit("log", text=f"tool changed to {tool}", level="info")
+        ctx.events.emit(LogEvent(f"tool changed to {tool}"))
         return None
 
     def _dismounted(self, tool: str, own: str) -> None:
         ctx = self.ctx
-        ctx.motion.checker.detach(ctx.world.scene.tools.slots[tool].body)
+        ctx.motion.checker.detach(ctx.scene.tools.slots[tool].body)
         ctx.tool = own
-        ctx.world.events.emit("log", text=f"tool {tool} set back; {own} mounted", level="info")
+        ctx.events.emit(LogEvent(f"tool {tool} set back; {own} mounted"))
 
     def label(self) -> str:
         return f"change tool to {self.params['tool']}"

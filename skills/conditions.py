@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from skills.skill import Param, Skill, Status
+from flexbt.skill import Param, Skill, Status
 
 
 class Holding(Skill):
@@ -16,7 +16,7 @@ class Holding(Skill):
             return self.fail(f"not holding {want or 'anything'}"
                              + (f" (holding {held})" if held else ""))
         gap = self.ctx.robot.gripper_width()
-        width = self.ctx.world.scene.objects.get(held).grasp.width
+        width = self.ctx.scene.objects.get(held).grasp.width
         if not 0.3 * width <= gap <= width + 0.005:  # closed on nothing, or open
             return self.fail(f"{held} is no longer between the fingers (gap {gap * 1000:.0f} mm)")
         return Status.SUCCESS
@@ -29,7 +29,7 @@ class At(Skill):
               Param("tolerance", float, 0.05, "m"))
 
     def step(self) -> Status:
-        loc = self.ctx.world.scene.location(self.params["location"])
+        loc = self.ctx.scene.location(self.params["location"])
         dist = loc.base_distance(self.ctx.robot.base_pose())
         if dist is None:
             return self.fail(f"location '{loc.name}' has no base pose")

@@ -5,10 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from flexbt.motion.frames import DOWN
 from flexbt.motion.obstacle import Obstacle
 from flexbt.motion.pipeline import ArmMotion
-from skills.manipulation import DOWN, Steps, StepsSkill, jaw_geometries
-from skills.skill import Param
+from flexbt.skill import Param, Steps, StepsSkill
+
+from .manipulation import jaw_geometries
 
 APPROACH = 0.10      # m above the grasp for the approach and the lift
 GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
@@ -34,7 +36,7 @@ class Grasp(StepsSkill):
         if ctx.held is not None:
             self.reason = f"already holding {ctx.held}"
             return
-        stand = ctx.world.scene.tools
+        stand = ctx.scene.tools
         if stand is not None and ctx.tool != stand.mounted:
             self.reason = (f"the {ctx.tool} tool is mounted: grasping needs the {stand.mounted} "
                            f"(change_tool first)")
@@ -45,11 +47,13 @@ class Grasp(StepsSkill):
             self.reason = f"'{name}' has not been perceived; perceived objects are: {known}"
             return
         est = wm.objects[name]
-        self.spec = ctx.world.scene.objects.get(name)
+        self.spec = ctx.scene.objects.get(name)
         width = self.spec.grasp.width
         if width > ctx.robot.spec.gripper.open_width - 0.004:  # a few mm to spare at least
             width_mm = width * 1000
-            self.reason = f"'{name}' is {width_mm:.0f} mm wide: too wide for the gripper"
+            self.reason = (f"'{name}' is {width_mm:.0f} mm wide: too wide for the gripper "
+                           f"(it opens {ctx.robot.spec.gripper.open_width * 1000:.0f} mm)")
+            return
         top = est.position[2] + self.spec.height / 2
         self.grasp_z = top - GRIP_BELOW_TOP
         rot = DOWN
@@ -180,7 +184,7 @@ class Grasp(StepsSkill):
     def _support_top(self, xy: np.ndarray, bottom: float) -> float | None:
         """The top of the cell's surface under ``xy`` that an object with its bottom at
         ``bottom`` stands on (the highest one not far above it), if any."""
-        tops = [loc.center[2] for loc in self.ctx.world.scene.locations.values()
+        tops = [loc.center[2] for loc in self.ctx.scene.locations.values()
                 if loc.kind in ("surface", "container") and loc.contains_xy(xy)
                 and loc.center[2] <= bottom + SUPPORT_REACH]
         return max(tops) if tops else None
@@ -198,9 +202,9 @@ def _turned(yaw: float) -> np.ndarray:
 
 def _obstacle(ctx, est) -> Obstacle | None:
     """A perceived object as an obstacle: its database shape at the estimated pose."""
-    if est.name not in ctx.world.scene.objects.objects:
+    if est.name not in ctx.scene.objects.objects:
         return None
-    spec = ctx.world.scene.objects.get(est.name)
+    spec = ctx.scene.objects.get(est.name)
     yaw = est.yaw or 0.0
     quat = (float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2)))
     pos = tuple(float(v) for v in est.position)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from skills.skill import Param, Skill, Status
+from flexbt.skill import Param, Skill, Status
 
 SIZE_TOLERANCE = 0.006   # m on each measured extent
 MARK_PIXELS = 12         # dark pixels on the sides that make a flaw
@@ -34,7 +34,7 @@ class Inspect(Skill):
         det = next((d for d in look.detections if d.name == name), None)
         if det is None:
             return self.fail(self.ctx.perception.missing(self.params["camera"], name))
-        spec = self.ctx.world.scene.objects.get(name)
+        spec = self.ctx.scene.objects.get(name)
         expect = np.array(sorted(spec.size[:2] if spec.shape == "box" else [spec.size[0]] * 2))
         measured = np.array(sorted(det.size[:2]))
         if abs(det.size[2] - spec.height) > SIZE_TOLERANCE or measured[1] > expect[1] + \
@@ -63,11 +63,9 @@ class Inspect(Skill):
         us, vs = us + x0, vs + y0
         z = image.depth[vs, us]
         state = self.ctx.robot.state()
-        q = self.ctx.perception.model.configuration(state.q_arm, state.base_pose, state.q_head,
-                                                    state.gripper_width)
+        q = self.ctx.perception.model.state_configuration(state)
         pose = self.ctx.perception.camera(self.params["camera"]).pose(q)
-        rays = np.stack([(us - k.cx) / k.fx, (vs - k.cy) / k.fy, np.ones_like(z)], 1)
-        pts = (rays * z[:, None]) @ pose.rotation.T + pose.translation
+        pts = k.back_project(us, vs, z, pose.rotation, pose.translation)
         radius = max(det.size[0], det.size[1]) / 2 + 0.005
         near = np.linalg.norm(pts[:, :2] - det.position[:2], axis=1) < radius
         top = det.position[2] + height / 2

@@ -1,150 +1,15 @@
-"""Shared steps of the manipulation skills: arm motions and gripper waits, without blocking."""
+"""What the gripper skills (grasp, place, change_tool) share: the hand's collision geometries."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
-import numpy as np
-
-from flexbt.motion.executor import RUNNING, SUCCEEDED, TrajectoryExecutor
-from flexbt.motion.pipeline import ArmMotion
-from flexbt.trees.context import SkillContext
-from skills.skill import Skill, Status
-
-DOWN = np.diag([1.0, -1.0, -1.0])  # the tool axis pointing down
-GRIP_SETTLE = 0.05                 # s the fingers must stay still to count as closed
-GRIP_STILL = 2e-4                  # m: "still" (contact jitter is smaller than this)
-GRIP_MAX_WAIT = 1.5                # s: then the hold check decides
+from flexbt.skill import SkillContext
 
 
 def jaw_geometries(ctx: SkillContext) -> tuple[str, ...]:
-    """The collision geometries of the fingers, pads and hand: what a held thing touches."""
-    names = [o.name for o in ctx.motion.model.collision_model.geometryObjects]
-    pads = ctx.robot.spec.gripper.pads or ()
-    return tuple(n for n in names if n.startswith(("finger", "hand")) or n in pads)
-
-
-def arm_to(ctx: SkillContext, pose: str, tolerance: float = -1.0
-           ) -> tuple[TrajectoryExecutor | None, str]:
-    """Start moving the arm to a named pose: (executor, "") or (None, reason); (None, "") when
-    the arm is already within ``tolerance`` rad of it (a negative tolerance always moves)."""
-    target = ctx.robot.spec.named_poses.get(pose)
-    if target is None:
-        return None, (f"unknown pose '{pose}'; poses are: "
-                      f"{', '.join(sorted(ctx.robot.spec.named_poses))}")
-    if tolerance >= 0 and np.max(np.abs(ctx.robot.arm_q() - target)) <= tolerance:
-        return None, ""
-    motion = ctx.motion.plan_to_named(ctx.robot.state(), pose)
-    if not motion.success:
-        return None, f"no motion to '{pose}': {motion.reason}"
-    executor = ctx.motion.executor(motion)
-    executor.start()
-    return executor, ""
-
-
-class Steps:
-    """A chain of non-blocking steps; each returns None (done), a str (failed) or 'running'."""
-
-    def __init__(self, ctx: SkillContext, steps: list[tuple[str, Callable[[], str | None]]]):
-        self.ctx = ctx
-        self.steps = steps
-        self.index = 0
-        self.executor: TrajectoryExecutor | None = None
-        self.wait_until = 0.0
-        self.last_width = -1.0
-        self.still_since = 0.0
-        self.started_at = 0.0
-
-    @property
-    def name(self) -> str:
-        return self.steps[min(self.index, len(self.steps) - 1)][0]
-
-    def run(self) -> str | None:
-        """'running', None when all are done, or the failure reason."""
-        while self.index < len(self.steps):
-            outcome = self.steps[self.index][1]()
-            if outcome == "running":
-                return "running"
-            if outcome is not None:
-                return f"{self.name}: {outcome}"
-            self.index += 1
-        return None
-
-    # --- building blocks ----------------------------------------------------------------------
-    def move(self, plan: Callable[[], ArmMotion]) -> Callable[[], str | None]:
-        """Plan when first reached (from the state then), then wait for the execution."""
-        started = [False]
-
-        def step() -> str | None:
-            if not started[0]:
-                motion = plan()
-                if not motion.success:
-                    return motion.reason
-                self.executor = self.ctx.motion.executor(motion)
-                self.executor.start()
-                started[0] = True
-            if self.executor.status == RUNNING:
-                return "running"
-            if self.executor.status != SUCCEEDED:
-                return self.executor.reason
-            self.executor = None
-            return None
-
-        return step
-
-    def gripper(self, width: float, force: float | None = None) -> Callable[[], str | None]:
-        """Command the jaws, then wait until they stop moving."""
-        started = [False]
-
-        def step() -> str | None:
-            robot = self.ctx.robot
-            if not started[0]:
-                robot.set_gripper(width, force)
-                started[0] = True
-                self.wait_until = self.ctx.time + 0.15
-                self.started_at = self.ctx.time
-                self.last_width, self.still_since = -1.0, self.ctx.time
-                return "running"
-            now, w = self.ctx.time, robot.gripper_width()
-            if abs(w - self.last_width) > GRIP_STILL:
-                self.last_width, self.still_since = w, now
-            if now - self.started_at > GRIP_MAX_WAIT:
-                return None
-            if now < self.wait_until or now - self.still_since < GRIP_SETTLE:
-                return "running"
-            return None
-
-        return step
-
-    def halt(self) -> None:
-        if self.executor is not None:
-            self.executor.halt("cancelled")
-
-
-class StepsSkill(Skill):
-    """A skill whose ``start`` builds ``self.steps`` (or sets ``self.reason`` to refuse)."""
-
-    steps: Steps | None = None
-    reason: str = ""
-
-    def label(self) -> str:
-        return self.NAME
-
-    def done(self) -> str:
-        return "done"
-
-    def step(self) -> Status:
-        if self.steps is None or self.reason:
-            return self.fail(self.reason)
-        outcome = self.steps.run()
-        if outcome == "running":
-            self.feedback_message = f"{self.label()}: {self.steps.name}"
-            return Status.RUNNING
-        if outcome is not None:
-            return self.fail(outcome)
-        self.feedback_message = self.done()
-        return Status.SUCCESS
-
-    def cancel(self) -> None:
-        if self.steps is not None:
-            self.steps.halt()
+    """The collision geometries of the hand (its links in the robot description) and the finger
+    pads: what a held thing touches."""
+    model = ctx.motion.model
+    gripper = ctx.robot.spec.gripper
+    links, pads = set(gripper.links), set(gripper.pads)
+    return tuple(o.name for o in model.collision_model.geometryObjects
+                 if model.model.frames[o.parentFrame].name in links or o.name in pads)

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from flexbt.motion.executor import RUNNING, SUCCEEDED, TrajectoryExecutor
-from skills.manipulation import arm_to
-from skills.skill import Param, Skill, Status
+from flexbt.motion.executor import TrajectoryExecutor
+from flexbt.skill import MotionStatus, Param, Skill, Status, arm_to
 
 
 class MoveArm(Skill):
@@ -27,9 +26,9 @@ class MoveArm(Skill):
     def step(self) -> Status:
         if self.executor is None:
             return self.fail(self.reason)
-        if self.executor.status == RUNNING:
+        if self.executor.status == MotionStatus.RUNNING:
             return Status.RUNNING
-        if self.executor.status == SUCCEEDED:
+        if self.executor.status == MotionStatus.SUCCEEDED:
             return Status.SUCCESS
         return self.fail(self.executor.reason)
 

@@ -5,11 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from flexbt.motion.executor import RUNNING as ARM_RUNNING
-from flexbt.motion.executor import SUCCEEDED as ARM_DONE
-from flexbt.motion.navigation import RUNNING, SUCCEEDED
-from skills.manipulation import arm_to
-from skills.skill import Param, Skill, Status
+from flexbt.motion.frames import DOWN
+from flexbt.skill import MotionStatus, Param, Skill, Status, arm_to
 
 _STOWED = 0.05  # rad: the arm counts as stowed this close to its stow pose
 
@@ -42,7 +39,7 @@ class Navigate(Skill):
 
     def _goal(self) -> np.ndarray | None:
         target = self.params["to"]
-        scene = self.ctx.world.scene
+        scene = self.ctx.scene
         if target in scene.locations:
             pose = scene.locations[target].base_pose
             if pose is None:
@@ -52,7 +49,7 @@ class Navigate(Skill):
         wm = self.ctx.perception.world_model if self.ctx.perception else None
         if wm is not None and target in wm.objects:
             est = wm.objects[target]
-            grasp = pin.SE3(np.diag([1.0, -1.0, -1.0]), est.position + np.array([0.0, 0.0, 0.1]))
+            grasp = pin.SE3(DOWN, est.position + np.array([0.0, 0.0, 0.1]))
             placement = self.ctx.motion.place_for(self.ctx.robot.state(), grasp)
             if not placement.success:
                 self.reason = f"no place to stand near '{target}': {placement.reason}"
@@ -74,17 +71,17 @@ class Navigate(Skill):
 
     def step(self) -> Status:
         if self.arm is not None:
-            if self.arm.status == ARM_RUNNING:
+            if self.arm.status == MotionStatus.RUNNING:
                 return Status.RUNNING
-            if self.arm.status != ARM_DONE:
+            if self.arm.status != MotionStatus.SUCCEEDED:
                 return self.fail(f"stowing the arm failed: {self.arm.reason}")
             self.arm = None
             self._drive()
         if self.base is None:
             return self.fail(self.reason)
-        if self.base.status == RUNNING:
+        if self.base.status == MotionStatus.RUNNING:
             return Status.RUNNING
-        if self.base.status == SUCCEEDED:
+        if self.base.status == MotionStatus.SUCCEEDED:
             return Status.SUCCESS
         return self.fail(self.base.reason)
 

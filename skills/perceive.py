@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import py_trees
 
-from flexbt.motion.executor import RUNNING, SUCCEEDED
-from skills.manipulation import arm_to
-from skills.skill import Param, Skill, Status
+from flexbt.skill import MotionStatus, Param, Skill, Status, arm_to
 
 _SETTLE = 0.5  # s for the head to reach its tilt before the picture
 _CLEAR = 0.05  # rad: the arm is out of the head camera's view this close to its look pose
@@ -44,9 +42,9 @@ class Perceive(Skill):
         if self.reason:
             return self.fail(self.reason)
         if self.arm is not None:
-            if self.arm.status == RUNNING:
+            if self.arm.status == MotionStatus.RUNNING:
                 return Status.RUNNING
-            if self.arm.status != SUCCEEDED:
+            if self.arm.status != MotionStatus.SUCCEEDED:
                 return self.fail(f"clearing the arm failed: {self.arm.reason}")
             self.arm, self.aimed_at = None, self.ctx.time
         if self.ctx.time - self.aimed_at < _SETTLE:
@@ -70,7 +68,7 @@ class Perceive(Skill):
     def _unidentified(self, detections: list) -> str:
         """What was seen instead: objects of the wanted colour that fit no database entry (one
         lying on its side, a part the database lacks)."""
-        p, objects = self.params, self.ctx.world.scene.objects
+        p, objects = self.params, self.ctx.scene.objects
         colour = p["colour"] or (objects.objects[p["object"]].colour
                                  if p["object"] in objects.objects else "")
         seen = [d for d in detections if d.name == "unknown" and colour in ("", d.colour)]

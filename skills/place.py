@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from skills.manipulation import DOWN, Steps, StepsSkill
-from skills.skill import Param
+from flexbt.events import WorldModelEvent
+from flexbt.motion.frames import DOWN
+from flexbt.skill import Param, Steps, StepsSkill
 
 APPROACH = 0.10   # m above the place pose for the approach and the retreat
 DROP = 0.01       # m above the surface at release
@@ -28,7 +29,7 @@ class Place(StepsSkill):
         if ctx.held is None:
             self.reason = "not holding anything"
             return
-        scene = ctx.world.scene
+        scene = ctx.scene
         target = self.params["on"]
         if target not in scene.locations or scene.locations[target].center is None:
             places = [n for n, loc in scene.locations.items() if loc.center is not None]
@@ -67,14 +68,14 @@ class Place(StepsSkill):
 
     def _release_width(self) -> float:
         """Open just enough to let go: a full opening can push a finger into a wall."""
-        spec = self.ctx.world.scene.objects.get(self.ctx.held)
+        spec = self.ctx.scene.objects.get(self.ctx.held)
         return min(self.ctx.robot.spec.gripper.open_width, spec.grasp.width + 0.024)
 
     def _free_spots(self, loc) -> list[np.ndarray]:
         """Grid points clear of known objects: a container's from its centre out, a surface's
         nearest the robot first (a shelf is reached at its front)."""
         wm = self.ctx.perception.world_model if self.ctx.perception else None
-        db = self.ctx.world.scene.objects
+        db = self.ctx.scene.objects
         mine = db.get(self.ctx.held).footprint_radius
         others = [(o.position[:2], db.get(o.name).footprint_radius + mine + GAP)
                   for o in (wm.objects.values() if wm else []) if o.name != self.ctx.held]
@@ -94,12 +95,11 @@ class Place(StepsSkill):
         if ctx.held is not None:
             ctx.motion.checker.detach(ctx.held)
             if ctx.perception is not None:
-                spec = ctx.world.scene.objects.get(ctx.held)
+                spec = ctx.scene.objects.get(ctx.held)
                 spot = np.array([*self.pre.translation[:2],
                                  self.surface_z + spec.height / 2])
                 ctx.perception.world_model.put(ctx.held, spot, ctx.time)
-                ctx.world.events.emit("world_model", world_model=ctx.perception.world_model,
-                                      changed=[ctx.held])
+                ctx.events.emit(WorldModelEvent(ctx.perception.world_model, [ctx.held]))
             ctx.held = None
         return None
 

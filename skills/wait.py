@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from skills.skill import Param, Skill, Status
+from flexbt.skill import Param, Skill, Status
 
 
 class Wait(Skill):

@@ -173,7 +173,7 @@ def test_skills_lists_parameters(capsys):
 
 def test_user_skills_folder(tmp_path, capsys):
     (tmp_path / "beep.py").write_text(
-        "from skills.skill import Skill, Status\n"
+        "from flexbt.skill import Skill, Status\n"
         "class Beep(Skill):\n    NAME = 'beep'\n    DOC = 'beep once'\n"
         "    def step(self):\n        return Status.SUCCESS\n"
         "SKILLS = [Beep]\n")

@@ -17,6 +17,8 @@ import pinocchio as pin
 from flexbt.bench.plan import summarize
 from flexbt.motion.pipeline import MotionPipeline
 from flexbt.motion.planner import Plan
+from flexbt.robot.spec import DEFAULT_ROBOT
+from flexbt.scene.spec import DEFAULT_SCENE
 from flexbt.sim import World
 
 DOWN = np.diag([1.0, -1.0, -1.0])
@@ -60,7 +62,8 @@ def cell_queries(world: World) -> list[CellQuery]:
     return queries
 
 
-def bench_cell(seed: int = 0, robot: str = "flexmm", scene: str = "cell") -> dict[str, object]:
+def bench_cell(seed: int = 0, robot: str = DEFAULT_ROBOT,
+               scene: str = DEFAULT_SCENE) -> dict[str, object]:
     world = World(robot, scene)
     pipeline = MotionPipeline(world)
     queries = cell_queries(world)

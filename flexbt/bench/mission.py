@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from flexbt.errors import FlexbtError
+from flexbt.events import Event, LookEvent
 from flexbt.paths import robots_dir
 from flexbt.sim import World
 from flexbt.trees.executive import Executive
@@ -71,9 +72,9 @@ def _bench_seed(mission_path: Path, mission: Mission, seed: int, repeats: int
     for _ in range(repeats):
         render = [0.0]
 
-        def count_renders(topic: str, payload: dict, render: list[float] = render) -> None:
-            if topic == "look":
-                render[0] += payload["look"].render_ms / 1000
+        def count_renders(event: Event, render: list[float] = render) -> None:
+            if isinstance(event, LookEvent):
+                render[0] += event.look.render_ms / 1000
 
         world = World(mission.robot, mission.scene)
         world.control_log = []

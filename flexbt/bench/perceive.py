@@ -8,9 +8,12 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from flexbt.perception.session import PerceptionSession
+from flexbt.perception.session import Look, PerceptionSession
+from flexbt.robot.spec import DEFAULT_ROBOT
+from flexbt.scene.spec import DEFAULT_SCENE
 from flexbt.sim import World
 from flexbt.sim.truth import GroundTruth
+from flexbt.trees.context import perception_session
 
 MIN_VISIBLE_PIXELS = 150   # an object "in view" shows at least this many pixels (640x480)
 MATCH_RADIUS = 0.03        # m: a detection farther than this from its object is wrong
@@ -79,10 +82,40 @@ def score(world: World, session: PerceptionSession, look, camera: str) -> Scored
                   rotation_errors)
 
 
+def look_at(world: World, at: str, tilt: float, camera: str, seed: int
+            ) -> tuple[PerceptionSession, Look]:
+    """``flexbt perceive``: the robot stands at a location, arm folded, head tilted, and looks."""
+    world.reset(seed, base_pose=world.scene.base_pose_at(at), arm_pose="look")
+    if world.robot.spec.head is not None:
+        world.robot.set_head(0.0, tilt)
+    world.step_for(1.0)
+    session = perception_session(world)
+    return session, session.look(camera)
+
+
+def detection_rows(world: World, look: Look) -> list[dict[str, object]]:
+    """Each detection as ``flexbt perceive --json`` prints it, scored against ground truth (the
+    perception code never sees it)."""
+    truth = GroundTruth(world)
+    rows = []
+    for d in look.detections:
+        row = {"name": d.name, "class": d.cls, "colour": d.colour,
+               "position": [round(float(v), 4) for v in d.position],
+               "yaw_deg": None if d.yaw is None else round(float(np.degrees(d.yaw)), 2),
+               "size": [round(float(v), 4) for v in d.size], "confidence": round(d.confidence, 3),
+               "tag": d.tag, "camera": d.camera}
+        if d.known:
+            pose = truth.object_pose(d.name)
+            row["error_mm"] = round(float(np.linalg.norm(d.position - pose.position)) * 1000, 2)
+            row["true_yaw_deg"] = round(float(np.degrees(pose.yaw)), 2)
+        rows.append(row)
+    return rows
+
+
 def bench_perceive(scenes: int = 50, seed: int = 0, camera: str = "head",
                    width: int | None = None, height: int | None = None) -> dict[str, object]:
-    world = World("flexmm", "cell")
-    session = PerceptionSession(world)
+    world = World(DEFAULT_ROBOT, DEFAULT_SCENE)
+    session = perception_session(world)
     base_light = world.model.light_diffuse.copy()
     base_ambient = world.model.vis.headlight.ambient.copy()
     in_view = found = false_pos = unknown = 0

@@ -40,7 +40,8 @@ def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None
     if checker not in CHECKERS:
         raise FlexbtError(f"unknown checker '{checker}'; checkers are: {', '.join(CHECKERS)}")
     options = options or PlannerOptions()
-    mbm_dir = Path(mbm_dir) if mbm_dir else default_mbm_dir()
+    # absolute: Pinocchio resolves mesh paths against its own working assumptions, not ours
+    mbm_dir = (Path(mbm_dir) if mbm_dir else default_mbm_dir()).resolve()
     robot = RobotModel(panda_spec(mbm_dir))
     spheres = load_collision_geometry(robot, str(mbm_dir / "panda" / "panda_spherized.urdf")) \
         if checker == "spheres" else None

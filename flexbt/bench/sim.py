@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import time
 
+from flexbt.robot.spec import DEFAULT_ROBOT
+from flexbt.scene.spec import DEFAULT_SCENE
 from flexbt.sim import World
 
 
-def bench_sim(robot: str = "flexmm", scene: str = "cell", seconds: float = 20.0,
+def bench_sim(robot: str = DEFAULT_ROBOT, scene: str = DEFAULT_SCENE, seconds: float = 20.0,
               seed: int = 0) -> dict[str, float]:
     world = World(robot, scene)
     world.reset(seed)

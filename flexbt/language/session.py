@@ -11,15 +11,20 @@ from flexbt.language.lexicon import Lexicon
 from flexbt.language.mission import mission_text
 from flexbt.language.parser import CommandParser, Parse, Step
 from flexbt.language.view import SceneView
+from flexbt.robot.spec import DEFAULT_ROBOT
+from flexbt.scene.spec import DEFAULT_SCENE
 from flexbt.sim import World
-from flexbt.trees.context import SkillContext
+from flexbt.trees.context import skill_context
 from flexbt.trees.executive import Executive, RunResult
 from flexbt.trees.loader import Mission, load_mission
 from flexbt.trees.registry import SkillRegistry
 
 
 class CommandSession:
-    def __init__(self, robot: str = "flexmm", scene: str = "cell", seed: int = 0,
+    """A live world and a parser for commands typed or spoken into it (``flexbt do``, the
+    shell)."""
+
+    def __init__(self, robot: str = DEFAULT_ROBOT, scene: str = DEFAULT_SCENE, seed: int = 0,
                  registry: SkillRegistry | None = None, rate: float = 50.0) -> None:
         self.registry = registry or SkillRegistry.default()
         self.world = World(robot, scene)
@@ -39,7 +44,7 @@ class CommandSession:
     def reset(self, seed: int | None = None) -> None:
         self.seed = self.seed if seed is None else seed
         self.world.reset(self.seed)
-        self.context = SkillContext.for_world(self.world)
+        self.context = skill_context(self.world)
         self.referents = []
         self.at: str | None = self._location_of_robot()
         self.history: list[tuple[str, list[Step]]] = []  # the commands run since the reset
@@ -73,7 +78,8 @@ class CommandSession:
     def start(self, parse: Parse, observers: list[Any] | None = None) -> Executive:
         mission = self.build(parse)
         self.last_command, self.last_steps, self.last_mission = parse.text, parse.steps, mission
-        self.executive = Executive(mission, rate=self.rate, context=self.context)
+        self.executive = Executive(mission, self.world, rate=self.rate,
+                                   context=self.context)
         self.executive.observers.extend(observers or [])
         return self.executive
 

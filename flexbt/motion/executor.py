@@ -15,11 +15,10 @@ import numpy as np
 from ruckig import ControlInterface, InputParameter, Result, Ruckig, Trajectory
 
 from flexbt.errors import FlexbtError
+from flexbt.motion.status import MotionStatus
 from flexbt.motion.trajectory import JointTrajectory, Limits
 from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.world import World
-
-RUNNING, SUCCEEDED, FAILED, HALTED = "running", "succeeded", "failed", "halted"
 
 
 @dataclass(frozen=True)
@@ -43,7 +42,7 @@ class TrajectoryExecutor:
         self.trajectory = trajectory
         self.limits = limits
         self.options = options
-        self.status = RUNNING
+        self.status = MotionStatus.RUNNING
         self.reason = ""
         self.max_tracking_error = 0.0
         self._t0 = 0.0
@@ -55,7 +54,7 @@ class TrajectoryExecutor:
         gap = np.abs(self.robot.state().q_arm - self.trajectory.waypoints[0])
         if gap.max() > self.options.tracking_tolerance:
             joint = self.robot.spec.arm.joints[int(np.argmax(gap))]
-            self.status = FAILED
+            self.status = MotionStatus.FAILED
             self.reason = (f"the trajectory starts {gap.max():.3f} rad away from the arm "
                            f"({joint}); plan from the current configuration")
             return
@@ -84,7 +83,7 @@ class TrajectoryExecutor:
     def _reference(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return self._playing.sample(self._data.time - self._play_t0)
 
-    def _finish(self, status: str, reason: str = "", index: int | None = None) -> None:
+    def _finish(self, status: MotionStatus, reason: str = "", index: int | None = None) -> None:
         self.status, self.reason = status, reason
         # hold where the reference stopped
         self.robot.set_arm_target(self._q_tab[self._index() if index is None else index])
@@ -114,7 +113,7 @@ class TrajectoryExecutor:
             done = np.flatnonzero(times - t0 >= self._stop.duration)
             if done.size:
                 k = int(done[0])
-                self._finish(HALTED, self.reason or "halted", self._row(first + k))
+                self._finish(MotionStatus.HALTED, self.reason or "halted", self._row(first + k))
             return
         opts = self.options
         k, kind, worst, joint, peak = _first_event(
@@ -124,13 +123,13 @@ class TrajectoryExecutor:
         row, t = self._row(first + k), float(times[k] - t0)
         if kind == _TRACKING:
             name = self.robot.spec.arm.joints[joint]
-            self._finish(FAILED, f"tracking error {worst:.3f} rad on {name} at "
+            self._finish(MotionStatus.FAILED, f"tracking error {worst:.3f} rad on {name} at "
                          f"t={t:.2f} s (tolerance {opts.tracking_tolerance} rad): "
                          "blocked or overloaded", row)
         elif kind == _ARRIVED:
-            self._finish(SUCCEEDED, index=row)
+            self._finish(MotionStatus.SUCCEEDED, index=row)
         elif kind == _LATE:
-            self._finish(FAILED, f"did not settle at the goal: error {worst:.3f} rad "
+            self._finish(MotionStatus.FAILED, f"did not settle at the goal: error {worst:.3f} rad "
                          f"after {opts.settle_time} s", row)
 
     def _row(self, i: int) -> int:
@@ -138,7 +137,7 @@ class TrajectoryExecutor:
 
     def halt(self, reason: str = "halted") -> None:
         """Decelerate to a stop within the velocity, acceleration and jerk limits."""
-        if self.status != RUNNING or self._stop is not None:
+        if self.status != MotionStatus.RUNNING or self._stop is not None:
             return
         self._stop = stop_trajectory(*self._reference(), self.limits)
         self._play(self._stop, self.world.time)

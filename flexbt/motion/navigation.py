@@ -21,10 +21,9 @@ from ompl import util as ou
 from flexbt.errors import FlexbtError
 from flexbt.motion.collision import CollisionChecker
 from flexbt.motion.planner import PLANNERS, _simplify, first_invalid_segment
+from flexbt.motion.status import MotionStatus
 from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.world import World
-
-RUNNING, SUCCEEDED, FAILED = "running", "succeeded", "failed"
 
 
 @dataclass(frozen=True)
@@ -173,7 +172,7 @@ class BaseFollower:
         self.world, self.robot = world, robot
         self.path = _densify(np.asarray(waypoints, float), 0.02)
         self.options = options
-        self.status = RUNNING
+        self.status = MotionStatus.RUNNING
         self.reason = ""
         self._progress = 0
         self._best_dist = np.inf
@@ -186,7 +185,7 @@ class BaseFollower:
         self._due = 0
         self.world.add_batch_controller(self)
 
-    def _finish(self, status: str, reason: str = "") -> None:
+    def _finish(self, status: MotionStatus, reason: str = "") -> None:
         self.status, self.reason = status, reason
         self.robot.set_base_velocity(0.0, 0.0, 0.0)
         self.world.remove_batch_controller(self)
@@ -205,8 +204,8 @@ class BaseFollower:
         pass  # its checks are its updates'
 
     def halt(self, reason: str = "halted") -> None:
-        if self.status == RUNNING:
-            self._finish(FAILED, reason)
+        if self.status == MotionStatus.RUNNING:
+            self._finish(MotionStatus.FAILED, reason)
 
     def _update(self) -> None:
         opts = self.options
@@ -217,7 +216,7 @@ class BaseFollower:
         target = self.path[ahead]
         yaw_err = float((goal[2] - pose[2] + np.pi) % (2 * np.pi) - np.pi)
         if dist_goal < opts.position_tolerance and abs(yaw_err) < opts.yaw_tolerance:
-            self._finish(SUCCEEDED)
+            self._finish(MotionStatus.SUCCEEDED)
             return
         if ahead >= len(self.path) - 1:
             self.robot.set_base_target(*goal)
@@ -231,8 +230,9 @@ class BaseFollower:
         if remaining < self._best_dist - 0.005:
             self._best_dist, self._last_progress_t = remaining, self.world.time
         elif self.world.time - self._last_progress_t > opts.stuck_time:
-            self._finish(FAILED, f"the base is blocked at ({pose[0]:.2f}, {pose[1]:.2f}): no "
-                         f"progress for {opts.stuck_time:g} s, {dist_goal:.2f} m from the goal")
+            self._finish(MotionStatus.FAILED, f"the base is blocked at ({pose[0]:.2f}, "
+                         f"{pose[1]:.2f}): no progress for {opts.stuck_time:g} s, "
+                         f"{dist_goal:.2f} m from the goal")
 
 
 @numba.njit(cache=True)

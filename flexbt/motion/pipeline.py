@@ -13,6 +13,7 @@ import numpy as np
 import pinocchio as pin
 
 from flexbt.errors import FlexbtError
+from flexbt.events import ArmMotionEvent, BasePathEvent
 from flexbt.motion.collision import CollisionChecker
 from flexbt.motion.config import MotionConfig, load_motion_config
 from flexbt.motion.executor import TrajectoryExecutor
@@ -45,7 +46,7 @@ class ArmMotion:
 class MotionPipeline:
     def __init__(self, world: World, robot: RobotHandle | None = None,
                  config: MotionConfig | None = None) -> None:
-        self.world = world
+        self._world = world  # the motion layer's own: skills reach it through none of this
         self.robot = robot or world.robot
         spec = self.robot.spec
         self.config = config or load_motion_config(spec.motion_config)
@@ -67,8 +68,7 @@ class MotionPipeline:
     # --- configurations -----------------------------------------------------------------------
     def configuration(self, state: RobotState) -> np.ndarray:
         """The full Pinocchio configuration for what the robot reports."""
-        return self.model.configuration(state.q_arm, state.base_pose, state.q_head,
-                                        state.gripper_width)
+        return self.model.state_configuration(state)
 
     def arm_validity(self, q_full: np.ndarray):
         q = q_full.copy()
@@ -170,13 +170,13 @@ class MotionPipeline:
     def follower(self, plan: BasePlan) -> BaseFollower:
         if not plan.success:
             raise FlexbtError(f"cannot follow a failed base plan: {plan.reason}")
-        self.world.events.emit("base_path", plan=plan, robot=self.robot.instance)
-        return BaseFollower(self.world, self.robot, plan.waypoints, self.config.navigation)
+        self._world.events.emit(BasePathEvent(plan, self.robot.instance))
+        return BaseFollower(self._world, self.robot, plan.waypoints, self.config.navigation)
 
     def executor(self, motion: ArmMotion) -> TrajectoryExecutor:
         if not motion.success or motion.trajectory is None:
             raise FlexbtError(f"cannot execute a failed motion: {motion.reason}")
-        self.world.events.emit("arm_motion", motion=motion, robot=self.robot.instance,
-                               model=self.model, state=self.robot.state())
-        return TrajectoryExecutor(self.world, self.robot, motion.trajectory, self.limits,
+        self._world.events.emit(ArmMotionEvent(motion, self.robot.instance, self.model,
+                                               self.robot.state()))
+        return TrajectoryExecutor(self._world, self.robot, motion.trajectory, self.limits,
                                   self.config.execution)

@@ -12,6 +12,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
+from flexbt.errors import ConfigError
 from flexbt.robot.model import RobotModel
 
 _GL_TO_CV = np.diag([1.0, -1.0, -1.0])
@@ -34,7 +35,7 @@ class CameraModel:
             self.frame = self.robot.frame_id(body[len(prefix):])
         else:  # a fixed (calibrated) camera: its mounting is its pose in the world
             if model.cam_bodyid[cid] != 0:
-                raise ValueError(f"camera '{camera}' rides on body '{body}', which is neither "
+                raise ConfigError(f"camera '{camera}' rides on body '{body}', which is neither "
                                  "the world nor the robot's")
             self._fixed = self.mount
 

@@ -76,9 +76,7 @@ class ColourSegmenter:
                     continue
                 us, vs = us + x, vs + y
                 z = depth[vs, us]
-                rays = np.stack([(us - intrinsics.cx) / intrinsics.fx,
-                                 (vs - intrinsics.cy) / intrinsics.fy, np.ones_like(z)], 1)
-                points = (rays * z[:, None]) @ cam_rot.T + cam_pos
+                points = intrinsics.back_project(us, vs, z, cam_rot, cam_pos)
                 full = np.zeros((h, w), bool)
                 full[y:y + bh, x:x + bw] = region.astype(bool)
                 border = x <= 1 or y <= 1 or x + bw >= w - 1 or y + bh >= h - 1

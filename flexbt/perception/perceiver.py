@@ -14,6 +14,7 @@ import cv2
 import numpy as np
 import pinocchio as pin
 
+from flexbt.errors import ConfigError
 from flexbt.perception.colour import Blob, ColourSegmenter
 from flexbt.perception.detection import Detection
 from flexbt.perception.tags import TagDetector, TagObservation
@@ -23,6 +24,7 @@ from flexbt.sim.state import CameraImage
 TOP_BAND = 0.006        # m: points this close to the highest one form the top face
 MAX_EXTENT = 0.16       # m: larger blobs are fixtures (bins, the robot), not objects
 MIN_SIZE = 0.012        # m: smaller blobs are slivers of a partly hidden object
+SIDE_BAND = 0.03        # m: an object lying down shows its side this far below its top
 ROUND, RECT = np.pi / 4, 1.0
 TAG_YAW_OFFSET = 0.0  # the marker's first edge runs along the object's x axis (builder layout)
 
@@ -36,7 +38,8 @@ class Perceiver:
 
     def detect(self, image: CameraImage, camera_pose: pin.SE3) -> list[Detection]:
         if image.depth is None:
-            raise ValueError(f"camera '{image.camera}' gave no depth image")
+            raise ConfigError(f"camera '{image.camera}' gave no depth image: perception needs "
+                              f"an RGB-D camera (depth: true in the robot's cameras:)")
         t0 = time.perf_counter()
         rot, pos = camera_pose.rotation, camera_pose.translation
         blobs = self.segmenter.segment(image.rgb, image.depth, image.intrinsics, rot, pos)
@@ -67,7 +70,9 @@ class Perceiver:
             return None  # flat: a painted surface (the robot's own base), not an object
         hull = cv2.convexHull(top.astype(np.float32))
         (cx, cy), (w, h), angle = cv2.minAreaRect(hull)
-        if max(w, h) > MAX_EXTENT or min(w, h) < MIN_SIZE:
+        if min(w, h) < MIN_SIZE:  # no flat top: an object on its side (a cup's handle up)?
+            return self._unidentified(blob, pts, top_z, height, image)
+        if max(w, h) > MAX_EXTENT:
             return None
         fill = cv2.contourArea(hull) / max(w * h, 1e-9)
         tag = self._tag_in(blob, tags)
@@ -91,6 +96,22 @@ class Perceiver:
             size=np.array([max(w, h), min(w, h), height]), confidence=float(confidence),
             camera=image.camera, time=image.time, tag=None if tag is None else tag.tag,
             pixel=blob.bbox, rotation=rotation)
+
+    @staticmethod
+    def _unidentified(blob: Blob, pts: np.ndarray, top_z: float, height: float,
+                      image: CameraImage) -> Detection | None:
+        """A blob whose top is a sliver: an object lying down (no database object has a top
+        like it) when its upper part is object-sized, else a sliver of a hidden one."""
+        upper = pts[pts[:, 2] > top_z - SIDE_BAND][:, :2]
+        if len(upper) < 10:
+            return None
+        (cx, cy), (w, h), _ = cv2.minAreaRect(cv2.convexHull(upper.astype(np.float32)))
+        if min(w, h) < MIN_SIZE or max(w, h) > MAX_EXTENT:
+            return None
+        return Detection(name="unknown", cls="unknown", colour=blob.colour,
+                         position=np.array([cx, cy, top_z - height / 2]), yaw=None,
+                         size=np.array([max(w, h), min(w, h), height]), confidence=0.5,
+                         camera=image.camera, time=image.time, tag=None, pixel=blob.bbox)
 
     @staticmethod
     def _tag_rotation(tag: TagObservation, entry: ObjectSpec | None, image: CameraImage,

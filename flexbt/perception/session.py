@@ -1,21 +1,49 @@
-"""PerceptionSession: one robot's cameras, posed from its joint readings, feeding a world model."""
+"""PerceptionSession: one robot's cameras, posed from its joint readings, feeding a world model.
+
+It is given a camera source (images and mountings: :class:`~flexbt.sim.cameras.RobotCameras`),
+the robot's readings and the scene's description, never the world: what it knows of where things
+are comes from the images alone.
+"""
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
+from typing import Protocol
 
+import mujoco
+
+from flexbt.errors import ConfigError
+from flexbt.events import EventBus, LookEvent
 from flexbt.perception.camera import CameraModel
 from flexbt.perception.detection import Detection
 from flexbt.perception.perceiver import Perceiver
+from flexbt.perception.world_model import WorldModel, describe
 from flexbt.robot.model import RobotModel
+from flexbt.scene.spec import SceneSpec
 from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.state import CameraImage
-from flexbt.sim.world import World
-from flexbt.world_model import WorldModel, describe
+
+
+class CameraSource(Protocol):
+    """Where images come from: rendered (the simulation) or, one day, a driver."""
+
+    @property
+    def description(self) -> mujoco.MjModel: ...  # camera mountings and fields of view
+
+    @property
+    def prefix(self) -> str: ...
+
+    def mj_name(self, role: str) -> str: ...
+
+    def render(self, role: str, width: int | None = None, height: int | None = None,
+               depth: bool | None = None) -> CameraImage: ...
 
 
 @dataclass(frozen=True)
 class Look:
+    """One picture and what was detected in it."""
+
     camera: str
     image: CameraImage
     detections: list[Detection]
@@ -24,38 +52,39 @@ class Look:
 
 
 class PerceptionSession:
-    def __init__(self, world: World, robot: RobotHandle | None = None,
-                 model: RobotModel | None = None) -> None:
-        if world.scene.objects is None:
-            raise ValueError(f"scene '{world.scene.name}' has no object database")
-        self.world = world
-        self.robot = robot or world.robot
+    """A robot's looks: each renders a camera, detects objects and updates the world model."""
+
+    def __init__(self, cameras: CameraSource, robot: RobotHandle, scene: SceneSpec,
+                 model: RobotModel | None = None, events: EventBus | None = None) -> None:
+        if scene.objects is None:
+            raise ConfigError(f"scene '{scene.name}' has no object database to perceive with; "
+                              f"add 'objects:' to {scene.config_path}")
+        self.cameras = cameras
+        self.robot = robot
         self.model = model or RobotModel(self.robot.spec)
-        self.perceiver = Perceiver(world.scene.objects)
+        self.events = events or EventBus()
+        self.perceiver = Perceiver(scene.objects)
         self.world_model = WorldModel()
         self._cameras: dict[str, CameraModel] = {}
 
     def camera(self, role: str) -> CameraModel:
         if role not in self._cameras:
-            spec = self.robot.spec.camera(role)
-            self._cameras[role] = CameraModel(self.world.model, self.robot.mj_name(spec.name),
-                                              self.model, self.robot.prefix)
+            self._cameras[role] = CameraModel(self.cameras.description,
+                                              self.cameras.mj_name(role), self.model,
+                                              self.cameras.prefix)
         return self._cameras[role]
 
     def look(self, role: str = "head", width: int | None = None, height: int | None = None
              ) -> Look:
-        import time
-
         state = self.robot.state()
-        q = self.model.configuration(state.q_arm, state.base_pose, state.q_head,
-                                     state.gripper_width)
+        q = self.model.state_configuration(state)
         t0 = time.perf_counter()
-        image = self.world.render(role, width, height, depth=True)
+        image = self.cameras.render(role, width, height, depth=True)
         render_ms = (time.perf_counter() - t0) * 1000
         detections = self.perceiver.detect(image, self.camera(role).pose(q))
         changed = self.world_model.update(detections)
         look = Look(role, image, detections, render_ms, self.perceiver.last_timing_ms)
-        self.world.events.emit("look", look=look, changed=changed, world_model=self.world_model)
+        self.events.emit(LookEvent(look, changed, self.world_model))
         return look
 
     @staticmethod

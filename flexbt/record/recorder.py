@@ -13,10 +13,11 @@ import json
 import sys
 import time
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, Any, ClassVar
 
 import mujoco
 import numpy as np
@@ -24,6 +25,17 @@ import py_trees
 from mcap.writer import CompressionType, Writer
 
 from flexbt import __version__
+from flexbt.errors import InvalidValueError
+from flexbt.events import (
+    ArmMotionEvent,
+    BasePathEvent,
+    Event,
+    FaultEvent,
+    LogEvent,
+    LookEvent,
+    SkillEvent,
+    WorldModelEvent,
+)
 from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA, schema
 
 _JSON = json.JSONEncoder(separators=(",", ":"), check_circular=False)
@@ -40,9 +52,9 @@ class RecorderOptions:
 
     def __post_init__(self) -> None:
         if self.flush_interval <= 0:
-            raise ValueError(f"flush_interval must be > 0, got {self.flush_interval}")
+            raise InvalidValueError(f"flush_interval must be > 0 s, got {self.flush_interval}")
         if not 1 <= self.jpeg_quality <= 100:
-            raise ValueError(f"jpeg_quality must be in 1..100, got {self.jpeg_quality}")
+            raise InvalidValueError(f"jpeg_quality must be in 1..100, got {self.jpeg_quality}")
 
 
 def default_path(mission: str, folder: str | Path = "recordings") -> Path:
@@ -282,10 +294,16 @@ class Recorder:
         return '{"transforms":[' + text + "]}"
 
     # --- events ----------------------------------------------------------------------------------
-    def on_event(self, topic: str, payload: dict[str, Any]) -> None:
-        handler = getattr(self, f"_on_{topic}", None)
-        if handler is not None:
-            handler(**payload)
+    def on_event(self, event: Event) -> None:
+        """An event of the run, written by its type's handler (``HANDLERS``)."""
+        for kind in type(event).__mro__:  # a subclass is written as its recorded base
+            handler = self.HANDLERS.get(kind)
+            if handler is not None:
+                handler(self, event)
+                return
+
+    def _on_skill_event(self, e: SkillEvent) -> None:
+        self._on_skill(e.node, e.skill, e.event, e.reason, e.params)
 
     def _on_skill(self, node: str, skill: str, event: str, reason: str,
                   params: dict[str, Any]) -> None:
@@ -297,8 +315,8 @@ class Recorder:
         if event == "failure":
             self.log(f"{node} failed: {reason}", level="warning", name=node)
 
-    def _on_log(self, text: str, level: str = "info") -> None:
-        self.log(text, level)
+    def _on_log(self, e: LogEvent) -> None:
+        self.log(e.text, e.level)
 
     def log(self, text: str, level: str = "info", name: str = "flexbt") -> None:
         levels = {"debug": 1, "info": 2, "warning": 3, "error": 4, "fatal": 5}
@@ -306,13 +324,15 @@ class Recorder:
         self.write("/log", {"timestamp": stamp(t), "level": levels.get(level, 2),
                             "message": text, "name": name, "file": "", "line": 0}, t)
 
-    def _on_fault(self, fault: str, kind: str, params: dict[str, Any]) -> None:
+    def _on_fault(self, e: FaultEvent) -> None:
+        fault, kind, params = e.fault, e.kind, e.params
         t = self._executive.world.time
         self.write("/flexbt/faults", {"time": round(t, 6), "fault": fault, "kind": kind,
                                       "params": _plain(params)}, t)
         self.log(f"fault injected: {fault}", level="warning", name="faults")
 
-    def _on_arm_motion(self, motion: Any, robot: str, model: Any, state: Any) -> None:
+    def _on_arm_motion(self, e: ArmMotionEvent) -> None:
+        motion, robot, model, state = e.motion, e.robot, e.model, e.state
         t = self._executive.world.time
         traj = motion.trajectory
         times = [*np.arange(0.0, traj.duration, 0.05).tolist(), traj.duration]
@@ -332,7 +352,8 @@ class Recorder:
             points.append(_vec(model.frame_pose(q, model.spec.tcp).translation, 4))
         self._line(f"{robot}/arm_path", points, (0.1, 0.6, 1.0), t)
 
-    def _on_base_path(self, plan: Any, robot: str) -> None:
+    def _on_base_path(self, e: BasePathEvent) -> None:
+        plan, robot = e.plan, e.robot
         t = self._executive.world.time
         waypoints = [[round(float(v), 4) for v in w] for w in plan.waypoints]
         self.write("/motion/base", {"time": round(t, 6), "robot": robot,
@@ -351,8 +372,10 @@ class Recorder:
             "lines": [{"type": 0, "pose": identity, "thickness": 0.01, "scale_invariant": False,
                        "points": points, "color": colour, "colors": [], "indices": []}]}]}, t)
 
-    def _on_look(self, look: Any, changed: list[str], world_model: Any) -> None:
+    def _on_look(self, e: LookEvent) -> None:
         import cv2
+
+        look = e.look
 
         t = self._executive.world.time
         ts = stamp(t)
@@ -374,9 +397,12 @@ class Recorder:
                                               "detections": dets,
                                               "render_ms": round(look.render_ms, 2),
                                               "detect_ms": round(look.detect_ms, 2)}, t)
-        self._on_world_model(world_model, changed)
+        self._world_model(e.world_model, e.changed)
 
-    def _on_world_model(self, world_model: Any, changed: list[str]) -> None:
+    def _on_world_model(self, e: WorldModelEvent) -> None:
+        self._world_model(e.world_model, e.changed)
+
+    def _world_model(self, world_model: Any, changed: list[str]) -> None:
         t = self._executive.world.time
         ts = stamp(t)
         objects = [{"name": e.name, "class": e.cls, "colour": e.colour,
@@ -396,6 +422,11 @@ class Recorder:
                                             "w": round(np.cos(yaw / 2), 6)}})
         if transforms:
             self.write("/tf", {"transforms": transforms}, t)
+
+    HANDLERS: ClassVar[dict[type, Callable[[Recorder, Any], None]]] = {
+        SkillEvent: _on_skill_event, LogEvent: _on_log, FaultEvent: _on_fault,
+        ArmMotionEvent: _on_arm_motion, BasePathEvent: _on_base_path, LookEvent: _on_look,
+        WorldModelEvent: _on_world_model}
 
     # --- end -------------------------------------------------------------------------------------
     def _flush(self) -> None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -68,6 +69,12 @@ class RobotModel:
         if gripper_width is not None and len(self.grip_idx):
             q[self.grip_idx] = gripper_width / len(self.grip_idx)
         return q
+
+    def state_configuration(self, state: Any) -> np.ndarray:
+        """The full configuration for what a robot reports (a ``sim.state.RobotState``: arm,
+        base, head and gripper readings)."""
+        return self.configuration(state.q_arm, state.base_pose, state.q_head,
+                                  state.gripper_width)
 
     def frame_pose(self, q: np.ndarray, frame: int | str) -> pin.SE3:
         fid = self.frame_id(frame) if isinstance(frame, str) else frame

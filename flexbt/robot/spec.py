@@ -16,9 +16,10 @@ import numpy as np
 from flexbt import yamlio
 from flexbt.config import Section
 from flexbt.errors import ConfigError, UnknownNameError
-from flexbt.paths import robots_dir
+from flexbt.paths import builtin_configs, resolve_config, robots_dir
 from flexbt.robot.model_file import compile_spec, load_mjspec, model_format
 
+DEFAULT_ROBOT = "flexmm"  # the one place that names the default robot
 _TOP_KEYS = ("name", "description", "model", "root_body", "package_dirs", "srdf", "base", "arm",
              "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo", "motion")
 
@@ -51,11 +52,15 @@ class ArmSpec:
 
 @dataclass(frozen=True)
 class GripperSpec:
+    """Parallel jaws: their joints and actuator, the opening and force, the finger pads, and the
+    links of the hand (what a held thing may touch)."""
+
     joints: tuple[str, ...]
     actuator: str
     open_width: float
     max_force: float
     pads: tuple[str, ...] = ()
+    links: tuple[str, ...] = ()   # the hand's bodies: the palm and the fingers
 
 
 @dataclass(frozen=True)
@@ -132,24 +137,12 @@ class RobotSpec:
 
 def available_robots() -> dict[str, Path]:
     """Built-in robots: ``robots/<name>/<name>.yaml``."""
-    found = {}
-    for cfg in sorted(robots_dir().glob("*/*.yaml")):
-        if cfg.stem == cfg.parent.name:
-            found[cfg.stem] = cfg
-    return found
+    return builtin_configs(robots_dir())
 
 
 def resolve_robot(name_or_path: str) -> Path:
     """A built-in robot's name, or the path of a robot config YAML."""
-    path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml"):
-        if not path.is_file():
-            raise ConfigError(f"{path}: robot config not found")
-        return path
-    robots = available_robots()
-    if name_or_path not in robots:
-        raise UnknownNameError("robot", name_or_path, robots)
-    return robots[name_or_path]
+    return resolve_config("robot", name_or_path, robots_dir())
 
 
 def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
@@ -302,16 +295,25 @@ def _read_gripper(top: Section, names: _ModelNames) -> GripperSpec | None:
     sec = top.section("gripper", required=False)
     if sec is None:
         return None
-    sec.check_keys(("joints", "actuator", "open_width", "max_force", "pads"))
+    sec.check_keys(("joints", "actuator", "open_width", "max_force", "pads", "links"))
     pads = sec.strs("pads", ())
     for p in pads:
         names.geom(sec, "pads", p)
+    joints = _joint_list(sec, "joints", names)
+    # default: the bodies the gripper's joints move, and the one they hang from
+    model = names.model
+    moved = [model.body(model.jnt_bodyid[model.joint(j).id]).name for j in joints]
+    parent = model.body(int(model.body(moved[0]).parentid[0])).name if moved else None
+    links = sec.strs("links", tuple(([parent] if parent else []) + moved))
+    for link in links:
+        names.body(sec, "links", link)
     return GripperSpec(
-        joints=_joint_list(sec, "joints", names),
+        joints=joints,
         actuator=names.actuator(sec, "actuator", sec.str("actuator")),
         open_width=sec.number("open_width", positive=True),
         max_force=sec.number("max_force", positive=True),
         pads=pads,
+        links=tuple(links),
     )
 
 

@@ -10,9 +10,10 @@ import numpy as np
 from flexbt import yamlio
 from flexbt.config import Section
 from flexbt.errors import ConfigError, UnknownNameError
-from flexbt.paths import scenes_dir
+from flexbt.paths import builtin_configs, resolve_config, scenes_dir
 from flexbt.scene.objects import ObjectDatabase, load_object_database
 
+DEFAULT_SCENE = "cell"  # the one place that names the default scene
 LOCATION_KINDS = ("surface", "container", "place")
 DEFECTS = ("marks",)  # dark marks on the part's sides
 
@@ -91,6 +92,13 @@ class SceneSpec:
             raise UnknownNameError("location", name, self.locations, str(self.config_path))
         return self.locations[name]
 
+    def base_pose_at(self, name: str) -> tuple[float, float, float]:
+        """Where a mobile base stands to work at a location."""
+        loc = self.location(name)
+        if loc.base_pose is None:
+            raise ConfigError(f"location '{name}' has no base pose to stand at")
+        return loc.base_pose
+
     def summary(self) -> dict[str, object]:
         return {
             "name": self.name,
@@ -101,23 +109,13 @@ class SceneSpec:
 
 
 def available_scenes() -> dict[str, Path]:
-    found = {}
-    for cfg in sorted(scenes_dir().glob("*/*.yaml")):
-        if cfg.stem == cfg.parent.name:
-            found[cfg.stem] = cfg
-    return found
+    """Built-in scenes: ``robots/scenes/<name>/<name>.yaml``."""
+    return builtin_configs(scenes_dir())
 
 
 def resolve_scene(name_or_path: str) -> Path:
-    path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml"):
-        if not path.is_file():
-            raise ConfigError(f"{path}: scene config not found")
-        return path
-    scenes = available_scenes()
-    if name_or_path not in scenes:
-        raise UnknownNameError("scene", name_or_path, scenes)
-    return scenes[name_or_path]
+    """A built-in scene's name, or the path of a scene config YAML."""
+    return resolve_config("scene", name_or_path, scenes_dir())
 
 
 def load_scene_spec(name_or_path: str | Path) -> SceneSpec:

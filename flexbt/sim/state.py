@@ -37,6 +37,13 @@ class Intrinsics:
     def matrix(self) -> np.ndarray:
         return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
 
+    def back_project(self, us: np.ndarray, vs: np.ndarray, z: np.ndarray, cam_rot: np.ndarray,
+                     cam_pos: np.ndarray) -> np.ndarray:
+        """World points (n x 3) of pixels ``us``, ``vs`` at depths ``z``, for a camera at
+        ``cam_rot``, ``cam_pos`` (OpenCV axes)."""
+        rays = np.stack([(us - self.cx) / self.fx, (vs - self.cy) / self.fy, np.ones_like(z)], 1)
+        return (rays * z[:, None]) @ cam_rot.T + cam_pos
+
     @classmethod
     def from_fovy(cls, width: int, height: int, fovy_deg: float) -> Intrinsics:
         f = 0.5 * height / np.tan(np.radians(fovy_deg) / 2)

@@ -14,8 +14,8 @@ import numpy as np
 
 from flexbt.errors import FlexbtError, UnknownNameError
 from flexbt.events import EventBus
-from flexbt.robot.spec import RobotSpec, load_robot_spec
-from flexbt.scene.spec import SceneSpec, load_scene_spec
+from flexbt.robot.spec import DEFAULT_ROBOT, RobotSpec, load_robot_spec
+from flexbt.scene.spec import DEFAULT_SCENE, SceneSpec, load_scene_spec
 from flexbt.sim.builder import RobotPlacement, build_model
 from flexbt.sim.offscreen import OffscreenRenderer
 from flexbt.sim.robot_handle import RobotHandle
@@ -42,7 +42,8 @@ _SPAWN_TRIES = 2000
 class World:
     """A scene with one robot (more later: ``robots`` is keyed by instance name)."""
 
-    def __init__(self, robot: str | RobotSpec = "flexmm", scene: str | SceneSpec = "cell",
+    def __init__(self, robot: str | RobotSpec = DEFAULT_ROBOT,
+                 scene: str | SceneSpec = DEFAULT_SCENE,
                  instance: str | None = None) -> None:
         robot_spec = robot if isinstance(robot, RobotSpec) else load_robot_spec(robot)
         self.scene = scene if isinstance(scene, SceneSpec) else load_scene_spec(scene)

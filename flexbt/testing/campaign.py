@@ -99,12 +99,12 @@ def warm_up() -> None:
     from flexbt.motion.navigation import _track as track
     from flexbt.motion.spheres import SphereChecker
     from flexbt.robot.model import RobotModel
-    from flexbt.robot.spec import load_robot_spec
+    from flexbt.robot.spec import DEFAULT_ROBOT, load_robot_spec
     from flexbt.sim.robot_handle import _ramp as ramp
     from flexbt.trees.registry import SkillRegistry
 
     SkillRegistry.default()
-    robot = RobotModel(load_robot_spec("flexmm"))
+    robot = RobotModel(load_robot_spec(DEFAULT_ROBOT))
     q = pin.neutral(robot.model)
     checker = SphereChecker(robot, [], q, [])
     arm = np.asarray(q[robot.arm_idx], float)

@@ -1,57 +1,38 @@
-"""SkillContext: what a skill's ``setup()`` attaches to: the robot, its motion and perception."""
+"""Assembling a robot's :class:`~flexbt.skill.context.SkillContext` in a world: the one place
+where the simulator is handed to the layers that need it (motion, the cameras) and kept from
+the skills."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
-from flexbt.motion.obstacle import Obstacle
 from flexbt.motion.pipeline import MotionPipeline
 from flexbt.perception.session import PerceptionSession
+from flexbt.robot.model import RobotModel
+from flexbt.sim.cameras import RobotCameras
 from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.world import World
+from flexbt.skill.context import SkillContext, docked_tool
 
 
-@dataclass
-class SkillContext:
-    world: World
-    robot: RobotHandle
-    motion: MotionPipeline
-    perception: PerceptionSession | None
-    log: list[tuple[float, str]] = field(default_factory=list)
-    held: str | None = None          # the object in the gripper
-    held_drop: float = 0.0           # TCP height above the held object's bottom (m)
-    tool: str | None = None          # the quick-change tool mounted on the flange
-
-    @classmethod
-    def for_world(cls, world: World) -> SkillContext:
-        robot = world.robot
-        motion = MotionPipeline(world, robot)
-        perception = PerceptionSession(world, robot, motion.model) if world.scene.objects else None
-        if perception is not None:  # at setup, not at a skill's first look
-            for camera in robot.spec.cameras:
-                world.prepare_camera(camera)
-        tools = world.scene.tools
-        for name in (tools.slots if tools else ()):
-            motion.checker.add_obstacle(docked_tool(world, name))
-        return cls(world, robot, motion, perception, tool=tools.mounted if tools else None)
-
-    @property
-    def time(self) -> float:
-        """Simulated time: every skill's clock."""
-        return self.world.time
-
-    def say(self, text: str) -> None:
-        self.log.append((self.time, text))
-        self.world.events.emit("log", text=text, level="info")
+def perception_session(world: World, robot: RobotHandle | None = None,
+                       model: RobotModel | None = None) -> PerceptionSession:
+    """A robot's perception in ``world``: its cameras, its readings and the scene's object
+    database, with the world's events."""
+    robot = robot or world.robot
+    return PerceptionSession(RobotCameras(world, robot), robot, world.scene, model, world.events)
 
 
-DOCKED_RADIUS = 0.045  # m: a tool standing in its slot, with room for where it was set down
-
-
-def docked_tool(world: World, tool: str) -> Obstacle:
-    """A tool standing in its slot on the stand: the cell's layout tells where, not perception."""
-    stand = world.scene.tools
-    slot = stand.slots[tool]
-    surface = float(world.scene.locations[stand.location].center[2])
-    return Obstacle(slot.body, "cylinder", (DOCKED_RADIUS, slot.handle_top),
-                    (slot.at[0], slot.at[1], surface + slot.handle_top / 2))
+def skill_context(world: World, robot: RobotHandle | None = None) -> SkillContext:
+    """The context of ``robot`` (the world's one robot by default), cameras prepared and docked
+    tools in the planning scene, at setup rather than at a skill's first use."""
+    robot = robot or world.robot
+    motion = MotionPipeline(world, robot)
+    perception = None
+    if world.scene.objects:
+        perception = perception_session(world, robot, motion.model)
+        for camera in robot.spec.cameras:
+            world.prepare_camera(camera)
+    tools = world.scene.tools
+    for name in (tools.slots if tools else ()):
+        motion.checker.add_obstacle(docked_tool(world.scene, name))
+    return SkillContext(robot, world.scene, world.events, lambda: world.time, motion, perception,
+                        tool=tools.mounted if tools else None)

@@ -14,8 +14,10 @@ from typing import Any
 
 import py_trees
 
+from flexbt.errors import FlexbtError
 from flexbt.sim import World
-from flexbt.trees.context import SkillContext
+from flexbt.skill.context import SkillContext
+from flexbt.trees.context import skill_context
 from flexbt.trees.expect import evaluate
 from flexbt.trees.faults import FaultInjector
 from flexbt.trees.loader import Mission
@@ -64,17 +66,20 @@ class Executive:
                  realtime: bool = False, seed: int | None = None,
                  context: SkillContext | None = None) -> None:
         """A fresh world is reset to the mission's seed (or ``seed``); with a ``context`` (a
-        live session: the shell), its world goes on from where it is, beliefs included."""
+        live session: the shell) and its ``world``, the world goes on from where it is, beliefs
+        included."""
         self.mission = mission
         if context is not None:
-            self.world = context.world
+            if world is None:
+                raise FlexbtError("an executive given a skill context needs its world too")
+            self.world = world
         else:  # a fresh run: nothing on the blackboard from an earlier one
             py_trees.blackboard.Blackboard.clear()
             self.world = world or World(mission.robot, mission.scene)
             self.world.reset(mission.seed if seed is None else seed)
         self.rate = rate
         self.realtime = realtime
-        self.context = context or SkillContext.for_world(self.world)
+        self.context = context or skill_context(self.world)
         self.tree = py_trees.trees.BehaviourTree(mission.root)
         self.tree.setup(context=self.context)
         self.steps_per_tick = max(1, round(1.0 / (rate * self.world.timestep)))

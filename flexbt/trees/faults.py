@@ -17,6 +17,7 @@ import numpy as np
 
 from flexbt import yamlio
 from flexbt.errors import ConfigError
+from flexbt.events import FaultEvent
 
 KINDS = ("move", "push", "gripper_open", "block")
 
@@ -125,7 +126,7 @@ class FaultInjector:
         if offset is not None and not np.allclose(offset, fault.params["by"]):
             entry["moved_by"] = f"[{offset[0]:.3f}, {offset[1]:.3f}]"
         self.log.append(entry)
-        world.events.emit("fault", fault=fault.describe(), kind=fault.kind, params=fault.params)
+        world.events.emit(FaultEvent(fault.describe(), fault.kind, fault.params))
 
 
 def _free_offset(world: Any, fault: Fault) -> tuple[float, float] | None:

@@ -15,6 +15,8 @@ import py_trees
 
 from flexbt import yamlio
 from flexbt.errors import ConfigError, FlexbtError
+from flexbt.robot.spec import DEFAULT_ROBOT
+from flexbt.scene.spec import DEFAULT_SCENE
 from flexbt.seeds import read_seeds
 from flexbt.trees.decorators import SimTimeout
 from flexbt.trees.expect import Expectation, read_expectations
@@ -64,7 +66,7 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None,
     root = builder.node(data["tree"], data, "tree")
     return Mission(
         name=str(meta.get("name", path.stem)), source=path,
-        robot=str(meta.get("robot", "flexmm")), scene=str(meta.get("scene", "cell")),
+        robot=str(meta.get("robot", DEFAULT_ROBOT)), scene=str(meta.get("scene", DEFAULT_SCENE)),
         seed=int(meta.get("seed", 0)), time_limit=float(meta.get("time_limit", 300.0)),
         root=root, expectations=read_expectations(data.get("expect") or [], str(path)),
         text=path.read_text(encoding="utf-8") if text is None else text,

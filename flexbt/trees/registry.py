@@ -1,13 +1,12 @@
-"""SkillRegistry: the built-in skills, the user's (``--skills DIR``), and entry points.
+"""SkillRegistry: the skills of the ``flexbt.skills`` entry points (flexbt's own among them) and
+the user's (``--skills DIR``).
 
 Entry-point group ``flexbt.skills``: each entry names a module whose ``SKILLS`` lists Skill classes.
 """
 
 from __future__ import annotations
 
-import importlib
 import importlib.util
-import pkgutil
 from importlib.metadata import entry_points
 from pathlib import Path
 from types import ModuleType
@@ -17,20 +16,30 @@ from flexbt.errors import ConfigError, UnknownNameError
 ENTRY_POINT_GROUP = "flexbt.skills"
 
 
+BUILTIN = "flexbt.builtin_skills."  # the entry points of flexbt's own skills (skills/)
+
+
 class SkillRegistry:
+    """The skills a mission may name, with where each came from (built-in, an entry point, a
+    ``--skills`` folder)."""
+
     def __init__(self) -> None:
         self.skills: dict[str, type] = {}
         self.origin: dict[str, str] = {}
 
     @classmethod
     def default(cls, extra_dirs: tuple[Path, ...] = ()) -> SkillRegistry:
+        """Every entry point of the ``flexbt.skills`` group (flexbt's own first), then the
+        folders given."""
         reg = cls()
-        import skills
-
-        for info in pkgutil.iter_modules(skills.__path__):
-            reg.add_module(importlib.import_module(f"skills.{info.name}"), "built-in")
-        for ep in entry_points(group=ENTRY_POINT_GROUP):
-            reg.add_module(ep.load(), f"entry point {ep.name}")
+        found = sorted(entry_points(group=ENTRY_POINT_GROUP),
+                       key=lambda ep: (not ep.value.startswith(BUILTIN), ep.name))
+        if not any(ep.value.startswith(BUILTIN) for ep in found):
+            raise ConfigError("flexbt's built-in skills are not registered (its entry points "
+                              "are missing): reinstall it, e.g. python3 -m pip install -e .")
+        for ep in found:
+            builtin = ep.value.startswith(BUILTIN)
+            reg.add_module(ep.load(), "built-in" if builtin else f"entry point {ep.name}")
         for d in extra_dirs:
             reg.add_dir(Path(d))
         return reg

@@ -25,6 +25,7 @@ gripper:
   open_width: 0.08        # jaw gap fully open (m)
   max_force: 140          # actuator force limit (N), 70 N per finger
   pads: [pad_left, pad_right]
+  links: [hand, finger_left, finger_right]   # the hand: what a held thing may touch
 
 head:
   joints: [head_pan, head_tilt]

@@ -39,3 +39,14 @@ def test_bench_solves_table_pick_problems():
     assert np.isfinite(result["median_ms"])
     assert {"solved", "total", "median_ms", "p95_ms", "median_simplify_ms",
             "median_path_length"} <= set(result)
+
+
+def test_a_relative_mbm_dir_finds_the_meshes(monkeypatch):
+    # `flexbt bench plan --suite mbm --mbm-dir ../shared/...` from the project folder: the
+    # meshes are found however the folder is written
+    import os
+
+    monkeypatch.chdir(MBM_DIR.parent)
+    relative = os.path.relpath(MBM_DIR)
+    result = bench_mbm(relative, PlannerOptions(time_limit=5.0), scenes=["table_pick"], limit=1)
+    assert result["total"] == 1

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from flexbt.motion.executor import FAILED, HALTED, SUCCEEDED, TrajectoryExecutor
+from flexbt.motion.executor import TrajectoryExecutor
+from flexbt.motion.status import MotionStatus
 from flexbt.motion.trajectory import Limits, time_parameterize
 
 
@@ -26,7 +27,7 @@ def test_tracks_and_reaches_the_goal(world):
     lim = _limits(spec)
     path = np.array([spec.named_pose(p) for p in ("home", "ready", "look")])
     ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim)
-    assert _run(world, ex) == SUCCEEDED, ex.reason
+    assert _run(world, ex) == MotionStatus.SUCCEEDED, ex.reason
     assert ex.max_tracking_error < 0.02
     np.testing.assert_allclose(world.robot.state().q_arm, path[-1], atol=0.01)
 
@@ -48,7 +49,7 @@ def test_halt_stops_within_the_limits(world):
         assert np.all(np.abs(ddq) <= lim.acceleration * (1 + 1e-6))
     while ex.status == "running":
         world.step()
-    assert ex.status == HALTED
+    assert ex.status == MotionStatus.HALTED
     world.step(100)
     assert np.abs(world.robot.state().dq_arm).max() < 0.02
 
@@ -62,7 +63,7 @@ def test_blocked_motion_fails_with_a_reason(world):
     path = np.array([spec.named_pose("home"), spec.named_pose("look")])
     ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim,
                             ExecutionOptions(tracking_tolerance=1e-5))
-    assert _run(world, ex) == FAILED
+    assert _run(world, ex) == MotionStatus.FAILED
     assert "tracking error" in ex.reason and "tolerance" in ex.reason
 
 
@@ -81,7 +82,8 @@ def test_trajectory_must_start_at_the_arm(world):
     path = np.array([spec.named_pose("look"), spec.named_pose("home")])
     ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim)
     ex.start()
-    assert ex.status == FAILED and "starts 2.500 rad away from the arm (joint1)" in ex.reason
+    assert ex.status == MotionStatus.FAILED
+    assert "starts 2.500 rad away from the arm (joint1)" in ex.reason
 
 
 def _run_ahead(world, executor, steps=10, max_ticks=3000):
@@ -100,11 +102,11 @@ def test_stepping_ahead_tracks_as_stepping_one_by_one(world):
     path = np.array([spec.named_pose(p) for p in ("home", "ready", "look")])
     traj = time_parameterize(path, lim)
     ex = TrajectoryExecutor(world, world.robot, traj, lim)
-    assert _run(world, ex) == SUCCEEDED
+    assert _run(world, ex) == MotionStatus.SUCCEEDED
     one_by_one, finished = world.robot.state().q_arm, ex.elapsed
     world.reset(0)
     ahead = TrajectoryExecutor(world, world.robot, traj, lim)
-    assert _run_ahead(world, ahead) == SUCCEEDED, ahead.reason
+    assert _run_ahead(world, ahead) == MotionStatus.SUCCEEDED, ahead.reason
     # the same commands step for step: the arm ends where it did, the end seen within a tick
     np.testing.assert_allclose(world.robot.state().q_arm, one_by_one, atol=1e-3)
     assert finished <= ahead.elapsed <= finished + 10 * world.timestep + 1e-9
@@ -119,10 +121,10 @@ def test_stepping_ahead_reports_a_tracking_failure_at_its_step(world):
     path = np.array([spec.named_pose("home"), spec.named_pose("look")])
     opts = ExecutionOptions(tracking_tolerance=1e-3)
     ex = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim, opts)
-    assert _run(world, ex) == FAILED
+    assert _run(world, ex) == MotionStatus.FAILED
     world.reset(0)
     ahead = TrajectoryExecutor(world, world.robot, time_parameterize(path, lim), lim, opts)
-    assert _run_ahead(world, ahead) == FAILED
+    assert _run_ahead(world, ahead) == MotionStatus.FAILED
     assert ahead.reason == ex.reason  # the same step, joint and error
 
 

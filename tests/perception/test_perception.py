@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from flexbt.perception.session import PerceptionSession
+from flexbt.perception.world_model import WorldModel
 from flexbt.sim import World
 from flexbt.sim.truth import GroundTruth
-from flexbt.world_model import WorldModel
+from flexbt.trees.context import perception_session
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +25,7 @@ def _look(world, seed=3, at="station_a", tilt=0.8, yaw=0.0, back=0.0):
     world.reset(seed, base_pose=(base[0] - back, base[1], base[2] + yaw), arm_pose="look")
     world.robot.set_head(0.0, tilt)
     world.step_for(1.0)
-    session = PerceptionSession(world)
+    session = perception_session(world)
     return session, session.look("head")
 
 
@@ -59,7 +60,7 @@ def test_same_colour_objects_are_kept_apart(cell_world):
     cell_world.reset(0, base_pose=(0.0, -0.15, 0.0), arm_pose="look")
     cell_world.robot.set_head(0.0, 0.6)
     cell_world.step_for(1.0)
-    look = PerceptionSession(cell_world).look("head")
+    look = perception_session(cell_world).look("head")
     errors = _errors(cell_world, look.detections)
     assert {"red_cup", "red_box"} <= set(errors)
     assert errors["red_cup"] < 0.01 and errors["red_box"] < 0.01

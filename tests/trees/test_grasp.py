@@ -4,6 +4,7 @@ from pathlib import Path
 
 import pytest
 
+from flexbt.events import LookEvent
 from flexbt.trees.executive import Executive
 from flexbt.trees.loader import load_mission
 
@@ -26,9 +27,9 @@ def test_the_wrist_camera_sees_the_object_before_the_descent(pick):
     executive = pick("red_cup", seed=1)
     seen = []
 
-    def on(topic, payload):
-        if topic == "look" and payload["look"].camera == "wrist":
-            seen.append([d.name for d in payload["look"].detections])
+    def on(event):
+        if isinstance(event, LookEvent) and event.look.camera == "wrist":
+            seen.append([d.name for d in event.look.detections])
 
     executive.world.events.subscribe(on)
     assert executive.run().status == "success"
@@ -42,3 +43,19 @@ def test_a_box_perceived_lower_than_it_stands_is_lifted_clear_of_its_station():
     result = Executive(load_mission(TREES / "restock_shelf.tree"), seed=35).run()
     assert result.ok, result.failures
     assert not any("attached/yellow_box" in f["reason"] for f in result.failures)
+
+
+def test_an_object_too_wide_for_the_jaws_is_refused_before_any_step(pick):
+    # the jaws opened to 30 mm: the 70 mm cup does not fit, and the grasp builds no steps
+    # (no approach is planned for it)
+    import dataclasses
+
+    executive = pick("red_cup")
+    robot = executive.context.robot
+    robot.spec = dataclasses.replace(robot.spec, gripper=dataclasses.replace(
+        robot.spec.gripper, open_width=0.03))
+    result = executive.run()
+    grasp = next(n for n in executive.tree.root.iterate() if n.name == "grasp")
+    assert result.status == "failure"
+    assert "too wide for the gripper" in result.failures[-1]["reason"]
+    assert grasp.steps is None

@@ -1,9 +1,13 @@
-"""Skill: the py_trees behaviour lifecycle as the skill contract, with typed parameters.
+"""Skill and Param: the py_trees behaviour lifecycle as the skill contract, with typed parameters.
 
 ``__init__`` only configures (so a tree renders with no robot); ``setup(context=...)`` attaches
 the robot, motion and perception; ``initialise()`` starts; ``update()`` never blocks and returns a
 status; ``terminate()`` cancels cleanly. A skill that fails returns FAILURE and says why in its
 ``feedback_message``; exceptions are for bugs and bad configuration.
+
+A skill sees the robot only through its :class:`~flexbt.skill.context.SkillContext` (its robot's
+handle, the scene description, events, time, perception and motion), never the simulator, and
+reads and writes the blackboard through its own client (keys registered at ``setup()``).
 """
 
 from __future__ import annotations
@@ -15,7 +19,8 @@ from typing import Any, ClassVar
 import py_trees
 
 from flexbt.errors import FlexbtError
-from flexbt.trees.context import SkillContext
+from flexbt.events import SkillEvent
+from flexbt.skill.context import SkillContext
 
 REQUIRED = object()
 Status = py_trees.common.Status
@@ -30,6 +35,9 @@ def blackboard_key(value: Any) -> str | None:
 
 @dataclass(frozen=True)
 class Param:
+    """One typed parameter of a skill: its name, type, default (required when none), doc and,
+    for a string, the values it may take."""
+
     name: str
     type: type
     default: Any = REQUIRED
@@ -63,6 +71,7 @@ class Skill(py_trees.behaviour.Behaviour):
     DOC: ClassVar[str] = ""
     PARAMS: ClassVar[tuple[Param, ...]] = ()
     TIME_LIMIT: ClassVar[float] = 120.0  # s of simulated time: every skill is bounded
+    WRITES: ClassVar[tuple[str, ...]] = ()  # parameters whose values are blackboard keys it writes
 
     def __init__(self, name: str | None = None, **params: Any) -> None:
         super().__init__(name or self.NAME)
@@ -97,6 +106,14 @@ class Skill(py_trees.behaviour.Behaviour):
         if not isinstance(context, SkillContext):
             raise FlexbtError(f"skill '{self.name}' needs a SkillContext at setup()")
         self.context = context
+        self.blackboard = self.attach_blackboard_client(self.name)
+        for value in self.given.values():  # "{key}" references: read when the skill starts
+            key = blackboard_key(value)
+            if key is not None:
+                self.blackboard.register_key(key, py_trees.common.Access.READ)
+        for param in self.WRITES:
+            if self.given.get(param) and blackboard_key(self.given[param]) is None:
+                self.blackboard.register_key(self.given[param], py_trees.common.Access.WRITE)
 
     def initialise(self) -> None:
         self._started = self.ctx.time
@@ -114,7 +131,7 @@ class Skill(py_trees.behaviour.Behaviour):
             if key is None:
                 continue
             try:
-                found = py_trees.blackboard.Blackboard.get(key)
+                found = self.blackboard.get(key)
             except KeyError:
                 return out, (f"parameter '{name}' reads '{{{key}}}' from the blackboard, but "
                              f"nothing has written '{key}' yet")
@@ -143,8 +160,8 @@ class Skill(py_trees.behaviour.Behaviour):
 
     def _emit(self, event: str) -> None:
         if self.context is not None:
-            self.context.world.events.emit("skill", node=self.name, skill=self.NAME, event=event,
-                                           reason=self.feedback_message, params=self.params)
+            self.context.events.emit(SkillEvent(self.name, self.NAME, event,
+                                                self.feedback_message, self.params))
 
     # --- for subclasses -----------------------------------------------------------------------
     @property
@@ -165,6 +182,10 @@ class Skill(py_trees.behaviour.Behaviour):
     def fail(self, reason: str) -> Status:
         self.feedback_message = reason
         return Status.FAILURE
+
+    def write(self, key: str, value: Any) -> None:
+        """Write a blackboard key named by one of the ``WRITES`` parameters."""
+        self.blackboard.set(key, value)
 
     def elapsed(self) -> float:
         return self.ctx.time - self._started

@@ -1,0 +1,206 @@
+"""``flexbt bench``: the speed and quality figures, one subcommand per benchmark."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from rich.table import Table
+
+from flexbt.cli.common import EXIT_BAD_INPUT, EXIT_OK, add_world_args, console, print_json
+from flexbt.errors import FlexbtError
+
+PLAN_RESOLUTION = 0.05  # PlannerOptions' default, without importing OMPL for --help
+
+
+def cmd_bench_sim(args: argparse.Namespace) -> int:
+    from flexbt.bench.sim import bench_sim
+
+    result = bench_sim(args.robot, args.scene, args.seconds, args.seed)
+    if args.json:
+        print_json(result)
+    else:
+        print(f"{result['steps_per_s']:.0f} steps/s, real-time factor {result['rtf']:.1f} "
+              f"({result['sim_seconds']:.1f} s simulated in {result['wall_seconds']:.2f} s, "
+              f"timestep {result['timestep'] * 1000:.1f} ms)")
+    return EXIT_OK
+
+
+def cmd_bench_plan(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
+    from flexbt.motion.planner import PlannerOptions
+
+    if args.suite == "cell":
+        from flexbt.bench.cell_suite import bench_cell
+
+        result = bench_cell(args.seed, args.robot, args.scene)
+        title = f"Cell queries ({args.robot} in {args.scene}): IK + planning from stow"
+    else:
+        from flexbt.bench.plan import bench_mbm
+
+        options = replace(PlannerOptions(), planner=args.planner, time_limit=args.time_limit,
+                          seed=args.seed, resolution=args.resolution)
+        scenes = args.scenes.split(",") if args.scenes else None
+        result = bench_mbm(args.mbm_dir, options, scenes, args.limit, args.checker)
+        title = (f"MotionBenchMaker Panda, {args.planner}, {args.time_limit:g} s each, "
+                 f"{args.checker}")
+    if args.json:
+        print_json(result)
+        return EXIT_OK
+    table = Table(title=title, title_justify="left")
+    for col in ("suite", "solved", "median ms", "p95 ms", "simplify ms", "validate ms",
+                "path length"):
+        table.add_column(col, justify="right")
+    rows = [*result.get("scenes", {}).items(), (args.suite, result)]  # type: ignore[union-attr]
+    for name, r in rows:
+        table.add_row(name, f"{r['solved']}/{r['total']}", f"{r['median_ms']:.1f}",
+                      f"{r['p95_ms']:.1f}", f"{r['median_simplify_ms']:.1f}",
+                      f"{r['median_validate_ms']:.1f}", f"{r['median_path_length']:.2f}")
+    console.print(table)
+    for failure in result["failures"]:  # type: ignore[union-attr]
+        console.print(f"  failed: {failure}", highlight=False)
+    return EXIT_OK
+
+
+def cmd_bench_mission(args: argparse.Namespace) -> int:
+    from flexbt.bench.mission import DEMO, bench_mission
+    from flexbt.seeds import parse_seeds
+
+    try:
+        seeds = parse_seeds(args.seeds)
+    except ValueError as exc:
+        raise FlexbtError(f"--seeds {exc}") from None
+    result = bench_mission(Path(args.mission) if args.mission else DEMO, seeds,
+                           args.repeats)
+    if args.json:
+        print_json(result)
+    else:
+        print(f"{result['mission']}: {result['successes']}/{result['seeds']} seeds succeeded; "
+              f"real-time factor {result['rtf_mission']:.1f} with the tree, "
+              f"{result['rtf_sim_only']:.1f} replaying its commands alone (ratio "
+              f"{result['overhead_ratio']:.2f}), {result['rtf_sim_idle']:.1f} with the robot "
+              f"idle (ratio {result['overhead_ratio_idle']:.2f}); camera renders "
+              f"{result['render_s_mean']:.2f} s a mission (ratio without them "
+              f"{result['overhead_ratio_no_render']:.2f})")
+        for f in result["failures"]:
+            print(f"  {f}")
+    return EXIT_OK
+
+
+def cmd_bench_record(args: argparse.Namespace) -> int:
+    from flexbt.bench.mission import DEMO
+    from flexbt.bench.record import bench_record
+
+    result = bench_record(Path(args.mission) if args.mission else DEMO, args.seed, args.repeats)
+    if args.json:
+        print_json(result)
+    else:
+        print(f"{result['mission']}: recording adds {result['overhead_ratio'] * 100:.1f}% wall "
+              f"time ({result['wall_s_with']:.2f} s vs {result['wall_s_without']:.2f} s); "
+              f"{result['bytes_per_sim_minute'] / 1e6:.2f} MB per simulated minute "
+              f"({result['bytes_per_sim_minute_no_images'] / 1e6:.2f} MB without images)")
+    return EXIT_OK
+
+
+def cmd_bench_latency(args: argparse.Namespace) -> int:
+    from flexbt.bench.latency import bench_latency
+
+    result = bench_latency(args.repeats, args.seed)
+    if args.json:
+        print_json(result)
+    else:
+        print(f"from Enter to the first actuator command: median "
+              f"{result['latency_ms_median']:.0f} ms, p95 {result['latency_ms_p95']:.0f} ms "
+              f"({result['samples']} commands)")
+        for text, ms in result["commands"].items():
+            print(f"  {ms:6.0f} ms  {text}")
+    return EXIT_OK
+
+
+def cmd_bench_perceive(args: argparse.Namespace) -> int:
+    from flexbt.bench.perceive import bench_perceive
+
+    result = bench_perceive(args.scenes, args.seed, args.camera)
+    if args.json:
+        print_json(result)
+    else:
+        print(f"recall {result['recall']:.3f}, precision {result['precision']:.3f}, position "
+              f"error median {result['pos_err_median_mm']:.1f} mm (p95 "
+              f"{result['pos_err_p95_mm']:.1f}), yaw error median "
+              f"{result['yaw_err_median_deg']:.2f} deg, detection {result['detect_ms_median']:.1f}"
+              f" ms, render {result['render_ms_median']:.0f} ms ({result['scenes']} scenes, "
+              f"{result['objects_in_view']} objects in view)")
+    return EXIT_OK
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add this group's commands to ``flexbt``'s subparsers."""
+    bench = sub.add_parser("bench", help="benchmarks (speed figures)")
+    bench_sub = bench.add_subparsers(dest="bench", metavar="BENCHMARK")
+    p = bench_sub.add_parser("sim", help="headless stepping speed and real-time factor")
+    add_world_args(p)
+    p.add_argument("--seconds", type=float, default=20.0,
+                   help="simulated seconds to run (default: 20)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_sim)
+
+    p = bench_sub.add_parser("plan", help="arm planning: solved, times, path length")
+    p.add_argument("--suite", choices=["cell", "mbm"], default="cell",
+                   help="cell: fixed queries in the built-in cell (default); mbm: the 700 "
+                   "MotionBenchMaker Panda problems")
+    add_world_args(p)
+    p.add_argument("--mbm-dir", type=Path, default=None,
+                   help="folder holding panda/ (default: ../shared/benchmarks/motionbenchmaker)")
+    p.add_argument("--planner", default="RRTConnect", help="mbm: OMPL planner (default: "
+                   "RRTConnect)")
+    p.add_argument("--time-limit", type=float, default=1.0,
+                   help="mbm: seconds per problem (default: 1)")
+    p.add_argument("--resolution", type=float, default=PLAN_RESOLUTION,
+                   help=f"mbm: motion checking step while planning, rad (default: "
+                   f"{PLAN_RESOLUTION}); every path is then checked every 0.01 rad")
+    p.add_argument("--checker", choices=["spheres", "meshes"], default="spheres",
+                   help="mbm: the benchmark's spherized Panda on the compiled sphere checker "
+                   "(default), or the collision meshes with Pinocchio + coal")
+    p.add_argument("--scenes", help="mbm: comma-separated scenes (default: all seven)")
+    p.add_argument("--limit", type=int, help="mbm: at most this many problems per scene")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_plan)
+
+    p = bench_sub.add_parser("mission", help="the demo mission: real-time factor and seeds")
+    p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
+    p.add_argument("--seeds", default="0..2", help="N, N..M or N,M,... (default: 0..2)")
+    p.add_argument("--repeats", type=int, default=1,
+                   help="runs of each seed; the fastest kept (default: 1)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_mission)
+
+
+    p = bench_sub.add_parser("latency", help="from Enter to the first actuator command")
+    p.add_argument("--repeats", type=int, default=3, help="runs of each command (default: 3)")
+    p.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_latency)
+
+
+    p = bench_sub.add_parser("record", help="the demo mission with and without recording")
+    p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
+    p.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
+    p.add_argument("--repeats", type=int, default=3, help="runs of each (default: 3)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_record)
+
+
+    p = bench_sub.add_parser("perceive", help="perception on seeded, randomized scenes")
+    p.add_argument("--scenes", type=int, default=50, help="number of scenes (default: 50)")
+    p.add_argument("--seed", type=int, default=0, help="first seed (default: 0)")
+    p.add_argument("--camera", default="head", help="robot camera (default: head)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_perceive)
+    bench.set_defaults(func=lambda a: _usage(bench))
+
+
+def _usage(parser: argparse.ArgumentParser) -> int:
+    parser.print_help(sys.stderr)
+    return EXIT_BAD_INPUT

@@ -1,0 +1,227 @@
+"""``flexbt run``, ``show``, ``skills``, ``do`` and ``shell``: missions and commands, built,
+shown and run."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rich.table import Table
+
+from flexbt.cli.common import (
+    EXIT_BAD_INPUT,
+    EXIT_OK,
+    add_record_args,
+    add_skills_arg,
+    add_world_args,
+    console,
+    err_console,
+    make_recorder,
+    print_json,
+    report_run,
+    skill_registry,
+)
+from flexbt.errors import FlexbtError
+from flexbt.running import exit_code, live_view, run_mission
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    import os
+
+    from flexbt.trees.executive import Executive
+    from flexbt.trees.loader import load_mission
+
+    mission = load_mission(args.mission, skill_registry(args))
+    if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise FlexbtError("--viewer needs a display (DISPLAY is not set); run headless without it")
+    recorder = make_recorder(args, mission.name)
+    executive = Executive(mission, rate=args.rate, realtime=args.realtime or args.viewer,
+                          seed=args.seed)
+    if args.viewer:
+        executive.observers.append(_viewer(executive))
+    if not args.json and console.is_terminal:
+        executive.observers.append(live_view(executive, console))
+    result = run_mission(executive, recorder)
+    report_run(mission.name, result, recorder, args.json)
+    return exit_code(result)
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    import py_trees
+
+    from flexbt.trees.loader import load_mission
+
+    mission = load_mission(args.mission, skill_registry(args))
+    print(f"mission '{mission.name}' (robot {mission.robot}, scene {mission.scene}, seed "
+          f"{mission.seed}, time limit {mission.time_limit:g} s)")
+    print(py_trees.display.unicode_tree(mission.root, show_status=False))
+    for exp in mission.expectations:
+        print(f"expect: {exp.describe()}")
+    if args.dot:
+        Path(args.dot).write_text(py_trees.display.dot_tree(mission.root).to_string())
+        print(f"wrote {args.dot}")
+    return EXIT_OK
+
+
+def cmd_skills(args: argparse.Namespace) -> int:
+    registry = skill_registry(args)
+    if args.json:
+        print_json([{"name": n, "doc": k.DOC, "origin": registry.origin[n],
+                      "params": [{"name": p.name, "type": p.type.__name__,
+                                  "default": None if p.required else p.default, "doc": p.doc}
+                                 for p in k.PARAMS]}
+                     for n, k in sorted(registry.skills.items())])
+        return EXIT_OK
+    table = Table(title="Skills", title_justify="left")
+    for col in ("skill", "parameters", "what it does"):
+        table.add_column(col)
+    for name, skill in sorted(registry.skills.items()):
+        params = ", ".join(p.name + ("" if p.required else f"={p.default!r}")
+                           for p in skill.PARAMS)
+        table.add_row(name, params or "-", skill.DOC)
+    console.print(table)
+    return EXIT_OK
+
+
+def cmd_do(args: argparse.Namespace) -> int:
+    from flexbt.language.mission import save_mission, tree_spec
+    from flexbt.language.session import CommandSession
+
+    if not args.text and not args.audio:
+        raise FlexbtError('give a command in quotes (flexbt do "pick up the red cup") or '
+                          "--audio FILE.wav")
+    session = CommandSession(args.robot, args.scene, args.seed, skill_registry(args))
+    transcript = None
+    text = args.text or ""
+    if args.audio:
+        from flexbt.language.voice import transcribe
+
+        transcript = transcribe(args.audio, session.lexicon)
+        text = transcript
+        if not args.json:
+            console.print(f"heard: [bold]{transcript}[/]", highlight=False)
+    parse = session.parse(text)
+    if not parse.ok:
+        message = parse.error or f"ambiguous: {parse.question.text}; say which (nothing ran)"
+        if args.json:
+            print_json({"text": text, "transcript": transcript, "error": parse.error,
+                         "question": None if parse.question is None else parse.question.text,
+                         "options": [] if parse.question is None else
+                         [o[0] for o in parse.question.options], "steps": []})
+        else:
+            if parse.pointer:
+                err_console.print(parse.pointer, highlight=False, markup=False)
+            err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+        return EXIT_BAD_INPUT
+    steps = [s.to_json() for s in parse.steps]
+    if args.save:
+        save_mission(args.save, session.mission_text(parse))
+    if parse.stop or not parse.steps:
+        if args.json:
+            print_json({"text": text, "transcript": transcript, "steps": [], "stop": True})
+        else:
+            print("nothing is running: nothing to stop" if parse.stop else
+                  "nothing to do: it is so already")
+        return EXIT_OK
+    mission = session.build(parse)  # checked before anything moves
+    if args.dry_run:
+        if args.json:
+            print_json({"text": text, "transcript": transcript, "steps": steps,
+                         "tree": tree_spec(parse.steps)})
+        else:
+            import py_trees
+
+            print(py_trees.display.unicode_tree(mission.root, show_status=False))
+            if args.save:
+                print(f"saved {args.save} (run it with: flexbt run {args.save})")
+        return EXIT_OK
+    recorder = make_recorder(args, "command")
+    executive = session.start(parse)
+    if not args.json and console.is_terminal:
+        executive.observers.append(live_view(executive, console))
+    result = run_mission(executive, recorder, text, steps)
+    report_run(mission.name, result, recorder, args.json, {"text": text, "steps": steps,
+                                                            "transcript": transcript})
+    session.close()
+    return exit_code(result)
+
+
+def cmd_shell(args: argparse.Namespace) -> int:
+    import os
+
+    from flexbt.language.session import CommandSession
+    from flexbt.shell import Shell
+
+    session = CommandSession(args.robot, args.scene, args.seed, skill_registry(args))
+    record_dir = None if args.no_record else (args.record_dir or os.environ.get(
+        "FLEXBT_RECORDINGS", "recordings"))
+    try:
+        return Shell(session, console, record_dir).loop()
+    finally:
+        session.close()
+
+
+def _viewer(executive):
+    """MuJoCo's interactive viewer, synced every tick (where a display exists)."""
+    import mujoco.viewer
+
+    handle = mujoco.viewer.launch_passive(executive.world.model, executive.world.data)
+
+    def sync(ex) -> None:
+        if handle.is_running():
+            handle.sync()
+
+    return sync
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add this group's commands to ``flexbt``'s subparsers."""
+    p = sub.add_parser("run", help="run a .tree mission and check its expectations")
+    p.add_argument("mission", help="the .tree file")
+    p.add_argument("--seed", type=int, default=None, help="override the mission's seed")
+    p.add_argument("--rate", type=float, default=50.0, help="tick rate, Hz of simulated time "
+                   "(default: 50)")
+    p.add_argument("--realtime", action="store_true", help="pace to the wall clock")
+    p.add_argument("--viewer", action="store_true",
+                   help="open MuJoCo's viewer (needs a display; implies --realtime)")
+    add_skills_arg(p)
+    add_record_args(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_run)
+
+
+    p = sub.add_parser("show", help="print a mission's tree without running it")
+    p.add_argument("mission", help="the .tree file")
+    p.add_argument("--dot", help="also write the tree as Graphviz DOT")
+    add_skills_arg(p)
+    p.set_defaults(func=cmd_show)
+
+
+    p = sub.add_parser("skills", help="list the skills and their parameters")
+    add_skills_arg(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_skills)
+
+
+    p = sub.add_parser("shell", help="an interactive session: type commands, see trees run")
+    add_world_args(p)
+    add_skills_arg(p)
+    p.add_argument("--record-dir", metavar="DIR", help="where each command's recording goes "
+                   "(default: recordings/, or $FLEXBT_RECORDINGS)")
+    p.add_argument("--no-record", action="store_true", help="start with recording off")
+    p.set_defaults(func=cmd_shell)
+
+
+    p = sub.add_parser("do", help="run one command in English or Chinese (typed or spoken)")
+    p.add_argument("text", nargs="?", default="", help='the command, e.g. "pick up the red cup '
+                   'and put it on the tray" or "把红色杯子放到托盘上"')
+    p.add_argument("--audio", metavar="FILE.wav", help="a spoken command (16 kHz mono WAV, "
+                   "English)")
+    p.add_argument("--dry-run", action="store_true", help="parse and print the tree; move nothing")
+    p.add_argument("--save", metavar="FILE.tree", help="also save the command as a mission file")
+    add_world_args(p)
+    add_skills_arg(p)
+    add_record_args(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_do)
+

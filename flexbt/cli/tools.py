@@ -1,0 +1,170 @@
+"""``flexbt robots``, ``snapshot``, ``plan`` and ``perceive``: look at robots, scenes, plans and
+detections without running a mission."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rich.table import Table
+
+from flexbt.cli.common import EXIT_FAILED, EXIT_OK, add_world_args, console, print_json
+from flexbt.errors import FlexbtError
+
+
+def cmd_robots(args: argparse.Namespace) -> int:
+    from flexbt.robot.spec import available_robots, load_robot_spec
+    from flexbt.scene.spec import available_scenes, load_scene_spec
+
+    robot_names = [args.robot] if args.robot else list(available_robots())
+    robots = [load_robot_spec(r).summary() for r in robot_names]
+    scenes = [load_scene_spec(s).summary() for s in available_scenes()]
+    if args.json:
+        print_json({"robots": robots, "scenes": scenes})
+        return EXIT_OK
+    table = Table(title="Robots", title_justify="left")
+    for col in ("name", "DoF", "arm", "base", "cameras", "named poses", "description"):
+        table.add_column(col)
+    for r in robots:
+        table.add_row(r["name"], str(r["dof"]), f"{r['arm_dof']}-DoF",
+                      "mobile" if r["mobile"] else "fixed", ", ".join(r["cameras"]) or "-",
+                      ", ".join(r["named_poses"]), r["description"])
+    console.print(table)
+    table = Table(title="Scenes", title_justify="left")
+    for col in ("name", "objects", "locations", "description"):
+        table.add_column(col)
+    for s in scenes:
+        table.add_row(s["name"], ", ".join(s["objects"]) or "-", ", ".join(s["locations"]),
+                      s["description"])
+    console.print(table)
+    return EXIT_OK
+
+
+def cmd_snapshot(args: argparse.Namespace) -> int:
+    import cv2
+
+    from flexbt.sim import World
+
+    out = Path(args.out)
+    if out.suffix.lower() != ".png":
+        raise FlexbtError(f"--out {out}: the snapshot is a PNG; give a name ending in .png")
+    world = World(args.robot, args.scene)
+    world.reset(args.seed)
+    world.step_for(args.settle)
+    image = world.render(args.camera, args.width, args.height, depth=False)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if not cv2.imwrite(str(out), image.rgb[:, :, ::-1]):
+        raise FlexbtError(f"--out {out}: could not write the image")
+    world.close()
+    print(f"wrote {out} ({image.intrinsics.width}x{image.intrinsics.height}, camera "
+          f"'{args.camera}', scene '{world.scene.name}', seed {args.seed})")
+    return EXIT_OK
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from flexbt.motion.plan_query import PlanQuery
+    from flexbt.sim import World
+
+    query = PlanQuery(args.to, args.joints, args.pose, args.free_axis, args.execute)
+    world = World(args.robot, args.scene)
+    base = world.scene.base_pose_at(args.at) if args.at else None
+    world.reset(args.seed, base_pose=base, arm_pose=args.start)
+    out, ok = query.run(world)
+    world.close()
+    if args.json:
+        print_json(out)
+    elif out["success"]:
+        print(f"solved {out['query']}: {out['waypoints']} waypoints, path "
+              f"{out['path_length']:.2f} rad, planned in {out['plan_ms']:.1f} ms "
+              f"(+{out['simplify_ms']:.1f} ms simplify, +{out['validate_ms']:.1f} ms "
+              f"validation), trajectory {out['duration_s']:.2f} s")
+        if args.execute:
+            print(f"executed: {out['executed']} {out['execution_reason']} (max tracking error "
+                  f"{out['max_tracking_error']:.4f} rad)")
+    else:
+        print(f"not solved {out['query']}: {out['reason']}")
+    return EXIT_OK if ok else EXIT_FAILED
+
+
+def cmd_perceive(args: argparse.Namespace) -> int:
+    import cv2
+
+    from flexbt.bench.perceive import detection_rows, look_at
+    from flexbt.perception.annotate import annotate
+    from flexbt.sim import World
+
+    world = World(args.robot, args.scene)
+    session, look = look_at(world, args.at, args.tilt, args.camera, args.seed)
+    rows = detection_rows(world, look)
+    if args.out:
+        q = session.model.state_configuration(world.robot.state())
+        image = annotate(look.image.rgb, look.detections, session.camera(args.camera).pose(q),
+                         look.image.intrinsics)
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        if not cv2.imwrite(str(args.out), image):
+            raise FlexbtError(f"--out {args.out}: could not write the image")
+    world.close()
+    if args.json:
+        print_json({"detections": rows, "detect_ms": look.detect_ms, "render_ms": look.render_ms})
+        return EXIT_OK
+    if not rows:
+        print(f"nothing in view of the {args.camera} camera")
+    table = Table(title=f"Detections, {args.camera} camera at {args.at} (seed {args.seed})",
+                  title_justify="left")
+    for col in ("name", "colour", "position (m)", "yaw", "tag", "conf", "error vs truth"):
+        table.add_column(col)
+    for r in rows:
+        yaw = "-" if r["yaw_deg"] is None else f"{r['yaw_deg']:.1f} (true {r.get('true_yaw_deg')})"
+        table.add_row(r["name"], r["colour"], " ".join(f"{v:.3f}" for v in r["position"]), yaw,
+                      "-" if r["tag"] is None else str(r["tag"]), f"{r['confidence']:.2f}",
+                      f"{r['error_mm']:.1f} mm" if "error_mm" in r else "-")
+    console.print(table)
+    print(f"detection {look.detect_ms:.1f} ms, render {look.render_ms:.0f} ms"
+          + (f"; annotated image: {args.out}" if args.out else ""))
+    return EXIT_OK
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add this group's commands to ``flexbt``'s subparsers."""
+    p = sub.add_parser("robots", help="list robots and scenes with a summary")
+    p.add_argument("--robot", help="summarize this robot (a name or a config YAML) only")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_robots)
+
+
+    p = sub.add_parser("snapshot", help="render a picture of a scene to a PNG")
+    add_world_args(p, camera=True)
+    p.add_argument("--out", required=True, help="PNG file to write")
+    p.add_argument("--width", type=int, default=1280, help="image width (default: 1280)")
+    p.add_argument("--height", type=int, default=960, help="image height (default: 960)")
+    p.add_argument("--settle", type=float, default=0.2,
+                   help="simulated seconds to step before rendering (default: 0.2)")
+    p.set_defaults(func=cmd_snapshot)
+
+
+    p = sub.add_parser("plan", help="plan one arm motion and print what was found")
+    add_world_args(p)
+    goal = p.add_mutually_exclusive_group(required=True)
+    goal.add_argument("--to", metavar="POSE", help="a named pose (home, stow, ready, look)")
+    goal.add_argument("--joints", help="arm joint values, space-separated (rad)")
+    goal.add_argument("--pose", help="TCP target 'x y z' (tool pointing down) or "
+                      "'x y z roll pitch yaw' (world frame, m and rad)")
+    p.add_argument("--at", metavar="LOCATION", help="start with the base at this location")
+    p.add_argument("--start", default="home", help="named arm pose to start from (default: home)")
+    p.add_argument("--free-axis", action="store_true",
+                   help="any rotation about the tool axis will do (symmetric objects)")
+    p.add_argument("--execute", action="store_true", help="also run it in the simulator")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_plan)
+
+
+    p = sub.add_parser("perceive", help="detect objects in a camera image and score them")
+    add_world_args(p)
+    p.add_argument("--camera", default="head", help="robot camera (default: head)")
+    p.add_argument("--at", default="station_a", metavar="LOCATION",
+                   help="stand at this location (default: station_a)")
+    p.add_argument("--tilt", type=float, default=0.8, help="head tilt, rad (default: 0.8)")
+    p.add_argument("--out", help="write an annotated PNG (boxes, axes, labels)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_perceive)
+

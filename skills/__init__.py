@@ -1,1 +1,0 @@
-"""flexbt's built-in skills, one per module; each module lists its skills in ``SKILLS``."""
