@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import py_trees
-
 from flexbt.skill import Param, Skill, Status
 
 
@@ -12,9 +10,10 @@ class Set(Skill):
     DOC = 'write a value to the blackboard (later parameters read it as "{key}")'
     PARAMS = (Param("key", str, doc="the blackboard key"),
               Param("value", str, doc="the value (a name, a location, ...)"))
+    WRITES = ("key",)
 
     def step(self) -> Status:
-        py_trees.blackboard.Blackboard.set(self.params["key"], self.params["value"])
+        self.write(self.params["key"], self.params["value"])
         self.feedback_message = f"{self.params['key']} = {self.params['value']}"
         return Status.SUCCESS
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import py_trees
-
 from flexbt.skill import MotionStatus, Param, Skill, Status, arm_to
 
 _SETTLE = 0.5  # s for the head to reach its tilt before the picture
@@ -20,6 +18,7 @@ class Perceive(Skill):
               Param("tilt", float, 0.8, "head tilt for the picture (rad)"),
               Param("as", str, "", "blackboard key to write the found object's name to"))
     TIME_LIMIT = 10.0
+    WRITES = ("as",)
 
     def start(self) -> None:
         self.arm = None
@@ -62,7 +61,7 @@ class Perceive(Skill):
         self.feedback_message = f"found {names}"
         if p["as"]:  # the best one, for later skills to read as "{key}"
             best = max(fresh, key=lambda o: o.confidence)
-            py_trees.blackboard.Blackboard.set(p["as"], best.name)
+            self.write(p["as"], best.name)
         return Status.SUCCESS
 
     def _unidentified(self, detections: list) -> str:

@@ -29,3 +29,17 @@ def test_a_value_of_the_wrong_type_is_refused_when_read(tmp_path):
                   "    - wait: {seconds: \"{t}\"}\n")
     assert "blackboard 't'" in result.failures[-1]["reason"]
     assert "must be a float" in result.failures[-1]["reason"]
+
+
+def test_skills_register_the_keys_they_read_and_write(tmp_path):
+    # through blackboard clients: py_trees knows who writes and who reads each key
+    import py_trees
+
+    path = tmp_path / "bb.tree"
+    path.write_text("tree:\n  sequence:\n    - set: {key: station, value: station_a}\n"
+                    "    - navigate: {to: \"{station}\"}\n")
+    executive = Executive(load_mission(path))
+    nodes = {n.name: n for n in executive.tree.root.iterate()}
+    meta = py_trees.blackboard.Blackboard.metadata["/station"]
+    assert meta.write == {nodes["set"].blackboard.id()}
+    assert meta.read == {nodes["navigate"].blackboard.id()}
