@@ -16,7 +16,7 @@ from rich.console import Console
 
 from flexbt.errors import FlexbtError
 from flexbt.language.mission import save_mission
-from flexbt.language.parser import Parse
+from flexbt.language.parse import Parse
 from flexbt.language.session import CommandSession
 from flexbt.running import live_view, run_mission
 

@@ -10,33 +10,15 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
+from flexbt.language.intents import INTENTS
 from flexbt.scene.spec import SceneSpec
 
-# intent -> (phrases, the skill the intent needs)
-VERBS: dict[str, tuple[tuple[str, ...], str]] = {
-    "pick": (("pick up", "pick", "grab", "take", "get", "lift", "拿起", "抓起", "捡起", "拿", "取",
-              "抓"), "grasp"),
-    "put": (("put down", "put", "place", "drop", "set", "leave", "放到", "放在", "放进", "放入",
-             "放"), "place"),
-    "bring": (("bring me", "bring", "fetch", "hand me", "拿过来", "拿给我", "带给我", "递给我",
-               "带过来"), "grasp"),
-    "go": (("go to", "go", "move to", "drive to", "navigate to", "head to", "come to", "return to",
-            "移动到", "前往", "开到", "回到", "去", "到"), "navigate"),
-    "find": (("look for", "search for", "find", "locate", "找到", "寻找", "找"), "perceive"),
-    "inspect": (("inspect", "check", "examine", "检查", "质检"), "inspect"),
-    "change_tool": (("change the tool to", "change tool to", "change the tool", "change tool",
-                     "switch tool to", "switch tool", "swap tool", "更换工具", "换工具", "换成"),
-                    "change_tool"),
-    "stop": (("stop", "halt", "abort", "停止", "停下", "停"), ""),
-}
 COLOUR_ZH = {"red": ("红色", "红"), "green": ("绿色", "绿"), "blue": ("蓝色", "蓝"),
              "yellow": ("黄色", "黄"), "orange": ("橙色", "橙", "橘色"), "white": ("白色", "白"),
              "black": ("黑色", "黑"), "purple": ("紫色", "紫"), "grey": ("灰色", "灰")}
 CLASS_WORDS = {"cup": ("cups", "mug", "mugs", "杯子", "杯"),
                "box": ("boxes", "block", "blocks", "cube", "cubes", "盒子", "方块", "箱子"),
                "cylinder": ("cylinders", "can", "cans", "圆柱体", "圆柱", "罐子")}
-PLURALS = {"cups", "mugs", "boxes", "blocks", "cubes", "cylinders", "cans", "ones", "things",
-           "objects", "parts"}
 ANY_CLASS = ("object", "objects", "thing", "things", "part", "parts", "one", "ones", "item",
              "东西", "物体", "零件", "物品")
 ATTRS = {"left": ("left", "leftmost", "左边", "左"), "right": ("right", "rightmost", "右边", "右"),
@@ -63,12 +45,16 @@ TOOL_WORDS = {"gripper": ("gripper", "夹爪", "抓手"),
 
 @dataclass(frozen=True)
 class Entry:
+    """What a phrase means: its kind and value."""
+
     kind: str    # verb, object, class, colour, location, attr, all, pronoun, conj, stop, tool
     value: str
 
 
 @dataclass
 class Lexicon:
+    """Phrase -> meanings, for one world (its skills, objects, locations and tools)."""
+
     entries: dict[str, list[Entry]] = field(default_factory=dict)
     verbs_available: set[str] = field(default_factory=set)
     scene: SceneSpec | None = None
@@ -93,12 +79,12 @@ class Lexicon:
     @classmethod
     def build(cls, scene: SceneSpec, skills: set[str]) -> Lexicon:
         lex = cls(scene=scene)
-        for intent, (phrases, skill) in VERBS.items():
-            if skill and skill not in skills:
+        for intent in INTENTS.values():
+            if intent.skill and intent.skill not in skills:
                 continue  # a verb whose skill is not registered is not understood
-            lex.verbs_available.add(intent)
-            for p in phrases:
-                lex.add(p, "verb", intent)
+            lex.verbs_available.add(intent.name)
+            for p in intent.phrases:
+                lex.add(p, "verb", intent.name)
         db = scene.objects
         if db is not None:
             colours = {o.colour for o in db.objects.values()}

@@ -8,7 +8,7 @@ from typing import Any
 import yaml
 
 from flexbt.errors import FlexbtError
-from flexbt.language.parser import Step
+from flexbt.language.parse import Step
 
 
 def tree_spec(steps: list[Step]) -> dict[str, Any]:

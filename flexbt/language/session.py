@@ -9,7 +9,8 @@ from typing import Any
 
 from flexbt.language.lexicon import Lexicon
 from flexbt.language.mission import mission_text
-from flexbt.language.parser import CommandParser, Parse, Step
+from flexbt.language.parse import Parse, Step
+from flexbt.language.parser import CommandParser
 from flexbt.language.view import SceneView
 from flexbt.robot.spec import DEFAULT_ROBOT
 from flexbt.scene.spec import DEFAULT_SCENE

@@ -14,17 +14,11 @@ from pathlib import Path
 import numpy as np
 
 from flexbt.errors import FlexbtError
+from flexbt.language.intents import INTENTS
 from flexbt.language.lexicon import Lexicon
 
 RATE = 16000
 LETTERS = {"a": "EY", "b": "B IY", "c": "S IY", "d": "D IY"}
-
-
-# spoken verbs: the common ones only (a small grammar is recognised far more reliably)
-SPOKEN = {"pick": ("pick up", "grab", "take"), "put": ("put", "place", "drop"),
-          "bring": ("bring me", "fetch"), "go": ("go to", "move to", "drive to"),
-          "find": ("find", "look for"), "inspect": ("inspect", "check"),
-          "stop": ("stop",)}
 
 
 def grammar(lexicon: Lexicon) -> str:
@@ -44,17 +38,12 @@ def grammar(lexicon: Lexicon) -> str:
     def alt(phrases) -> str:
         return " | ".join(sorted(phrases))
 
-    intents = [i for i in SPOKEN if i in lexicon.verbs_available]
-    rules = {
-        "pick": "<v_pick> <object> [from <place>]",
-        "put": "<v_put> [<object>] (on | in | into) <place>",
-        "bring": "<v_bring> <object>",
-        "go": "<v_go> <place>",
-        "find": "<v_find> <object>",
-        "inspect": "<v_inspect> <object>",
-        "stop": "<v_stop>",
-    }
-    lines = [f"<{i}> = {rules[i]};\n<v_{i}> = {alt(SPOKEN[i])};" for i in intents]
+    # the common verbs only, each with its few phrases: a small grammar is recognised far more
+    # reliably
+    spoken = [i for i in INTENTS.values() if i.spoken and i.name in lexicon.verbs_available]
+    intents = [i.name for i in spoken]
+    lines = [f"<{i.name}> = {f'<v_{i.name}> {i.spoken_rule}'.strip()};\n"
+             f"<v_{i.name}> = {alt(i.spoken)};" for i in spoken]
     return f"""#JSGF V1.0;
 grammar flexbt;
 public <command> = [please] <clause> [(and | then | and then) <clause>];
