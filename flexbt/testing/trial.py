@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # the executive (and MuJoCo) load in the worker, not at import
+    from flexbt.trees.executive import RunResult
 
 
 @dataclass(frozen=True)
 class Trial:
+    """A mission at one seed, as a campaign hands it to a worker."""
+
     mission: str          # path of the .tree file
     seed: int
     record_dir: str = ""  # "" : no recording
@@ -19,22 +24,52 @@ class Trial:
 
 @dataclass
 class TrialResult:
+    """A trial's outcome: the executive's :class:`RunResult` (None when the mission did not
+    load or run), with what the campaign adds (failure class, recording, error)."""
+
     mission: str
     name: str
     seed: int
-    ok: bool
-    status: str
-    sim_time_s: float
-    wall_time_s: float
-    failures: list[dict[str, Any]] = field(default_factory=list)
-    expectations: list[dict[str, Any]] = field(default_factory=list)
+    run: RunResult | None = None
+    wall_time_s: float = 0.0   # the run's, or until the error
     failure_class: str = ""
     recording: str = ""
     error: str = ""
-    reason: str = ""           # why it failed (RunResult.reason, or the error)
+
+    @property
+    def ok(self) -> bool:
+        return self.run is not None and self.run.ok
+
+    @property
+    def status(self) -> str:
+        """success, failure, or error (it did not run)."""
+        if self.run is None:
+            return "error"
+        return "success" if self.run.ok else "failure"
+
+    @property
+    def sim_time_s(self) -> float:
+        return self.run.sim_time_s if self.run is not None else 0.0
+
+    @property
+    def failures(self) -> list[dict[str, Any]]:
+        return self.run.failures if self.run is not None else []
+
+    @property
+    def expectations(self) -> list[dict[str, Any]]:
+        return self.run.expectations if self.run is not None else []
+
+    @property
+    def reason(self) -> str:
+        """Why it failed (the run's reason, or the error)."""
+        return self.run.reason if self.run is not None else self.error
 
     def to_json(self) -> dict[str, Any]:
-        return asdict(self)
+        return {"mission": self.mission, "name": self.name, "seed": self.seed, "ok": self.ok,
+                "status": self.status, "sim_time_s": self.sim_time_s,
+                "wall_time_s": self.wall_time_s, "failures": self.failures,
+                "expectations": self.expectations, "failure_class": self.failure_class,
+                "recording": self.recording, "error": self.error, "reason": self.reason}
 
 
 def run_trial(trial: Trial) -> TrialResult:
@@ -52,9 +87,8 @@ def run_trial(trial: Trial) -> TrialResult:
         mission = load_mission(trial.mission, SkillRegistry.default(
             tuple(Path(d) for d in trial.skills)))
     except FlexbtError as exc:
-        return TrialResult(trial.mission, name, trial.seed, False, "error", 0.0,
-                           time.perf_counter() - start, error=str(exc), failure_class="bad input",
-                           reason=str(exc))
+        return TrialResult(trial.mission, name, trial.seed, None, time.perf_counter() - start,
+                           error=str(exc), failure_class="bad input")
     executive = Executive(mission, seed=trial.seed)
     recorder = None
     if trial.record_dir:
@@ -69,10 +103,7 @@ def run_trial(trial: Trial) -> TrialResult:
         if recorder is not None:
             recorder.finish(result)
         executive.world.close()
-    out = TrialResult(trial.mission, mission.name, trial.seed, result.ok,
-                      "success" if result.ok else "failure", result.sim_time_s,
-                      result.wall_time_s, result.failures, result.expectations,
-                      reason=result.reason)
+    out = TrialResult(trial.mission, mission.name, trial.seed, result, result.wall_time_s)
     if recorder is not None:
         if result.ok and not trial.keep_all:
             recorder.path.unlink(missing_ok=True)
