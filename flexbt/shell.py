@@ -33,6 +33,7 @@ def history_path() -> Path:
 
 
 class Shell:
+    """The interactive session: prompt, completion, questions, live trees and meta-commands."""
     def __init__(self, session: CommandSession, console: Console | None = None,
                  record_dir: str | None = None) -> None:
         self.session = session

@@ -6,6 +6,8 @@ from flexbt.skill import Param, Skill, Status
 
 
 class Set(Skill):
+    """The ``set`` skill: write a value to the blackboard (later parameters read it as "{key}")."""
+
     NAME = "set"
     DOC = 'write a value to the blackboard (later parameters read it as "{key}")'
     PARAMS = (Param("key", str, doc="the blackboard key"),

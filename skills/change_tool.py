@@ -29,6 +29,9 @@ LIP = 0.015        # m at the bottom of a held tool that the collision shape lea
 
 
 class ChangeTool(StepsSkill):
+    """The ``change_tool`` skill: set the mounted tool back at the tool stand and take another
+    (stand at the stand first)."""
+
     NAME = "change_tool"
     DOC = "set the mounted tool back at the tool stand and take another (stand at the stand first)"
     PARAMS = (Param("tool", str, doc="the tool to mount (the jaws, or one in the scene's stand)"),)

@@ -6,6 +6,8 @@ from flexbt.skill import Param, Skill, Status
 
 
 class Holding(Skill):
+    """The ``holding`` skill: is the gripper holding an object (this one, if named)?."""
+
     NAME = "holding"
     DOC = "is the gripper holding an object (this one, if named)?"
     PARAMS = (Param("object", str, "", "the object's name (any object if empty)"),)
@@ -23,6 +25,8 @@ class Holding(Skill):
 
 
 class At(Skill):
+    """The ``at`` skill: is the robot at a location (within a tolerance)?."""
+
     NAME = "at"
     DOC = "is the robot at a location (within a tolerance)?"
     PARAMS = (Param("location", str, doc="a location with a base pose"),
@@ -39,6 +43,8 @@ class At(Skill):
 
 
 class Visible(Skill):
+    """The ``visible`` skill: has the object been seen recently (in the world model, not moved)?."""
+
     NAME = "visible"
     DOC = "has the object been seen recently (in the world model, not moved)?"
     PARAMS = (Param("object", str, "", "an object's name"),

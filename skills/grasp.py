@@ -22,6 +22,9 @@ NEIGHBOURS = 0.25    # m: perceived objects this near the one grasped may be in 
 
 
 class Grasp(StepsSkill):
+    """The ``grasp`` skill: pick up a perceived object from above: approach, open, descend, squeeze,
+    check, lift."""
+
     NAME = "grasp"
     DOC = "pick up a perceived object from above: approach, open, descend, squeeze, check, lift"
     PARAMS = (Param("object", str, doc="the object's name (perceive it first)"),

@@ -13,6 +13,9 @@ _SETTLE = 0.5
 
 
 class Inspect(Skill):
+    """The ``inspect`` skill: inspect a perceived part: right part, right size, no marks on its
+    sides; pass or fail."""
+
     NAME = "inspect"
     DOC = "inspect a perceived part: right part, right size, no marks on its sides; pass or fail"
     PARAMS = (Param("object", str, doc="the part's name"),

@@ -9,6 +9,8 @@ from flexbt.skill import MotionStatus, Param, Skill, Status, arm_to
 
 
 class MoveArm(Skill):
+    """The ``move_arm`` skill: move the arm to a named pose (home, stow, ready, look, ...)."""
+
     NAME = "move_arm"
     DOC = "move the arm to a named pose (home, stow, ready, look, ...)"
     PARAMS = (Param("pose", str, doc="a named pose of the robot"),)
@@ -38,6 +40,8 @@ class MoveArm(Skill):
 
 
 class Home(MoveArm):
+    """The ``home`` skill: move the arm to its home pose."""
+
     NAME = "home"
     DOC = "move the arm to its home pose"
     PARAMS = ()
@@ -45,6 +49,8 @@ class Home(MoveArm):
 
 
 class Stow(MoveArm):
+    """The ``stow`` skill: fold the arm inside the footprint, for driving."""
+
     NAME = "stow"
     DOC = "fold the arm inside the footprint, for driving"
     PARAMS = ()

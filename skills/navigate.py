@@ -12,6 +12,9 @@ _STOWED = 0.05  # rad: the arm counts as stowed this close to its stow pose
 
 
 class Navigate(Skill):
+    """The ``navigate`` skill: drive to a location (station_a, tray, ...) or near a perceived
+    object."""
+
     NAME = "navigate"
     DOC = "drive to a location (station_a, tray, ...) or near a perceived object"
     PARAMS = (Param("to", str, doc="a location or a perceived object's name"),)

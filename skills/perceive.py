@@ -9,6 +9,9 @@ _CLEAR = 0.05  # rad: the arm is out of the head camera's view this close to its
 
 
 class Perceive(Skill):
+    """The ``perceive`` skill: look for an object by name, or by class and colour; updates the world
+    model."""
+
     NAME = "perceive"
     DOC = "look for an object by name, or by class and colour; updates the world model"
     PARAMS = (Param("object", str, "", "an object's name (red_cup)"),

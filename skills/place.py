@@ -17,6 +17,9 @@ MAX_SPOTS = 12    # free spots tried for reach
 
 
 class Place(StepsSkill):
+    """The ``place`` skill: put the held object on or in a location (tray, bin_a, station_b, ...),
+    then let go."""
+
     NAME = "place"
     DOC = "put the held object on or in a location (tray, bin_a, station_b, ...), then let go"
     PARAMS = (Param("on", str, doc="a surface or container location"),)

@@ -6,6 +6,8 @@ from flexbt.skill import Param, Skill, Status
 
 
 class Say(Skill):
+    """The ``say`` skill: say a sentence (logged; shown in the live view and the recording)."""
+
     NAME = "say"
     DOC = "say a sentence (logged; shown in the live view and the recording)"
     PARAMS = (Param("text", str, doc="what to say"),)

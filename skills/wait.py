@@ -6,6 +6,8 @@ from flexbt.skill import Param, Skill, Status
 
 
 class Wait(Skill):
+    """The ``wait`` skill: wait for a number of seconds (simulated time)."""
+
     NAME = "wait"
     DOC = "wait for a number of seconds (simulated time)"
     PARAMS = (Param("seconds", float, 1.0, "how long"),)

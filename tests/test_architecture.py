@@ -115,3 +115,11 @@ def test_no_source_file_or_function_is_too_long():
             if length > MAX_FUNCTION_LINES:
                 long_functions.append(f"{rel}:{fn.lineno} {fn.name}: {length} lines")
     assert long_files == [] and long_functions == []
+
+
+def test_every_public_class_says_what_it_is_for():
+    missing = [f"{path.relative_to(ROOT)}:{node.lineno} {node.name}" for path in _sources()
+               for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+               if isinstance(node, ast.ClassDef) and not node.name.startswith("_")
+               and ast.get_docstring(node) is None]
+    assert missing == []

@@ -28,6 +28,8 @@ _HEIGHTS = (0.06, 0.16)
 
 @dataclass(frozen=True)
 class CellQuery:
+    """One query of the cell suite: stand at a location, reach a TCP pose or a named pose."""
+
     name: str
     location: str
     target: pin.SE3 | None = None

@@ -22,6 +22,8 @@ _Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 @dataclass(frozen=True)
 class Problem:
+    """One MotionBenchMaker problem: its obstacles and the start and goal configurations."""
+
     scene: str
     index: int
     obstacles: tuple[Obstacle, ...]

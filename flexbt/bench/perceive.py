@@ -22,6 +22,8 @@ _STATIONS = ("station_a", "station_b")
 
 @dataclass(frozen=True)
 class Scored:
+    """One look scored against ground truth: what was in view, found, wrong or unknown."""
+
     in_view: set[str]
     correct: dict[str, tuple[float, float | None]]   # name -> (position error m, yaw error rad)
     false_positives: int

@@ -17,6 +17,9 @@ from flexbt.scene.spec import SceneSpec
 
 @dataclass
 class SceneView:
+    """The world as the parser may see it: the object database, the robot's beliefs, what it holds
+    and where it stands."""
+
     scene: SceneSpec
     world_model: Any = None        # a WorldModel, when there is a live world
     held_object: str | None = None

@@ -27,6 +27,8 @@ _FILTER_VERSION = 2
 
 @dataclass(frozen=True)
 class PairFilterOptions:
+    """How the self-collision pairs that never need checking are found (sampled configurations)."""
+
     samples: int = 4000
     seed: int = 0
     always_fraction: float = 0.95  # pairs colliding this often are treated as touching by design
@@ -34,6 +36,8 @@ class PairFilterOptions:
 
 
 class CollisionChecker:
+    """Collision checks of one robot against itself and its obstacles (Pinocchio and coal), with
+    what it holds attached."""
     def __init__(self, robot: RobotModel, obstacles: list[Obstacle] | tuple[Obstacle, ...] = (),
                  filter_options: PairFilterOptions = PairFilterOptions(),
                  padding: float = 0.0) -> None:

@@ -24,6 +24,9 @@ from flexbt.motion.trajectory import TrajectoryOptions
 
 @dataclass(frozen=True)
 class MotionConfig:
+    """A robot's motion options, one per layer (IK, planner, trajectory, execution, navigation,
+    placement)."""
+
     planner: PlannerOptions = field(default_factory=PlannerOptions)
     ik: IKOptions = field(default_factory=IKOptions)
     trajectory: TrajectoryOptions = field(default_factory=TrajectoryOptions)

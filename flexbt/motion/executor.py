@@ -23,6 +23,8 @@ from flexbt.sim.world import World
 
 @dataclass(frozen=True)
 class ExecutionOptions:
+    """Tolerances of trajectory execution: tracking, goal and settling."""
+
     tracking_tolerance: float = 0.05   # rad, largest joint error during the motion
     goal_tolerance: float = 0.01       # rad, at the end
     settle_time: float = 1.0           # s allowed after the trajectory's end to reach the goal
@@ -33,6 +35,7 @@ class ExecutionOptions:
 
 
 class TrajectoryExecutor:
+    """Plays a timed trajectory on the arm's servos and watches it track; never blocks."""
     def __init__(self, world: World, robot: RobotHandle, trajectory: JointTrajectory,
                  limits: Limits, options: ExecutionOptions = ExecutionOptions()) -> None:
         if trajectory.dof != robot.spec.arm.dof:

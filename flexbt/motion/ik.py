@@ -26,6 +26,8 @@ _WINDOW, _STUCK_ERROR, _PROGRESS = 20, 0.05, 0.8
 
 @dataclass(frozen=True)
 class IKOptions:
+    """Damped least-squares IK: iterations, restarts, tolerances and seeding."""
+
     seeds: int = 12                 # random restarts after the current configuration
     max_iterations: int = 150
     position_tolerance: float = 1e-4   # m
@@ -44,6 +46,8 @@ class IKOptions:
 
 @dataclass(frozen=True)
 class IKResult:
+    """An IK answer: the best valid configuration (and the others), or why none."""
+
     success: bool
     q_arm: np.ndarray | None = None
     reason: str = ""
@@ -53,6 +57,7 @@ class IKResult:
 
 
 class IKSolver:
+    """Arm IK for a TCP pose, collision-checked, with restarts from seeded samples."""
     def __init__(self, robot: RobotModel, checker: CollisionChecker | None = None,
                  options: IKOptions = IKOptions()) -> None:
         self.robot = robot

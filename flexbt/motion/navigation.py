@@ -28,6 +28,8 @@ from flexbt.sim.world import World
 
 @dataclass(frozen=True)
 class NavigationOptions:
+    """Base planning and path following: planner, time, padding and the follower's gains."""
+
     planner: str = "RRTConnect"
     time_limit: float = 2.0          # s
     simplify_rounds: int = 8         # shortcutting rounds (a count: repeatable)
@@ -53,6 +55,8 @@ class NavigationOptions:
 
 @dataclass(frozen=True)
 class BasePlan:
+    """A planned base path in SE(2), or why there is none."""
+
     success: bool
     reason: str = ""
     waypoints: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))

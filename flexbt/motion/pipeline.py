@@ -32,6 +32,8 @@ from flexbt.sim.world import World
 
 @dataclass(frozen=True)
 class ArmMotion:
+    """A planned arm motion: the path and its timed trajectory, or why it failed."""
+
     success: bool
     reason: str
     plan: Plan | None = None
@@ -44,6 +46,8 @@ class ArmMotion:
 
 
 class MotionPipeline:
+    """One robot's motion layer in one world: queries return values to inspect before anything
+    moves."""
     def __init__(self, world: World, robot: RobotHandle | None = None,
                  config: MotionConfig | None = None) -> None:
         self._world = world  # the motion layer's own: skills reach it through none of this

@@ -20,6 +20,8 @@ from flexbt.motion.navigation import BasePlanner
 
 @dataclass(frozen=True)
 class PlacementOptions:
+    """Whole-body placement: candidate base poses and their scoring."""
+
     radii: tuple[float, ...] = (0.55, 0.65, 0.75)   # m from the target to the base centre
     angles: int = 16                                 # candidates per ring
     travel_weight: float = 0.3                       # score per metre of travel
@@ -32,6 +34,8 @@ class PlacementOptions:
 
 @dataclass(frozen=True)
 class Placement:
+    """Where the base should stand for the arm to reach a pose, or why nowhere."""
+
     success: bool
     reason: str = ""
     base_pose: np.ndarray | None = None
@@ -41,6 +45,8 @@ class Placement:
 
 
 class BasePlacement:
+    """Finds base poses from which the arm reaches a TCP pose (IK) and the base can get to (its
+    planner)."""
     def __init__(self, ik: IKSolver, base_planner: BasePlanner,
                  options: PlacementOptions = PlacementOptions()) -> None:
         self.ik = ik

@@ -32,6 +32,8 @@ _ASYMPTOTIC = {"RRTstar", "PRMstar", "BITstar", "InformedRRTstar"}
 
 @dataclass(frozen=True)
 class PlannerOptions:
+    """OMPL planning: the planner, its time limit, seed and motion-checking resolution."""
+
     planner: str = "RRTConnect"
     range: float = 0.5              # max extension step (rad); 0: OMPL's default
     time_limit: float = 1.0         # s, planning
@@ -54,6 +56,8 @@ class PlannerOptions:
 
 @dataclass(frozen=True)
 class Plan:
+    """A collision-free joint path from OMPL, simplified, with its timings."""
+
     success: bool
     reason: str = ""
     waypoints: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))

@@ -23,6 +23,8 @@ COLLABORATIVE_TCP_SPEED = 0.25  # m/s, ISO/TS 15066 figure for shared workspaces
 
 @dataclass(frozen=True)
 class TrajectoryOptions:
+    """Time parameterisation with Ruckig: waypoint blending and its limits."""
+
     velocity_scaling: float = 1.0
     acceleration_scaling: float = 1.0
     collaborative: bool = False
@@ -41,6 +43,8 @@ class TrajectoryOptions:
 
 @dataclass(frozen=True)
 class Limits:
+    """An arm's joint position, velocity, acceleration and jerk limits."""
+
     velocity: np.ndarray
     acceleration: np.ndarray
     jerk: np.ndarray

@@ -19,6 +19,7 @@ _GL_TO_CV = np.diag([1.0, -1.0, -1.0])
 
 
 class CameraModel:
+    """Where a camera is: its mounting and field of view, posed from the robot's joint readings."""
     def __init__(self, model: mujoco.MjModel, camera: str, robot: RobotModel | None = None,
                  prefix: str = "") -> None:
         cid = model.camera(camera).id

@@ -18,6 +18,8 @@ _DEPTH_EDGE = 0.01      # m across a 3x3 neighbourhood: a silhouette, not a surf
 
 @dataclass(frozen=True)
 class Blob:
+    """A region of one object colour in an image, with its points lifted to 3-D."""
+
     colour: str
     mask: np.ndarray          # H x W bool
     bbox: tuple[int, int, int, int]
@@ -31,6 +33,7 @@ def hue_of(rgb: tuple[float, float, float]) -> int:
 
 
 class ColourSegmenter:
+    """Blobs of the object database's colours in an RGB-D image."""
     def __init__(self, colours: dict[str, tuple[float, float, float]]) -> None:
         self.hues = {name: hue_of(rgb) for name, rgb in colours.items()}
         self._kernel = np.ones((3, 3), np.uint8)

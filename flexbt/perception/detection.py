@@ -9,6 +9,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Detection:
+    """An object seen in one image: its identity (or unknown), pose, size and confidence."""
+
     name: str                 # the object database entry, or "unknown"
     cls: str                  # class (cup, box, ...) or "unknown"
     colour: str

@@ -30,6 +30,7 @@ TAG_YAW_OFFSET = 0.0  # the marker's first edge runs along the object's x axis (
 
 
 class Perceiver:
+    """Tags and colour blobs fused into posed, identified objects."""
     def __init__(self, objects: ObjectDatabase) -> None:
         self.objects = objects
         self.segmenter = ColourSegmenter(objects.colours)

@@ -10,6 +10,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class TagObservation:
+    """An AprilTag decoded in an image: its id and corners."""
+
     tag: int
     corners: np.ndarray  # 4 x 2 pixels, in the marker's own order
 
@@ -19,6 +21,7 @@ class TagObservation:
 
 
 class TagDetector:
+    """AprilTag 36h11 detection (OpenCV's aruco)."""
     def __init__(self) -> None:
         params = cv2.aruco.DetectorParameters()
         params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX

@@ -16,6 +16,8 @@ from flexbt.perception.detection import Detection
 
 @dataclass(frozen=True)
 class ObjectEstimate:
+    """What the robot believes of one object: where it is, since when, from which camera."""
+
     name: str
     cls: str
     colour: str
@@ -30,6 +32,7 @@ class ObjectEstimate:
 
 
 class WorldModel:
+    """The robot's beliefs about the objects, updated by each look (and by what it places)."""
     def __init__(self, moved_threshold: float = 0.02) -> None:
         self.moved_threshold = moved_threshold
         self.objects: dict[str, ObjectEstimate] = {}

@@ -45,6 +45,8 @@ PROFILE = "flexbt"
 
 @dataclass(frozen=True)
 class RecorderOptions:
+    """How a run is recorded: flush interval, images and their quality, chunk size."""
+
     flush_interval: float = 1.0   # s of wall time between flushes (bounds the loss on a kill)
     images: bool = True           # camera images at each perceive (JPEG)
     jpeg_quality: int = 80

@@ -33,6 +33,8 @@ def _records(data: bytes) -> list[object]:
 
 @dataclass(frozen=True)
 class Entry:
+    """One message of a recording: its channel, simulated time and data."""
+
     topic: str
     time: float          # s of simulated time (the message's log time)
     data: dict[str, Any]
@@ -40,6 +42,8 @@ class Entry:
 
 @dataclass
 class Recording:
+    """An MCAP recording read back (an incomplete one recovered as far as it goes)."""
+
     path: Path
     profile: str = ""
     entries: list[Entry] = field(default_factory=list)

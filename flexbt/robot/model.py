@@ -23,6 +23,7 @@ _FRAME_PREFERENCE = (pin.FrameType.OP_FRAME, pin.FrameType.BODY, pin.FrameType.J
 
 
 class RobotModel:
+    """A robot's Pinocchio model and collision geometry, with its part indices."""
     def __init__(self, spec: RobotSpec) -> None:
         self.spec = spec
         self.model, self.collision_model = _load(spec)

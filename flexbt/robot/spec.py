@@ -37,6 +37,8 @@ class BaseSpec:
 
 @dataclass(frozen=True)
 class ArmSpec:
+    """The arm: its joints and actuators, and its motion limits."""
+
     joints: tuple[str, ...]
     actuators: tuple[str, ...] | None  # None: the world adds position servos
     velocity_limits: tuple[float, ...]
@@ -65,12 +67,16 @@ class GripperSpec:
 
 @dataclass(frozen=True)
 class HeadSpec:
+    """A pan-tilt head: its joints and actuators."""
+
     joints: tuple[str, ...]
     actuators: tuple[str, ...]
 
 
 @dataclass(frozen=True)
 class CameraSpec:
+    """A robot camera: its role (head, wrist), name in the model, image size and depth."""
+
     role: str
     name: str
     width: int
@@ -88,6 +94,9 @@ class ServoSpec:
 
 @dataclass(frozen=True)
 class RobotSpec:
+    """What a robot is: its parts, frames, cameras, limits and named poses, read from its YAML
+    config."""
+
     name: str
     description: str
     config_path: Path

@@ -17,6 +17,8 @@ _SIZE_LEN = {"box": 3, "cylinder": 2, "cup": 2}
 
 @dataclass(frozen=True)
 class GraspHints:
+    """How an object is taken: its symmetry axis, the jaw opening and the approach."""
+
     axis: str = "z"          # symmetry axis of the object (free rotation about it)
     width: float = 0.05      # jaw opening needed (m)
     approach: str = "top"    # top or side
@@ -24,6 +26,8 @@ class GraspHints:
 
 @dataclass(frozen=True)
 class ObjectSpec:
+    """One entry of the object database: class, colour, shape, size, tag and grasp hints."""
+
     name: str
     cls: str
     colour: str
@@ -48,6 +52,8 @@ class ObjectSpec:
 
 @dataclass(frozen=True)
 class ObjectDatabase:
+    """The objects a scene may hold, by name, colour and tag."""
+
     path: Path
     objects: dict[str, ObjectSpec]
     colours: dict[str, tuple[float, float, float]]

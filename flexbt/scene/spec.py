@@ -43,6 +43,8 @@ class Location:
 
 @dataclass(frozen=True)
 class SpawnRegion:
+    """Where a seed may put an object: a rectangle on a location."""
+
     name: str
     location: str
     center: tuple[float, float, float]
@@ -74,6 +76,8 @@ class ToolStand:
 
 @dataclass(frozen=True)
 class SceneSpec:
+    """A scene: its fixtures file, locations, spawn regions, objects and tool stand."""
+
     name: str
     description: str
     config_path: Path

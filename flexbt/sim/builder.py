@@ -25,6 +25,8 @@ _GEOM = mujoco.mjtGeom
 
 @dataclass(frozen=True)
 class RobotPlacement:
+    """A robot to attach to a scene, under its instance name."""
+
     instance: str
     spec: RobotSpec
 

@@ -50,6 +50,7 @@ def _shared_context(width: int, height: int) -> object | None:
 
 
 class OffscreenRenderer:
+    """Headless RGB and depth rendering of one image size."""
     def __init__(self, model: mujoco.MjModel, width: int, height: int,
                  max_geom: int = 10000) -> None:
         if width <= 0 or height <= 0:

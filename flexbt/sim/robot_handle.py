@@ -20,6 +20,9 @@ from flexbt.sim.state import RobotState
 
 
 class RobotHandle:
+    """One robot in the world: its actuators (commands) and sensors (joint readings, the TCP
+    pose)."""
+
     def __init__(self, instance: str, spec: RobotSpec, model: mujoco.MjModel,
                  data: mujoco.MjData) -> None:
         self.instance = instance

@@ -52,6 +52,8 @@ class Intrinsics:
 
 @dataclass(frozen=True)
 class CameraImage:
+    """A rendered image: RGB, metric depth, intrinsics and the time it was taken."""
+
     camera: str
     time: float
     rgb: np.ndarray                # HxWx3 uint8

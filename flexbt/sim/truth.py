@@ -17,6 +17,8 @@ from flexbt.sim.world import World
 
 @dataclass(frozen=True)
 class Pose:
+    """Where a body really is (ground truth)."""
+
     position: np.ndarray
     quaternion: np.ndarray  # w, x, y, z
 
@@ -27,6 +29,7 @@ class Pose:
 
 
 class GroundTruth:
+    """Where things really are: for expectations, benchmarks and tests, never skills."""
     def __init__(self, world: World) -> None:
         self._world = world
 

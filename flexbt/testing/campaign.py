@@ -55,6 +55,8 @@ def mission_seeds(path: Path) -> list[int]:
 
 @dataclass(frozen=True)
 class CampaignOptions:
+    """How a campaign runs: workers, recordings, a Ray cluster, extra skills."""
+
     workers: int = 0              # 0: the number of cores
     record_dir: str = ""          # "" : no recordings
     keep_all: bool = False

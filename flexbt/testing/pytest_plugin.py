@@ -31,6 +31,7 @@ def pytest_collect_file(parent: pytest.Collector, file_path: Path) -> pytest.Col
 
 
 class MissionFile(pytest.File):
+    """A .tree file with expectations, collected by pytest as one item per seed."""
     def collect(self):  # type: ignore[override]
         from flexbt.errors import FlexbtError
         from flexbt.seeds import parse_seeds
@@ -46,10 +47,13 @@ class MissionFile(pytest.File):
 
 
 class MissionFailed(Exception):
+    """A mission trial that failed (pytest reports its reason)."""
+
     pass
 
 
 class MissionItem(pytest.Item):
+    """One mission at one seed, run as a pytest test."""
     def __init__(self, *, seed: int, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.seed = seed

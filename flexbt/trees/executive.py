@@ -28,6 +28,8 @@ Observer = Callable[["Executive"], None]
 
 @dataclass
 class RunResult:
+    """How a run ended: the tree's status, times, failures, expectations and faults."""
+
     status: str
     sim_time_s: float
     wall_time_s: float
@@ -62,6 +64,7 @@ class RunResult:
 
 
 class Executive:
+    """Ticks a mission's tree at its rate, stepping the world between ticks."""
     def __init__(self, mission: Mission, world: World | None = None, rate: float = 50.0,
                  realtime: bool = False, seed: int | None = None,
                  context: SkillContext | None = None) -> None:

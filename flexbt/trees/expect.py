@@ -15,6 +15,9 @@ KINDS = ("status", "sim_time_below", "object", "robot_at")
 
 @dataclass(frozen=True)
 class Expectation:
+    """One check of a mission's outcome on ground truth (an object in a place, the tree's status,
+    ...)."""
+
     kind: str
     spec: dict[str, Any]
     where: str

@@ -24,6 +24,8 @@ KINDS = ("move", "push", "gripper_open", "block")
 
 @dataclass
 class Fault:
+    """A declared fault: what happens (push, move, block, drop), and when."""
+
     kind: str
     params: dict[str, Any]
     at: float | None

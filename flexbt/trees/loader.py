@@ -31,6 +31,8 @@ _TOP_KEYS = ("mission", "tree", "expect", "faults", "seeds")
 
 @dataclass
 class Mission:
+    """A loaded mission: its tree, robot, scene, seeds, time limit, expectations and faults."""
+
     name: str
     source: Path
     robot: str
