@@ -15,13 +15,13 @@ import numpy as np
 import pinocchio as pin
 
 from flexbt.bench.plan import summarize
+from flexbt.motion.frames import DOWN
 from flexbt.motion.pipeline import MotionPipeline
 from flexbt.motion.planner import Plan
 from flexbt.robot.spec import DEFAULT_ROBOT
 from flexbt.scene.spec import DEFAULT_SCENE
 from flexbt.sim import World
 
-DOWN = np.diag([1.0, -1.0, -1.0])
 _OFFSETS = [(-0.1, -0.12), (-0.1, 0.0), (-0.1, 0.12), (0.0, -0.12), (0.0, 0.0), (0.0, 0.12)]
 _HEIGHTS = (0.06, 0.16)
 

@@ -137,9 +137,8 @@ def bench_perceive(scenes: int = 50, seed: int = 0, camera: str = "head",
         world.step_for(0.8)
         look = session.look(camera, width, height)
         result = score(world, session, look, camera)
-        cam = session.camera(camera).pose(session.model.configuration(
-            world.robot.state().q_arm, world.robot.state().base_pose,
-            world.robot.state().q_head)).translation
+        cam = session.camera(camera).pose(session.model.state_configuration(
+            world.robot.state())).translation
         in_view += len(result.in_view)
         found += len(result.correct.keys() & result.in_view)
         false_pos += result.false_positives

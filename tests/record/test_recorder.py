@@ -69,3 +69,15 @@ def test_a_run_records_tree_ticks_joints_frames_and_metadata(recorded):
     assert events == [("navigate", "start"), ("navigate", "success"), ("perceive", "start"),
                       ("perceive", "success")]
     assert rec.outcome["status"] == "success"
+
+
+def test_every_kind_of_event_has_a_handler():
+    # a new event type without a place in the recording is caught here, not lost at run time
+    import inspect
+
+    from flexbt import events
+    from flexbt.record.recorder import Recorder
+
+    kinds = {c for _, c in inspect.getmembers(events, inspect.isclass)
+             if issubclass(c, events.Event) and c is not events.Event}
+    assert kinds and kinds == set(Recorder.HANDLERS)
