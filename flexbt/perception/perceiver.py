@@ -211,15 +211,13 @@ def _lift(pixels: np.ndarray, image: CameraImage, cam_rot: np.ndarray, cam_pos: 
     inner = centre + 0.8 * (pixels - centre)
     rays_at = centre + inset * (pixels - centre)
     k = image.intrinsics
-    out = []
-    for (u, v), (ru, rv) in zip(inner, rays_at, strict=True):
+    depths = []
+    for u, v in inner:
         ui, vi = round(float(u)), round(float(v))
         if not (0 <= ui < k.width and 0 <= vi < k.height):
             return None
-        z = float(image.depth[vi, ui])  # the plate is flat: inside depth holds at the corner
-        ray = np.array([(ru - k.cx) / k.fx, (rv - k.cy) / k.fy, 1.0])
-        out.append(cam_rot @ (ray * z) + cam_pos)
-    return np.array(out)
+        depths.append(float(image.depth[vi, ui]))  # the plate is flat: inside holds at a corner
+    return k.back_project(rays_at[:, 0], rays_at[:, 1], np.array(depths), cam_rot, cam_pos)
 
 
 def _kabsch(model: np.ndarray, measured: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
