@@ -54,17 +54,48 @@ def exit_code(result: Any) -> int:
     return EXIT_OK if result.ok else EXIT_FAILED
 
 
-def live_view(executive: Any, console: Console):
-    """An executive observer: the tree with statuses, the running skill and its feedback,
-    simulated time and real-time factor, refreshed every 10 ticks (a terminal only)."""
-    from rich.live import Live
-    from rich.tree import Tree
+class LiveView:
+    """The tree with statuses, the running skill and its feedback, simulated time and real-time
+    factor, redrawn every 10 ticks while a command runs (a terminal only).
 
-    live = Live(console=console, refresh_per_second=8, transient=False)
-    start = time.perf_counter()
-    running = py_trees.common.Status.RUNNING
+    A context manager around the run: the display ends on every exit path (a halt with Ctrl-C
+    included, which never brings the root out of RUNNING), so the prompt comes back and nothing is
+    drawn again after the report."""
 
-    def render(ex: Any) -> Tree:
+    def __init__(self, executive: Any, console: Console, enabled: bool = True) -> None:
+        from rich.live import Live
+
+        self.executive = executive
+        self.enabled = enabled and console.is_terminal
+        self._live = Live(console=console, refresh_per_second=8, transient=False)
+        self._start_wall = 0.0
+        self._start_sim = 0.0
+        self._started = False
+
+    def __enter__(self) -> LiveView:
+        if self.enabled:
+            self._start_wall = time.perf_counter()
+            self._start_sim = self.executive.world.time
+            self.executive.observers.append(self)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self in self.executive.observers:
+            self.executive.observers.remove(self)
+        if self._started:  # the last frame stays: where the tree was when it ended or halted
+            self._live.stop()
+            self._started = False
+
+    def __call__(self, ex: Any) -> None:
+        if not self._started:
+            self._live.start()
+            self._started = True
+        if ex.ticks % 10 == 0 or ex.tree.root.status != py_trees.common.Status.RUNNING:
+            self._live.update(self._render())
+
+    def _render(self):
+        from rich.tree import Tree
+
         def add(branch: Tree, node: py_trees.behaviour.Behaviour) -> None:
             fb = f" [dim]{node.feedback_message}[/]" if node.feedback_message else ""
             sub = branch.add(f"{STATUS_MARKS[node.status.name]} {node.name}{fb}",
@@ -72,18 +103,10 @@ def live_view(executive: Any, console: Console):
             for child in node.children:
                 add(sub, child)
 
-        wall = time.perf_counter() - start
-        root = Tree(f"[bold]{ex.mission.name}[/]  t={ex.world.time:.1f} s  "
-                    f"real-time factor {ex.world.time / max(wall, 1e-9):.1f}")
+        ex = self.executive
+        sim = ex.world.time - self._start_sim    # this command's, not the session's
+        wall = time.perf_counter() - self._start_wall
+        root = Tree(f"[bold]{ex.mission.name}[/]  t={sim:.1f} s  "
+                    f"real-time factor {sim / max(wall, 1e-9):.1f}")
         add(root, ex.tree.root)
         return root
-
-    def show(ex: Any) -> None:
-        if ex.ticks == 1:
-            live.start()
-        if ex.ticks % 10 == 0 or ex.tree.root.status != running:
-            live.update(render(ex))
-        if ex.tree.root.status != running:
-            live.stop()
-
-    return show

@@ -18,7 +18,7 @@ from flexbt.errors import FlexbtError
 from flexbt.language.mission import save_mission
 from flexbt.language.parse import Parse
 from flexbt.language.session import CommandSession
-from flexbt.running import live_view, run_mission
+from flexbt.running import LiveView, run_mission
 
 META = {":help": "this help", ":tree": "the last command's tree", ":objects": "the world model",
         ":locations": "the scene's locations",
@@ -183,10 +183,9 @@ class Shell:
             from flexbt.record.recorder import Recorder, default_path
 
             recorder = Recorder(default_path("shell", self.record_dir))
-        if self.console.is_terminal:
-            executive.observers.append(live_view(executive, self.console))
-        result = run_mission(executive, recorder, parse.text,
-                             [st.to_json() for st in parse.steps])
+        with LiveView(executive, self.console):
+            result = run_mission(executive, recorder, parse.text,
+                                 [st.to_json() for st in parse.steps])
         s.finish(parse, result)
         self.last_result = result
         colour = "green" if result.ok else "red"

@@ -22,7 +22,7 @@ from flexbt.cli.common import (
     skill_registry,
 )
 from flexbt.errors import FlexbtError
-from flexbt.running import exit_code, live_view, run_mission
+from flexbt.running import LiveView, exit_code, run_mission
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -39,9 +39,8 @@ def cmd_run(args: argparse.Namespace) -> int:
                           seed=args.seed)
     if args.viewer:
         executive.observers.append(_viewer(executive))
-    if not args.json and console.is_terminal:
-        executive.observers.append(live_view(executive, console))
-    result = run_mission(executive, recorder)
+    with LiveView(executive, console, enabled=not args.json):
+        result = run_mission(executive, recorder)
     report_run(mission.name, result, recorder, args.json)
     return exit_code(result)
 
@@ -137,9 +136,8 @@ def cmd_do(args: argparse.Namespace) -> int:
         return EXIT_OK
     recorder = make_recorder(args, "command")
     executive = session.start(parse)
-    if not args.json and console.is_terminal:
-        executive.observers.append(live_view(executive, console))
-    result = run_mission(executive, recorder, text, steps)
+    with LiveView(executive, console, enabled=not args.json):
+        result = run_mission(executive, recorder, text, steps)
     report_run(mission.name, result, recorder, args.json, {"text": text, "steps": steps,
                                                             "transcript": transcript})
     session.close()
