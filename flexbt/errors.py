@@ -6,6 +6,7 @@ The CLI turns a :class:`FlexbtError` into a one-line message and exit code 2.
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterable
 
 
@@ -35,7 +36,9 @@ class UnknownNameError(FlexbtError):
         self.valid = sorted(valid)
         prefix = f"{where}: " if where else ""
         listed = ", ".join(self.valid) if self.valid else "(none)"
-        super().__init__(f"{prefix}unknown {kind} '{name}'; {kind}s are: {listed}")
+        close = difflib.get_close_matches(str(name), self.valid, n=3, cutoff=0.6)
+        hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
+        super().__init__(f"{prefix}unknown {kind} '{name}'; {kind}s are: {listed}{hint}")
 
 
 def check_name(kind: str, name: str, valid: Iterable[str], where: str = "") -> str:

@@ -23,12 +23,20 @@ class YamlMap(dict):
     line: int = 1
     column: int = 1
     key_marks: dict[str, tuple[int, int]]
+    value_marks: dict[str, tuple[int, int]]
 
     def where(self, key: str | None = None) -> str:
         """``file:line:column`` of ``key`` (or of the mapping itself)."""
         line, col = self.key_marks.get(key, (self.line, self.column)) if key else (
             self.line, self.column)
         return f"{self.source}:{line}:{col}"
+
+    def where_value(self, key: str) -> str:
+        """``file:line:column`` of the value of ``key`` (of the key, if not known)."""
+        marks = getattr(self, "value_marks", {})
+        if key not in marks:
+            return self.where(key)
+        return f"{self.source}:{marks[key][0]}:{marks[key][1]}"
 
 
 class YamlList(list):
@@ -68,7 +76,7 @@ def _construct_map(loader: _Loader, node: yaml.MappingNode) -> YamlMap:
     result = YamlMap()
     result.source = loader.source_name
     result.line, result.column = _mark(node)
-    result.key_marks = {}
+    result.key_marks, result.value_marks = {}, {}
     loader.flatten_mapping(node)
     for key_node, value_node in node.value:
         key = loader.construct_object(key_node, deep=True)
@@ -81,6 +89,7 @@ def _construct_map(loader: _Loader, node: yaml.MappingNode) -> YamlMap:
             raise ConfigError(f"{loader.source_name}:{line}:{col}: duplicate key '{key}'")
         result[key] = loader.construct_object(value_node, deep=True)
         result.key_marks[str(key)] = _mark(key_node)
+        result.value_marks[str(key)] = _mark(value_node)
     return result
 
 
@@ -112,16 +121,27 @@ def loads(text: str, source: str = "<string>") -> Any:
         loader.dispose()
 
 
-def load(path: str | Path) -> Any:
-    """Load a YAML file; a missing or unreadable file is a :class:`ConfigError`."""
+def read_text(path: str | Path) -> str:
+    """A text file's content (UTF-8); a missing, unreadable or binary file is a
+    :class:`ConfigError` that says which."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError(f"{path}: file not found") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: a folder, not a file") from None
+    except UnicodeDecodeError as exc:
+        line = path.read_bytes()[:exc.start].count(b"\n") + 1
+        raise ConfigError(f"{path}:{line}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at "
+                          f"offset {exc.start}); save it as UTF-8") from None
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
-    return loads(text, str(path))
+
+
+def load(path: str | Path) -> Any:
+    """Load a YAML file; a missing, unreadable or binary file is a :class:`ConfigError`."""
+    return loads(read_text(path), str(path))
 
 
 def where(container: Any, key: Any = None) -> str:

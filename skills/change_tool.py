@@ -34,7 +34,8 @@ class ChangeTool(StepsSkill):
 
     NAME = "change_tool"
     DOC = "set the mounted tool back at the tool stand and take another (stand at the stand first)"
-    PARAMS = (Param("tool", str, doc="the tool to mount (the jaws, or one in the scene's stand)"),)
+    PARAMS = (Param("tool", str, doc="the tool to mount (the jaws, or one in the scene's stand)",
+                    names="tool"),)
     TIME_LIMIT = 80.0
 
     def start(self) -> None:

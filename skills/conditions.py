@@ -10,7 +10,8 @@ class Holding(Skill):
 
     NAME = "holding"
     DOC = "is the gripper holding an object (this one, if named)?"
-    PARAMS = (Param("object", str, "", "the object's name (any object if empty)"),)
+    PARAMS = (Param("object", str, "", "the object's name (any object if empty)",
+                    names="object"),)
 
     def step(self) -> Status:
         held, want = self.ctx.held, self.params["object"]
@@ -29,7 +30,7 @@ class At(Skill):
 
     NAME = "at"
     DOC = "is the robot at a location (within a tolerance)?"
-    PARAMS = (Param("location", str, doc="a location with a base pose"),
+    PARAMS = (Param("location", str, doc="a location with a base pose", names="location"),
               Param("tolerance", float, 0.05, "m"))
 
     def step(self) -> Status:
@@ -47,8 +48,9 @@ class Visible(Skill):
 
     NAME = "visible"
     DOC = "has the object been seen recently (in the world model, not moved)?"
-    PARAMS = (Param("object", str, "", "an object's name"),
-              Param("cls", str, "", "a class"), Param("colour", str, "", "a colour"),
+    PARAMS = (Param("object", str, "", "an object's name", names="object"),
+              Param("cls", str, "", "a class", names="class"),
+              Param("colour", str, "", "a colour", names="colour"),
               Param("max_age", float, 30.0, "s since it was seen"))
 
     def step(self) -> Status:

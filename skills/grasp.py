@@ -27,7 +27,7 @@ class Grasp(StepsSkill):
 
     NAME = "grasp"
     DOC = "pick up a perceived object from above: approach, open, descend, squeeze, check, lift"
-    PARAMS = (Param("object", str, doc="the object's name (perceive it first)"),
+    PARAMS = (Param("object", str, doc="the object's name (perceive it first)", names="object"),
               Param("force", float, 40.0, "squeeze force (N)"))
     TIME_LIMIT = 40.0
 

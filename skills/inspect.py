@@ -18,8 +18,8 @@ class Inspect(Skill):
 
     NAME = "inspect"
     DOC = "inspect a perceived part: right part, right size, no marks on its sides; pass or fail"
-    PARAMS = (Param("object", str, doc="the part's name"),
-              Param("camera", str, "head", "the camera to inspect with"),
+    PARAMS = (Param("object", str, doc="the part's name", names="object"),
+              Param("camera", str, "head", "the camera to inspect with", names="camera"),
               Param("tilt", float, 0.8, "head tilt (rad)"))
     TIME_LIMIT = 10.0
 

@@ -13,7 +13,7 @@ class MoveArm(Skill):
 
     NAME = "move_arm"
     DOC = "move the arm to a named pose (home, stow, ready, look, ...)"
-    PARAMS = (Param("pose", str, doc="a named pose of the robot"),)
+    PARAMS = (Param("pose", str, doc="a named pose of the robot", names="pose"),)
     POSE: ClassVar[str] = ""  # fixed pose of the named variants (home, stow)
     TIME_LIMIT = 30.0
 

@@ -17,7 +17,8 @@ class Navigate(Skill):
 
     NAME = "navigate"
     DOC = "drive to a location (station_a, tray, ...) or near a perceived object"
-    PARAMS = (Param("to", str, doc="a location or a perceived object's name"),)
+    PARAMS = (Param("to", str, doc="a location or a perceived object's name",
+                    names="destination"),)
     TIME_LIMIT = 90.0
 
     def start(self) -> None:

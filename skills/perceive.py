@@ -14,10 +14,10 @@ class Perceive(Skill):
 
     NAME = "perceive"
     DOC = "look for an object by name, or by class and colour; updates the world model"
-    PARAMS = (Param("object", str, "", "an object's name (red_cup)"),
-              Param("cls", str, "", "a class (cup, box, cylinder)"),
-              Param("colour", str, "", "a colour (red, blue, ...)"),
-              Param("camera", str, "head", "the camera to look with"),
+    PARAMS = (Param("object", str, "", "an object's name (red_cup)", names="object"),
+              Param("cls", str, "", "a class (cup, box, cylinder)", names="class"),
+              Param("colour", str, "", "a colour (red, blue, ...)", names="colour"),
+              Param("camera", str, "head", "the camera to look with", names="camera"),
               Param("tilt", float, 0.8, "head tilt for the picture (rad)"),
               Param("as", str, "", "blackboard key to write the found object's name to"))
     TIME_LIMIT = 10.0

@@ -22,7 +22,7 @@ class Place(StepsSkill):
 
     NAME = "place"
     DOC = "put the held object on or in a location (tray, bin_a, station_b, ...), then let go"
-    PARAMS = (Param("on", str, doc="a surface or container location"),)
+    PARAMS = (Param("on", str, doc="a surface or container location", names="place"),)
     TIME_LIMIT = 40.0
 
     def start(self) -> None:

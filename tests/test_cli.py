@@ -140,7 +140,7 @@ def test_run_json_and_exit_codes(tmp_path, capsys):
     assert {"status", "expectations", "sim_time_s", "wall_time_s", "rtf"} <= set(data)
     assert data["status"] == "success" and data["expectations"][0]["ok"]
     bad = tmp_path / "bad.tree"
-    bad.write_text("tree: {perceive: {cls: cup, colour: purple}}\n")  # no such cup
+    bad.write_text("tree: {perceive: {cls: box, colour: blue}}\n")  # no such box
     assert main(["run", str(bad), "--json"]) == 1
     assert json.loads(capsys.readouterr().out)["status"] == "failure"
 

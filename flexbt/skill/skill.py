@@ -43,6 +43,8 @@ class Param:
     default: Any = REQUIRED
     doc: str = ""
     choices: tuple[str, ...] = ()
+    names: str = ""   # what the value names, checked against the scene and robot at load:
+    #                   location, place, destination, object, tool, pose, camera, colour, class
 
     @property
     def required(self) -> bool:

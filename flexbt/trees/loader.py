@@ -15,18 +15,20 @@ import py_trees
 
 from flexbt import yamlio
 from flexbt.errors import ConfigError, FlexbtError
-from flexbt.robot.spec import DEFAULT_ROBOT
-from flexbt.scene.spec import DEFAULT_SCENE
+from flexbt.robot.spec import DEFAULT_ROBOT, load_robot_spec
+from flexbt.scene.spec import DEFAULT_SCENE, load_scene_spec
 from flexbt.seeds import read_seeds
 from flexbt.trees.decorators import SimTimeout
 from flexbt.trees.expect import Expectation, read_expectations
 from flexbt.trees.faults import Fault, read_faults
+from flexbt.trees.names import NameChecker
 from flexbt.trees.registry import SkillRegistry
 
 COMPOSITES = ("sequence", "selector", "fallback", "parallel")
 INCLUDE = "include"
 DECORATORS = ("retry", "timeout", "repeat", "inverter", "force_success", "force_failure")
 _TOP_KEYS = ("mission", "tree", "expect", "faults", "seeds")
+_META_KEYS = ("name", "robot", "scene", "seed", "time_limit")
 
 
 @dataclass
@@ -63,19 +65,74 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None,
                               f"{', '.join(_TOP_KEYS)}")
     if "tree" not in data:
         raise ConfigError(f"{path}:1:1: missing 'tree:' (the behavior tree to run)")
-    meta = data.get("mission") or {}
+    meta = _meta(data, path)
     builder = _Builder(registry, [path.resolve()])
     root = builder.node(data["tree"], data, "tree")
-    return Mission(
+    mission = Mission(
         name=str(meta.get("name", path.stem)), source=path,
         robot=str(meta.get("robot", DEFAULT_ROBOT)), scene=str(meta.get("scene", DEFAULT_SCENE)),
-        seed=int(meta.get("seed", 0)), time_limit=float(meta.get("time_limit", 300.0)),
+        seed=meta.get("seed", 0), time_limit=float(meta.get("time_limit", 300.0)),
         root=root, expectations=read_expectations(data.get("expect") or [], str(path)),
-        text=path.read_text(encoding="utf-8") if text is None else text,
+        text=yamlio.read_text(path) if text is None else text,
         faults=read_faults(data.get("faults") or [], str(path),
                            set(registry.skills) | {n.name for n in root.iterate()}),
         seeds=None if "seeds" not in data else read_seeds(data["seeds"],
                                                           yamlio.where(data, "seeds") or str(path)))
+    _check_names(mission, meta, builder.skills, path)
+    return mission
+
+
+def _meta(data: Any, path: Path) -> dict[str, Any]:
+    """``mission:``, its values checked: a name, a robot and scene, a seed >= 0, a time limit."""
+    meta = data.get("mission") or {}
+    where = yamlio.where(data, "mission") or f"{path}:1:1"
+    if not isinstance(meta, dict):
+        raise ConfigError(f"{where}: 'mission:' is a mapping with keys: {', '.join(_META_KEYS)}")
+    for key in meta:
+        if key not in _META_KEYS:
+            raise ConfigError(f"{yamlio.where(meta, key)}: unknown key '{key}' in 'mission:'; "
+                              f"keys are: {', '.join(_META_KEYS)}")
+    seed = meta.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ConfigError(f"{yamlio.where(meta, 'seed')}: seed must be a whole number >= 0, got "
+                          f"{seed!r}")
+    limit = meta.get("time_limit", 300.0)
+    if isinstance(limit, bool) or not isinstance(limit, int | float) or not limit > 0:
+        raise ConfigError(f"{yamlio.where(meta, 'time_limit')}: time_limit must be a positive "
+                          f"number of seconds, got {limit!r}")
+    for key in ("name", "robot", "scene"):
+        if key in meta and not isinstance(meta[key], str):
+            raise ConfigError(f"{yamlio.where(meta, key)}: {key} must be a name, got "
+                              f"{meta[key]!r}")
+    return meta
+
+
+def _value_at(mapping: Any, key: str, path: Path) -> str:
+    return mapping.where_value(key) if isinstance(mapping, yamlio.YamlMap) else str(path)
+
+
+def _check_names(mission: Mission, meta: dict[str, Any],
+                 skills: list[tuple[Any, Any, str]], path: Path) -> None:
+    """Every name the mission uses exists in its scene and robot (and those exist)."""
+    try:
+        robot = load_robot_spec(mission.robot)
+    except FlexbtError as exc:
+        raise ConfigError(f"{_value_at(meta, 'robot', path)}: {exc}") from None
+    try:
+        scene = load_scene_spec(mission.scene)
+    except FlexbtError as exc:
+        raise ConfigError(f"{_value_at(meta, 'scene', path)}: {exc}") from None
+    names = NameChecker(robot, scene)
+    for skill, body, where in skills:
+        names.check_skill(skill, body, where)
+    for exp in mission.expectations:
+        for key, kind in (("object", "body"), ("on", "location"), ("in", "location"),
+                          ("robot_at", "location")):
+            if key in exp.spec:
+                names.check(kind, exp.spec[key], exp.where)
+    for fault in mission.faults:
+        if "object" in fault.params:
+            names.check("body", fault.params["object"], fault.where)
 
 
 class _Builder:
@@ -83,6 +140,7 @@ class _Builder:
         self.registry = registry
         self.counts: dict[str, int] = {}
         self.files = files  # the include chain, for cycles and relative paths
+        self.skills: list[tuple[Any, Any, str]] = []  # (skill, its YAML body, where), to check
 
     def _name(self, kind: str, given: Any) -> str:
         if isinstance(given, str):
@@ -204,9 +262,11 @@ class _Builder:
                               f"(name: value), got {body!r}")
         params = {k: v for k, v in body.items() if k != "name"}
         try:
-            return self.registry.get(kind)(self._name(kind, body.get("name")), **params)
+            skill = self.registry.get(kind)(self._name(kind, body.get("name")), **params)
         except FlexbtError as exc:
             raise ConfigError(f"{here}: {exc}") from None
+        self.skills.append((skill, body, here))
+        return skill
 
 
 def _substitute(node: Any, params: dict[str, Any], source: str) -> Any:
@@ -222,7 +282,7 @@ def _substitute(node: Any, params: dict[str, Any], source: str) -> Any:
         return re.sub(r"\$\{(\w+)\}", lambda m: str(params[m.group(1)]), node)
     if isinstance(node, dict):
         out = type(node)()
-        for attr in ("source", "line", "column", "key_marks"):
+        for attr in ("source", "line", "column", "key_marks", "value_marks"):
             if hasattr(node, attr):
                 setattr(out, attr, getattr(node, attr))
         for k, v in node.items():

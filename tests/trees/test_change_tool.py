@@ -64,8 +64,16 @@ def test_away_from_the_stand_or_an_unknown_tool_fails_with_the_reason(tmp_path):
     executive, result = _run(tmp_path, "  change_tool: {tool: suction}\n")
     assert "not at the tool stand: navigate to tool_stand first" in result.failures[-1]["reason"]
     assert executive.context.tool == "gripper"
-    _, result = _run(tmp_path, "  change_tool: {tool: welder}\n")
+    # a name read from the blackboard is checked when the skill starts (a literal one at load)
+    _, result = _run(tmp_path, "  sequence:\n    - set: {key: t, value: welder}\n"
+                     "    - change_tool: {tool: \"{t}\"}\n")
     assert "unknown tool 'welder'; tools are: gripper, suction" in result.failures[-1]["reason"]
+
+
+def test_an_unknown_tool_is_refused_at_load(tmp_path):
+    with pytest.raises(ConfigError, match=r"t.tree:3:23: unknown tool 'welder'; tools are: "
+                                          r"gripper, suction"):
+        _run(tmp_path, "  change_tool: {tool: welder}\n")
 
 
 def test_a_slot_for_the_robots_own_tool_is_an_error(tmp_path):

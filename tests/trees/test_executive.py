@@ -24,17 +24,19 @@ def _mission(tmp_path, tree, expect="", limit=60):
 
 
 def test_a_missing_object_fails_with_the_reason(tmp_path):
-    mission = _mission(tmp_path, "  perceive: {cls: cup, colour: purple}")
+    mission = _mission(tmp_path, "  perceive: {cls: box, colour: blue}")  # none in the cell
     result = Executive(mission).run()
     assert result.status == "failure"
-    assert result.failures[0]["reason"] == "no purple cup in view of the head camera"
+    assert result.failures[0]["reason"] == "no blue box in view of the head camera"
 
 
 def test_unknown_destination_lists_the_locations(tmp_path):
-    result = Executive(_mission(tmp_path, "  navigate: {to: kitchen}")).run()
+    # read from the blackboard, the name is checked when the skill starts (a literal at load)
+    result = Executive(_mission(tmp_path, "  sequence:\n    - set: {key: k, value: kitchen}\n"
+                                          "    - navigate: {to: \"{k}\"}")).run()
     assert result.status == "failure"
     assert "unknown destination 'kitchen'; locations and perceived objects are: bin_a" in \
-        result.failures[0]["reason"]
+        result.failures[-1]["reason"]
 
 
 def test_mission_time_limit(tmp_path):
