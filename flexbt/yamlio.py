@@ -107,18 +107,24 @@ _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _constr
 
 def loads(text: str, source: str = "<string>") -> Any:
     """Parse YAML text; syntax errors become :class:`ConfigError` with ``source:line:column``."""
-    loader = _Loader(text)
-    loader.source_name = source
+    loader = None
     try:
+        loader = _Loader(text)  # its reader refuses control characters already
+        loader.source_name = source
         return loader.get_single_data()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         pos = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark else source
         raise ConfigError(f"{pos}: YAML syntax error: {exc.problem or exc.context}") from None
+    except yaml.reader.ReaderError as exc:
+        line = text[:exc.position].count("\n") + 1
+        raise ConfigError(f"{source}:{line}: a character YAML does not allow ({exc.character!r}"
+                          f" at offset {exc.position}); is this a text file?") from None
     except yaml.YAMLError as exc:
-        raise ConfigError(f"{source}: YAML error: {exc}") from None
+        raise ConfigError(f"{source}: YAML error: {' '.join(str(exc).split())}") from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
 
 
 def read_text(path: str | Path) -> str:

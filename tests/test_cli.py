@@ -1,5 +1,6 @@
 """The flexbt command line: exit codes, JSON fields, messages without tracebacks."""
 
+import contextlib
 import json
 import subprocess
 import sys
@@ -187,7 +188,9 @@ def test_ctrl_c_halts_the_mission_and_exits_130():
     from pathlib import Path
 
     tree = Path(__file__).resolve().parents[1] / "trees" / "sort_by_colour.tree"
-    proc = subprocess.Popen([sys.executable, "-m", "flexbt", "run", str(tree), "--json"],
+    # paced to the wall clock: still running when the signal comes, however fast the machine
+    proc = subprocess.Popen([sys.executable, "-m", "flexbt", "run", str(tree), "--json",
+                             "--realtime"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(6.0)
     proc.send_signal(signal.SIGINT)
@@ -196,3 +199,33 @@ def test_ctrl_c_halts_the_mission_and_exits_130():
     data = json.loads(out)
     assert data["interrupted"] and data["status"] == "failure"
     assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["run", "trees/survey.tree", "--seed", "-1"], "--seed: '-1': a seed is a whole number >= 0"),
+    (["do", "go to the tray", "--seed", "-1"], "--seed: '-1': a seed is a whole number >= 0"),
+    (["shell", "--seed", "-1"], "--seed: '-1': a seed is a whole number >= 0"),
+    (["snapshot", "--out", "x.png", "--seed", "-1"], "a seed is a whole number >= 0"),
+    (["run", "trees/survey.tree", "--rate", "0"], "--rate: '0': give a number > 0"),
+    (["test", "--seeds", "-2..1"], "written --flag=VALUE"),
+    (["test", "--seeds=-2..1"], "seeds are whole numbers >= 0"),
+])
+def test_a_bad_argument_is_one_line_and_exit_2(argv, words, capsys):
+    with contextlib.suppress(SystemExit):
+        assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert words in err and len(err.splitlines()) == 1, err
+
+
+def test_a_mission_that_is_not_text_is_one_line_and_exit_2(tmp_path, capsys):
+    path = tmp_path / "garbage.tree"
+    path.write_bytes(bytes(range(128, 256)) * 3)
+    assert main(["run", str(path), "--no-record"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert f"{path}:1: not UTF-8 text" in err and len(err.splitlines()) == 1
+
+
+def test_replay_of_a_file_that_is_not_a_recording_says_what_it_is(capsys):
+    assert main(["replay", "trees/survey.tree"]) == 2
+    err = capsys.readouterr().err
+    assert "not an MCAP recording (it holds text: a mission?)" in err and "\\x" not in err

@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 
 from flexbt import __version__
 from flexbt.cli import bench, replay, run, test, tools
+from flexbt.cli.arguments import Parser
 from flexbt.cli.common import EXIT_BAD_INPUT, EXIT_OK, err_console
 from flexbt.errors import FlexbtError
 
@@ -20,10 +21,9 @@ GROUPS = (tools, run, test, replay, bench)  # the order of ``flexbt --help``
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="flexbt", description="Behavior-tree task executive for factory robots.")
+    parser = Parser(prog="flexbt", description="Behavior-tree task executive for factory robots.")
     parser.add_argument("--version", action="version", version=f"flexbt {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     for group in GROUPS:
         group.register(sub)
     return parser

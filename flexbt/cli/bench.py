@@ -8,6 +8,7 @@ from pathlib import Path
 
 from rich.table import Table
 
+from flexbt.cli.arguments import Parser, positive_float, positive_int, seed
 from flexbt.cli.common import EXIT_BAD_INPUT, EXIT_OK, add_world_args, console, print_json
 from flexbt.errors import FlexbtError
 
@@ -138,10 +139,10 @@ def cmd_bench_perceive(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add this group's commands to ``flexbt``'s subparsers."""
     bench = sub.add_parser("bench", help="benchmarks (speed figures)")
-    bench_sub = bench.add_subparsers(dest="bench", metavar="BENCHMARK")
+    bench_sub = bench.add_subparsers(dest="bench", metavar="BENCHMARK", parser_class=Parser)
     p = bench_sub.add_parser("sim", help="headless stepping speed and real-time factor")
     add_world_args(p)
-    p.add_argument("--seconds", type=float, default=20.0,
+    p.add_argument("--seconds", type=positive_float, default=20.0,
                    help="simulated seconds to run (default: 20)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_sim)
@@ -155,46 +156,47 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="folder holding panda/ (default: ../shared/benchmarks/motionbenchmaker)")
     p.add_argument("--planner", default="RRTConnect", help="mbm: OMPL planner (default: "
                    "RRTConnect)")
-    p.add_argument("--time-limit", type=float, default=1.0,
+    p.add_argument("--time-limit", type=positive_float, default=1.0,
                    help="mbm: seconds per problem (default: 1)")
-    p.add_argument("--resolution", type=float, default=PLAN_RESOLUTION,
+    p.add_argument("--resolution", type=positive_float, default=PLAN_RESOLUTION,
                    help=f"mbm: motion checking step while planning, rad (default: "
                    f"{PLAN_RESOLUTION}); every path is then checked every 0.01 rad")
     p.add_argument("--checker", choices=["spheres", "meshes"], default="spheres",
                    help="mbm: the benchmark's spherized Panda on the compiled sphere checker "
                    "(default), or the collision meshes with Pinocchio + coal")
     p.add_argument("--scenes", help="mbm: comma-separated scenes (default: all seven)")
-    p.add_argument("--limit", type=int, help="mbm: at most this many problems per scene")
+    p.add_argument("--limit", type=positive_int, help="mbm: at most this many problems per scene")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_plan)
 
     p = bench_sub.add_parser("mission", help="the demo mission: real-time factor and seeds")
     p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
     p.add_argument("--seeds", default="0..2", help="N, N..M or N,M,... (default: 0..2)")
-    p.add_argument("--repeats", type=int, default=1,
+    p.add_argument("--repeats", type=positive_int, default=1,
                    help="runs of each seed; the fastest kept (default: 1)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_mission)
 
 
     p = bench_sub.add_parser("latency", help="from Enter to the first actuator command")
-    p.add_argument("--repeats", type=int, default=3, help="runs of each command (default: 3)")
-    p.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
+    p.add_argument("--repeats", type=positive_int, default=3,
+                   help="runs of each command (default: 3)")
+    p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_latency)
 
 
     p = bench_sub.add_parser("record", help="the demo mission with and without recording")
     p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
-    p.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
-    p.add_argument("--repeats", type=int, default=3, help="runs of each (default: 3)")
+    p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
+    p.add_argument("--repeats", type=positive_int, default=3, help="runs of each (default: 3)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_record)
 
 
     p = bench_sub.add_parser("perceive", help="perception on seeded, randomized scenes")
-    p.add_argument("--scenes", type=int, default=50, help="number of scenes (default: 50)")
-    p.add_argument("--seed", type=int, default=0, help="first seed (default: 0)")
+    p.add_argument("--scenes", type=positive_int, default=50, help="number of scenes (default: 50)")
+    p.add_argument("--seed", type=seed, default=0, help="first seed (default: 0)")
     p.add_argument("--camera", default="head", help="robot camera (default: head)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_perceive)

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from rich.console import Console
 
+from flexbt.cli.arguments import seed
 from flexbt.errors import FlexbtError
 from flexbt.robot.spec import DEFAULT_ROBOT
 from flexbt.scene.spec import DEFAULT_SCENE
@@ -26,7 +27,7 @@ def add_world_args(p: argparse.ArgumentParser, camera: bool = False) -> None:
                    help=f"built-in robot name or a robot config YAML (default: {DEFAULT_ROBOT})")
     p.add_argument("--scene", default=DEFAULT_SCENE, help="built-in scene name or a scene YAML "
                    f"(default: {DEFAULT_SCENE})")
-    p.add_argument("--seed", type=int, default=0, help="seed for object spawn poses (default: 0)")
+    p.add_argument("--seed", type=seed, default=0, help="seed for object spawn poses (default: 0)")
     if camera:
         p.add_argument("--camera", default="overview",
                        help="camera: a robot camera (head, wrist) or a scene camera (default: "

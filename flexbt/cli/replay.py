@@ -8,6 +8,7 @@ from pathlib import Path
 
 from rich.table import Table
 
+from flexbt.cli.arguments import non_negative_float, non_negative_int
 from flexbt.cli.common import (
     EXIT_FAILED,
     EXIT_OK,
@@ -162,8 +163,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("replay", help="summarize, inspect or re-simulate a recording")
     p.add_argument("file", help="the .mcap recording")
     what = p.add_mutually_exclusive_group()
-    what.add_argument("--tick", type=int, help="the tree and robot state at this tick")
-    what.add_argument("--time", type=float, help="... at this simulated time (s)")
+    what.add_argument("--tick", type=non_negative_int, help="the tree and robot state at this tick")
+    what.add_argument("--time", type=non_negative_float, help="... at this simulated time (s)")
     what.add_argument("--step", action="store_true", help="step through the ticks interactively")
     what.add_argument("--node", help="one node's history")
     what.add_argument("--resim", action="store_true",

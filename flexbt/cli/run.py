@@ -8,6 +8,7 @@ from pathlib import Path
 
 from rich.table import Table
 
+from flexbt.cli.arguments import positive_float, seed
 from flexbt.cli.common import (
     EXIT_BAD_INPUT,
     EXIT_OK,
@@ -176,9 +177,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add this group's commands to ``flexbt``'s subparsers."""
     p = sub.add_parser("run", help="run a .tree mission and check its expectations")
     p.add_argument("mission", help="the .tree file")
-    p.add_argument("--seed", type=int, default=None, help="override the mission's seed")
-    p.add_argument("--rate", type=float, default=50.0, help="tick rate, Hz of simulated time "
-                   "(default: 50)")
+    p.add_argument("--seed", type=seed, default=None, help="override the mission's seed")
+    p.add_argument("--rate", type=positive_float, default=50.0,
+                   help="tick rate, Hz of simulated time (default: 50)")
     p.add_argument("--realtime", action="store_true", help="pace to the wall clock")
     p.add_argument("--viewer", action="store_true",
                    help="open MuJoCo's viewer (needs a display; implies --realtime)")

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from rich.table import Table
 
+from flexbt.cli.arguments import fraction, non_negative_int
 from flexbt.cli.common import (
     EXIT_BAD_INPUT,
     EXIT_FAILED,
@@ -132,12 +133,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("paths", nargs="*", help=".tree files or folders (default: trees/)")
     p.add_argument("--seeds", help="N, N..M or N,M,... (default: each mission's seeds:, else "
                    "its seed)")
-    p.add_argument("-j", "--jobs", type=int, default=0,
+    p.add_argument("-j", "--jobs", type=non_negative_int, default=0,
                    help="worker processes (default: the number of cores)")
     p.add_argument("--junit", metavar="FILE", help="write JUnit XML")
     p.add_argument("--stats", action="store_true", help="campaign statistics: rate with its 95%% "
                    "interval, simulated time mean and p95, failure classes")
-    p.add_argument("--min-rate", type=float, help="pass when at least this success rate "
+    p.add_argument("--min-rate", type=fraction, help="pass when at least this success rate "
                    "(0..1) is reached, instead of requiring every trial")
     p.add_argument("--ray", metavar="ADDRESS", help="run on a Ray cluster ('local': a local "
                    "Ray instance; needs flexbt[ray])")

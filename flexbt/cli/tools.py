@@ -8,6 +8,7 @@ from pathlib import Path
 
 from rich.table import Table
 
+from flexbt.cli.arguments import finite_float, non_negative_float, positive_int
 from flexbt.cli.common import EXIT_FAILED, EXIT_OK, add_world_args, console, print_json
 from flexbt.errors import FlexbtError
 
@@ -135,9 +136,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("snapshot", help="render a picture of a scene to a PNG")
     add_world_args(p, camera=True)
     p.add_argument("--out", required=True, help="PNG file to write")
-    p.add_argument("--width", type=int, default=1280, help="image width (default: 1280)")
-    p.add_argument("--height", type=int, default=960, help="image height (default: 960)")
-    p.add_argument("--settle", type=float, default=0.2,
+    p.add_argument("--width", type=positive_int, default=1280, help="image width (default: 1280)")
+    p.add_argument("--height", type=positive_int, default=960, help="image height (default: 960)")
+    p.add_argument("--settle", type=non_negative_float, default=0.2,
                    help="simulated seconds to step before rendering (default: 0.2)")
     p.set_defaults(func=cmd_snapshot)
 
@@ -163,7 +164,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--camera", default="head", help="robot camera (default: head)")
     p.add_argument("--at", default="station_a", metavar="LOCATION",
                    help="stand at this location (default: station_a)")
-    p.add_argument("--tilt", type=float, default=0.8, help="head tilt, rad (default: 0.8)")
+    p.add_argument("--tilt", type=finite_float, default=0.8, help="head tilt, rad (default: 0.8)")
     p.add_argument("--out", help="write an annotated PNG (boxes, axes, labels)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_perceive)

@@ -30,6 +30,8 @@ def _records(data: bytes) -> list[object]:
         pass
     return out
 
+MCAP_MAGIC = b"\x89MCAP0\r\n"  # every MCAP file starts so (the spec's magic)
+
 
 @dataclass(frozen=True)
 class Entry:
@@ -63,6 +65,11 @@ class Recording:
         path = Path(path)
         if not path.is_file():
             raise FlexbtError(f"{path}: no such recording")
+        with open(path, "rb") as f:
+            head = f.read(len(MCAP_MAGIC))
+        if head != MCAP_MAGIC:
+            raise FlexbtError(f"{path}: not an MCAP recording ({_what_it_is(path)}); flexbt "
+                              f"records runs as .mcap files in recordings/")
         rec = cls(path)
         with open(path, "rb") as f:
             try:
@@ -161,3 +168,15 @@ class Recording:
     @property
     def outcome(self) -> dict[str, Any] | None:
         return self.first("/flexbt/outcome")
+
+
+def _what_it_is(path: Path) -> str:
+    """A word on a file that is not a recording, for the error."""
+    data = path.read_bytes()[:4096]
+    if not data:
+        return "it is empty"
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError:
+        return "it holds other binary data"
+    return "it holds text" + (": a mission?" if path.suffix == ".tree" else "")

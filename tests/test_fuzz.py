@@ -1,0 +1,132 @@
+"""Fuzzing every input surface: random bytes and random YAML as missions, random text as
+commands, random values for the command line's arguments. Bad input is a FlexbtError (a one-line
+message, exit 2), never another exception."""
+
+import contextlib
+import io
+import string
+
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from flexbt.cli import build_parser
+from flexbt.errors import FlexbtError
+from flexbt.trees.loader import load_mission
+from flexbt.trees.registry import SkillRegistry
+
+REGISTRY = SkillRegistry.default()
+FUZZ = settings(max_examples=150, deadline=None,
+                suppress_health_check=[HealthCheck.function_scoped_fixture,
+                                       HealthCheck.too_slow])
+WORDS = st.sampled_from(["tree", "sequence", "selector", "navigate", "to", "tray", "grasp",
+                         "object", "red_cup", "mission", "seed", "expect", "faults", "retry",
+                         "times", "include", "file", "status", "success", "-1", "{x}", ""])
+SCALARS = st.one_of(st.none(), st.booleans(), st.integers(-5, 10 ** 12), st.floats(),
+                    st.text(max_size=12), WORDS)
+YAML_DATA = st.recursive(SCALARS, lambda inner: st.one_of(
+    st.lists(inner, max_size=4), st.dictionaries(st.one_of(WORDS, st.text(max_size=6)), inner,
+                                                 max_size=4)), max_leaves=25)
+
+
+def _load(tmp_path, content: bytes):
+    path = tmp_path / "fuzz.tree"
+    path.write_bytes(content)
+    try:
+        load_mission(path, REGISTRY)
+    except FlexbtError as exc:
+        assert "\n" not in str(exc).strip() and str(exc)
+
+
+@FUZZ
+@given(st.binary(max_size=400))
+def test_random_bytes_as_a_mission_are_refused_cleanly(tmp_path, content):
+    _load(tmp_path, content)
+
+
+@FUZZ
+@given(YAML_DATA)
+def test_random_yaml_as_a_mission_is_refused_cleanly(tmp_path, data):
+    _load(tmp_path, yaml.safe_dump(data, allow_unicode=True).encode())
+
+
+@FUZZ
+@given(st.dictionaries(WORDS, YAML_DATA, max_size=3), st.sampled_from(
+    ["navigate", "grasp", "place", "perceive", "change_tool", "move_arm", "wait", "at"]))
+def test_a_skill_with_random_parameters_is_refused_cleanly(tmp_path, params, skill):
+    _load(tmp_path, yaml.safe_dump({"tree": {skill: params}}).encode())
+
+
+ARGS = [("run", "M.tree", "--seed"), ("run", "M.tree", "--rate"), ("do", "x", "--seed"),
+        ("shell", "--seed"), ("snapshot", "--out", "x.png", "--seed"),
+        ("snapshot", "--out", "x.png", "--width"), ("test", "--seeds"), ("test", "-j"),
+        ("test", "--min-rate"), ("replay", "F.mcap", "--tick"), ("replay", "F.mcap", "--time"),
+        ("bench", "mission", "--repeats"), ("bench", "plan", "--time-limit"),
+        ("bench", "sim", "--seconds"), ("perceive", "--tilt")]
+VALUES = st.one_of(st.text(alphabet=string.printable, max_size=10), st.integers().map(str),
+                   st.floats().map(str), st.sampled_from(["-1", "0", "nan", "inf", "-2..1", ""]))
+
+
+@FUZZ
+@given(st.sampled_from(ARGS), VALUES)
+def test_random_argument_values_parse_or_give_one_line(args, value):
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            build_parser().parse_args([*args, value])
+        except SystemExit as exc:
+            assert exc.code == 2
+            lines = err.getvalue().strip().splitlines()
+            assert len(lines) == 1 and lines[0].startswith("error: flexbt"), lines
+
+
+@FUZZ
+@given(st.text(max_size=60))
+def test_random_text_never_breaks_the_command_parser(text):
+    from flexbt.language.session import CommandSession
+
+    parse = _session().parse(text)
+    assert parse.ok or parse.error or parse.question is not None
+    del CommandSession
+
+
+_SESSION = []
+
+
+def _session():
+    if not _SESSION:
+        from flexbt.language.session import CommandSession
+
+        _SESSION.append(CommandSession(registry=REGISTRY))
+    return _SESSION[0]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _close_session():
+    yield
+    for s in _SESSION:
+        s.close()
+
+
+@FUZZ
+@given(YAML_DATA, st.sampled_from(["robot", "scene"]))
+def test_random_yaml_as_a_robot_or_scene_config_is_refused_cleanly(tmp_path, data, kind):
+    from flexbt.robot.spec import load_robot_spec
+    from flexbt.scene.spec import load_scene_spec
+
+    path = tmp_path / f"fuzz_{kind}.yaml"
+    path.write_text(yaml.safe_dump(data, allow_unicode=True), encoding="utf-8")
+    with contextlib.suppress(FlexbtError):
+        (load_robot_spec if kind == "robot" else load_scene_spec)(str(path))
+
+
+@FUZZ
+@given(st.binary(max_size=300))
+def test_random_bytes_as_a_recording_are_refused_cleanly(tmp_path, content):
+    from flexbt.record.recording import Recording
+
+    path = tmp_path / "fuzz.mcap"
+    path.write_bytes(content)
+    with contextlib.suppress(FlexbtError):
+        Recording.open(path)
