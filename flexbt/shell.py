@@ -95,13 +95,15 @@ class Shell:
         elif word == ":save":
             if not rest:
                 self.console.print("[red]:save needs a file name ending in .tree[/]")
-            elif not s.history:
-                self.console.print("[red]nothing to save: no command has run since the "
-                                   "reset[/]")
+            elif not s.completed():
+                self.console.print("[red]nothing to save: no command has run to its end since "
+                                   "the reset[/]")
             else:
                 path = save_mission(rest, s.session_text())
-                self.console.print(f"saved {path} (run it with: flexbt run {path})",
-                                   highlight=False)
+                left = len(s.history) - s.completed()
+                note = f"; {left} that did not complete left out, named in it" if left else ""
+                self.console.print(f"saved {path}: {s.completed()} command(s){note} (run it "
+                                   f"with: flexbt run {path})", highlight=False)
         elif word == ":reset":
             try:
                 seed = int(rest) if rest else None

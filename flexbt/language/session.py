@@ -48,7 +48,8 @@ class CommandSession:
         self.context = skill_context(self.world)
         self.referents = []
         self.at: str | None = self._location_of_robot()
-        self.history: list[tuple[str, list[Step]]] = []  # the commands run since the reset
+        # the commands run since the reset: (text, steps, "done" | "failed" | "interrupted")
+        self.history: list[tuple[str, list[Step], str]] = []
 
     def _location_of_robot(self) -> str | None:
         xy = self.world.robot.base_pose()
@@ -88,14 +89,24 @@ class CommandSession:
         """After a run: what the next command's "it" means, and where the robot is now."""
         self.referents = list(parse.referents)
         self.at = self._location_of_robot()
-        self.history.append((parse.text, list(parse.steps)))
+        outcome = "interrupted" if result.interrupted else ("done" if result.ok else "failed")
+        self.history.append((parse.text, list(parse.steps), outcome))
 
     def session_text(self) -> str:
-        """Every command since the reset, as one mission that replays them from that reset."""
-        steps = [s for _, ss in self.history for s in ss]
-        command = " / ".join(t for t, _ in self.history)
-        return mission_text(steps, command, self.robot_name, self.scene_name, self.seed,
+        """Every command that completed since the reset, as one mission that replays them from
+        that reset; those that failed or were interrupted are named in a comment, left out."""
+        done = [(t, ss) for t, ss, outcome in self.history if outcome == "done"]
+        steps = [s for _, ss in done for s in ss]
+        command = " / ".join(t for t, _ in done) or "(no command completed)"
+        text = mission_text(steps, command, self.robot_name, self.scene_name, self.seed,
                             "session")
+        left = [f"# left out ({outcome}): {t.strip()}\n" for t, _, outcome in self.history
+                if outcome != "done"]
+        return "".join(left) + text
+
+    def completed(self) -> int:
+        """How many commands since the reset ran to the end."""
+        return sum(outcome == "done" for _, _, outcome in self.history)
 
     def close(self) -> None:
         self.world.close()

@@ -112,3 +112,22 @@ def test_latency_bench_fields(capsys, monkeypatch):
     assert out["latency_ms_median"] > 0 and out["latency_ms_p95"] >= out["latency_ms_median"]
     assert set(out["commands"]) == {"go to station b", "去工位A"}
 
+
+
+def test_save_leaves_out_a_command_that_was_interrupted(tmp_path):
+    # Ctrl-C during "go to station b" (a KeyboardInterrupt at tick 20), then a command that ends
+    from flexbt.language.session import CommandSession
+
+    session = CommandSession()
+
+    def ctrl_c(executive):
+        if executive.ticks == 20:
+            raise KeyboardInterrupt
+
+    for text, observers in (("go to station b", [ctrl_c]), ("go to the tray", [])):
+        parse = session.parse(text)
+        session.finish(parse, session.start(parse, observers).run())
+    text = session.session_text()
+    session.close()
+    assert "# left out (interrupted): go to station b" in text
+    assert "station_b" not in text.split("tree:")[1] and "tray" in text.split("tree:")[1]
