@@ -221,11 +221,13 @@ class Shell:
         if not sys.stdin.isatty():
             return input
         from prompt_toolkit import PromptSession
-        from prompt_toolkit.completion import WordCompleter
         from prompt_toolkit.history import FileHistory
+
+        from flexbt.language.completer import CommandCompleter
 
         path = history_path()
         path.parent.mkdir(parents=True, exist_ok=True)
         prompt = PromptSession(history=FileHistory(str(path)),
-                               completer=WordCompleter(self.completions(), sentence=True))
+                               completer=CommandCompleter(self.session.lexicon,
+                                                          [m.split()[0] for m in META]))
         return lambda: prompt.prompt("flexbt> ")

@@ -1,5 +1,7 @@
 """A real terminal for tests: a program run in a pseudo-terminal, typed at and read back, as a
-person at a keyboard would use it (prompt_toolkit and Rich's live display both need one)."""
+person at a keyboard would use it (prompt_toolkit and Rich's live display both need one). What
+it shows is kept by a terminal emulator (pyte), so a test can read the screen as a person sees
+it, not only the stream of bytes."""
 
 from __future__ import annotations
 
@@ -12,6 +14,8 @@ import signal
 import sys
 import time
 
+import pyte
+
 ANSI = re.compile(rb"\x1b\[[0-9;?]*[A-Za-z]|\x1b[()][A-Z0-9]|\x1b[>=]|\r")
 
 
@@ -21,11 +25,14 @@ class Terminal:
     def __init__(self, *args: str, env: dict[str, str] | None = None) -> None:
         pid, fd = pty.fork()
         if pid == 0:  # the child: the program, in the terminal
-            os.environ.update({"TERM": "xterm", "COLUMNS": "120", "LINES": "40", **(env or {})})
+            os.environ.update({"TERM": "xterm", "COLUMNS": "120", "LINES": "40",
+                               "PROMPT_TOOLKIT_NO_CPR": "1", **(env or {})})
             os.execvp(sys.executable, [sys.executable, "-m", "flexbt", *args])
         self.pid, self.fd = pid, fd
         self.output = b""
         self.status: int | None = None   # the exit status, once it has ended
+        self._screen = pyte.Screen(120, 40)
+        self._stream = pyte.ByteStream(self._screen)
         self.closed = False
 
     def read(self, timeout: float) -> bytes:
@@ -66,7 +73,22 @@ class Terminal:
             if not chunk:
                 return False
             self.output += chunk
+            self._stream.feed(chunk)
         return True
+
+    def screen(self) -> str:
+        """The screen's lines as shown now."""
+        return "\n".join(line.rstrip() for line in self._screen.display)
+
+    def expect_screen(self, pattern: str, timeout: float = 30.0) -> str:
+        """Wait until the screen shows ``pattern``; the screen, or AssertionError with it."""
+        end = time.monotonic() + timeout
+        while not re.search(pattern, self.screen()):
+            left = end - time.monotonic()
+            if left <= 0:
+                raise AssertionError(f"the screen does not show {pattern!r}:\n{self.screen()}")
+            self._read_some(left)
+        return self.screen()
 
     def type(self, text: str) -> int:
         """Type ``text`` (``\\r`` for Enter, ``\\x03`` for Ctrl-C); where the output stood."""

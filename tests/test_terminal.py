@@ -41,3 +41,16 @@ def test_ctrl_c_in_run_reports_once(tmp_path):
     report = text.index("mission 'pick_and_place': failure")
     assert "interrupted (Ctrl-C)" in text[report:]
     assert "sequence" not in text[report:]  # no tree drawn again after the report
+
+
+def test_tab_completes_a_location_after_the_verb(shell):
+    shell.type("put it on the tra")
+    shell.read(0.5)
+    shell.type("\t")
+    shell.expect_screen("flexbt> put it on the tray", timeout=10)
+    shell.type("\x15把红色杯子放到托")  # Ctrl-U clears the line first
+    shell.read(0.5)
+    shell.type("\t")
+    shell.expect_screen("放到托盘", timeout=10)
+    shell.type("\x15:quit\r")
+    assert shell.close() == 0
