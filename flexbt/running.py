@@ -29,12 +29,13 @@ def _on_sigterm(signum: int, frame: Any) -> None:
 
 
 def run_mission(executive: Any, recorder: Any, command: str = "",
-                steps: list[dict[str, Any]] | None = None) -> Any:
+                steps: list[dict[str, Any]] | None = None,
+                prelude: list[dict[str, Any]] | None = None) -> Any:
     """Run with the recorder attached; the file is finished whatever happens."""
     previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         if recorder is not None:
-            recorder.start(executive, command, steps)
+            recorder.start(executive, command, steps, prelude)
         result = executive.run()
     except BaseException as exc:
         if recorder is not None:

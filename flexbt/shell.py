@@ -187,7 +187,7 @@ class Shell:
             recorder = Recorder(default_path("shell", self.record_dir))
         with LiveView(executive, self.console):
             result = run_mission(executive, recorder, parse.text,
-                                 [st.to_json() for st in parse.steps])
+                                 [st.to_json() for st in parse.steps], s.prelude())
         s.finish(parse, result)
         self.last_result = result
         colour = "green" if result.ok else "red"

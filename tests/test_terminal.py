@@ -54,3 +54,25 @@ def test_tab_completes_a_location_after_the_verb(shell):
     shell.expect_screen("放到托盘", timeout=10)
     shell.type("\x15:quit\r")
     assert shell.close() == 0
+
+
+def test_a_later_shell_command_resimulates_without_divergence(tmp_path):
+    import subprocess
+    import sys
+
+    term = Terminal("shell", "--record-dir", str(tmp_path))
+    term.expect("flexbt>")
+    for command in ("go to station b\r", "go to the tray\r"):
+        mark = term.type(command)
+        term.expect(r"done in (.|\n)*flexbt>", timeout=60, since=mark)
+    term.type(":quit\r")
+    assert term.close() == 0
+    second = sorted(tmp_path.glob("shell-*.mcap"))[1]
+    res = subprocess.run([sys.executable, "-m", "flexbt", "replay", str(second), "--resim"],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0 and "no divergence" in res.stdout, res.stdout + res.stderr
+    summary = subprocess.run([sys.executable, "-m", "flexbt", "replay", str(second), "--json"],
+                             capture_output=True, text=True, timeout=60)
+    import json
+
+    assert json.loads(summary.stdout)["duration_s"] < 15  # this command's, not the session's

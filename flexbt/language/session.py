@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +20,17 @@ from flexbt.trees.context import skill_context
 from flexbt.trees.executive import Executive, RunResult
 from flexbt.trees.loader import Mission, load_mission
 from flexbt.trees.registry import SkillRegistry
+
+
+@dataclass(frozen=True)
+class Ran:
+    """A command of the session, as it ran."""
+
+    text: str
+    steps: list[Step]
+    outcome: str        # done, failed, interrupted
+    source: str         # the mission text it ran as
+    ticks: int
 
 
 class CommandSession:
@@ -48,8 +60,7 @@ class CommandSession:
         self.context = skill_context(self.world)
         self.referents = []
         self.at: str | None = self._location_of_robot()
-        # the commands run since the reset: (text, steps, "done" | "failed" | "interrupted")
-        self.history: list[tuple[str, list[Step], str]] = []
+        self.history: list[Ran] = []  # the commands run since the reset
 
     def _location_of_robot(self) -> str | None:
         xy = self.world.robot.base_pose()
@@ -90,23 +101,30 @@ class CommandSession:
         self.referents = list(parse.referents)
         self.at = self._location_of_robot()
         outcome = "interrupted" if result.interrupted else ("done" if result.ok else "failed")
-        self.history.append((parse.text, list(parse.steps), outcome))
+        source = self.last_mission.text if self.last_mission is not None else ""
+        self.history.append(Ran(parse.text, list(parse.steps), outcome, source, result.ticks))
 
     def session_text(self) -> str:
         """Every command that completed since the reset, as one mission that replays them from
         that reset; those that failed or were interrupted are named in a comment, left out."""
-        done = [(t, ss) for t, ss, outcome in self.history if outcome == "done"]
+        done = [(r.text, r.steps) for r in self.history if r.outcome == "done"]
         steps = [s for _, ss in done for s in ss]
         command = " / ".join(t for t, _ in done) or "(no command completed)"
         text = mission_text(steps, command, self.robot_name, self.scene_name, self.seed,
                             "session")
-        left = [f"# left out ({outcome}): {t.strip()}\n" for t, _, outcome in self.history
-                if outcome != "done"]
+        left = [f"# left out ({r.outcome}): {r.text.strip()}\n" for r in self.history
+                if r.outcome != "done"]
         return "".join(left) + text
 
     def completed(self) -> int:
         """How many commands since the reset ran to the end."""
-        return sum(outcome == "done" for _, _, outcome in self.history)
+        return sum(r.outcome == "done" for r in self.history)
+
+    def prelude(self) -> list[dict[str, Any]]:
+        """The commands since the reset as a recording keeps them: what a re-simulation of the
+        next one replays first to reach the state it starts from."""
+        return [{"text": r.text, "source": r.source, "ticks": r.ticks,
+                 "interrupted": r.outcome == "interrupted"} for r in self.history]
 
     def close(self) -> None:
         self.world.close()

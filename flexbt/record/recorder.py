@@ -39,6 +39,7 @@ from flexbt.events import (
 from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA, schema
 
 _JSON = json.JSONEncoder(separators=(",", ":"), check_circular=False)
+START_STATE = mujoco.mjtState.mjSTATE_INTEGRATION  # all that the next step depends on
 STATUS_LETTER = {"SUCCESS": "S", "FAILURE": "F", "RUNNING": "R", "INVALID": "-"}
 PROFILE = "flexbt"
 
@@ -57,6 +58,14 @@ class RecorderOptions:
             raise InvalidValueError(f"flush_interval must be > 0 s, got {self.flush_interval}")
         if not 1 <= self.jpeg_quality <= 100:
             raise InvalidValueError(f"jpeg_quality must be in 1..100, got {self.jpeg_quality}")
+
+
+def world_state(world: Any) -> bytes:
+    """The world's full physics state (MuJoCo's integration state: time, positions,
+    velocities, controls, applied forces, warm start), as bytes."""
+    state = np.empty(mujoco.mj_stateSize(world.model, START_STATE))
+    mujoco.mj_getState(world.model, world.data, state, START_STATE)
+    return state.tobytes()
 
 
 def default_path(mission: str, folder: str | Path = "recordings") -> Path:
@@ -177,8 +186,10 @@ class Recorder:
         self.messages += 1
 
     # --- lifecycle -------------------------------------------------------------------------------
-    def start(self, executive: Any, command: str = "", steps: list[dict[str, Any]] | None = None
-              ) -> None:
+    def start(self, executive: Any, command: str = "", steps: list[dict[str, Any]] | None = None,
+              prelude: list[dict[str, Any]] | None = None) -> None:
+        """Begin with the run's description and the world's full state (and, in a live session,
+        the commands that led to it: ``prelude``)."""
         self._executive = executive
         world, mission = executive.world, executive.mission
         self._world_time = world.time
@@ -195,6 +206,9 @@ class Recorder:
         if command:
             self.write("/flexbt/command", {"time": world.time, "text": command,
                                            "steps": steps or []})
+        self.write("/flexbt/start", {"time": world.time, "spec": int(START_STATE),
+                                     "physics": base64.b64encode(world_state(world)).decode(),
+                                     "prelude": prelude or []})
         self._joints = [j for j in range(world.model.njnt)
                         if world.model.joint(j).name.startswith(robot.prefix)
                         and int(world.model.jnt_type[j]) in (int(mujoco.mjtJoint.mjJNT_HINGE),

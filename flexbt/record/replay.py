@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import base64
 import bisect
 from pathlib import Path
 from typing import Any
@@ -57,7 +58,7 @@ def summary(rec: Recording) -> dict[str, Any]:
     outcome = rec.outcome or {}
     return {
         "status": status_of(rec), "ticks": len(ticks),
-        "duration_s": ticks[-1]["time"] if ticks else 0.0,
+        "duration_s": ticks[-1]["time"] - _start_time(rec) if ticks else 0.0,
         "complete": rec.complete, "problem": rec.problem,
         "mission": rec.tree["mission"], "seed": rec.info.get("seed"),
         "robot": rec.info.get("robot"), "scene": rec.info.get("scene"),
@@ -68,6 +69,13 @@ def summary(rec: Recording) -> dict[str, Any]:
         "expectations": outcome.get("expectations", []),
         "images": sum(1 for e in rec.entries if e.topic.startswith("/camera/")),
     }
+
+
+def _start_time(rec: Recording) -> float:
+    """Simulated time when the recording began (a shell command starts where the last one
+    ended; a mission at 0)."""
+    start = rec.first("/flexbt/start")
+    return float(start["time"]) if start else 0.0
 
 
 def tick_index(rec: Recording, tick: int | None = None, time: float | None = None) -> int:
@@ -192,12 +200,13 @@ def diff(a: Recording, b: Recording) -> dict[str, Any]:
 
 def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | None = None
                ) -> dict[str, Any]:
-    """Run the recorded mission again from its seed and inputs (into a fresh recording) and
-    compare the two tick by tick."""
+    """Run the recorded mission again from the state it started in (into a fresh recording)
+    and compare the two tick by tick. A shell command started where the session's earlier
+    commands left the world: those are replayed first, and the state they reach is checked
+    against the one recorded, bit for bit, before the command runs again."""
     import tempfile
 
     from flexbt.record.recorder import Recorder
-    from flexbt.trees.executive import Executive
     from flexbt.trees.loader import load_mission
     from flexbt.trees.registry import SkillRegistry
 
@@ -205,9 +214,13 @@ def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | Non
     if not info:
         raise FlexbtError(f"{rec.path}: the recording has no flexbt metadata to re-simulate from")
     tree = rec.tree
-    mission = load_mission(Path(info["mission_path"]), SkillRegistry.default(skills),
-                           text=tree["source"])
-    executive = Executive(mission, rate=float(info["rate_hz"]), seed=int(info["seed"]))
+    registry = SkillRegistry.default(skills)
+    mission = load_mission(Path(info["mission_path"]), registry, text=tree["source"])
+    executive, mismatch = _start_as_recorded(rec, mission, registry)
+    if mismatch:
+        return {"a": str(rec.path), "b": "", "ticks_a": len(rec.ticks), "ticks_b": 0,
+                "diverged": True, "ticks_compared": 0, "resim_status": "not run",
+                "first_difference": {"tick": 0, "time": 0.0, "detail": mismatch}}
     with tempfile.TemporaryDirectory() as tmp:
         path = record or Path(tmp) / "resim.mcap"
         recorder = Recorder(path, command_line=["flexbt", "replay", "--resim", str(rec.path)])
@@ -217,8 +230,41 @@ def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | Non
             result = executive.run(max_ticks=len(rec.ticks))
         finally:
             recorder.finish(result)
+            executive.world.close()
         again = Recording.open(path)
     out = diff(rec, again)
     out["ticks_compared"] = min(len(rec.ticks), len(again.ticks))
     out["resim_status"] = result.status
     return out
+
+
+def _start_as_recorded(rec: Recording, mission: Any, registry: Any) -> tuple[Any, str]:
+    """An executive for the recorded mission in the world as it was when the recording began:
+    a fresh world at the seed, or a live session's world after its earlier commands ('' : it
+    is the recorded state; else why not)."""
+    from flexbt.language.session import CommandSession
+    from flexbt.record.recorder import world_state
+    from flexbt.trees.executive import Executive
+    from flexbt.trees.loader import load_mission
+
+    info, start = rec.info, rec.first("/flexbt/start")
+    rate = float(info["rate_hz"])
+    if start is None or (not start["prelude"] and start["time"] == 0.0):
+        return Executive(mission, rate=rate, seed=int(info["seed"])), ""
+    session = CommandSession(mission.robot, mission.scene, int(info["seed"]), registry, rate)
+    for prior in start["prelude"]:
+        earlier = load_mission(Path(info["mission_path"]), registry, text=prior["source"])
+        ex = Executive(earlier, session.world, rate=rate, context=session.context)
+        if prior["interrupted"]:  # halted at that tick, as Ctrl-C halts it
+            ex.run(max_ticks=prior["ticks"])
+            ex.tree.interrupt()
+            session.world.step(ex.steps_per_tick)
+        else:
+            ex.run()
+    recorded = base64.b64decode(start["physics"])
+    if world_state(session.world) != recorded:
+        session.close()
+        return None, (f"the session's {len(start['prelude'])} earlier command(s) replayed do not "
+                      f"bring the world to the state this command started from (an earlier "
+                      f"command was halted mid-step, or the code changed)")
+    return Executive(mission, session.world, rate=rate, context=session.context), ""

@@ -131,3 +131,38 @@ def test_sigterm_halts_and_finishes_the_file(short_mission, tmp_path):
     assert proc.wait(30) == 143
     rec = Recording.open(path)
     assert rec.complete and rec.outcome["interrupted"] is True
+
+
+def _shell_recordings(tmp_path, prelude_of_second):
+    """Two shell commands, each recorded; the second's prelude as given (None: the session's)."""
+    from flexbt.language.session import CommandSession
+    from flexbt.record.recorder import Recorder
+
+    session = CommandSession()
+    paths = []
+    for k, text in enumerate(("go to station b", "go to the tray")):
+        parse = session.parse(text)
+        executive = session.start(parse)
+        paths.append(tmp_path / f"cmd{k}.mcap")
+        recorder = Recorder(paths[-1])
+        prelude = session.prelude() if k == 0 or prelude_of_second is None else prelude_of_second
+        recorder.start(executive, text, [s.to_json() for s in parse.steps], prelude)
+        result = executive.run()
+        recorder.finish(result)
+        session.finish(parse, result)
+    session.close()
+    return paths
+
+
+def test_a_shell_command_resimulates_from_the_state_it_started_in(tmp_path):
+    second = _shell_recordings(tmp_path, None)[1]
+    out = replay.resimulate(Recording.open(second))
+    assert not out["diverged"] and out["ticks_compared"] > 50
+
+
+def test_a_start_state_the_prelude_does_not_reach_is_said(tmp_path):
+    second = _shell_recordings(tmp_path, [])[1]  # the first command left out
+    out = replay.resimulate(Recording.open(second))
+    assert out["diverged"] and out["first_difference"]["tick"] == 0
+    assert "do not bring the world to the state this command started from" in \
+        out["first_difference"]["detail"]
