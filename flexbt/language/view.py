@@ -14,6 +14,8 @@ import numpy as np
 from flexbt.errors import FlexbtError
 from flexbt.scene.spec import SceneSpec
 
+SUPPORT_REACH = 0.03  # m: an estimate's bottom may sit this far below the surface it is on
+
 
 @dataclass
 class SceneView:
@@ -47,11 +49,22 @@ class SceneView:
             return None
         p = self.position(name)
         if p is not None:
-            for loc_name, loc in self.scene.locations.items():
-                if loc.contains_xy(p, 0.02):
-                    return loc_name
+            found = self._support(p, float(p[2]) - self.spec(name).height / 2)
+            if found is not None:
+                return found
         region = self.scene.spawn_regions.get(self.scene.spawn.get(name, ""))
         return region.location if region is not None else None
+
+    def _support(self, xy: np.ndarray, bottom: float) -> str | None:
+        """The location an object with its bottom at ``bottom`` stands on or in: of those under
+        it, the one whose top is highest and not above its bottom (the high board of a shelf,
+        the tray on a station)."""
+        under = [(loc.center[2], name) for name, loc in self.scene.locations.items()
+                 if loc.contains_xy(xy, 0.02)]
+        below = [u for u in under if u[0] <= bottom + SUPPORT_REACH]
+        if below:
+            return max(below)[1]
+        return min(under)[1] if under else None
 
     def robot_at(self) -> str | None:
         return self.at
