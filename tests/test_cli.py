@@ -2,6 +2,7 @@
 
 import contextlib
 import json
+import os
 import subprocess
 import sys
 
@@ -229,3 +230,27 @@ def test_replay_of_a_file_that_is_not_a_recording_says_what_it_is(capsys):
     assert main(["replay", "trees/survey.tree"]) == 2
     err = capsys.readouterr().err
     assert "not an MCAP recording (it holds text: a mission?)" in err and "\\x" not in err
+
+
+def test_piped_output_keeps_long_lines_whole(tmp_path):
+    # a CI log: the reason and the replay command of a failed trial each stay on one line
+    mission = tmp_path / "a_mission_with_a_rather_long_name_to_make_the_line_long.tree"
+    mission.write_text("tree: {perceive: {cls: box, colour: blue}}\nexpect:\n"
+                       "  - status: success\n")
+    env = {k: v for k, v in os.environ.items() if k != "COLUMNS"}
+    res = subprocess.run([sys.executable, "-m", "flexbt", "test", str(mission), "--record-dir",
+                          str(tmp_path / "recordings")], capture_output=True, text=True,
+                         timeout=120, env=env)
+    assert res.returncode == 1
+    lines = res.stdout.splitlines()
+    failed = next(line for line in lines if line.startswith("FAILED"))
+    assert "[perception miss]: perceive: no blue box in view of the head camera; expected" \
+        in failed
+    replay = next(line for line in lines if "replay: flexbt replay" in line)
+    assert replay.strip().endswith(".mcap")
+
+
+def test_do_save_says_it_saved(tmp_path, capsys):
+    saved = tmp_path / "go.tree"
+    assert main(["do", "go to station b", "--dry-run", "--save", str(saved)]) == 0
+    assert f"saved {saved} (run it with: flexbt run {saved})" in capsys.readouterr().err

@@ -18,8 +18,18 @@ from flexbt.scene.spec import DEFAULT_SCENE
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
-console = Console()
-err_console = Console(stderr=True)
+def _console(stderr: bool = False) -> Console:
+    """A terminal's console as Rich makes it; piped (a CI log, a file), lines are not wrapped
+    at 80 columns, so that sentences and the commands printed in them can be copied whole."""
+    made = Console(stderr=stderr)
+    if made.is_terminal or os.environ.get("COLUMNS"):
+        return made
+    return Console(stderr=stderr, width=WIDE, soft_wrap=True)
+
+
+WIDE = 240  # columns of a console that is not a terminal (tables stay as wide as they need)
+console = _console()
+err_console = _console(stderr=True)
 
 
 def add_world_args(p: argparse.ArgumentParser, camera: bool = False) -> None:

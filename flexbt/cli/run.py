@@ -116,6 +116,9 @@ def cmd_do(args: argparse.Namespace) -> int:
     steps = [s.to_json() for s in parse.steps]
     if args.save:
         save_mission(args.save, session.mission_text(parse))
+        if not args.json:
+            err_console.print(f"saved {args.save} (run it with: flexbt run {args.save})",
+                              highlight=False, markup=False)
     if parse.stop or not parse.steps:
         if args.json:
             print_json({"text": text, "transcript": transcript, "steps": [], "stop": True})
@@ -132,8 +135,6 @@ def cmd_do(args: argparse.Namespace) -> int:
             import py_trees
 
             print(py_trees.display.unicode_tree(mission.root, show_status=False))
-            if args.save:
-                print(f"saved {args.save} (run it with: flexbt run {args.save})")
         return EXIT_OK
     recorder = make_recorder(args, "command")
     executive = session.start(parse)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from rich.markup import escape
 from rich.table import Table
 
 from flexbt.cli.arguments import fraction, non_negative_int
@@ -118,8 +119,8 @@ def _print_test_summary(results, summary: dict, args: argparse.Namespace) -> Non
         console.print(f"  {cls}: {count}", highlight=False)
     for r in results:
         if not r.ok:
-            console.print(f"[red]FAILED[/] {r.mission} seed {r.seed} [{r.failure_class}]: "
-                          f"{r.reason}", highlight=False, markup=True)
+            what = escape(f"{r.mission} seed {r.seed} [{r.failure_class}]: {r.reason}")
+            console.print(f"[red]FAILED[/] {what}", highlight=False, markup=True)
             if r.recording:
                 console.print(f"    recording: {r.recording}\n    replay: flexbt replay "
                               f"{r.recording}", highlight=False)
