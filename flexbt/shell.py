@@ -11,7 +11,6 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 
-import py_trees
 from rich.console import Console
 
 from flexbt.errors import FlexbtError
@@ -19,6 +18,7 @@ from flexbt.language.mission import save_mission
 from flexbt.language.parse import Parse
 from flexbt.language.session import CommandSession
 from flexbt.running import LiveView, run_mission
+from flexbt.trees.view import LEGEND, tree_text
 
 META = {":help": "this help", ":tree": "the last command's tree", ":objects": "the world model",
         ":locations": "the scene's locations",
@@ -79,12 +79,13 @@ class Shell:
                 self.console.print(f"  [bold]{k}[/]  {v}", highlight=False)
             self.console.print("  anything else is a command, e.g. 'pick up the red cup and put "
                                "it on the tray' or '把蓝色杯子放到A料箱'", highlight=False)
+            self.console.print(f"  trees: {LEGEND.removeprefix('legend: ')}", highlight=False,
+                               markup=False)
         elif word == ":tree":
             if s.last_mission is None:
                 self.console.print("no command has run yet")
             else:
-                self.console.print(py_trees.display.unicode_tree(s.last_mission.root,
-                                                                 show_status=True),
+                self.console.print(tree_text(s.last_mission.root, statuses=True),
                                    highlight=False, markup=False)
         elif word == ":objects":
             self.objects()
@@ -178,8 +179,8 @@ class Shell:
         except FlexbtError as exc:
             self.console.print(f"[red]{exc}[/]", highlight=False)
             return
-        self.console.print(py_trees.display.unicode_tree(executive.tree.root, show_status=False),
-                           highlight=False, markup=False)
+        self.console.print(tree_text(executive.tree.root, legend=False), highlight=False,
+                           markup=False)
         recorder = None
         if self.record:
             from flexbt.record.recorder import Recorder, default_path

@@ -24,6 +24,7 @@ from flexbt.cli.common import (
 )
 from flexbt.errors import FlexbtError
 from flexbt.running import LiveView, exit_code, run_mission
+from flexbt.trees.view import tree_png, tree_text
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -54,12 +55,14 @@ def cmd_show(args: argparse.Namespace) -> int:
     mission = load_mission(args.mission, skill_registry(args))
     print(f"mission '{mission.name}' (robot {mission.robot}, scene {mission.scene}, seed "
           f"{mission.seed}, time limit {mission.time_limit:g} s)")
-    print(py_trees.display.unicode_tree(mission.root, show_status=False))
+    print(tree_text(mission.root))
     for exp in mission.expectations:
         print(f"expect: {exp.describe()}")
     if args.dot:
         Path(args.dot).write_text(py_trees.display.dot_tree(mission.root).to_string())
-        print(f"wrote {args.dot}")
+        print(f"wrote {args.dot} (Graphviz DOT; --png draws a picture with no Graphviz)")
+    if args.png:
+        print(f"wrote {tree_png(mission.root, args.png)}")
     return EXIT_OK
 
 
@@ -132,9 +135,7 @@ def cmd_do(args: argparse.Namespace) -> int:
             print_json({"text": text, "transcript": transcript, "steps": steps,
                          "tree": tree_spec(parse.steps)})
         else:
-            import py_trees
-
-            print(py_trees.display.unicode_tree(mission.root, show_status=False))
+            print(tree_text(mission.root))
         return EXIT_OK
     recorder = make_recorder(args, "command")
     executive = session.start(parse)
@@ -193,6 +194,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("show", help="print a mission's tree without running it")
     p.add_argument("mission", help="the .tree file")
     p.add_argument("--dot", help="also write the tree as Graphviz DOT")
+    p.add_argument("--png", metavar="FILE.png", help="also draw the tree as a PNG (no Graphviz "
+                   "needed)")
     add_skills_arg(p)
     p.set_defaults(func=cmd_show)
 
