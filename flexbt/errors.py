@@ -9,9 +9,15 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 
+_ESCAPES = {c: repr(chr(c))[1:-1] for c in range(32)}  # "\n" -> "\\n": what was typed, visibly
+
 
 class FlexbtError(Exception):
-    """Root of flexbt's user-facing errors (bad input or configuration)."""
+    """Root of flexbt's user-facing errors (bad input or configuration). Its message is one
+    line: control characters of what the user typed are shown escaped."""
+
+    def __init__(self, message: object = "", *args: object) -> None:
+        super().__init__(str(message).translate(_ESCAPES), *args)
 
 
 class ConfigError(FlexbtError):

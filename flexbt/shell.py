@@ -91,8 +91,14 @@ class Shell:
             self.objects()
         elif word == ":locations":
             for name, loc in s.world.scene.locations.items():
-                self.console.print(f"  {name} ({loc.kind})" + (" <- robot" if name == s.at
-                                                               else ""), highlight=False)
+                zh = "、".join(s.lexicon.chinese("location", name)[:3])
+                here = " <- robot" if name == s.at else ""
+                self.console.print(f"  {name} ({loc.kind}){here}{'  ' + zh if zh else ''}",
+                                   highlight=False)
+            tools = s.world.scene.tools
+            for tool in (tools.names if tools else ()):
+                zh = "、".join(s.lexicon.chinese("tool", tool)[:3])
+                self.console.print(f"  tool {tool}{'  ' + zh if zh else ''}", highlight=False)
         elif word == ":save":
             if not rest:
                 self.console.print("[red]:save needs a file name ending in .tree[/]")

@@ -17,7 +17,7 @@ from flexbt.trees.loader import load_mission
 from flexbt.trees.registry import SkillRegistry
 
 REGISTRY = SkillRegistry.default()
-FUZZ = settings(max_examples=150, deadline=None,
+FUZZ = settings(max_examples=300, deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.function_scoped_fixture,
                                        HealthCheck.too_slow])
 WORDS = st.sampled_from(["tree", "sequence", "selector", "navigate", "to", "tray", "grasp",

@@ -11,6 +11,7 @@ from rich.table import Table
 from flexbt.cli.arguments import Parser, positive_float, positive_int, seed
 from flexbt.cli.common import EXIT_BAD_INPUT, EXIT_OK, add_world_args, console, print_json
 from flexbt.errors import FlexbtError
+from flexbt.scene.spec import DEFAULT_SCENE
 
 PLAN_RESOLUTION = 0.05  # PlannerOptions' default, without importing OMPL for --help
 
@@ -120,6 +121,24 @@ def cmd_bench_latency(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_bench_words(args: argparse.Namespace) -> int:
+    from flexbt.bench.words import CORPUS, bench_words
+
+    result = bench_words(Path(args.corpus) if args.corpus else CORPUS, args.scene)
+    if args.json:
+        print_json(result)
+        return EXIT_OK
+    print(f"{result['correct']}/{result['phrasings']} phrasings give their steps (coverage "
+          f"{result['coverage'] * 100:.1f}%: {result['english']} English, {result['chinese']} "
+          f"Chinese); {result['rejected_correctly']}/{result['nonsense']} nonsense phrasings "
+          f"refused with nothing run; parse latency median {result['latency_ms_median']:.2f} ms")
+    for miss in result["misses"]:
+        print(f"  missed: {miss['text']!r}: {miss['error'] or miss['got']}")
+    for wrong in result["nonsense_accepted"]:
+        print(f"  accepted nonsense: {wrong['text']!r} -> {wrong['got']}")
+    return EXIT_OK
+
+
 def cmd_bench_perceive(args: argparse.Namespace) -> int:
     from flexbt.bench.perceive import bench_perceive
 
@@ -200,6 +219,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--camera", default="head", help="robot camera (default: head)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_perceive)
+    p = bench_sub.add_parser("words", help="commands in words: coverage of a corpus of "
+                             "phrasings, nonsense refused, parse latency")
+    p.add_argument("--corpus", metavar="FILE.yaml", help="phrasings with their steps (default: "
+                   "the built-in corpus of the cell)")
+    p.add_argument("--scene", default=DEFAULT_SCENE,
+                   help=f"the scene they are said in (default: {DEFAULT_SCENE})")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_words)
     bench.set_defaults(func=lambda a: _usage(bench))
 
 

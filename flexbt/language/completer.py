@@ -24,6 +24,7 @@ class CommandCompleter(Completer):
 
     def __init__(self, lexicon: Lexicon, meta: Iterable[str]) -> None:
         self.phrases = lexicon.words()
+        self.verbs = {p for p, es in lexicon.entries.items() if any(e.kind == "verb" for e in es)}
         self.meta = sorted(meta)
         self._paths = PathCompleter(expanduser=True)
 
@@ -36,17 +37,25 @@ class CommandCompleter(Completer):
         yield from self.phrase_completions(text, complete_event.completion_requested)
 
     def phrase_completions(self, text: str, requested: bool = True) -> Iterable[Completion]:
-        """Phrases that the end of ``text`` begins, longest match first."""
+        """Phrases that the end of ``text`` begins, longest match first; once a verb has been
+        typed, the objects, places and tools before the verbs."""
         seen: set[str] = set()
         lowered = text.lower()
-        for start in self._starts(lowered):
+        said_verb = any(v in lowered for v in self.verbs if v.isascii() and f"{v} " in
+                        f"{lowered} ") or any(v in lowered for v in self.verbs if not v.isascii())
+        found = []
+        for rank, start in enumerate(self._starts(lowered)):
             typed = lowered[start:]
             if not typed and not requested:
                 continue
             for phrase in self.phrases:
                 if phrase.startswith(typed) and phrase != typed and phrase not in seen:
                     seen.add(phrase)
-                    yield Completion(phrase, start_position=-len(typed))
+                    verb_later = said_verb and phrase in self.verbs
+                    found.append(((rank, verb_later, phrase), Completion(
+                        phrase, start_position=-len(typed))))
+        for _, completion in sorted(found, key=lambda f: f[0]):
+            yield completion
 
     @staticmethod
     def _starts(text: str) -> list[int]:

@@ -31,21 +31,49 @@ class Expander:
         self.at = view.robot_at()
         self.moved: dict[str, str] = {}
         self.last = list(view.last_referents())
+        self.place = view.last_location()   # what "there" means: the location named last
         self.scene = parser.lexicon.scene
 
     def run(self, clauses: list[Clause]) -> None:
         verb: Token | None = None
         for k, clause in enumerate(clauses):
             if clause.verb is None:
-                if verb is None:
-                    raise ParseError("what should I do? Start with a verb (pick, put, bring, go, "
-                                     "find, inspect, ...)", clause.first)
-                clause.verb = verb
+                clause.verb = self._implied_verb(clause, clauses[k + 1:], verb)
+                if clause.verb is None:  # a topic: "the blue cup? find it"
+                    self.last = self.objects(clause, clause.sources + clause.locations)
+                    continue
             verb = clause.verb
             intent = INTENTS[clause.verb.value]
             self.result.intents.append(intent.name)
             intent.expand(self, clause, clauses[k + 1:])
         self.result.referents = self.last
+        self.result.place = self.place
+
+    @staticmethod
+    def _implied_verb(clause: Clause, later: list[Clause], previous: Token | None
+                      ) -> Token | None:
+        """The verb of a clause said without one: the previous clause's ("pick the red cup and
+        the blue cup"), none for a topic that a later pronoun refers to ("the blue cup? find
+        it"), a later clause's ("把红杯子和蓝杯子放到托盘": both go), or what its words imply:
+        an object and a place, a put ("red cup to the tray"); a place alone, a drive ("station b
+        please")."""
+        if previous is not None:
+            return previous
+        places = clause.destinations or clause.locations
+        following = next((c for c in later if c.verb is not None), None)
+        if following is not None and clause.refs:
+            pronouns = [r for r in following.refs if r.values("pronoun")]
+            if following.refs and len(pronouns) == len(following.refs):
+                return None
+            return following.verb
+        first = clause.first
+        if clause.tools and not clause.refs and first is not None:  # "i need the vacuum tool"
+            return Token("verb", ("change_tool",), first.text, first.start, first.end)
+        if places and first is not None:
+            implied = "put" if clause.refs else "go"
+            return Token("verb", (implied,), first.text, first.start, first.end)
+        raise ParseError("what should I do? Start with a verb (pick, put, bring, go, find, "
+                         "inspect, ...)", first)
 
     # --- helpers ---------------------------------------------------------------------------------
     def add(self, skill: str, **args: Any) -> None:
@@ -78,12 +106,23 @@ class Expander:
         for c in later:
             if c.verb is not None and c.verb.value != "put":
                 return None
-            if c.locations:
-                return c.locations[-1]
+            if c.destinations or c.locations:
+                return (c.destinations or c.locations)[-1]
         return None
 
     def one_location(self, token: Token) -> str:
+        """The location a token names: itself, one of several (asked), or, for "here" and
+        "there", where the robot is and the place named last."""
+        if token.kind == "deictic":
+            found = self.view.robot_at() if token.value == "here" else self.place
+            if found is None:
+                raise ParseError(f"where is '{token.text}'? " + (
+                    "the robot is not at a named location" if token.value == "here" else
+                    "no place was named before it") + f"; say a location ({self.location_list()})",
+                    token)
+            return found
         if len(token.values) == 1:
+            self.place = token.value
             return token.value
         options = tuple((v, v) for v in token.values)
         raise Ask(Question(f"which {token.text}? " + " ".join(
@@ -130,7 +169,8 @@ class Expander:
             if cls != "*":
                 cands = [c for c in cands if view.spec(c).cls == cls]
         if filters:
-            allowed = {v for t in filters for v in t.values}
+            allowed = {v for t in filters for v in (
+                (self.one_location(t),) if t.kind == "deictic" else t.values)}
             cands = [c for c in cands if (self.moved.get(c) or view.where(c)) in allowed]
         described = self.normalized[ref.span[0]:ref.span[1]]
         if filters:

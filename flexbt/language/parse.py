@@ -63,6 +63,7 @@ class Parse:
     steps: list[Step] = field(default_factory=list)
     intents: list[str] = field(default_factory=list)
     referents: list[str] = field(default_factory=list)
+    place: str | None = None   # the location named last: what "there" means next time
     error: str = ""
     pointer: str = ""
     question: Question | None = None
@@ -83,14 +84,16 @@ class WorldView(Protocol):
     def robot_at(self) -> str | None: ...
     def held(self) -> str | None: ...
     def last_referents(self) -> list[str]: ...
+    def last_location(self) -> str | None: ...
 
 
 class ParseError(Exception):
-    """What did not parse, and the token to point at."""
+    """What did not parse, and the tokens to point at."""
 
-    def __init__(self, message: str, token: Token | None = None) -> None:
+    def __init__(self, message: str, *tokens: Token | None) -> None:
         super().__init__(message)
-        self.token = token
+        self.tokens = [t for t in tokens if t is not None]
+        self.token = self.tokens[0] if self.tokens else None
 
 
 class Ask(Exception):
@@ -127,6 +130,8 @@ class Clause:
 
     verb: Token | None = None
     refs: list[Ref] = field(default_factory=list)
-    locations: list[Token] = field(default_factory=list)
+    locations: list[Token] = field(default_factory=list)       # said without a particle
+    destinations: list[Token] = field(default_factory=list)    # "to the tray", "into bin a"
+    sources: list[Token] = field(default_factory=list)         # "from station b", "从A站"
     tools: list[Token] = field(default_factory=list)
     first: Token | None = None

@@ -77,44 +77,68 @@ class CommandParser:
         result = Parse(text)
         try:
             unknown = [t for t in tokens if t.kind == "unknown"]
-            if unknown:
-                raise ParseError(self._unknown(unknown[0]), unknown[0])
+            if unknown:  # every unknown word at once, each with its nearest known ones
+                raise ParseError(self._unknown(unknown), *unknown)
             if not tokens:
                 raise ParseError("nothing to do: say what the robot should do, e.g. 'pick up "
                                  "the red cup and put it on the tray'")
             clauses = self._clauses(tokens)
+            if not clauses:
+                raise ParseError("nothing to do: say what the robot should do, e.g. 'pick up "
+                                 "the red cup and put it on the tray'")
             Expander(self, view, normalized, result).run(clauses)
         except ParseError as exc:
             result.error = str(exc)
-            if exc.token is not None:
-                t = exc.token
-                result.pointer = normalized + "\n" + " " * _width(normalized[:t.start]) + \
-                    "^" * max(1, _width(t.text))
+            if exc.tokens:
+                marks, at = "", 0
+                for t in sorted(exc.tokens, key=lambda t: t.start):
+                    marks += " " * (_width(normalized[:t.start]) - at) + "^" * max(1, _width(
+                        t.text))
+                    at = len(marks)
+                result.pointer = normalized + "\n" + marks
             result.steps = []
         except Ask as ask:
             result.question = ask.question
             result.steps = []
         return result
 
-    def _unknown(self, token: Token) -> str:
-        words = [w for w in self.lexicon.words() if w.isascii() == token.text.isascii()]
-        close = difflib.get_close_matches(token.text, words, n=3, cutoff=0.6)
-        hint = f"; did you mean: {', '.join(close)}?" if close else ""
+    def _unknown(self, tokens: list[Token]) -> str:
+        def one(token: Token, sep: str) -> str:
+            words = [w for w in self.lexicon.words() if w.isascii() == token.text.isascii()]
+            close = difflib.get_close_matches(token.text, words, n=3, cutoff=0.6)
+            return f"'{token.text}'" + (f"{sep}did you mean: {', '.join(close)}?" if close
+                                        else "")
+
         verbs = sorted({e.value for es in self.lexicon.entries.values() for e in es
                         if e.kind == "verb"})
-        return (f"I did not understand '{token.text}'{hint} (I know the verbs "
-                f"{', '.join(verbs)}, and this cell's objects and locations)")
+        if len(tokens) == 1:
+            words = one(tokens[0], "; ")
+        else:
+            words = ", ".join(f"{one(t, ' (')}" + (")" if "did you mean" in one(t, " (") else "")
+                              for t in tokens)
+        return (f"I did not understand {words} (I know the verbs {', '.join(verbs)}, and this "
+                f"cell's objects and locations)")
 
     @staticmethod
     def _clauses(tokens: list[Token]) -> list[Clause]:
         clauses, current = [], Clause()
         ref: Ref | None = None
+        particle = ""  # "to" or "from": which way the next location is meant
+        previous = ""   # the kind of the token before
         for t in tokens:
+            kind, previous = previous, t.kind
+            if t.kind == "deictic" and kind == "location":
+                continue  # "the tray over there": the place is named already
+            if t.kind == "all" and kind in ("object", "class") and current.refs:
+                continue  # "所有的盒子都": the "all" is said again
             if current.first is None:
                 current.first = t
             if t.kind == "conj":
                 clauses.append(current)
-                current, ref = Clause(), None
+                current, ref, particle = Clause(), None, ""
+                continue
+            if t.kind in ("to", "from"):
+                particle, ref = t.kind, None
                 continue
             if t.kind in REF_KINDS:
                 if ref is None or _closes(ref):
@@ -123,18 +147,35 @@ class CommandParser:
                 ref.tokens.append(t)
                 continue
             ref = None
+            if t.kind in ("location", "deictic"):
+                default = current.destinations if t.kind == "deictic" else current.locations
+                {"to": current.destinations, "from": current.sources}.get(
+                    particle, default).append(t)
+                particle = ""
+                continue
+            particle = ""
+            if t.kind == "verb" and current.verb is not None and t.text == "到":
+                particle = "to"  # "放置到托盘": the verb's direction, not a drive
+                continue
             if t.kind == "verb":
                 if current.verb is not None:  # "pick ... put ...": a new clause without "and"
                     clauses.append(current)
                     current = Clause(first=t)
                 current.verb = t
-            elif t.kind == "location":
-                current.locations.append(t)
             elif t.kind == "tool":
                 current.tools.append(t)
         clauses.append(current)
-        return [c for c in clauses if c.first is not None and (c.verb or c.refs or c.locations
-                                                                or c.tools)]
+        kept = [c for c in clauses if c.first is not None and (
+            c.verb or c.refs or c.locations or c.destinations or c.sources or c.tools)]
+        while len(kept) > 1 and _bare_away(kept[-1]):
+            kept.pop()  # "挪到托盘上面去": the trailing 去 says "away", not "go"
+        return kept
+
+
+def _bare_away(clause: Clause) -> bool:
+    """A clause that is only a 'go' word (去, 来) with nowhere to go."""
+    return (clause.verb is not None and clause.verb.value == "go" and clause.verb.text in
+            ("去", "来", "过去") and not (clause.refs or clause.locations or clause.destinations))
 
 
 def _closes(ref: Ref) -> bool:
@@ -144,7 +185,7 @@ def _closes(ref: Ref) -> bool:
 
 def _prefer(kinds: set[str]) -> str:
     for kind in ("verb", "location", "object", "class", "colour", "attr", "all", "pronoun",
-                 "tool", "conj", "stop"):
+                 "tool", "deictic", "to", "from", "conj", "stop"):
         if kind in kinds:
             return kind
     return sorted(kinds)[0]

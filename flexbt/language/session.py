@@ -46,6 +46,7 @@ class CommandSession:
         self.lexicon = Lexicon.build(self.world.scene, set(self.registry.skills))
         self.parser = CommandParser(self.lexicon)
         self.referents: list[str] = []
+        self.place: str | None = None     # the location named last ("put it there")
         self.last_command = ""
         self.last_steps: list[Step] = []
         self.last_mission: Mission | None = None
@@ -59,6 +60,7 @@ class CommandSession:
         self.world.reset(self.seed)
         self.context = skill_context(self.world)
         self.referents = []
+        self.place = None
         self.at: str | None = self._location_of_robot()
         self.history: list[Ran] = []  # the commands run since the reset
 
@@ -72,7 +74,8 @@ class CommandSession:
 
     def view(self) -> SceneView:
         wm = self.context.perception.world_model if self.context.perception else None
-        return SceneView(self.world.scene, wm, self.context.held, self.at, self.referents)
+        return SceneView(self.world.scene, wm, self.context.held, self.at, self.referents,
+                         self.place)
 
     # --- commands --------------------------------------------------------------------------------
     def parse(self, text: str) -> Parse:
@@ -99,6 +102,7 @@ class CommandSession:
     def finish(self, parse: Parse, result: RunResult) -> None:
         """After a run: what the next command's "it" means, and where the robot is now."""
         self.referents = list(parse.referents)
+        self.place = parse.place or self.place
         self.at = self._location_of_robot()
         outcome = "interrupted" if result.interrupted else ("done" if result.ok else "failed")
         source = self.last_mission.text if self.last_mission is not None else ""

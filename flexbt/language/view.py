@@ -27,6 +27,7 @@ class SceneView:
     held_object: str | None = None
     at: str | None = "home"
     referents: list[str] = field(default_factory=list)
+    place: str | None = None       # the location named last ("put it there")
 
     def __post_init__(self) -> None:
         if self.scene.objects is None:
@@ -74,3 +75,6 @@ class SceneView:
 
     def last_referents(self) -> list[str]:
         return list(self.referents)
+
+    def last_location(self) -> str | None:
+        return self.place
