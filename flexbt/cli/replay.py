@@ -8,7 +8,12 @@ from pathlib import Path
 
 from rich.table import Table
 
-from flexbt.cli.arguments import non_negative_float, non_negative_int
+from flexbt.cli.arguments import (
+    image_size,
+    non_negative_float,
+    non_negative_int,
+    positive_float,
+)
 from flexbt.cli.common import (
     EXIT_FAILED,
     EXIT_OK,
@@ -34,9 +39,16 @@ def cmd_replay(args: argparse.Namespace) -> int:
     if not rec.complete and not args.json:
         err_console.print(f"[yellow]note:[/] {rec.path} is incomplete ({rec.problem}); "
                           f"recovered {len(rec.ticks)} ticks", highlight=False)
+    skills = tuple(Path(d) for d in (args.skills or []))
     if args.resim:
-        out = replay.resimulate(rec, tuple(Path(d) for d in (args.skills or [])))
+        out = replay.resimulate(rec, skills)
         return _print_comparison(out, args.json, f"{rec.path} re-simulated")
+    if args.video:
+        return _video(rec, args, skills)
+    if args.snapshot:
+        return _snapshot(rec, args, skills)
+    if args.tree_png:
+        return _tree_picture(rec, args)
     if args.node:
         history = replay.node_history(rec, args.node)
         if args.json:
@@ -60,6 +72,52 @@ def cmd_replay(args: argparse.Namespace) -> int:
         print_json(info)
         return EXIT_OK
     _print_summary(info)
+    return EXIT_OK
+
+
+def _video(rec, args: argparse.Namespace, skills: tuple[Path, ...]) -> int:
+    from flexbt.record.video import VideoOptions, render_video
+
+    width, height = args.size
+    options = VideoOptions(args.camera or "overview", args.fps, width, height, args.start,
+                           args.end)
+    out = render_video(rec, args.video, options, skills)
+    if args.json:
+        print_json(out)
+    else:
+        print(f"wrote {out['video']}: {out['frames']} frames ({out['seconds']:.1f} s at "
+              f"{out['fps']:g} fps, {out['width']}x{out['height']}, camera {out['camera']}) in "
+              f"{out['wall_s']:.1f} s" + (f"; {out['ticks_diverged']} ticks differ from the "
+                                          f"recording" if out["ticks_diverged"] else ""))
+    return EXIT_OK if not out["ticks_diverged"] else EXIT_FAILED
+
+
+def _snapshot(rec, args: argparse.Namespace, skills: tuple[Path, ...]) -> int:
+    from flexbt.record import replay
+    from flexbt.record.snapshot import snapshot
+
+    if args.tick is None and args.time is None:
+        raise FlexbtError("--snapshot needs the moment: --tick N or --time T")
+    index = replay.tick_index(rec, args.tick, args.time)
+    out = snapshot(rec, args.snapshot, index, args.camera or "overview", skills=skills)
+    if args.json:
+        print_json(out)
+    else:
+        print(f"wrote {out['snapshot']}: tick {out['tick']} (t={out['time']:.2f} s), camera "
+              f"{out['camera']}" + ("" if out["matches_recording"] else
+                                    "; the state differs from the recording's"))
+    return EXIT_OK if out["matches_recording"] else EXIT_FAILED
+
+
+def _tree_picture(rec, args: argparse.Namespace) -> int:
+    from flexbt.record import replay
+    from flexbt.trees.view import recorded_tree_png
+
+    index = replay.tick_index(rec, args.tick, args.time) if (
+        args.tick is not None or args.time is not None) else len(rec.ticks) - 1
+    state = replay.state_at(rec, index)
+    path = recorded_tree_png(state["tree"], args.tree_png)
+    print(f"wrote {path}: the tree at tick {state['tick']} (t={state['time']:.2f} s)")
     return EXIT_OK
 
 
@@ -163,8 +221,26 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("replay", help="summarize, inspect or re-simulate a recording")
     p.add_argument("file", help="the .mcap recording")
     what = p.add_mutually_exclusive_group()
-    what.add_argument("--tick", type=non_negative_int, help="the tree and robot state at this tick")
-    what.add_argument("--time", type=non_negative_float, help="... at this simulated time (s)")
+    moment = p.add_mutually_exclusive_group()
+    moment.add_argument("--tick", type=non_negative_int,
+                        help="the tree and robot state at this tick")
+    moment.add_argument("--time", type=non_negative_float,
+                        help="... at this simulated time (s)")
+    what.add_argument("--video", metavar="OUT.mp4", help="re-simulate and film the run (H.264)")
+    what.add_argument("--snapshot", metavar="OUT.png", help="a picture at --tick or --time, with "
+                      "the perceived objects and the planned paths drawn in")
+    what.add_argument("--tree-png", metavar="OUT.png", help="the tree with its statuses at "
+                      "--tick or --time (default: the last tick), as a picture")
+    p.add_argument("--camera", help="for --video and --snapshot: overview (default), head, "
+                   "wrist, or any camera of the scene")
+    p.add_argument("--fps", type=positive_float, default=30.0,
+                   help="--video frame rate (default: 30)")
+    p.add_argument("--size", type=image_size, default=(640, 480), metavar="WxH",
+                   help="--video frame size (default: 640x480)")
+    p.add_argument("--from", dest="start", type=non_negative_float, metavar="T",
+                   help="--video from this simulated time (s)")
+    p.add_argument("--to", dest="end", type=non_negative_float, metavar="T",
+                   help="--video until this simulated time (s)")
     what.add_argument("--step", action="store_true", help="step through the ticks interactively")
     what.add_argument("--node", help="one node's history")
     what.add_argument("--resim", action="store_true",

@@ -4,6 +4,7 @@ shown and run."""
 from __future__ import annotations
 
 import argparse
+import tempfile
 from pathlib import Path
 
 from rich.table import Table
@@ -24,7 +25,7 @@ from flexbt.cli.common import (
 )
 from flexbt.errors import FlexbtError
 from flexbt.running import LiveView, exit_code, run_mission
-from flexbt.trees.view import tree_png, tree_text
+from flexbt.trees.view import tree_png, tree_svg, tree_text
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -36,15 +37,39 @@ def cmd_run(args: argparse.Namespace) -> int:
     mission = load_mission(args.mission, skill_registry(args))
     if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         raise FlexbtError("--viewer needs a display (DISPLAY is not set); run headless without it")
+    if args.video and not args.video.lower().endswith(".mp4"):
+        raise FlexbtError(f"--video {args.video}: the video is an MP4 file; give a name ending "
+                          f"in .mp4")
     recorder = make_recorder(args, mission.name)
+    temporary = recorder is None and bool(args.video)
+    if temporary:  # the video is filmed from a recording: one for it alone
+        from flexbt.record.recorder import Recorder
+
+        recorder = Recorder(Path(tempfile.mkdtemp()) / f"{mission.name}.mcap")
     executive = Executive(mission, rate=args.rate, realtime=args.realtime or args.viewer,
                           seed=args.seed)
     if args.viewer:
         executive.observers.append(_viewer(executive))
     with LiveView(executive, console, enabled=not args.json):
         result = run_mission(executive, recorder)
-    report_run(mission.name, result, recorder, args.json)
+    extra = _film(recorder, args) if args.video else {}
+    if temporary:
+        Path(recorder.path).unlink(missing_ok=True)
+        recorder = None
+    report_run(mission.name, result, recorder, args.json, extra)
     return exit_code(result)
+
+
+def _film(recorder, args: argparse.Namespace) -> dict:
+    """The run just recorded, filmed into --video."""
+    from flexbt.record.recording import Recording
+    from flexbt.record.video import render_video
+
+    out = render_video(Recording.open(recorder.path), args.video)
+    if not args.json:
+        console.print(f"video: {out['video']} ({out['frames']} frames, {out['wall_s']:.1f} s)",
+                      highlight=False)
+    return {"video": out["video"]}
 
 
 def cmd_show(args: argparse.Namespace) -> int:
@@ -63,6 +88,8 @@ def cmd_show(args: argparse.Namespace) -> int:
         print(f"wrote {args.dot} (Graphviz DOT; --png draws a picture with no Graphviz)")
     if args.png:
         print(f"wrote {tree_png(mission.root, args.png)}")
+    if args.svg:
+        print(f"wrote {tree_svg(mission.root, args.svg)}")
     return EXIT_OK
 
 
@@ -185,6 +212,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--realtime", action="store_true", help="pace to the wall clock")
     p.add_argument("--viewer", action="store_true",
                    help="open MuJoCo's viewer (needs a display; implies --realtime)")
+    p.add_argument("--video", metavar="OUT.mp4", help="also film the run (the overview camera, "
+                   "30 fps, 640x480, H.264), from its recording")
     add_skills_arg(p)
     add_record_args(p)
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -196,6 +225,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--dot", help="also write the tree as Graphviz DOT")
     p.add_argument("--png", metavar="FILE.png", help="also draw the tree as a PNG (no Graphviz "
                    "needed)")
+    p.add_argument("--svg", metavar="FILE.svg", help="also draw the tree as an SVG")
     add_skills_arg(p)
     p.set_defaults(func=cmd_show)
 

@@ -124,6 +124,8 @@ def _print_test_summary(results, summary: dict, args: argparse.Namespace) -> Non
             if r.recording:
                 console.print(f"    recording: {r.recording}\n    replay: flexbt replay "
                               f"{r.recording}", highlight=False)
+            if r.picture:
+                console.print(f"    picture of the failure: {r.picture}", highlight=False)
     if args.junit:
         console.print(f"JUnit XML: {args.junit}", highlight=False)
 

@@ -103,7 +103,8 @@ def state_at(rec: Recording, index: int) -> dict[str, Any]:
     statuses = tick["statuses"]
     tree = [{"id": n["id"], "parent": n["parent"], "name": n["name"], "kind": n["kind"],
              "status": STATUS_NAME[statuses[n["id"]]] if n["id"] < len(statuses) else "INVALID",
-             "feedback": tick["feedback"].get(str(n["id"]), "")} for n in nodes]
+             "feedback": tick["feedback"].get(str(n["id"]), ""), "params": n.get("params", {})}
+            for n in nodes]
     joints = _at(rec, "/joint_states", tick["time"])
     frames: dict[str, list[float]] = {}
     for e in rec.topic("/tf"):  # each frame's latest transform (objects: when they move)
@@ -207,16 +208,9 @@ def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | Non
     import tempfile
 
     from flexbt.record.recorder import Recorder
-    from flexbt.trees.loader import load_mission
-    from flexbt.trees.registry import SkillRegistry
 
-    info = rec.info
-    if not info:
-        raise FlexbtError(f"{rec.path}: the recording has no flexbt metadata to re-simulate from")
     tree = rec.tree
-    registry = SkillRegistry.default(skills)
-    mission = load_mission(Path(info["mission_path"]), registry, text=tree["source"])
-    executive, mismatch = _start_as_recorded(rec, mission, registry)
+    executive, mismatch = _executive(rec, skills)
     if mismatch:
         return {"a": str(rec.path), "b": "", "ticks_a": len(rec.ticks), "ticks_b": 0,
                 "diverged": True, "ticks_compared": 0, "resim_status": "not run",
@@ -236,6 +230,27 @@ def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | Non
     out["ticks_compared"] = min(len(rec.ticks), len(again.ticks))
     out["resim_status"] = result.status
     return out
+
+
+def _executive(rec: Recording, skills: tuple[Path, ...]) -> tuple[Any, str]:
+    from flexbt.trees.loader import load_mission
+    from flexbt.trees.registry import SkillRegistry
+
+    info = rec.info
+    if not info:
+        raise FlexbtError(f"{rec.path}: the recording has no flexbt metadata to re-simulate from")
+    registry = SkillRegistry.default(skills)
+    mission = load_mission(Path(info["mission_path"]), registry, text=rec.tree["source"])
+    return _start_as_recorded(rec, mission, registry)
+
+
+def executive_as_recorded(rec: Recording, skills: tuple[Path, ...] = ()) -> Any:
+    """An executive for the recorded mission, in the state it started in (a FlexbtError where
+    that state cannot be reached)."""
+    executive, mismatch = _executive(rec, skills)
+    if mismatch:
+        raise FlexbtError(f"{rec.path}: {mismatch}")
+    return executive
 
 
 def _start_as_recorded(rec: Recording, mission: Any, registry: Any) -> tuple[Any, str]:

@@ -52,19 +52,26 @@ def _shared_context(width: int, height: int) -> object | None:
 class OffscreenRenderer:
     """Headless RGB and depth rendering of one image size."""
     def __init__(self, model: mujoco.MjModel, width: int, height: int,
-                 max_geom: int = 10000) -> None:
+                 max_geom: int = 10000, preview: bool = False) -> None:
+        """``preview``: for people, not perception: no shadows, reflections or multisampling
+        (a fifth of the cost under a software rasteriser)."""
         if width <= 0 or height <= 0:
             raise FlexbtError(f"image size must be positive, got {width}x{height}")
         self.model, self.width, self.height = model, width, height
         self._context = _shared_context(width, height)
         vis = model.vis.global_
-        saved = vis.offwidth, vis.offheight
+        saved = vis.offwidth, vis.offheight, model.vis.quality.offsamples
         vis.offwidth, vis.offheight = width, height  # the buffer this renderer needs, no larger
+        if preview:
+            model.vis.quality.offsamples = 0
         try:
             self._mjr = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
         finally:
-            vis.offwidth, vis.offheight = saved
+            vis.offwidth, vis.offheight, model.vis.quality.offsamples = saved
         self._scene = mujoco.MjvScene(model, maxgeom=max_geom)
+        if preview:
+            self._scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
+            self._scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
         self._option = mujoco.MjvOption()
         self._rect = mujoco.MjrRect(0, 0, width, height)
         self._mjr.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR

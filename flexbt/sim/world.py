@@ -54,7 +54,7 @@ class World:
         self.robots = {placement.instance: RobotHandle(placement.instance, robot_spec,
                                                        self.model, self.data)}
         self._batched: list[BatchController] = []
-        self._renderers: dict[tuple[int, int], OffscreenRenderer] = {}
+        self._renderers: dict[tuple[int, int, bool], OffscreenRenderer] = {}
         self.events = EventBus()  # what happens in a run, for observers (the recorder)
         # when a list: the actuator commands (steps x nu) and force ranges of every stepping
         # are appended (a run's controls, for replaying its physics without the executive: the
@@ -283,13 +283,14 @@ class World:
         return Intrinsics.from_fovy(width, height, float(self.model.cam_fovy[cid]))
 
     def render(self, camera: str, width: int | None = None, height: int | None = None,
-               depth: bool | None = None) -> CameraImage:
-        """RGB (and metric depth) from one camera, headless."""
+               depth: bool | None = None, preview: bool = False) -> CameraImage:
+        """RGB (and metric depth) from one camera, headless; ``preview``: cheaper, for people
+        (no shadows, reflections or multisampling), never for perception."""
         cid = self._camera_id(camera)
         spec_w, spec_h, spec_depth = self._camera_format(camera)
         width, height = width or spec_w, height or spec_h
         depth = spec_depth if depth is None else depth
-        rgb, depth_img = self._renderer(width, height).render(self.data, cid, depth)
+        rgb, depth_img = self._renderer(width, height, preview).render(self.data, cid, depth)
         return CameraImage(camera=camera, time=self.time, rgb=rgb, depth=depth_img,
                            intrinsics=self.intrinsics(camera, width, height))
 
@@ -306,14 +307,14 @@ class World:
                      if camera in h.spec.cameras), None)
         return (spec.width, spec.height, spec.depth) if spec else (640, 480, False)
 
-    def _renderer(self, width: int, height: int) -> OffscreenRenderer:
-        key = (width, height)
+    def _renderer(self, width: int, height: int, preview: bool = False) -> OffscreenRenderer:
+        key = (width, height, preview)
         if key not in self._renderers:
             vis = self.model.vis.global_
             if width > vis.offwidth or height > vis.offheight:
                 raise FlexbtError(f"image {width}x{height} is larger than the scene's offscreen "
                                   f"buffer {vis.offwidth}x{vis.offheight}")
-            self._renderers[key] = OffscreenRenderer(self.model, width, height)
+            self._renderers[key] = OffscreenRenderer(self.model, width, height, preview=preview)
         return self._renderers[key]
 
     def close(self) -> None:

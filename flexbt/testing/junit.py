@@ -29,5 +29,7 @@ def write_junit(results: list[TrialResult], path: str | Path) -> None:
                 if r.recording:
                     out = ET.SubElement(case, "system-out")
                     out.text = f"recording: {r.recording}\nreplay: flexbt replay {r.recording}"
+                    if r.picture:  # Jenkins' and GitLab's attachment convention
+                        out.text += f"\npicture: {r.picture}\n[[ATTACHMENT|{r.picture}]]"
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)

@@ -35,6 +35,7 @@ class TrialResult:
     failure_class: str = ""
     recording: str = ""
     error: str = ""
+    picture: str = ""          # a PNG of the moment it failed, next to its recording
 
     @property
     def ok(self) -> bool:
@@ -69,7 +70,8 @@ class TrialResult:
                 "status": self.status, "sim_time_s": self.sim_time_s,
                 "wall_time_s": self.wall_time_s, "failures": self.failures,
                 "expectations": self.expectations, "failure_class": self.failure_class,
-                "recording": self.recording, "error": self.error, "reason": self.reason}
+                "recording": self.recording, "error": self.error, "reason": self.reason,
+                "picture": self.picture}
 
 
 def run_trial(trial: Trial) -> TrialResult:
@@ -112,7 +114,29 @@ def run_trial(trial: Trial) -> TrialResult:
     if not result.ok:
         out.failure_class = classify(_recorded_failures(out) or result.failures,
                                      result.expectations)
+        if out.recording and not result.interrupted:
+            out.picture = _picture_of_failure(out)
     return out
+
+
+def _picture_of_failure(result: TrialResult) -> str:
+    """A PNG of the moment it failed (the first failure's tick, else the end), next to its
+    recording; '' where it cannot be made (the reason is in the recording)."""
+    from flexbt.errors import FlexbtError
+    from flexbt.record import replay
+    from flexbt.record.recording import Recording
+    from flexbt.record.snapshot import snapshot
+
+    rec = Recording.open(result.recording)
+    if not rec.ticks:
+        return ""
+    when = min((float(f["time"]) for f in result.failures), default=rec.ticks[-1]["time"])
+    path = Path(result.recording).with_suffix(".png")
+    try:
+        snapshot(rec, path, replay.tick_index(rec, time=min(when, rec.ticks[-1]["time"])))
+    except FlexbtError:
+        return ""
+    return str(path)
 
 
 def _recorded_failures(result: TrialResult) -> list[dict[str, Any]]:
