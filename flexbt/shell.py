@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from rich.console import Console
 
@@ -35,8 +36,10 @@ def history_path() -> Path:
 class Shell:
     """The interactive session: prompt, completion, questions, live trees and meta-commands."""
     def __init__(self, session: CommandSession, console: Console | None = None,
-                 record_dir: str | None = None) -> None:
+                 record_dir: str | None = None, live: Any = None) -> None:
+        """``live``: a LiveStream that each command streams to (a live Foxglove view)."""
         self.session = session
+        self.live = live
         self.console = console or Console()
         self.record = record_dir is not None
         self.record_dir = record_dir or os.environ.get("FLEXBT_RECORDINGS", "recordings")
@@ -188,10 +191,11 @@ class Shell:
         self.console.print(tree_text(executive.tree.root, legend=False), highlight=False,
                            markup=False)
         recorder = None
-        if self.record:
+        if self.record or self.live is not None:
             from flexbt.record.recorder import Recorder, default_path
 
-            recorder = Recorder(default_path("shell", self.record_dir))
+            path = default_path("shell", self.record_dir) if self.record else None
+            recorder = Recorder(path, live=self.live)
         with LiveView(executive, self.console):
             result = run_mission(executive, recorder, parse.text,
                                  [st.to_json() for st in parse.steps], s.prelude())
@@ -203,7 +207,7 @@ class Shell:
                            highlight=False)
         for f in result.failures:
             self.console.print(f"  [red]{f['node']}[/]: {f['reason']}", highlight=False)
-        if recorder is not None:
+        if recorder is not None and recorder.path is not None:
             self.console.print(f"  recording: {recorder.path}", highlight=False)
 
     # --- loop ------------------------------------------------------------------------------------

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from rich.console import Console
 
-from flexbt.cli.arguments import seed
+from flexbt.cli.arguments import port, seed
 from flexbt.errors import FlexbtError
 from flexbt.robot.spec import DEFAULT_ROBOT
 from flexbt.scene.spec import DEFAULT_SCENE
@@ -49,6 +49,12 @@ def add_record_args(p: argparse.ArgumentParser) -> None:
     group.add_argument("--record", metavar="PATH", help="record to this MCAP file (default: "
                        "recordings/<mission>-<time>.mcap, or under $FLEXBT_RECORDINGS)")
     group.add_argument("--no-record", action="store_true", help="do not record")
+
+
+def add_live_arg(p: argparse.ArgumentParser, note: str = "") -> None:
+    p.add_argument("--live", nargs="?", const=8765, type=port, metavar="PORT",
+                   help="stream the run to Foxglove over WebSocket on 127.0.0.1:PORT (default "
+                   f"port 8765; 0 picks a free one) {note}".rstrip())
 
 
 def add_skills_arg(p: argparse.ArgumentParser) -> None:

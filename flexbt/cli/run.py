@@ -13,6 +13,7 @@ from flexbt.cli.arguments import positive_float, seed
 from flexbt.cli.common import (
     EXIT_BAD_INPUT,
     EXIT_OK,
+    add_live_arg,
     add_record_args,
     add_skills_arg,
     add_world_args,
@@ -24,6 +25,7 @@ from flexbt.cli.common import (
     skill_registry,
 )
 from flexbt.errors import FlexbtError
+from flexbt.record.recorder import Recorder
 from flexbt.running import LiveView, exit_code, run_mission
 from flexbt.trees.view import tree_png, tree_svg, tree_text
 
@@ -43,15 +45,24 @@ def cmd_run(args: argparse.Namespace) -> int:
     recorder = make_recorder(args, mission.name)
     temporary = recorder is None and bool(args.video)
     if temporary:  # the video is filmed from a recording: one for it alone
-        from flexbt.record.recorder import Recorder
-
         recorder = Recorder(Path(tempfile.mkdtemp()) / f"{mission.name}.mcap")
-    executive = Executive(mission, rate=args.rate, realtime=args.realtime or args.viewer,
+    live = _live(args)
+    if live is not None:  # streamed as it is recorded (or only streamed)
+        recorder = recorder or Recorder(None)
+        recorder.live = live
+    executive = Executive(mission, rate=args.rate,
+                          realtime=args.realtime or args.viewer or live is not None,
                           seed=args.seed)
     if args.viewer:
         executive.observers.append(_viewer(executive))
-    with LiveView(executive, console, enabled=not args.json):
-        result = run_mission(executive, recorder)
+    try:
+        with LiveView(executive, console, enabled=not args.json):
+            result = run_mission(executive, recorder)
+    finally:
+        if live is not None:
+            live.close()
+    if recorder is not None and recorder.path is None:
+        recorder = None  # streamed, not recorded
     extra = _film(recorder, args) if args.video else {}
     if temporary:
         Path(recorder.path).unlink(missing_ok=True)
@@ -183,10 +194,25 @@ def cmd_shell(args: argparse.Namespace) -> int:
     session = CommandSession(args.robot, args.scene, args.seed, skill_registry(args))
     record_dir = None if args.no_record else (args.record_dir or os.environ.get(
         "FLEXBT_RECORDINGS", "recordings"))
+    live = _live(args)
     try:
-        return Shell(session, console, record_dir).loop()
+        return Shell(session, console, record_dir, live).loop()
     finally:
         session.close()
+        if live is not None:
+            live.close()
+
+
+def _live(args: argparse.Namespace):
+    """The --live stream, announced (None without --live)."""
+    if args.live is None:
+        return None
+    from flexbt.record.live import LiveStream
+
+    live = LiveStream(args.live)
+    err_console.print(f"live view: {live.url} (in Foxglove: Open connection, Foxglove "
+                      f"WebSocket, {live.url})", highlight=False, markup=False)
+    return live
 
 
 def _viewer(executive):
@@ -214,6 +240,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="open MuJoCo's viewer (needs a display; implies --realtime)")
     p.add_argument("--video", metavar="OUT.mp4", help="also film the run (the overview camera, "
                    "30 fps, 640x480, H.264), from its recording")
+    add_live_arg(p, "(implies --realtime)")
     add_skills_arg(p)
     add_record_args(p)
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -242,6 +269,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--record-dir", metavar="DIR", help="where each command's recording goes "
                    "(default: recordings/, or $FLEXBT_RECORDINGS)")
     p.add_argument("--no-record", action="store_true", help="start with recording off")
+    add_live_arg(p)
     p.set_defaults(func=cmd_shell)
 
 

@@ -36,6 +36,7 @@ from flexbt.events import (
     SkillEvent,
     WorldModelEvent,
 )
+from flexbt.record.live import LiveStream
 from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA, schema
 
 _JSON = json.JSONEncoder(separators=(",", ":"), check_circular=False)
@@ -58,6 +59,24 @@ class RecorderOptions:
             raise InvalidValueError(f"flush_interval must be > 0 s, got {self.flush_interval}")
         if not 1 <= self.jpeg_quality <= 100:
             raise InvalidValueError(f"jpeg_quality must be in 1..100, got {self.jpeg_quality}")
+
+
+class _NoFile:
+    """The MCAP writer's calls, for a recorder with no file (a live stream only)."""
+
+    def __init__(self) -> None:
+        self._ids = 0
+
+    def _next(self, **_: Any) -> int:
+        self._ids += 1
+        return self._ids
+
+    register_schema = register_channel = _next
+
+    def add_message(self, *args: Any, **kwargs: Any) -> None:
+        pass
+
+    add_metadata = add_attachment = flush = finish = add_message
 
 
 def world_state(world: Any) -> bytes:
@@ -141,16 +160,21 @@ def _plain(value: Any) -> Any:
 class Recorder:
     """``start(executive)``, then every tick is written; ``finish(result)`` closes the file."""
 
-    def __init__(self, path: str | Path, options: RecorderOptions | None = None,
-                 command_line: list[str] | None = None) -> None:
-        self.path = Path(path)
+    def __init__(self, path: str | Path | None, options: RecorderOptions | None = None,
+                 command_line: list[str] | None = None, live: LiveStream | None = None) -> None:
+        """``path``: the MCAP file (None: none, only the ``live`` stream)."""
+        self.path = None if path is None else Path(path)
         self.options = options or RecorderOptions()
         self.command_line = list(sys.argv if command_line is None else command_line)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._file: IO[bytes] = open(self.path, "wb")  # noqa: SIM115 (closed in finish)
-        self._writer = Writer(self._file, chunk_size=self.options.chunk_size,
-                              compression=CompressionType.ZSTD)
-        self._writer.start(profile=PROFILE, library=f"flexbt {__version__}")
+        self.live = live
+        self._file: IO[bytes] | None = None
+        self._writer: Any = _NoFile()
+        if self.path is not None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._file = open(self.path, "wb")  # noqa: SIM115 (closed in finish)
+            self._writer = Writer(self._file, chunk_size=self.options.chunk_size,
+                                  compression=CompressionType.ZSTD)
+            self._writer.start(profile=PROFILE, library=f"flexbt {__version__}")
         self._channels: dict[str, int] = {}
         self._schemas: dict[str, int] = {}
         self._last_flush = time.perf_counter()
@@ -176,13 +200,18 @@ class Recorder:
               schema_name: str | None = None) -> None:
         t = self._world_time if t is None else t
         ns = round(t * 1e9)
+        data = _JSON.encode(message).encode()
         self._writer.add_message(self._channel(topic, schema_name), log_time=ns, publish_time=ns,
-                                 data=_JSON.encode(message).encode())
+                                 data=data)
+        if self.live is not None:
+            self.live.log(topic, schema_name or CHANNELS[topic], data, ns)
         self.messages += 1
 
     def write_raw(self, topic: str, text: str, ns: int) -> None:
-        self._writer.add_message(self._channel(topic), log_time=ns, publish_time=ns,
-                                 data=text.encode())
+        data = text.encode()
+        self._writer.add_message(self._channel(topic), log_time=ns, publish_time=ns, data=data)
+        if self.live is not None:
+            self.live.log(topic, CHANNELS[topic], data, ns)
         self.messages += 1
 
     # --- lifecycle -------------------------------------------------------------------------------
@@ -229,6 +258,8 @@ class Recorder:
         executive.observers.append(self.observe)
         for topic in CHANNELS:  # every channel is listed, even one that stays empty
             self._channel(topic)
+            if self.live is not None:
+                self.live.channel(topic, CHANNELS[topic])
         self.log(f"mission '{mission.name}' started (robot {robot.spec.name}, scene "
                  f"{world.scene.name}, seed {world.seed})")
         self._flush()
@@ -447,7 +478,8 @@ class Recorder:
     # --- end -------------------------------------------------------------------------------------
     def _flush(self) -> None:
         self._writer.flush()
-        self._file.flush()
+        if self._file is not None:
+            self._file.flush()
         self._last_flush = time.perf_counter()
 
     def finish(self, result: Any = None, error: str = "") -> None:
@@ -467,4 +499,5 @@ class Recorder:
         ended = outcome["status"] + (f": {error}" if error else "")
         self.log(f"mission ended: {ended}", "info" if outcome["status"] == "success" else "error")
         self._writer.finish()
-        self._file.close()
+        if self._file is not None:
+            self._file.close()

@@ -1,0 +1,62 @@
+"""LiveStream: the recording's channels streamed as they are written, over the Foxglove
+WebSocket protocol (the official ``foxglove-sdk`` server), so that Foxglove connected to
+``ws://127.0.0.1:PORT`` shows the robot, the tree and the cameras while the run goes on.
+
+It binds 127.0.0.1 unless told otherwise. The recorder hands it each message it writes (the same
+JSON, with the same schemas): a live view costs no second encoding.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from flexbt.errors import FlexbtError
+from flexbt.record.schemas import schema
+
+DEFAULT_PORT = 8765
+
+
+class LiveStream:
+    """A Foxglove WebSocket server with a channel for each topic the recorder writes."""
+
+    def __init__(self, port: int = DEFAULT_PORT, host: str = "127.0.0.1") -> None:
+        import foxglove
+
+        self._foxglove = foxglove
+        self.context = foxglove.Context()   # its own channels, apart from any other server's
+        try:
+            self.server = foxglove.start_server(name="flexbt", host=host, port=port,
+                                                context=self.context)
+        except Exception as exc:  # the SDK's own error type: the port is taken, say
+            raise FlexbtError(f"live view on {host}:{port}: could not start the server "
+                              f"({exc}); choose another port (--live PORT, 0 picks a free "
+                              f"one)") from None
+        self.host = host
+        self._channels: dict[str, Any] = {}
+
+    @property
+    def port(self) -> int:
+        return int(self.server.port)
+
+    @property
+    def url(self) -> str:
+        return f"ws://{self.host}:{self.port}"
+
+    def channel(self, topic: str, schema_name: str) -> Any:
+        """The topic's channel (advertised to clients when it is made)."""
+        channel = self._channels.get(topic)
+        if channel is None:
+            channel = self._foxglove.Channel(
+                topic, message_encoding="json", context=self.context,
+                schema=self._foxglove.Schema(name=schema_name, encoding="jsonschema",
+                                             data=json.dumps(schema(schema_name)).encode()))
+            self._channels[topic] = channel
+        return channel
+
+    def log(self, topic: str, schema_name: str, data: bytes, ns: int) -> None:
+        """One message, as the recording holds it (JSON bytes), at ``ns`` of simulated time."""
+        self.channel(topic, schema_name).log(data, log_time=ns)
+
+    def close(self) -> None:
+        self.server.stop()

@@ -1,0 +1,63 @@
+"""The live view: a real WebSocket client (subprotocol foxglove.sdk.v1) connects to `flexbt run
+--live`, is told the channels with their schema names, subscribes and receives messages."""
+
+import json
+import re
+import subprocess
+import sys
+import time
+
+import pytest
+
+websockets = pytest.importorskip("websockets.sync.client")
+
+
+def _start(tmp_path):
+    mission = tmp_path / "wait.tree"
+    mission.write_text("tree:\n  sequence:\n    - move_arm: {pose: ready}\n"
+                       "    - wait: {seconds: 4}\n")
+    proc = subprocess.Popen([sys.executable, "-m", "flexbt", "run", str(mission), "--no-record",
+                             "--live", "0", "--json"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    line = proc.stderr.readline()
+    found = re.search(r"ws://127\.0\.0\.1:(\d+)", line)
+    assert found, line
+    return proc, f"ws://127.0.0.1:{found.group(1)}"
+
+
+def test_a_foxglove_client_sees_the_channels_and_their_messages(tmp_path):
+    proc, url = _start(tmp_path)
+    try:
+        with websockets.connect(url, subprotocols=["foxglove.sdk.v1"], open_timeout=10) as ws:
+            channels, end = {}, time.monotonic() + 10
+            while not {"/flexbt/tick", "/joint_states", "/tf"} <= set(channels) and \
+                    time.monotonic() < end:
+                message = ws.recv(timeout=5)
+                if isinstance(message, str):
+                    data = json.loads(message)
+                    if data.get("op") == "advertise":
+                        channels.update({c["topic"]: c for c in data["channels"]})
+            assert channels["/joint_states"]["schemaName"] == "foxglove.JointStates"
+            assert channels["/tf"]["schemaName"] == "foxglove.FrameTransforms"
+            ws.send(json.dumps({"op": "subscribe", "subscriptions": [
+                {"id": 7, "channelId": channels["/flexbt/tick"]["id"]}]}))
+            received = None
+            while received is None and time.monotonic() < end + 5:
+                message = ws.recv(timeout=5)
+                if isinstance(message, bytes) and message[0] == 1:  # a message data frame
+                    received = message
+            # opcode, subscription id (uint32), log time (uint64), then the payload
+            assert int.from_bytes(received[1:5], "little") == 7
+            assert json.loads(received[13:])["tick"] >= 1
+    finally:
+        out, _ = proc.communicate(timeout=60)
+    assert proc.returncode == 0 and json.loads(out)["status"] == "success"
+
+
+def test_a_client_offering_only_the_old_subprotocol_is_refused(tmp_path):
+    proc, url = _start(tmp_path)
+    try:
+        with pytest.raises(Exception):  # noqa: B017 (the handshake's own error type)
+            websockets.connect(url, subprotocols=["foxglove.websocket.v1"], open_timeout=10)
+    finally:
+        proc.communicate(timeout=60)
