@@ -37,10 +37,12 @@ from flexbt.events import (
     WorldModelEvent,
 )
 from flexbt.record.live import LiveStream
+from flexbt.record.scene_geometry import moving_bodies, scene_update
 from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA, schema
 
 _JSON = json.JSONEncoder(separators=(",", ":"), check_circular=False)
 START_STATE = mujoco.mjtState.mjSTATE_INTEGRATION  # all that the next step depends on
+LINK_EVERY = 5  # ticks between the robot links' transforms (10 Hz: Foxglove interpolates)
 STATUS_LETTER = {"SUCCESS": "S", "FAILURE": "F", "RUNNING": "R", "INVALID": "-"}
 PROFILE = "flexbt"
 
@@ -251,9 +253,21 @@ class Recorder:
                                            "%.6f,%.6f,%.6f,%.6f"))
         self._qadr = np.array([world.model.jnt_qposadr[j] for j in self._joints], int)
         self._dadr = np.array([world.model.jnt_dofadr[j] for j in self._joints], int)
-        self._object_names = list(world.scene.spawn)
-        self._object_ids = np.array([world.model.body(n).id for n in self._object_names], int)
-        self._object_last = np.full((len(self._object_names), 7), np.inf)
+        # what moves, posed when it moves: objects and tools (truth/...), the robot's links
+        ids, frames = moving_bodies(world.model, robot.prefix)
+        self._body_ids = np.array(ids, int)
+        self._body_fmt = [',{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":"world",'
+                          '"child_frame_id":' + json.dumps(f) + ',"translation":{"x":%.5f,'
+                          '"y":%.5f,"z":%.5f},"rotation":{"x":%.6f,"y":%.6f,"z":%.6f,'
+                          '"w":%.6f}}' for f in frames]
+        self._body_last = np.full((len(ids), 7), np.inf)
+        # links every other tick (25 Hz at the default rate: smooth in the 3D panel, half the
+        # cost); objects every tick (their true poses are what a replay shows of them)
+        self._is_link = np.array([f.startswith("links/") for f in frames], bool)
+        ns = round(world.time * 1e9)
+        sec, nsec = divmod(ns, 1_000_000_000)
+        self.write("/scene", scene_update(world.model, world.data, robot.prefix,
+                                          {"sec": sec, "nsec": nsec}))
         world.events.subscribe(self.on_event)
         executive.observers.append(self.observe)
         for topic in CHANNELS:  # every channel is listed, even one that stays empty
@@ -328,16 +342,16 @@ class Recorder:
         text = self._tf_fmt % (sec, nsec, x, y, np.sin(yaw / 2), np.cos(yaw / 2),
                                sec, nsec, *pos, *tcp_q[1:], tcp_q[0])
         d = world.data
-        now = np.concatenate([d.xpos[self._object_ids], d.xquat[self._object_ids]], axis=1)
-        moved = np.max(np.abs(now - self._object_last), axis=1) > 1e-4
-        if moved.any():
-            self._object_last[moved] = now[moved]
-            ts = {"sec": sec, "nsec": nsec}
-            text += "".join("," + _JSON.encode({
-                "timestamp": ts, "parent_frame_id": "world",
-                "child_frame_id": f"truth/{self._object_names[k]}",
-                "translation": _vec(now[k, :3]), "rotation": _quat(now[k, 3:])})
-                for k in np.flatnonzero(moved))
+        now = np.concatenate([d.xpos[self._body_ids], d.xquat[self._body_ids]], axis=1)
+        changed = np.max(np.abs(now - self._body_last), axis=1) > 1e-4
+        if self.tick % LINK_EVERY:
+            changed &= ~self._is_link
+        moved = np.flatnonzero(changed)
+        if len(moved):
+            self._body_last[moved] = now[moved]
+            fmt = self._body_fmt
+            text += "".join(fmt[k] % (sec, nsec, *now[k, :3], *now[k, 4:], now[k, 3])
+                            for k in moved.tolist())
         return '{"transforms":[' + text + "]}"
 
     # --- events ----------------------------------------------------------------------------------

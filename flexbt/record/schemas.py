@@ -46,6 +46,12 @@ FOXGLOVE: dict[str, dict[str, Any]] = {
                 "type": "boolean"},
             metadata=_ANY_ARRAY,
             cubes=_arr(_obj(pose=_POSE, size=_VEC3, color=_COLOR)),
+            spheres=_arr(_obj(pose=_POSE, size=_VEC3, color=_COLOR)),
+            cylinders=_arr(_obj(pose=_POSE, size=_VEC3, bottom_scale=_NUM, top_scale=_NUM,
+                                color=_COLOR)),
+            triangles=_arr(_obj(pose=_POSE, points=_arr(_VEC3), color=_COLOR,
+                                colors=_ANY_ARRAY, indices=_ANY_ARRAY)),
+            arrows=_ANY_ARRAY, models=_ANY_ARRAY,
             lines=_arr(_obj(type=_INT, pose=_POSE, thickness=_NUM,
                             scale_invariant={"type": "boolean"}, points=_arr(_VEC3),
                             color=_COLOR, colors=_ANY_ARRAY, indices=_ANY_ARRAY)),
@@ -91,6 +97,7 @@ CHANNELS: dict[str, str] = {
     "/joint_states": "foxglove.JointStates",
     "/tf": "foxglove.FrameTransforms",
     "/markers": "foxglove.SceneUpdate",
+    "/scene": "foxglove.SceneUpdate",
     "/log": "foxglove.Log",
 }
 IMAGE_SCHEMA = "foxglove.CompressedImage"  # one channel per camera: /camera/<role>/compressed

@@ -81,3 +81,27 @@ def test_every_kind_of_event_has_a_handler():
     kinds = {c for _, c in inspect.getmembers(events, inspect.isclass)
              if issubclass(c, events.Event) and c is not events.Event}
     assert kinds and kinds == set(Recorder.HANDLERS)
+
+
+def test_the_scene_and_the_robot_are_in_the_recording_as_geometry(tmp_path):
+    # one SceneUpdate of the fixtures, objects and links; every frame it uses is posed in /tf
+    from flexbt.record.recorder import Recorder
+    from flexbt.record.recording import Recording
+    from flexbt.trees.executive import Executive
+    from flexbt.trees.loader import load_mission
+
+    path = tmp_path / "m.tree"
+    path.write_text("mission: {time_limit: 20}\ntree:\n  move_arm: {pose: ready}\n")
+    executive = Executive(load_mission(path))
+    recorder = Recorder(tmp_path / "r.mcap")
+    recorder.start(executive)
+    recorder.finish(executive.run())
+    rec = Recording.open(tmp_path / "r.mcap")
+    entities = {e["id"]: e for e in rec.first("/scene")["entities"]}
+    assert entities["scene/fixtures"]["frame_id"] == "world"
+    assert len(entities["scene/fixtures"]["cubes"]) > 10          # tables, stations, bins
+    assert entities["truth/red_cup"]["cylinders"]                   # an object, in its frame
+    links = [e for e in entities if e.startswith("links/flexmm/")]
+    assert len(links) >= 8 and all(entities[e]["frame_locked"] for e in links)
+    posed = {f["child_frame_id"] for m in rec.topic("/tf") for f in m.data["transforms"]}
+    assert {e["frame_id"] for e in entities.values()} - {"world"} <= posed
