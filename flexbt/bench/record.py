@@ -3,45 +3,69 @@ alternating, and the bytes each minute of simulated time costs (with and without
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import tempfile
+import time
 from pathlib import Path
 
 from flexbt.bench.mission import DEMO
+from flexbt.record.live import LiveStream
 from flexbt.record.recorder import Recorder, RecorderOptions
 from flexbt.trees.executive import Executive
 from flexbt.trees.loader import load_mission
 
 
-def _run(mission_path: Path, seed: int, path: Path | None, images: bool = True
-         ) -> tuple[float, float, int]:
+def _run(mission_path: Path, seed: int, path: Path | None, images: bool = True,
+         live: LiveStream | None = None) -> tuple[float, float, int]:
     executive = Executive(load_mission(mission_path), seed=seed)
     recorder = None
     if path is not None:
-        recorder = Recorder(path, RecorderOptions(images=images), command_line=["bench"])
+        recorder = Recorder(path, RecorderOptions(images=images), command_line=["bench"],
+                            live=live)
         recorder.start(executive)
     result = executive.run()
     if recorder is not None:
         recorder.finish(result)
-        # the wall time includes finishing the file
         return result.wall_time_s, result.sim_time_s, path.stat().st_size
     return result.wall_time_s, result.sim_time_s, 0
 
 
+def _run_live(mission_path: Path, seed: int, path: Path) -> float:
+    """Recorded and streamed to one Foxglove client (another process, subscribed to every
+    channel): the run's wall time."""
+    live = LiveStream(0)
+    client = subprocess.Popen([sys.executable, "-m", "flexbt.bench.live_client", live.url],
+                              stdout=subprocess.PIPE, text=True)
+    try:
+        client.stdout.readline()  # "connected"
+        time.sleep(0.3)            # its subscriptions in
+        wall, _, _ = _run(mission_path, seed, path, live=live)
+    finally:
+        live.close()
+        client.communicate(timeout=30)
+    return wall
+
+
 def bench_record(mission_path: Path = DEMO, seed: int = 0, repeats: int = 3) -> dict[str, object]:
+    """Each way ``repeats`` times, alternating; the fastest of each kept (a shared machine's slow
+    runs measure its neighbours, as ``timeit`` says)."""
     _run(mission_path, seed, None)  # warm-up: GL context, compiled checker cache
-    plain, recorded, sizes, sims = 0.0, 0.0, [], []
+    plain, recorded, streamed, sizes, sims = [], [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(repeats):
-            wall, _, _ = _run(mission_path, seed, None)
-            plain += wall
+            plain.append(_run(mission_path, seed, None)[0])
             wall, sim, size = _run(mission_path, seed, Path(tmp) / f"r{k}.mcap")
-            recorded += wall
+            recorded.append(wall)
             sizes.append(size)
             sims.append(sim)
+            streamed.append(_run_live(mission_path, seed, Path(tmp) / f"l{k}.mcap"))
         _, sim_ni, size_ni = _run(mission_path, seed, Path(tmp) / "noimg.mcap", images=False)
     per_minute = sum(sizes) / sum(sims) * 60.0
-    return {"overhead_ratio": recorded / plain - 1.0,
+    return {"overhead_ratio": min(recorded) / min(plain) - 1.0,
+            "overhead_ratio_live": min(streamed) / min(plain) - 1.0,
             "bytes_per_sim_minute": per_minute,
             "bytes_per_sim_minute_no_images": size_ni / sim_ni * 60.0,
-            "wall_s_without": plain / repeats, "wall_s_with": recorded / repeats,
+            "wall_s_without": min(plain), "wall_s_with": min(recorded),
+            "wall_s_live": min(streamed),
             "sim_time_s": sims[0], "repeats": repeats, "mission": str(mission_path.stem)}

@@ -100,7 +100,9 @@ def cmd_bench_record(args: argparse.Namespace) -> int:
         print_json(result)
     else:
         print(f"{result['mission']}: recording adds {result['overhead_ratio'] * 100:.1f}% wall "
-              f"time ({result['wall_s_with']:.2f} s vs {result['wall_s_without']:.2f} s); "
+              f"time ({result['wall_s_with']:.2f} s vs {result['wall_s_without']:.2f} s), "
+              f"recording and streaming live to a client {result['overhead_ratio_live'] * 100:.1f}"
+              f"% ({result['wall_s_live']:.2f} s); "
               f"{result['bytes_per_sim_minute'] / 1e6:.2f} MB per simulated minute "
               f"({result['bytes_per_sim_minute_no_images'] / 1e6:.2f} MB without images)")
     return EXIT_OK

@@ -61,3 +61,13 @@ def test_a_client_offering_only_the_old_subprotocol_is_refused(tmp_path):
             websockets.connect(url, subprotocols=["foxglove.websocket.v1"], open_timeout=10)
     finally:
         proc.communicate(timeout=60)
+
+
+def test_bench_record_measures_the_live_stream_with_a_client(short_mission):
+    import math
+
+    from flexbt.bench.record import bench_record
+
+    out = bench_record(short_mission, seed=2, repeats=1)
+    assert {"overhead_ratio", "overhead_ratio_live", "wall_s_live"} <= set(out)
+    assert math.isfinite(out["overhead_ratio_live"]) and out["wall_s_live"] > 0
