@@ -68,7 +68,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
     query = PlanQuery(args.to, args.joints, args.pose, args.free_axis, args.execute)
     world = World(args.robot, args.scene)
-    base = world.scene.base_pose_at(args.at) if args.at else None
+    base = None
+    if args.at:
+        if world.robot.spec.base is None:
+            raise FlexbtError(f"--at {args.at}: robot '{world.robot.spec.name}' has a fixed "
+                              f"base, which stays where the scene mounts it; leave --at out")
+        base = world.scene.base_pose_at(args.at)
     world.reset(args.seed, base_pose=base, arm_pose=args.start)
     out, ok = query.run(world)
     world.close()

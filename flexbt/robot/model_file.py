@@ -44,13 +44,28 @@ def resolve_packages(text: str, package_dirs: tuple[Path, ...]) -> str:
     return re.sub(r"package://([^\"'<>\s]+)", repl, text)
 
 
+def resolve_relative(text: str, folder: Path) -> str:
+    """Mesh (and other) file names written relative to the URDF made absolute: MuJoCo, given the
+    text, would look for them from the current directory, not beside the file."""
+
+    def repl(match: re.Match[str]) -> str:
+        name = match.group(2)
+        if "://" in name or Path(name).is_absolute():
+            return match.group(0)
+        return f"{match.group(1)}{(folder / name).resolve()}{match.group(3)}"
+
+    return re.sub(r"""(filename\s*=\s*["'])([^"']+)(["'])""", repl, text)
+
+
 def urdf_text(path: Path, package_dirs: tuple[Path, ...]) -> str:
-    """The URDF with package paths resolved (for MuJoCo and Pinocchio alike)."""
+    """The URDF with package paths and relative file names resolved (for MuJoCo and Pinocchio
+    alike)."""
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ModelError(f"{path}: cannot read: {exc.strerror}") from None
-    return resolve_packages(text, package_dirs or (path.parent,))
+    text = resolve_packages(text, package_dirs or (path.parent,))
+    return resolve_relative(text, path.parent.resolve())
 
 
 def load_mjspec(path: Path, package_dirs: tuple[Path, ...] = ()) -> mujoco.MjSpec:

@@ -232,8 +232,8 @@ class _ModelNames:
         jid = self.model.joint(name).id
         if not self.model.jnt_limited[jid]:
             return (-np.inf, np.inf)
-        lo, hi = self.model.jnt_range[jid]
-        return float(lo), float(hi)
+        lo, hi = (float(v) for v in self.model.jnt_range[jid])
+        return _meant(lo), _meant(hi)
 
     def limits(self, top: Section, part: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
         sec = top.section(part, required=False)
@@ -241,6 +241,18 @@ class _ModelNames:
             return (), ()
         ranges = [self.joint_range(j) for j in sec.strs("joints") if j in self.joints]
         return tuple(r[0] for r in ranges), tuple(r[1] for r in ranges)
+
+
+def _meant(limit: float) -> float:
+    """A limit written a little inside a multiple of pi (3.14159 for pi, as URDFs often have
+    it) is that multiple: otherwise a state at pi would be out of its limits. Never narrowed."""
+    for turn in (np.pi, 2 * np.pi):
+        if turn - _PI_SLACK < abs(limit) < turn:
+            return float(np.copysign(turn, limit))
+    return limit
+
+
+_PI_SLACK = 1e-4  # rad
 
 
 def _joint_list(sec: Section, key: str, names: _ModelNames, length: int | None = None

@@ -1,0 +1,59 @@
+"""Robot descriptions as people publish them: meshes named relative to the URDF, limits written
+as 3.14159, a fixed base told to stand somewhere."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from flexbt.robot.model_file import compile_spec, load_mjspec
+from flexbt.robot.spec import _meant
+
+CUBE = "\n".join([*(f"v {x} {y} {z}" for z in (-0.05, 0.05) for x, y in
+                    ((-0.05, -0.05), (0.05, -0.05), (0.05, 0.05), (-0.05, 0.05))),
+                  "f 1 3 2", "f 1 4 3", "f 5 6 7", "f 5 7 8", "f 1 2 6", "f 1 6 5",
+                  "f 2 3 7", "f 2 7 6", "f 3 4 8", "f 3 8 7", "f 4 1 5", "f 4 5 8"]) + "\n"
+INERTIA = ('<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" '
+           'ixz="0" iyz="0"/></inertial>')
+URDF = f"""<robot name="arm">
+  <link name="base">{INERTIA}<collision><geometry><mesh filename="meshes/cube.obj"/></geometry>
+  </collision></link>
+  <link name="l1">{INERTIA}<collision><geometry><mesh filename="meshes/cube.obj"/></geometry>
+  </collision></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.2"/><axis xyz="0 0 1"/>
+    <limit lower="-3.14159" upper="3.14159" effort="10" velocity="1"/></joint>
+</robot>
+"""
+
+
+def test_meshes_named_relative_to_the_urdf_load_from_anywhere(tmp_path, monkeypatch):
+    (tmp_path / "robot" / "meshes").mkdir(parents=True)
+    (tmp_path / "robot" / "meshes" / "cube.obj").write_text(CUBE)
+    (tmp_path / "robot" / "arm.urdf").write_text(URDF)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    model = compile_spec(load_mjspec(Path("../robot/arm.urdf")), "arm.urdf")
+    assert model.nmesh == 1 and model.ngeom == 2
+
+
+def test_a_limit_written_just_inside_pi_is_pi_and_never_narrowed():
+    assert _meant(3.14159) == np.pi and _meant(-3.14159) == -np.pi
+    assert _meant(6.2831) == 2 * np.pi
+    assert _meant(3.1416) == 3.1416 and _meant(2.8973) == 2.8973  # wider, or far: as written
+
+
+def test_at_is_refused_for_a_fixed_base_robot():
+    panda = Path(__file__).resolve().parents[2] / "examples" / "byo_panda" / "panda.yaml"
+    res = subprocess.run([sys.executable, "-m", "flexbt", "plan", "--robot", str(panda),
+                          "--scene", "empty", "--to", "ready", "--at", "station_a"],
+                         capture_output=True, text=True, timeout=60,
+                         env={**os.environ, "COLUMNS": "200"})
+    if "not found" in res.stderr:  # the MotionBenchMaker Panda lives in ../shared
+        import pytest
+
+        pytest.skip("the example Panda's model is not beside the project")
+    assert res.returncode == 2 and "has a fixed base" in res.stderr, res.stderr
