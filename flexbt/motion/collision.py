@@ -22,7 +22,7 @@ from flexbt.errors import FlexbtError, UnknownNameError
 from flexbt.motion.obstacle import Obstacle
 from flexbt.robot.model import RobotModel
 
-_FILTER_VERSION = 2
+_FILTER_VERSION = 3  # 3: "always" counted from real contacts, not margin hits
 
 
 @dataclass(frozen=True)
@@ -235,14 +235,20 @@ def _compute_pairs(robot: RobotModel, options: PairFilterOptions) -> list[tuple[
     gm.removeAllCollisionPairs()
     for i, j in candidates:
         gm.addCollisionPair(pin.CollisionPair(i, j))
-    gd, data = pin.GeometryData(gm), model.createData()
-    for request in gd.collisionRequests:
+    # two counts: how often a pair comes within the margin (ever: it may collide), and how
+    # often it is in real contact (nearly always: touching by design). A pair that is always
+    # near but only sometimes in contact does collide: it is kept.
+    near_data, touch_data, data = pin.GeometryData(gm), pin.GeometryData(gm), model.createData()
+    for request in near_data.collisionRequests:
         request.security_margin = options.margin
     rng = np.random.default_rng(options.seed)
-    hits = np.zeros(len(candidates), int)
+    near = np.zeros(len(candidates), int)
+    touch = np.zeros(len(candidates), int)
     for _ in range(options.samples):
         q = robot.random_configuration(rng)
-        pin.computeCollisions(model, data, gm, gd, q, False)
-        hits += [gd.collisionResults[k].isCollision() for k in range(len(candidates))]
-    keep = (hits > 0) & (hits < options.always_fraction * options.samples)
+        pin.computeCollisions(model, data, gm, near_data, q, False)
+        pin.computeCollisions(model, data, gm, touch_data, q, False)
+        near += [near_data.collisionResults[k].isCollision() for k in range(len(candidates))]
+        touch += [touch_data.collisionResults[k].isCollision() for k in range(len(candidates))]
+    keep = (near > 0) & (touch < options.always_fraction * options.samples)
     return [pair for pair, k in zip(candidates, keep, strict=True) if k]

@@ -155,3 +155,18 @@ def test_the_broad_phase_answers_as_every_pair_does(cell):
         assert checker.in_collision(q) == every_pair
         hits += every_pair
     assert 50 < hits < 350  # both answers were tested
+
+
+def test_a_pair_always_near_but_only_sometimes_touching_is_kept():
+    # flexmm's wrist and its last link are within the 3 cm margin in nearly every sampled
+    # configuration but in real contact in only some: they can collide, so they are checked
+    # (counted from margin hits, the pair was dropped as "touching by design")
+    from flexbt.motion.collision import PairFilterOptions, _compute_pairs
+    from flexbt.robot.model import RobotModel
+    from flexbt.robot.spec import load_robot_spec
+
+    robot = RobotModel(load_robot_spec("flexmm"))
+    names = [o.name for o in robot.collision_model.geometryObjects]
+    kept = {frozenset((names[a], names[b])) for a, b in _compute_pairs(robot, PairFilterOptions())}
+    assert frozenset(("link5_wrist_c", "link7_c")) in kept
+    assert frozenset(("finger_left_c", "finger_right_c")) not in kept  # the jaws touch by design
