@@ -22,7 +22,7 @@ from flexbt.errors import FlexbtError, UnknownNameError
 from flexbt.motion.obstacle import Obstacle
 from flexbt.robot.model import RobotModel
 
-_FILTER_VERSION = 3  # 3: "always" counted from real contacts, not margin hits
+_FILTER_VERSION = 4  # 3: "always" from real contacts, not margin hits; 4: convex meshes
 
 
 @dataclass(frozen=True)

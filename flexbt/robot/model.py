@@ -11,6 +11,7 @@ import io
 import os
 from typing import Any
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -122,7 +123,18 @@ def _load(spec: RobotSpec) -> tuple[pin.Model, pin.GeometryModel]:
                                                    package_dirs=[str(d) for d in spec.package_dirs])
     except (ValueError, RuntimeError) as exc:
         raise ModelError(f"{path}: Pinocchio could not load the model: {exc}") from None
-    return model, geom
+    return model, convex_meshes(geom)
+
+
+def convex_meshes(geom: pin.GeometryModel) -> pin.GeometryModel:
+    """Each collision mesh replaced by its convex hull, as MuJoCo collides it: whatever the
+    simulator finds in contact, the planner does too (the exact mesh is smaller)."""
+    for obj in geom.geometryObjects:
+        shape = obj.geometry
+        if isinstance(shape, coal.BVHModelBase) and shape.num_vertices >= 4:
+            points = [np.array(p) for p in shape.vertices()]
+            obj.geometry = coal.ConvexBase.convexHull(points, True, "Qt")
+    return geom
 
 
 def load_collision_geometry(robot: RobotModel, path: str) -> pin.GeometryModel:

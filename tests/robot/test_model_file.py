@@ -57,3 +57,37 @@ def test_at_is_refused_for_a_fixed_base_robot():
 
         pytest.skip("the example Panda's model is not beside the project")
     assert res.returncode == 2 and "has a fixed base" in res.stderr, res.stderr
+
+
+def test_the_planner_collides_a_mesh_as_its_convex_hull_as_mujoco_does():
+    # a U-shaped mesh with a small cube in its notch: the exact mesh is clear of the cube,
+    # MuJoCo (which collides meshes as their convex hulls) finds contact, and so must the
+    # planner's model
+    import coal
+    import pinocchio as pin
+
+    from flexbt.robot.model import convex_meshes
+
+    u = [(-0.3, 0, 0), (0.3, 0, 0), (0.3, 0.4, 0), (0.2, 0.4, 0), (0.2, 0.1, 0), (-0.2, 0.1, 0),
+         (-0.2, 0.4, 0), (-0.3, 0.4, 0)]
+    verts = [np.array([x, y, z]) for x, y, _ in u for z in (-0.05, 0.05)]
+    tris = []
+    for k in range(len(u)):  # the side walls of the extruded outline
+        a, b = 2 * k, 2 * ((k + 1) % len(u))
+        tris += [(a, b, b + 1), (a, b + 1, a + 1)]
+    mesh = coal.BVHModelOBBRSS()
+    mesh.beginModel(len(tris), len(verts))
+    mesh.addVertices(np.array(verts))
+    mesh.addTriangles(np.array(tris, dtype=np.int32))
+    mesh.endModel()
+    geom = pin.GeometryModel()
+    geom.addGeometryObject(pin.GeometryObject("u", 0, pin.SE3.Identity(), mesh))
+    cube = coal.Box(0.1, 0.1, 0.1)
+    in_notch = coal.Transform3s(np.eye(3), np.array([0.0, 0.3, 0.0]))
+
+    def collides(shape):
+        request, result = coal.CollisionRequest(), coal.CollisionResult()
+        return coal.collide(shape, coal.Transform3s(), cube, in_notch, request, result) > 0
+
+    assert not collides(mesh)
+    assert collides(convex_meshes(geom).geometryObjects[0].geometry)
