@@ -68,23 +68,41 @@ def urdf_text(path: Path, package_dirs: tuple[Path, ...]) -> str:
     return resolve_relative(text, path.parent.resolve())
 
 
-def load_mjspec(path: Path, package_dirs: tuple[Path, ...] = ()) -> mujoco.MjSpec:
-    """Parse the robot file into an editable MuJoCo spec."""
+def load_mjspec(path: Path, package_dirs: tuple[Path, ...] = (),
+                inertia_from_geometry: bool = False) -> mujoco.MjSpec:
+    """Parse the robot file into an editable MuJoCo spec; ``inertia_from_geometry``: every
+    link's mass and inertia computed from its collision shapes (for descriptions whose links
+    have none, or inertias MuJoCo refuses)."""
     if not path.is_file():
         raise ModelError(f"{path}: model file not found")
     fmt = model_format(path)
     try:
         if fmt == "mjcf":
-            return mujoco.MjSpec.from_file(str(path))
-        text = urdf_text(path, package_dirs)
-        text = re.sub(r"(<robot\b[^>]*>)", r"\1" + _URDF_MUJOCO_TAG, text, count=1)
-        return mujoco.MjSpec.from_string(text)
+            spec = mujoco.MjSpec.from_file(str(path))
+        else:
+            text = urdf_text(path, package_dirs)
+            text = re.sub(r"(<robot\b[^>]*>)", r"\1" + _URDF_MUJOCO_TAG, text, count=1)
+            spec = mujoco.MjSpec.from_string(text)
     except ValueError as exc:
-        raise ModelError(f"{path}: MuJoCo could not load the model: {exc}") from None
+        raise ModelError(f"{path}: MuJoCo could not load the model: {exc}{_hint(exc)}") from None
+    if inertia_from_geometry:
+        spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_TRUE
+    return spec
+
+
+def _hint(exc: Exception) -> str:
+    """What to do about an error MuJoCo gives for many published descriptions."""
+    text = str(exc).lower()
+    if "inertia" in text or "mass" in text:
+        return ("; many published descriptions have links with no or inconsistent inertia: set "
+                "'inertia: from_geometry' in the robot config to compute them from the links' "
+                "collision shapes")
+    return ""
 
 
 def compile_spec(spec: mujoco.MjSpec, source: Path | str) -> mujoco.MjModel:
     try:
         return spec.compile()
     except ValueError as exc:
-        raise ModelError(f"{source}: MuJoCo could not compile the model: {exc}") from None
+        raise ModelError(f"{source}: MuJoCo could not compile the model: {exc}{_hint(exc)}"
+                         ) from None

@@ -21,7 +21,9 @@ from flexbt.robot.model_file import compile_spec, load_mjspec, model_format
 
 DEFAULT_ROBOT = "flexmm"  # the one place that names the default robot
 _TOP_KEYS = ("name", "description", "model", "root_body", "package_dirs", "srdf", "base", "arm",
-             "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo", "motion")
+             "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo", "motion",
+             "inertia")
+INERTIA_CHOICES = ("as_written", "from_geometry")
 
 
 @dataclass(frozen=True)
@@ -114,6 +116,7 @@ class RobotSpec:
     srdf_path: Path | None = None
     servo: ServoSpec = ServoSpec()
     motion_config: Path | None = None
+    inertia_from_geometry: bool = False   # "inertia: from_geometry" in the config
 
     @property
     def model_format(self) -> str:
@@ -162,7 +165,12 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
     top.check_keys(_TOP_KEYS)
     model_path = (path.parent / top.str("model")).resolve()
     package_dirs = tuple((path.parent / p).resolve() for p in top.strs("package_dirs", ()))
-    model = compile_spec(load_mjspec(model_path, package_dirs or (model_path.parent,)), model_path)
+    inertia = top.str("inertia", "as_written")
+    if inertia not in INERTIA_CHOICES:
+        raise top.error("inertia", f"unknown inertia '{inertia}'; choices are: "
+                        f"{', '.join(INERTIA_CHOICES)}")
+    model = compile_spec(load_mjspec(model_path, package_dirs or (model_path.parent,),
+                                     inertia == "from_geometry"), model_path)
     names = _ModelNames(model, str(path))
     arm = _read_arm(top, names)
     spec = RobotSpec(
@@ -183,6 +191,7 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
         srdf_path=(path.parent / top.str("srdf")).resolve() if top.has("srdf") else None,
         servo=_read_servo(top),
         motion_config=(path.parent / top.str("motion")).resolve() if top.has("motion") else None,
+        inertia_from_geometry=inertia == "from_geometry",
     )
     return spec
 

@@ -49,7 +49,7 @@ def build_model(scene: SceneSpec, robots: list[RobotPlacement]) -> mujoco.MjMode
 
 def _attach_robot(world: mujoco.MjSpec, scene: SceneSpec, placement: RobotPlacement) -> None:
     spec = placement.spec
-    robot = load_mjspec(spec.model_path, spec.package_dirs)
+    robot = load_mjspec(spec.model_path, spec.package_dirs, spec.inertia_from_geometry)
     _add_missing_servos(robot, spec)
     root = robot.body(spec.root_body)
     if root is None:

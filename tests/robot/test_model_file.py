@@ -91,3 +91,21 @@ def test_the_planner_collides_a_mesh_as_its_convex_hull_as_mujoco_does():
 
     assert not collides(mesh)
     assert collides(convex_meshes(geom).geometryObjects[0].geometry)
+
+
+def test_a_link_without_inertia_is_a_clear_error_with_a_way_through(tmp_path):
+    import pytest
+
+    from flexbt.errors import ModelError
+
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "cube.obj").write_text(CUBE)
+    zero = ('<inertial><mass value="0"/><inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" '
+            'iyz="0"/></inertial>')  # as published for fingers
+    no_inertia = URDF.replace(f'<link name="l1">{INERTIA}', f'<link name="l1">{zero}')
+    (tmp_path / "arm.urdf").write_text(no_inertia)
+    with pytest.raises(ModelError, match="'inertia: from_geometry'"):
+        compile_spec(load_mjspec(tmp_path / "arm.urdf"), "arm.urdf")
+    model = compile_spec(load_mjspec(tmp_path / "arm.urdf", inertia_from_geometry=True),
+                         "arm.urdf")
+    assert model.body_mass[model.body("l1").id] > 0
