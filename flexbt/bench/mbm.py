@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import yaml
 
 from flexbt.errors import ConfigError
@@ -80,9 +81,17 @@ def _quat_wxyz(xyzw: list[float]) -> tuple[float, float, float, float]:
     return (w, x, y, z)
 
 
+def _se3(pose: dict) -> pin.SE3:
+    x, y, z, w = (float(v) for v in pose["orientation"])
+    return pin.SE3(pin.Quaternion(w, x, y, z).matrix(), np.array(pose["position"], float))
+
+
 def _obstacles(scene: dict) -> tuple[Obstacle, ...]:
+    """The scene's collision objects; a primitive's pose is relative to its object's own
+    ``pose:`` where it has one (MoveIt's convention)."""
     out = []
     for obj in scene["world"]["collision_objects"]:
+        base = _se3(obj["pose"]) if obj.get("pose") else pin.SE3.Identity()
         for k, (prim, pose) in enumerate(zip(obj["primitives"], obj["primitive_poses"],
                                              strict=True)):
             dims = [float(v) for v in prim["dimensions"]]
@@ -93,8 +102,13 @@ def _obstacles(scene: dict) -> tuple[Obstacle, ...]:
                 size = (dims[0],)
             else:
                 size = tuple(dims)
-            out.append(Obstacle(f"{obj['id']}_{k}", shape, size,
-                                tuple(pose["position"]), _quat_wxyz(pose["orientation"])))
+            position, quat = tuple(pose["position"]), _quat_wxyz(pose["orientation"])
+            if obj.get("pose"):
+                placed = base * _se3(pose)
+                q = pin.Quaternion(placed.rotation)
+                position = tuple(float(v) for v in placed.translation)
+                quat = (float(q.w), float(q.x), float(q.y), float(q.z))
+            out.append(Obstacle(f"{obj['id']}_{k}", shape, size, position, quat))
     return tuple(out)
 
 

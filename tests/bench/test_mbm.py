@@ -50,3 +50,18 @@ def test_a_relative_mbm_dir_finds_the_meshes(monkeypatch):
     relative = os.path.relpath(MBM_DIR)
     result = bench_mbm(relative, PlannerOptions(time_limit=5.0), scenes=["table_pick"], limit=1)
     assert result["total"] == 1
+
+
+def test_a_collision_objects_own_pose_places_its_primitives():
+    # MoveIt: a primitive's pose is relative to its object's pose (turned a quarter about z and
+    # moved by 1 m in x here: the primitive 0.5 m along the object's x ends 0.5 m along world y)
+    from flexbt.bench.mbm import _obstacles
+
+    s = 2 ** -0.5
+    scene = {"world": {"collision_objects": [{
+        "id": "box", "pose": {"position": [1.0, 0.0, 0.0], "orientation": [0, 0, s, s]},
+        "primitives": [{"type": "box", "dimensions": [0.1, 0.2, 0.3]}],
+        "primitive_poses": [{"position": [0.5, 0.0, 0.0], "orientation": [0, 0, 0, 1]}]}]}}
+    (obstacle,) = _obstacles(scene)
+    assert np.allclose(obstacle.position, (1.0, 0.5, 0.0))
+    assert np.allclose(np.abs(obstacle.quaternion), (s, 0, 0, s))
