@@ -13,6 +13,24 @@ from flexbt.cli.common import EXIT_FAILED, EXIT_OK, add_world_args, console, pri
 from flexbt.errors import FlexbtError
 
 
+def cmd_robots_check(args: argparse.Namespace) -> int:
+    from flexbt.testing.robot_check import CheckOptions, check_robot
+
+    out = check_robot(args.config, CheckOptions(samples=args.samples))
+    if args.json:
+        print_json(out)
+    else:
+        print(f"{out['robot']} ({out['config']}): frames agree to {out['frames_max_err_m']:.1e} m "
+              f"over {args.samples} configurations; collision shapes "
+              f"{'hold' if out['collision_agree'] else 'do not hold'} what MuJoCo collides; "
+              f"self-collision pairs: {out['self_pairs_kept']} checked, "
+              f"{out['self_pairs_dropped']} left out; servo error after settling "
+              f"{out['tracking_err_max_rad']:.1e} rad")
+        for problem in out["problems"]:
+            print(f"  problem: {problem}")
+    return EXIT_FAILED if out["problems"] else EXIT_OK
+
+
 def cmd_robots(args: argparse.Namespace) -> int:
     from flexbt.robot.spec import available_robots, load_robot_spec
     from flexbt.scene.spec import available_scenes, load_scene_spec
@@ -132,10 +150,18 @@ def cmd_perceive(args: argparse.Namespace) -> int:
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add this group's commands to ``flexbt``'s subparsers."""
-    p = sub.add_parser("robots", help="list robots and scenes with a summary")
+    p = sub.add_parser("robots", help="list robots and scenes with a summary; check a robot")
     p.add_argument("--robot", help="summarize this robot (a name or a config YAML) only")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_robots)
+    robots = p.add_subparsers(dest="robots_command", metavar="ACTION", parser_class=type(p))
+    check = robots.add_parser("check", help="load a robot in MuJoCo and Pinocchio and check "
+                              "that they agree (frames, collision shapes, limits, servos)")
+    check.add_argument("config", metavar="ROBOT", help="a robot's name or its config YAML")
+    check.add_argument("--samples", type=positive_int, default=200,
+                       help="random configurations for the frames (default: 200)")
+    check.add_argument("--json", action="store_true", help="print JSON")
+    check.set_defaults(func=cmd_robots_check)
 
 
     p = sub.add_parser("snapshot", help="render a picture of a scene to a PNG")

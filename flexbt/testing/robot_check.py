@@ -1,0 +1,214 @@
+"""``flexbt robots check``: a robot config loaded in MuJoCo and Pinocchio, and what must agree
+between them checked with figures: every link frame at random configurations, the planner's
+collision shapes holding what MuJoCo collides, the self-collision pairs kept and dropped, the
+limits, and the servos tracking a test motion. Each disagreement is a problem that says what to
+fix."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from flexbt.errors import InvalidValueError
+
+
+@dataclass(frozen=True)
+class CheckOptions:
+    """How hard to look: random configurations, their seed, the tolerances."""
+
+    samples: int = 200
+    seed: int = 0
+    frame_tolerance: float = 1e-6       # m
+    shape_tolerance: float = 1e-3       # m: a planner shape may be this much smaller
+    tracking_tolerance: float = 0.05    # rad
+    settle_s: float = 3.0
+
+    def __post_init__(self) -> None:
+        if self.samples < 1:
+            raise InvalidValueError(f"samples {self.samples}: give at least 1")
+
+
+def _joint_map(world: Any, model: Any) -> list[tuple[int, int]]:
+    """(MuJoCo qpos address, Pinocchio q index) of each joint both know."""
+    m, out = world.model, []
+    for jid in range(1, model.model.njoints):
+        name = world.robot.mj_name(model.model.names[jid])
+        found = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
+        if found >= 0 and model.model.nqs[jid] == 1:
+            out.append((int(m.jnt_qposadr[found]), int(model.model.idx_qs[jid])))
+    return out
+
+
+def _frames(world: Any, model: Any, rng: np.random.Generator, opts: CheckOptions
+            ) -> tuple[float, list[str]]:
+    """The largest distance between a link's frame in MuJoCo and in Pinocchio."""
+    m = world.model
+    d = mujoco.MjData(m)  # a copy for kinematics: the world's own state is left as it is
+    joints = _joint_map(world, model)
+    bodies = [f.name for f in model.model.frames if f.type == pin.FrameType.BODY
+              and mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, world.robot.mj_name(f.name))
+              >= 0]
+    worst, where = 0.0, ""
+    for _ in range(opts.samples):
+        q = model.random_configuration(rng)
+        d.qpos[:] = world.data.qpos
+        for adr, k in joints:
+            d.qpos[adr] = q[k]
+        mujoco.mj_kinematics(m, d)
+        for name in bodies:
+            bid = m.body(world.robot.mj_name(name)).id
+            err = float(np.linalg.norm(model.frame_pose(q, name).translation - d.xpos[bid]))
+            if err > worst:
+                worst, where = err, name
+    problems = [] if worst <= opts.frame_tolerance else [
+        f"frames: link '{where}' is {worst * 1000:.3f} mm apart in MuJoCo and Pinocchio: the "
+        f"model file is read differently (fixed links fused? a joint's axis or origin?)"]
+    return worst, problems
+
+
+_SIGNS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+_G = mujoco.mjtGeom
+
+
+def _surface_points(m: mujoco.MjModel, d: mujoco.MjData, g: int) -> np.ndarray:
+    """Points on what MuJoCo collides of geom ``g`` (world): a mesh's vertices (its convex hull's
+    extreme points), a box's corners, the extremes of round shapes."""
+    kind, size = int(m.geom_type[g]), m.geom_size[g]
+    if kind == _G.mjGEOM_MESH:
+        mesh = int(m.geom_dataid[g])
+        local = m.mesh_vert[m.mesh_vertadr[mesh]:m.mesh_vertadr[mesh] + m.mesh_vertnum[mesh]]
+    elif kind == _G.mjGEOM_BOX:
+        local = _SIGNS * size
+    elif kind in (_G.mjGEOM_SPHERE, _G.mjGEOM_ELLIPSOID):
+        radii = size if kind == _G.mjGEOM_ELLIPSOID else np.repeat(size[0], 3)
+        local = np.vstack([np.diag(radii), -np.diag(radii)])
+    elif kind in (_G.mjGEOM_CYLINDER, _G.mjGEOM_CAPSULE):
+        r, h = size[0], size[1] + (size[0] if kind == _G.mjGEOM_CAPSULE else 0.0)
+        rim = [(x, y) for x, y in ((r, 0), (-r, 0), (0, r), (0, -r))]
+        local = np.array([(x, y, z) for z in (-size[1], size[1]) for x, y in rim] +
+                         [(0, 0, h), (0, 0, -h)])
+    else:
+        return np.zeros((0, 3))
+    return np.asarray(local, float) @ d.geom_xmat[g].reshape(3, 3).T + d.geom_xpos[g]
+
+
+def _planner_shapes(model: Any, q: np.ndarray) -> dict[str, list[tuple[Any, Any]]]:
+    """The planner's collision shapes with their world placements, by the body they ride on."""
+    import coal
+
+    data, gdata = model.model.createData(), pin.GeometryData(model.collision_model)
+    pin.forwardKinematics(model.model, data, q)
+    pin.updateGeometryPlacements(model.model, data, model.collision_model, gdata)
+    out: dict[str, list[tuple[Any, Any]]] = {}
+    for k, obj in enumerate(model.collision_model.geometryObjects):
+        body = model.model.frames[obj.parentFrame].name
+        placement = gdata.oMg[k]
+        out.setdefault(body, []).append(
+            (obj.geometry, coal.Transform3s(placement.rotation, placement.translation)))
+    return out
+
+
+def _outside(points: np.ndarray, shapes: list[tuple[Any, Any]]) -> float:
+    """How far the farthest point is outside every one of the shapes (0: all inside)."""
+    import coal
+
+    probe = coal.Sphere(1e-6)
+    request, worst = coal.DistanceRequest(), 0.0
+    for p in points:
+        at = coal.Transform3s(np.eye(3), p)
+        nearest = np.inf
+        for shape, placement in shapes:
+            result = coal.DistanceResult()
+            nearest = min(nearest, coal.distance(probe, at, shape, placement, request, result))
+            if nearest <= 0:
+                break
+        worst = max(worst, float(nearest))
+    return worst
+
+
+def _shapes(world: Any, model: Any, opts: CheckOptions) -> tuple[bool, list[str]]:
+    """Does each body's planner geometry hold what MuJoCo collides on it (at the reset pose)?"""
+    m, d, prefix = world.model, world.data, world.robot.prefix
+    planner = _planner_shapes(model, model.state_configuration(world.robot.state()))
+    problems, seen = [], set()
+    for g in range(m.ngeom):
+        body = m.body(m.geom_bodyid[g]).name
+        if not body.startswith(prefix) or not (m.geom_contype[g] or m.geom_conaffinity[g]):
+            continue
+        name = body[len(prefix):]
+        if name not in planner:
+            if name not in seen:
+                problems.append(f"collision: MuJoCo collides link '{name}', the planner has no "
+                                f"shape on it: give it a collision element")
+            seen.add(name)
+            continue
+        beyond = _outside(_surface_points(m, d, g), planner[name])
+        if beyond > opts.shape_tolerance and name not in seen:
+            seen.add(name)
+            problems.append(f"collision: on link '{name}' MuJoCo collides {beyond * 1000:.1f} mm "
+                            f"beyond the planner's shapes: the planner would let the arm touch "
+                            f"there")
+    return not problems, problems
+
+
+def _limits(spec: Any) -> list[str]:
+    problems = []
+    for name, lo, hi in zip(spec.arm.joints, spec.arm.lower, spec.arm.upper, strict=True):
+        if not lo < hi:
+            problems.append(f"limits: joint '{name}' has lower {lo} >= upper {hi}")
+    for pose, values in spec.named_poses.items():
+        out = [j for j, v, lo, hi in zip(spec.arm.joints, values, spec.arm.lower, spec.arm.upper,
+                                         strict=True) if not lo - 1e-9 <= v <= hi + 1e-9]
+        if out:
+            problems.append(f"limits: named pose '{pose}' is outside the limits of "
+                            f"{', '.join(out)}")
+    return problems
+
+
+def _tracking(world: Any, opts: CheckOptions) -> tuple[float, list[str]]:
+    """The servos driven to the middle of each joint's range: the error left after settling."""
+    spec = world.robot.spec
+    lower, upper = np.array(spec.arm.lower), np.array(spec.arm.upper)
+    target = np.where(np.isfinite(lower) & np.isfinite(upper), (lower + upper) / 2,
+                      np.clip(0.0, lower, upper))
+    world.robot.set_arm_target(target)
+    world.step_for(opts.settle_s)
+    err = float(np.max(np.abs(world.robot.state().q_arm - target)))
+    problems = [] if err <= opts.tracking_tolerance else [
+        f"actuation: after {opts.settle_s:g} s the arm is {err:.3f} rad from its target: raise "
+        f"the servo gains (servo: in the config) or the actuators' force limits"]
+    return err, problems
+
+
+def check_robot(config: str | Path, opts: CheckOptions | None = None) -> dict[str, Any]:
+    """The figures and the problems of one robot config (a name or a YAML path)."""
+    from flexbt.motion.collision import self_collision_pairs
+    from flexbt.robot.model import RobotModel
+    from flexbt.robot.spec import load_robot_spec
+    from flexbt.sim import World
+
+    opts = opts or CheckOptions()
+    spec = load_robot_spec(str(config))
+    world = World(spec, "empty")
+    try:
+        model = RobotModel(spec)
+        rng = np.random.default_rng(opts.seed)
+        frames_err, problems = _frames(world, model, rng, opts)
+        agree, more = _shapes(world, model, opts)
+        problems += more + _limits(spec)
+        objs = model.collision_model.geometryObjects
+        kept = len(self_collision_pairs(model))
+        total = len(objs) * (len(objs) - 1) // 2
+        tracking, more = _tracking(world, opts)
+        problems += more
+    finally:
+        world.close()
+    return {"robot": spec.name, "config": str(spec.config_path), "frames_max_err_m": frames_err,
+            "collision_agree": agree, "self_pairs_kept": kept,
+            "self_pairs_dropped": total - kept, "tracking_err_max_rad": tracking,
+            "spheres_conservative": None, "problems": problems}
