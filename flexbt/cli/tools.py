@@ -13,6 +13,40 @@ from flexbt.cli.common import EXIT_FAILED, EXIT_OK, add_world_args, console, pri
 from flexbt.errors import FlexbtError
 
 
+def cmd_robots_init(args: argparse.Namespace) -> int:
+    import os
+
+    from flexbt.robot.spec import load_robot_spec
+    from flexbt.robot.template import RobotTemplate
+
+    model = Path(args.model)
+    if model.suffix.lower() != ".urdf" or not model.is_file():
+        raise FlexbtError(f"{model}: robots init reads a URDF file (an MJCF robot's config is "
+                          f"written by hand: see robots/flexmm/flexmm.yaml)")
+    srdf = Path(args.srdf) if args.srdf else None
+    template = RobotTemplate.from_urdf(model, srdf)
+    out = Path(args.out) if args.out else None
+    here = (out.parent if out else Path(".")).resolve()
+
+    def rel(p: Path) -> str:
+        return Path(os.path.relpath(p.resolve(), here)).as_posix()
+
+    text = template.yaml(rel(model), rel(srdf) if srdf else None, rel(model.parent))
+    if out is None:
+        print(text, end="")
+        return EXIT_OK
+    if out.suffix not in (".yaml", ".yml"):
+        raise FlexbtError(f"--out {out}: a robot config is a YAML file; give a name ending in "
+                          f".yaml")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text, encoding="utf-8")
+    spec = load_robot_spec(out)  # it must load as written
+    print(f"wrote {out}: {spec.arm.dof}-DoF arm {', '.join(spec.arm.joints)}, TCP {spec.tcp}, "
+          f"{len(spec.named_poses)} named poses; check the lines marked CHECK, then: flexbt "
+          f"robots check {out}")
+    return EXIT_OK
+
+
 def cmd_robots_check(args: argparse.Namespace) -> int:
     from flexbt.testing.robot_check import CheckOptions, check_robot
 
@@ -162,6 +196,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="random configurations for the frames (default: 200)")
     check.add_argument("--json", action="store_true", help="print JSON")
     check.set_defaults(func=cmd_robots_check)
+    init = robots.add_parser("init", help="write a robot config from a URDF (and its SRDF) for "
+                             "you to check")
+    init.add_argument("model", metavar="MODEL.urdf", help="the robot's URDF")
+    init.add_argument("--srdf", metavar="FILE", help="its SRDF: disabled collision pairs and "
+                      "named poses (group states)")
+    init.add_argument("--out", metavar="ROBOT.yaml", help="write the config here (default: "
+                      "print it)")
+    init.set_defaults(func=cmd_robots_init)
 
 
     p = sub.add_parser("snapshot", help="render a picture of a scene to a PNG")
