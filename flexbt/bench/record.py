@@ -6,7 +6,6 @@ from __future__ import annotations
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 from flexbt.bench.mission import DEMO
@@ -38,8 +37,7 @@ def _run_live(mission_path: Path, seed: int, path: Path) -> float:
     client = subprocess.Popen([sys.executable, "-m", "flexbt.bench.live_client", live.url],
                               stdout=subprocess.PIPE, text=True)
     try:
-        client.stdout.readline()  # "connected"
-        time.sleep(0.3)            # its subscriptions in
+        client.stdout.readline()  # "connected": it subscribes as the channels are advertised
         wall, _, _ = _run(mission_path, seed, path, live=live)
     finally:
         live.close()

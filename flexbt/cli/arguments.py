@@ -7,7 +7,7 @@ import argparse
 import math
 import sys
 from collections.abc import Callable
-from typing import NoReturn
+from typing import Any, NoReturn
 
 
 class Parser(argparse.ArgumentParser):
@@ -31,53 +31,30 @@ def _number(kind: Callable[[str], float], text: str, what: str) -> float:
     return value
 
 
-def seed(text: str) -> int:
-    """A seed: a whole number >= 0."""
-    value = int(_number(int, text, "a seed (a whole number >= 0)"))
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{text!r}: a seed is a whole number >= 0")
-    return value
+def _bounded(kind: Callable[[str], float], what: str, ok: Callable[[float], bool],
+             refusal: str = "") -> Callable[[str], Any]:
+    """An argument type: a number of ``kind`` for which ``ok`` holds, else ``refusal``
+    (default 'give WHAT')."""
+
+    def parse(text: str) -> Any:
+        value = kind(_number(kind, text, what))
+        if not ok(value):
+            raise argparse.ArgumentTypeError(f"{text!r}: {refusal or 'give ' + what}")
+        return value
+
+    return parse
 
 
-def positive_int(text: str) -> int:
-    value = int(_number(int, text, "a whole number > 0"))
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"{text!r}: give a whole number > 0")
-    return value
-
-
-def non_negative_int(text: str) -> int:
-    """A whole number >= 0 (0 often means 'as many as there are cores')."""
-    value = int(_number(int, text, "a whole number >= 0"))
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{text!r}: give a whole number >= 0")
-    return value
-
-
-def positive_float(text: str) -> float:
-    value = float(_number(float, text, "a number > 0"))
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"{text!r}: give a number > 0")
-    return value
-
-
-def non_negative_float(text: str) -> float:
-    value = float(_number(float, text, "a number >= 0"))
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{text!r}: give a number >= 0")
-    return value
-
-
-def finite_float(text: str) -> float:
-    return float(_number(float, text, "a number"))
-
-
-def fraction(text: str) -> float:
-    """A rate between 0 and 1."""
-    value = float(_number(float, text, "a number from 0 to 1"))
-    if not 0 <= value <= 1:
-        raise argparse.ArgumentTypeError(f"{text!r}: give a number from 0 to 1")
-    return value
+seed = _bounded(int, "a seed (a whole number >= 0)", lambda v: v >= 0,
+                "a seed is a whole number >= 0")
+positive_int = _bounded(int, "a whole number > 0", lambda v: v > 0)
+non_negative_int = _bounded(int, "a whole number >= 0", lambda v: v >= 0)  # 0: as many as cores
+positive_float = _bounded(float, "a number > 0", lambda v: v > 0)
+non_negative_float = _bounded(float, "a number >= 0", lambda v: v >= 0)
+finite_float = _bounded(float, "a number", lambda v: True)
+fraction = _bounded(float, "a number from 0 to 1", lambda v: 0 <= v <= 1)  # a rate
+port = _bounded(int, "a port number", lambda v: 0 <= v <= 65535,
+                "a port is 0 to 65535 (0: any free one)")
 
 
 def image_size(text: str) -> tuple[int, int]:
@@ -87,10 +64,3 @@ def image_size(text: str) -> tuple[int, int]:
         raise argparse.ArgumentTypeError(f"{text!r}: give the size as WIDTHxHEIGHT, e.g. 640x480")
     return int(parts[0]), int(parts[1])
 
-
-def port(text: str) -> int:
-    """A TCP port, 0 (any free one) to 65535."""
-    value = int(_number(int, text, "a port number"))
-    if not 0 <= value <= 65535:
-        raise argparse.ArgumentTypeError(f"{text!r}: a port is 0 to 65535 (0: any free one)")
-    return value

@@ -198,7 +198,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_mission)
 
-
     p = bench_sub.add_parser("latency", help="from Enter to the first actuator command")
     p.add_argument("--repeats", type=positive_int, default=3,
                    help="runs of each command (default: 3)")
@@ -206,14 +205,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_latency)
 
-
     p = bench_sub.add_parser("record", help="the demo mission with and without recording")
     p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
     p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
     p.add_argument("--repeats", type=positive_int, default=3, help="runs of each (default: 3)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_record)
-
 
     p = bench_sub.add_parser("perceive", help="perception on seeded, randomized scenes")
     p.add_argument("--scenes", type=positive_int, default=50, help="number of scenes (default: 50)")

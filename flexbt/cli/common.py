@@ -120,13 +120,3 @@ def line_reader(prompt: str):
         return lambda: session.prompt(prompt)
     return lambda: input()
 
-
-def floats(text: str, what: str, counts: tuple[int, ...]) -> list[float]:
-    try:
-        values = [float(v) for v in text.replace(",", " ").split()]
-    except ValueError:
-        raise FlexbtError(f"{what} '{text}': expected numbers separated by spaces") from None
-    if len(values) not in counts:
-        raise FlexbtError(f"{what} '{text}': expected {' or '.join(map(str, counts))} numbers, "
-                          f"got {len(values)}")
-    return values

@@ -21,6 +21,7 @@ from flexbt.cli.common import (
     err_console,
     make_recorder,
     print_json,
+    recordings_dir,
     report_run,
     skill_registry,
 )
@@ -186,14 +187,12 @@ def cmd_do(args: argparse.Namespace) -> int:
 
 
 def cmd_shell(args: argparse.Namespace) -> int:
-    import os
 
     from flexbt.language.session import CommandSession
     from flexbt.shell import Shell
 
     session = CommandSession(args.robot, args.scene, args.seed, skill_registry(args))
-    record_dir = None if args.no_record else (args.record_dir or os.environ.get(
-        "FLEXBT_RECORDINGS", "recordings"))
+    record_dir = None if args.no_record else str(recordings_dir(args.record_dir))
     live = _live(args)
     try:
         return Shell(session, console, record_dir, live).loop()
@@ -246,7 +245,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_run)
 
-
     p = sub.add_parser("show", help="print a mission's tree without running it")
     p.add_argument("mission", help="the .tree file")
     p.add_argument("--dot", help="also write the tree as Graphviz DOT")
@@ -256,12 +254,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_skills_arg(p)
     p.set_defaults(func=cmd_show)
 
-
     p = sub.add_parser("skills", help="list the skills and their parameters")
     add_skills_arg(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_skills)
-
 
     p = sub.add_parser("shell", help="an interactive session: type commands, see trees run")
     add_world_args(p)
@@ -271,7 +267,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-record", action="store_true", help="start with recording off")
     add_live_arg(p)
     p.set_defaults(func=cmd_shell)
-
 
     p = sub.add_parser("do", help="run one command in English or Chinese (typed or spoken)")
     p.add_argument("text", nargs="?", default="", help='the command, e.g. "pick up the red cup '

@@ -16,12 +16,12 @@ from flexbt.cli.common import (
     add_skills_arg,
     console,
     print_json,
+    recordings_dir,
 )
 from flexbt.errors import FlexbtError
 
 
 def cmd_test(args: argparse.Namespace) -> int:
-    import os
     from datetime import UTC, datetime
 
     from flexbt.seeds import parse_seeds
@@ -48,7 +48,7 @@ def cmd_test(args: argparse.Namespace) -> int:
         raise FlexbtError(f"--seeds {exc}") from None
     record_dir = ""
     if not args.no_record:
-        base = Path(args.record_dir or os.environ.get("FLEXBT_RECORDINGS", "recordings"))
+        base = recordings_dir(args.record_dir)
         record_dir = str(base / f"test-{datetime.now(UTC).strftime('%Y%m%d-%H%M%S')}")
     skills = tuple(args.skills or ())
     trials = [Trial(str(m), seed, record_dir, args.keep_recordings, skills)

@@ -205,7 +205,6 @@ def register(sub: argparse._SubParsersAction) -> None:
                       "print it)")
     init.set_defaults(func=cmd_robots_init)
 
-
     p = sub.add_parser("snapshot", help="render a picture of a scene to a PNG")
     add_world_args(p, camera=True)
     p.add_argument("--out", required=True, help="PNG file to write")
@@ -214,7 +213,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--settle", type=non_negative_float, default=0.2,
                    help="simulated seconds to step before rendering (default: 0.2)")
     p.set_defaults(func=cmd_snapshot)
-
 
     p = sub.add_parser("plan", help="plan one arm motion and print what was found")
     add_world_args(p)
@@ -230,7 +228,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--execute", action="store_true", help="also run it in the simulator")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_plan)
-
 
     p = sub.add_parser("perceive", help="detect objects in a camera image and score them")
     add_world_args(p)

@@ -41,8 +41,8 @@ class CommandCompleter(Completer):
         typed, the objects, places and tools before the verbs."""
         seen: set[str] = set()
         lowered = text.lower()
-        said_verb = any(v in lowered for v in self.verbs if v.isascii() and f"{v} " in
-                        f"{lowered} ") or any(v in lowered for v in self.verbs if not v.isascii())
+        said_verb = any(f" {v} " in f" {lowered} " if v.isascii() else v in lowered
+                        for v in self.verbs)
         found = []
         for rank, start in enumerate(self._starts(lowered)):
             typed = lowered[start:]

@@ -99,11 +99,6 @@ def stamp(t: float) -> dict[str, int]:
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
-def _quat(wxyz: Any) -> dict[str, float]:
-    w, x, y, z = np.round(np.asarray(wxyz, float), 6).tolist()
-    return {"x": x, "y": y, "z": z, "w": w}
-
-
 def _vec(p: Any, digits: int = 5) -> dict[str, float]:
     x, y, z = np.round(np.asarray(p, float)[:3], digits).tolist()
     return {"x": x, "y": y, "z": z}
@@ -363,11 +358,8 @@ class Recorder:
                 handler(self, event)
                 return
 
-    def _on_skill_event(self, e: SkillEvent) -> None:
-        self._on_skill(e.node, e.skill, e.event, e.reason, e.params)
-
-    def _on_skill(self, node: str, skill: str, event: str, reason: str,
-                  params: dict[str, Any]) -> None:
+    def _on_skill(self, e: SkillEvent) -> None:
+        node, skill, event, reason, params = e.node, e.skill, e.event, e.reason, e.params
         t = self._world_time = self._executive.world.time
         self.write("/flexbt/skill_events", {"tick": self._executive.ticks, "time": round(t, 6),
                                             "node": node, "skill": skill, "event": event,
@@ -485,7 +477,7 @@ class Recorder:
             self.write("/tf", {"transforms": transforms}, t)
 
     HANDLERS: ClassVar[dict[type, Callable[[Recorder, Any], None]]] = {
-        SkillEvent: _on_skill_event, LogEvent: _on_log, FaultEvent: _on_fault,
+        SkillEvent: _on_skill, LogEvent: _on_log, FaultEvent: _on_fault,
         ArmMotionEvent: _on_arm_motion, BasePathEvent: _on_base_path, LookEvent: _on_look,
         WorldModelEvent: _on_world_model}
 

@@ -10,6 +10,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from flexbt.sim.world import free_bodies
+
 _G = mujoco.mjtGeom
 
 
@@ -25,8 +27,7 @@ def object_frame(body: str) -> str:
 
 def moving_bodies(model: mujoco.MjModel, prefix: str) -> tuple[list[int], list[str]]:
     """(body ids, frame names) of what moves: free bodies and the robot's links."""
-    free = {int(model.jnt_bodyid[j]) for j in range(model.njnt)
-            if int(model.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_FREE)}
+    free = free_bodies(model)
     ids, frames = [], []
     for b in range(1, model.nbody):
         name = model.body(b).name

@@ -31,15 +31,19 @@ def project(points: np.ndarray, pose: Any, k: Any) -> np.ndarray:
 
 
 def _camera_pose(executive: Any, camera: str) -> Any:
+    """A robot camera posed by its perception from the joint readings; a scene camera fixed."""
+    from flexbt.errors import UnknownNameError
     from flexbt.perception.camera import CameraModel
 
     world, ctx = executive.world, executive.context
-    robot = world.robot
-    if camera in robot.spec.cameras or any(c.name == camera for c in robot.spec.cameras.values()):
-        model = ctx.motion.model
-        return CameraModel(world.model, robot.mj_name(robot.spec.camera(camera).name), model,
-                           robot.prefix).pose(model.state_configuration(robot.state()))
-    return CameraModel(world.model, camera).pose()
+    robot, model = world.robot, executive.context.motion.model
+    try:
+        spec = robot.spec.camera(camera)
+    except UnknownNameError:
+        return CameraModel(world.model, camera).pose()
+    mounted = ctx.perception.camera(camera) if ctx.perception else CameraModel(
+        world.model, robot.mj_name(spec.name), model, robot.prefix)
+    return mounted.pose(model.state_configuration(robot.state()))
 
 
 def _paths(rec: Recording, t: float) -> tuple[list[list[float]], list[list[float]]]:

@@ -55,14 +55,11 @@ def overlay(image: np.ndarray, lines: list[str]) -> np.ndarray:
 
 def running_path(root: py_trees.behaviour.Behaviour) -> tuple[list[str], str]:
     """(the names from the root to the deepest running node, that node's feedback)."""
-    path, node = [], root
+    path, node, leaf = [], root, None
     while node is not None and node.status == Status.RUNNING:
         path.append(node.name)
-        node = next((c for c in node.children if c.status == Status.RUNNING), None)
-    leaf = root
-    for name in path[1:]:
-        leaf = next(c for c in leaf.children if c.name == name)
-    return path, leaf.feedback_message if path else ""
+        leaf, node = node, next((c for c in node.children if c.status == Status.RUNNING), None)
+    return path, leaf.feedback_message if leaf is not None else ""
 
 
 class _Filmer:
@@ -115,8 +112,7 @@ def render_video(rec: Recording, out: str | Path, options: VideoOptions | None =
     options = options or VideoOptions()
     start_wall = time.perf_counter()
     executive = executive_as_recorded(rec, skills)
-    executive.world.camera_names()  # a clear error for an unknown camera, before encoding
-    executive.world._camera_id(options.camera)
+    executive.world._camera_id(options.camera)  # an unknown camera says so before encoding
     out.parent.mkdir(parents=True, exist_ok=True)
     writer = imageio_ffmpeg.write_frames(str(out), (options.width, options.height),
                                          fps=options.fps, codec="libx264",

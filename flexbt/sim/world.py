@@ -22,6 +22,12 @@ from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.state import CameraImage, Intrinsics
 
 
+def free_bodies(model: mujoco.MjModel) -> set[int]:
+    """The bodies on free joints: objects, tools, a cart."""
+    return {int(model.jnt_bodyid[j]) for j in range(model.njnt)
+            if int(model.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_FREE)}
+
+
 class BatchController(Protocol):
     """A controller whose servo commands for the next steps are known ahead (a trajectory's
     reference, a base follower between its updates): the world takes them for several steps at
@@ -186,9 +192,7 @@ class World:
         return clear and drop is not None and drop_now is not None and drop <= drop_now + 0.01
 
     def _free_bodies(self) -> set[int]:
-        m = self.model
-        return {int(m.jnt_bodyid[j]) for j in range(m.njnt)
-                if int(m.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_FREE)}
+        return free_bodies(self.model)
 
     def _drop(self, body: int, movers: set[int]) -> float | None:
         """How far below the body's origin the fixture under it is (None: no fixture)."""

@@ -14,6 +14,7 @@ from typing import Any
 import py_trees
 
 from flexbt import yamlio
+from flexbt.config import Section
 from flexbt.errors import ConfigError, FlexbtError
 from flexbt.robot.spec import DEFAULT_ROBOT, load_robot_spec
 from flexbt.scene.spec import DEFAULT_SCENE, load_scene_spec
@@ -82,29 +83,17 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None,
     return mission
 
 
-def _meta(data: Any, path: Path) -> dict[str, Any]:
+def _meta(data: Any, path: Path) -> Any:
     """``mission:``, its values checked: a name, a robot and scene, a seed >= 0, a time limit."""
-    meta = data.get("mission") or {}
-    where = yamlio.where(data, "mission") or f"{path}:1:1"
-    if not isinstance(meta, dict):
-        raise ConfigError(f"{where}: 'mission:' is a mapping with keys: {', '.join(_META_KEYS)}")
-    for key in meta:
-        if key not in _META_KEYS:
-            raise ConfigError(f"{yamlio.where(meta, key)}: unknown key '{key}' in 'mission:'; "
-                              f"keys are: {', '.join(_META_KEYS)}")
-    seed = meta.get("seed", 0)
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise ConfigError(f"{yamlio.where(meta, 'seed')}: seed must be a whole number >= 0, got "
-                          f"{seed!r}")
-    limit = meta.get("time_limit", 300.0)
-    if isinstance(limit, bool) or not isinstance(limit, int | float) or not limit > 0:
-        raise ConfigError(f"{yamlio.where(meta, 'time_limit')}: time_limit must be a positive "
-                          f"number of seconds, got {limit!r}")
+    sec = Section(data.get("mission"), "mission", yamlio.where(data, "mission") or f"{path}:1:1")
+    sec.check_keys(_META_KEYS)
+    if sec.int("seed", 0) < 0:
+        raise sec.error("seed", f"must be a whole number >= 0, got {sec.raw('seed')}")
+    sec.number("time_limit", 300.0, positive=True)
     for key in ("name", "robot", "scene"):
-        if key in meta and not isinstance(meta[key], str):
-            raise ConfigError(f"{yamlio.where(meta, key)}: {key} must be a name, got "
-                              f"{meta[key]!r}")
-    return meta
+        if sec.has(key):
+            sec.str(key)
+    return sec.data
 
 
 def _value_at(mapping: Any, key: str, path: Path) -> str:
