@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from flexbt.fleet.drive import FleetDrive
 from flexbt.motion.frames import DOWN
 from flexbt.skill import MotionStatus, Param, Skill, Status, arm_to
 
@@ -65,6 +66,10 @@ class Navigate(Skill):
         return None
 
     def _drive(self) -> None:
+        if self.ctx.fleet is not None:
+            self._fleet_drive()
+            self._last_step = self.ctx.time
+            return
         plan = self.ctx.motion.plan_base(self.ctx.robot.state(), self.goal)
         if not plan.success:
             self.reason = plan.reason
@@ -73,7 +78,18 @@ class Navigate(Skill):
         self.base.start()
         self.feedback_message = f"driving to {self.params['to']} ({plan.length:.2f} m)"
 
+    def _fleet_drive(self) -> None:
+        """Among other robots: the destination's place asked for, the way claimed (see
+        :class:`~flexbt.fleet.drive.FleetDrive`)."""
+        target = self.params["to"]
+        loc = self.ctx.scene.locations.get(target)
+        resource = target if loc is not None and loc.is_resource else None
+        self.base = FleetDrive(self.ctx.fleet, self.ctx.robot, self.ctx.motion, self.goal,
+                               target, resource, release_others=loc is not None)
+
     def step(self) -> Status:
+        if isinstance(self.base, FleetDrive):
+            return self._fleet_step()
         if self.arm is not None:
             if self.arm.status == MotionStatus.RUNNING:
                 return Status.RUNNING
@@ -88,6 +104,17 @@ class Navigate(Skill):
         if self.base.status == MotionStatus.SUCCEEDED:
             return Status.SUCCESS
         return self.fail(self.base.reason)
+
+    def _fleet_step(self) -> Status:
+        now = self.ctx.time
+        if self.base.waiting:  # waiting for others is outside the skill's time limit
+            self.waited += now - self._last_step
+        self._last_step = now
+        status = self.base.step()
+        self.feedback_message = self.base.feedback
+        if status == MotionStatus.RUNNING:
+            return Status.RUNNING
+        return Status.SUCCESS if status == MotionStatus.SUCCEEDED else self.fail(self.base.reason)
 
     def cancel(self) -> None:
         if getattr(self, "arm", None) is not None:

@@ -76,8 +76,10 @@ def recordings_dir(given: str | None = None) -> Path:
     return Path(given or os.environ.get("FLEXBT_RECORDINGS", "recordings"))
 
 
-def make_recorder(args: argparse.Namespace, name: str):
-    """The run's recorder: --record PATH, --no-record, or recordings/<name>-<time>.mcap."""
+def make_recorder(args: argparse.Namespace, name: str, fleet: bool = False):
+    """The run's recorder: --record PATH, --no-record, or recordings/<name>-<time>.mcap; a
+    fleet's (``fleet``) writes each robot under its name."""
+    from flexbt.record.fleet_recorder import FleetRecorder
     from flexbt.record.recorder import Recorder, default_path
 
     if getattr(args, "no_record", False):
@@ -87,7 +89,7 @@ def make_recorder(args: argparse.Namespace, name: str):
     if path.suffix != ".mcap":
         raise FlexbtError(f"--record {path}: a recording is an MCAP file; give a name ending "
                           f"in .mcap")
-    return Recorder(path)
+    return FleetRecorder(path) if fleet else Recorder(path)
 
 
 def report_run(name: str, result, recorder, as_json: bool, extra: dict | None = None) -> None:

@@ -36,6 +36,13 @@ def cmd_replay(args: argparse.Namespace) -> int:
         out = replay.diff(a, b)
         return _print_comparison(out, args.json, f"{a.path} vs {b.path}")
     rec = Recording.open(args.file)
+    if rec.robots and args.robot:
+        rec = rec.for_robot(args.robot)
+    elif args.robot:
+        raise FlexbtError(f"--robot {args.robot}: {rec.path} records one robot, not a fleet")
+    elif rec.robots and _views(args):
+        raise FlexbtError(f"{rec.path} records a fleet ({', '.join(rec.robots)}): choose one "
+                          f"with --robot NAME for this view")
     if not rec.complete and not args.json:
         err_console.print(f"[yellow]note:[/] {rec.path} is incomplete ({rec.problem}); "
                           f"recovered {len(rec.ticks)} ticks", highlight=False)
@@ -67,11 +74,46 @@ def cmd_replay(args: argparse.Namespace) -> int:
         return EXIT_OK
     if args.step:
         return _step(rec)
+    if rec.robots:
+        return _fleet_summary(rec, args.json)
     info = replay.summary(rec)
     if args.json:
         print_json(info)
         return EXIT_OK
     _print_summary(info)
+    return EXIT_OK
+
+
+def _views(args: argparse.Namespace) -> bool:
+    """A view of one robot's run (a tick, a node, a picture, a video, stepping)."""
+    return bool(args.video or args.snapshot or args.tree_png or args.node or args.step
+                or args.tick is not None or args.time is not None)
+
+
+def _fleet_summary(rec, as_json: bool) -> int:
+    """A fleet recording: the fleet's outcome, then each robot's summary."""
+    from flexbt.record import replay
+
+    outcome = rec.outcome or {}
+    robots = {r: replay.summary(rec.for_robot(r)) for r in rec.robots}
+    if as_json:
+        print_json({"mission": rec.tree["mission"], "status": outcome.get("status", "unknown"),
+                    "fleet": outcome.get("fleet"), "robots": robots,
+                    "expectations": outcome.get("expectations", [])})
+        return EXIT_OK
+    fleet = outcome.get("fleet") or {}
+    console.print(f"fleet mission '{rec.tree['mission']}' (robots {', '.join(rec.robots)}, "
+                  f"scene {rec.info.get('scene')}, seed {rec.info.get('seed')}): "
+                  f"{outcome.get('status', 'unknown')}, {outcome.get('sim_time_s', 0):.1f} s "
+                  f"simulated; contacts {fleet.get('contacts')}, deadlocks "
+                  f"{fleet.get('deadlocks')}, longest wait {fleet.get('max_wait_s')} s",
+                  highlight=False)
+    for name, info in robots.items():
+        console.rule(f"{name}")
+        _print_summary(info)
+    for e in outcome.get("expectations", []):
+        mark = "[green]ok[/]" if e["ok"] else "[red]FAILED[/]"
+        console.print(f"  {mark} {e['expectation']}: {e['measured']}", highlight=False)
     return EXIT_OK
 
 
@@ -243,6 +285,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="--video until this simulated time (s)")
     what.add_argument("--step", action="store_true", help="step through the ticks interactively")
     what.add_argument("--node", help="one node's history")
+    p.add_argument("--robot", metavar="NAME",
+                   help="a fleet recording: every view narrowed to this robot (r1, r2, ...)")
     what.add_argument("--resim", action="store_true",
                       help="run the recorded mission again and report the first tick that differs")
     what.add_argument("--diff", metavar="B", help="compare with another recording")

@@ -34,16 +34,20 @@ from flexbt.trees.view import tree_png, tree_svg, tree_text
 def cmd_run(args: argparse.Namespace) -> int:
     import os
 
-    from flexbt.trees.executive import Executive
+    from flexbt.trees.fleet_executive import executive_for
     from flexbt.trees.loader import load_mission
 
     mission = load_mission(args.mission, skill_registry(args))
+    fleet = bool(mission.fleet)
+    if fleet and (args.viewer or args.video or args.live is not None):
+        raise FlexbtError(f"{args.mission}: a fleet mission runs without --viewer, --video and "
+                          "--live for now; record it and replay the recording")
     if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         raise FlexbtError("--viewer needs a display (DISPLAY is not set); run headless without it")
     if args.video and not args.video.lower().endswith(".mp4"):
         raise FlexbtError(f"--video {args.video}: the video is an MP4 file; give a name ending "
                           f"in .mp4")
-    recorder = make_recorder(args, mission.name)
+    recorder = make_recorder(args, mission.name, fleet)
     temporary = recorder is None and bool(args.video)
     if temporary:  # the video is filmed from a recording: one for it alone
         recorder = Recorder(Path(tempfile.mkdtemp()) / f"{mission.name}.mcap")
@@ -51,13 +55,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     if live is not None:  # streamed as it is recorded (or only streamed)
         recorder = recorder or Recorder(None)
         recorder.live = live
-    executive = Executive(mission, rate=args.rate,
-                          realtime=args.realtime or args.viewer or live is not None,
-                          seed=args.seed)
+    executive = executive_for(mission, rate=args.rate,
+                              realtime=args.realtime or args.viewer or live is not None,
+                              seed=args.seed)
     if args.viewer:
         executive.observers.append(_viewer(executive))
     try:
-        with LiveView(executive, console, enabled=not args.json):
+        with LiveView(executive, console, enabled=not args.json and not fleet):
             result = run_mission(executive, recorder)
     finally:
         if live is not None:

@@ -10,7 +10,8 @@ from __future__ import annotations
 import itertools
 import math
 import time
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 
 import numba
 import numpy as np
@@ -24,6 +25,8 @@ from flexbt.motion.planner import PLANNERS, _simplify, first_invalid_segment
 from flexbt.motion.status import MotionStatus
 from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.world import World
+
+FloorCheck = Callable[[float, float], bool]  # is a base position clear of other robots?
 
 
 @dataclass(frozen=True)
@@ -80,13 +83,18 @@ class BasePlanner:
         self.options = options
         self.base_idx = checker.robot.base_idx
 
-    def pose_valid(self, q_full: np.ndarray, pose: np.ndarray) -> bool:
+    def pose_valid(self, q_full: np.ndarray, pose: np.ndarray,
+                   free: FloorCheck | None = None) -> bool:
         q = q_full.copy()
         q[self.base_idx] = pose
-        return self.checker.is_valid(q)
+        return self.checker.is_valid(q) and (free is None or free(pose[0], pose[1]))
 
-    def plan(self, q_full: np.ndarray, goal: np.ndarray) -> BasePlan:
-        opts = self.options
+    def plan(self, q_full: np.ndarray, goal: np.ndarray, free: FloorCheck | None = None,
+             time_limit: float | None = None) -> BasePlan:
+        """A path from where ``q_full`` stands to ``goal``; ``free``: a check of the floor
+        beside the fixtures (other robots' claims), with ``time_limit`` for a try around them."""
+        opts = self.options if time_limit is None else replace(self.options,
+                                                              time_limit=time_limit)
         start = q_full[self.base_idx].copy()
         goal = np.asarray(goal, float)
         if not self.pose_valid(q_full, start):
@@ -98,18 +106,21 @@ class BasePlanner:
             q[self.base_idx] = goal
             return BasePlan(False, f"the goal pose ({goal[0]:.2f}, {goal[1]:.2f}, "
                             f"{goal[2]:.2f}) is blocked ({self.checker.describe_collision(q)})")
+        if free is not None and not free(goal[0], goal[1]):
+            return BasePlan(False, f"the goal pose ({goal[0]:.2f}, {goal[1]:.2f}) is taken by "
+                            "another robot")
         x0, x1, y0, y1 = opts.bounds
         if not (x0 <= goal[0] <= x1 and y0 <= goal[1] <= y1):
             return BasePlan(False, f"the goal ({goal[0]:.2f}, {goal[1]:.2f}) is outside the "
                             f"navigation bounds {opts.bounds}")
         t0 = time.perf_counter()
-        waypoints = _solve_se2(self, q_full, start, goal)
+        waypoints = _solve_se2(self, opts, q_full, start, goal, free)
         plan_ms = (time.perf_counter() - t0) * 1000
         if waypoints is None:
             return BasePlan(False, f"no collision-free base path to ({goal[0]:.2f}, "
                             f"{goal[1]:.2f}) within {opts.time_limit:g} s: the way is blocked",
                             plan_ms=plan_ms)
-        bad = first_invalid_segment(waypoints, lambda p: self.pose_valid(q_full, p),
+        bad = first_invalid_segment(waypoints, lambda p: self.pose_valid(q_full, p, free),
                                     opts.resolution / 2)
         if bad is not None:
             return BasePlan(False, f"the base path collides between waypoints {bad} and "
@@ -117,9 +128,9 @@ class BasePlanner:
         return BasePlan(True, "", waypoints, plan_ms)
 
 
-def _solve_se2(planner: BasePlanner, q_full: np.ndarray, start: np.ndarray, goal: np.ndarray
+def _solve_se2(planner: BasePlanner, opts: NavigationOptions, q_full: np.ndarray,
+               start: np.ndarray, goal: np.ndarray, free: FloorCheck | None
                ) -> np.ndarray | None:
-    opts = planner.options
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
     ou.RNG.setSeed(opts.seed + 1)  # OMPL ignores 0; re-seeded per query: repeatable runs
     space = ob.SE2StateSpace()
@@ -134,8 +145,14 @@ def _solve_se2(planner: BasePlanner, q_full: np.ndarray, start: np.ndarray, goal
     idx = planner.base_idx
     checker = planner.checker
 
+    checks = [0]
+
     def valid(state) -> bool:
-        q[idx[0]], q[idx[1]], q[idx[2]] = state.getX(), state.getY(), state.getYaw()
+        x, y = state.getX(), state.getY()
+        checks[0] += 1
+        if free is not None and not free(x, y):
+            return False
+        q[idx[0]], q[idx[1]], q[idx[2]] = x, y, state.getYaw()
         return checker.is_valid(q)
 
     setup.setStateValidityChecker(valid)
@@ -145,18 +162,29 @@ def _solve_se2(planner: BasePlanner, q_full: np.ndarray, start: np.ndarray, goal
     for st, pose in ((s, start), (g, goal)):
         st.setX(float(pose[0]))
         st.setY(float(pose[1]))
-        st.setYaw(float(pose[2]))
+        # a base that has turned round keeps counting (its joint is unbounded): SE(2)'s is not
+        yaw = float(pose[2])
+        st.setYaw(yaw if -np.pi <= yaw <= np.pi else (yaw + np.pi) % (2 * np.pi) - np.pi)
     setup.setStartAndGoalStates(s, g)
     setup.setPlanner(PLANNERS[opts.planner](si))
     setup.setup()
-    if si.checkMotion(s, g):
-        return np.array([start, goal])
-    setup.solve(opts.time_limit)
+    straight = np.array([start, goal])
+    if si.checkMotion(s, g) and first_invalid_segment(
+            straight, lambda p: planner.pose_valid(q_full, p, free), opts.resolution / 2) is None:
+        return straight
+    simplify_time = opts.simplify_time
+    if free is None:
+        setup.solve(opts.time_limit)
+    else:  # a way around other robots: a budget of checks, not of time, so that runs repeat
+        budget, cap = _CHECK_BUDGET * opts.time_limit, time.perf_counter() + 10 * opts.time_limit
+        setup.solve(ob.PlannerTerminationCondition(
+            lambda: checks[0] > budget or time.perf_counter() > cap))
+        simplify_time = 10 * opts.simplify_time
     if not setup.haveExactSolutionPath():
         return None
     path = setup.getSolutionPath()
-    if path.getStateCount() > 2 and opts.simplify_time > 0:
-        _simplify(setup.getPathSimplifier(), path, time.perf_counter() + opts.simplify_time,
+    if path.getStateCount() > 2 and simplify_time > 0:
+        _simplify(setup.getPathSimplifier(), path, time.perf_counter() + simplify_time,
                   opts.simplify_rounds)
     out = np.array([[path.getState(k).getX(), path.getState(k).getY(), path.getState(k).getYaw()]
                     for k in range(path.getStateCount())])
@@ -164,6 +192,7 @@ def _solve_se2(planner: BasePlanner, q_full: np.ndarray, start: np.ndarray, goal
     return out
 
 
+_CHECK_BUDGET = 20000  # validity checks per second of time limit, for repeatable detours
 _PERIOD = 0.01  # s: a base controller at 100 Hz; the base's own servo loop ramps between
 _NO_ACTUATORS = np.zeros(0, int)  # it commands the base's ramp, not the servos
 
@@ -180,6 +209,7 @@ class BaseFollower:
         self.reason = ""
         self._progress = 0
         self._best_dist = np.inf
+        self._best_index = 0
         self._last_progress_t = 0.0
         self._every = max(1, round(_PERIOD / world.timestep))  # steps between updates
         self._due = 0  # steps until the next update
@@ -233,10 +263,13 @@ class BaseFollower:
         remaining = dist_goal + 0.2 * abs(yaw_err)
         if remaining < self._best_dist - 0.005:
             self._best_dist, self._last_progress_t = remaining, self.world.time
+        elif self._progress > self._best_index + 1:  # along a way round, away from the goal
+            self._last_progress_t = self.world.time
         elif self.world.time - self._last_progress_t > opts.stuck_time:
             self._finish(MotionStatus.FAILED, f"the base is blocked at ({pose[0]:.2f}, "
                          f"{pose[1]:.2f}): no progress for {opts.stuck_time:g} s, "
                          f"{dist_goal:.2f} m from the goal")
+        self._best_index = max(self._best_index, self._progress)
 
 
 @numba.njit(cache=True)

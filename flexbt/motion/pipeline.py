@@ -7,18 +7,21 @@ values (an :class:`ArmMotion`: plan and trajectory) to inspect before anything m
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
 
 from flexbt.errors import FlexbtError
-from flexbt.events import ArmMotionEvent, BasePathEvent
+from flexbt.events import ArmMotionEvent, BasePathEvent, EventBus
 from flexbt.motion.collision import CollisionChecker
 from flexbt.motion.config import MotionConfig, load_motion_config
 from flexbt.motion.executor import TrajectoryExecutor
 from flexbt.motion.ik import IKSolver
-from flexbt.motion.navigation import BaseFollower, BasePlan, BasePlanner
+from flexbt.motion.navigation import BaseFollower, BasePlan, BasePlanner, FloorCheck
+from flexbt.motion.obstacle import Obstacle
 from flexbt.motion.placement import BasePlacement, Placement
 from flexbt.motion.planner import ArmPlanner, Plan
 from flexbt.motion.scene_obstacles import fixed_obstacles
@@ -49,12 +52,18 @@ class MotionPipeline:
     """One robot's motion layer in one world: queries return values to inspect before anything
     moves."""
     def __init__(self, world: World, robot: RobotHandle | None = None,
-                 config: MotionConfig | None = None) -> None:
+                 config: MotionConfig | None = None, events: EventBus | None = None) -> None:
+        """``events``: where motions are announced (the world's by default; a fleet's robot
+        has its own)."""
         self._world = world  # the motion layer's own: skills reach it through none of this
         self.robot = robot or world.robot
+        self.events = events or world.events
         spec = self.robot.spec
         self.config = config or load_motion_config(spec.motion_config)
         self.model = RobotModel(spec)
+        # in a fleet: the other robots' bodies where they are now, for the arm's queries
+        self.others: Callable[[], list[Obstacle]] | None = None
+        self._among_others = False
         obstacles = fixed_obstacles(world.model)
         self.checker = CollisionChecker(self.model, obstacles)
         self.ik = IKSolver(self.model, self.checker, self.config.ik)
@@ -98,8 +107,26 @@ class MotionPipeline:
         return speed
 
     # --- arm queries --------------------------------------------------------------------------
+    @contextmanager
+    def _with_others(self) -> Iterator[None]:
+        """The other robots of a fleet in the arm's collision scene, for one query."""
+        if self.others is None or self._among_others:
+            yield
+            return
+        self._among_others = True
+        try:
+            with self.checker.with_obstacles(self.others()):
+                yield
+        finally:
+            self._among_others = False
+
     def plan_to_joints(self, state: RobotState, goal: np.ndarray, seed: int | None = None
                        ) -> ArmMotion:
+        with self._with_others():
+            return self._plan_to_joints(state, goal, seed)
+
+    def _plan_to_joints(self, state: RobotState, goal: np.ndarray, seed: int | None
+                        ) -> ArmMotion:
         q_full = self.configuration(state)
         options = self.config.planner if seed is None else replace(self.config.planner, seed=seed)
         valid = self.arm_validity(q_full)
@@ -137,7 +164,8 @@ class MotionPipeline:
                        ) -> ArmMotion:
         """A straight TCP line (approach, retreat), each small IK step checked, then timed."""
         q_full = self.configuration(state)
-        path, reason = self.ik.cartesian_path(q_full, np.asarray(direction, float), distance)
+        with self._with_others():
+            path, reason = self.ik.cartesian_path(q_full, np.asarray(direction, float), distance)
         if path is None:
             return ArmMotion(False, reason)
         traj = time_parameterize(path, self.limits, replace(self.config.trajectory, blend=False))
@@ -148,10 +176,11 @@ class MotionPipeline:
 
     def plan_to_pose(self, state: RobotState, target: pin.SE3, free_axis: bool = False
                      ) -> ArmMotion:
-        result = self.ik.solve(target, self.configuration(state), free_axis=free_axis)
-        if not result.success:
-            return ArmMotion(False, f"IK: {result.reason}")
-        return self.plan_to_joints(state, result.q_arm)
+        with self._with_others():
+            result = self.ik.solve(target, self.configuration(state), free_axis=free_axis)
+            if not result.success:
+                return ArmMotion(False, f"IK: {result.reason}")
+            return self.plan_to_joints(state, result.q_arm)
 
     # --- base and whole body ------------------------------------------------------------------
     def _mobile(self) -> tuple[BasePlanner, BasePlacement]:
@@ -159,10 +188,13 @@ class MotionPipeline:
             raise FlexbtError(f"robot '{self.model.spec.name}' has no mobile base")
         return self.base_planner, self.placement
 
-    def plan_base(self, state: RobotState, goal: np.ndarray) -> BasePlan:
-        """A base path for the robot as it is now held (stow the arm first)."""
+    def plan_base(self, state: RobotState, goal: np.ndarray, free: FloorCheck | None = None,
+                  time_limit: float | None = None) -> BasePlan:
+        """A base path for the robot as it is now held (stow the arm first); ``free``: the
+        floor other robots leave it (see :meth:`BasePlanner.plan`)."""
         planner, _ = self._mobile()
-        return planner.plan(self.configuration(state), np.asarray(goal, float))
+        return planner.plan(self.configuration(state), np.asarray(goal, float), free,
+                            time_limit)
 
     def place_for(self, state: RobotState, target: pin.SE3, free_axis: bool = True) -> Placement:
         """Where to stand (and the arm configuration there) to reach ``target``."""
@@ -174,13 +206,13 @@ class MotionPipeline:
     def follower(self, plan: BasePlan) -> BaseFollower:
         if not plan.success:
             raise FlexbtError(f"cannot follow a failed base plan: {plan.reason}")
-        self._world.events.emit(BasePathEvent(plan, self.robot.instance))
+        self.events.emit(BasePathEvent(plan, self.robot.instance))
         return BaseFollower(self._world, self.robot, plan.waypoints, self.config.navigation)
 
     def executor(self, motion: ArmMotion) -> TrajectoryExecutor:
         if not motion.success or motion.trajectory is None:
             raise FlexbtError(f"cannot execute a failed motion: {motion.reason}")
-        self._world.events.emit(ArmMotionEvent(motion, self.robot.instance, self.model,
+        self.events.emit(ArmMotionEvent(motion, self.robot.instance, self.model,
                                                self.robot.state()))
         return TrajectoryExecutor(self._world, self.robot, motion.trajectory, self.limits,
                                   self.config.execution)

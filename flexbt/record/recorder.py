@@ -181,17 +181,28 @@ class Recorder:
         self.finished = False
         self.messages = 0
         self.tick = 0
+        self.namespace = ""      # a fleet robot's topics: /r1/joint_states, ...
+        self._owner = True       # the file is this recorder's (a fleet's robots share one)
+
+    def share(self, namespace: str) -> Recorder:
+        """A recorder writing into this one's file under ``namespace`` (a fleet's robot): its
+        own channels, the file still this one's to finish."""
+        part = Recorder(None, self.options, self.command_line, self.live)
+        part._writer, part._channels, part._schemas = self._writer, self._channels, self._schemas
+        part._file, part._owner, part.namespace = None, False, namespace
+        return part
 
     # --- channels --------------------------------------------------------------------------------
     def _channel(self, topic: str, schema_name: str | None = None) -> int:
-        if topic not in self._channels:
+        key = self.namespace + topic
+        if key not in self._channels:
             name = schema_name or CHANNELS[topic]
             if name not in self._schemas:
                 self._schemas[name] = self._writer.register_schema(
                     name=name, encoding="jsonschema", data=json.dumps(schema(name)).encode())
-            self._channels[topic] = self._writer.register_channel(
-                topic=topic, message_encoding="json", schema_id=self._schemas[name])
-        return self._channels[topic]
+            self._channels[key] = self._writer.register_channel(
+                topic=key, message_encoding="json", schema_id=self._schemas[name])
+        return self._channels[key]
 
     def write(self, topic: str, message: dict[str, Any], t: float | None = None,
               schema_name: str | None = None) -> None:
@@ -201,14 +212,14 @@ class Recorder:
         self._writer.add_message(self._channel(topic, schema_name), log_time=ns, publish_time=ns,
                                  data=data)
         if self.live is not None:
-            self.live.log(topic, schema_name or CHANNELS[topic], data, ns)
+            self.live.log(self.namespace + topic, schema_name or CHANNELS[topic], data, ns)
         self.messages += 1
 
     def write_raw(self, topic: str, text: str, ns: int) -> None:
         data = text.encode()
         self._writer.add_message(self._channel(topic), log_time=ns, publish_time=ns, data=data)
         if self.live is not None:
-            self.live.log(topic, CHANNELS[topic], data, ns)
+            self.live.log(self.namespace + topic, CHANNELS[topic], data, ns)
         self.messages += 1
 
     # --- lifecycle -------------------------------------------------------------------------------
@@ -220,11 +231,12 @@ class Recorder:
         world, mission = executive.world, executive.mission
         self._world_time = world.time
         robot = world.robot
-        self._metadata(executive)
-        for label, path in (("robot model", robot.spec.model_path),
-                            ("robot config", robot.spec.config_path),
-                            ("scene config", world.scene.config_path)):
-            self._attach(label, Path(path))
+        if self._owner:
+            self._metadata(executive)
+            for label, path in (("robot model", robot.spec.model_path),
+                                ("robot config", robot.spec.config_path),
+                                ("scene config", world.scene.config_path)):
+                self._attach(label, Path(path))
         self._nodes = tree_nodes(executive.tree.root)
         self.write("/flexbt/tree", {"mission": mission.name, "source": mission.text,
                                     "command": command, "nodes": describe_nodes(
@@ -232,9 +244,10 @@ class Recorder:
         if command:
             self.write("/flexbt/command", {"time": world.time, "text": command,
                                            "steps": steps or []})
-        self.write("/flexbt/start", {"time": world.time, "spec": int(START_STATE),
-                                     "physics": base64.b64encode(world_state(world)).decode(),
-                                     "prelude": prelude or []})
+        if self._owner:
+            self.write("/flexbt/start", {"time": world.time, "spec": int(START_STATE),
+                                         "physics": base64.b64encode(world_state(world)).decode(),
+                                         "prelude": prelude or []})
         self._joints = [j for j in range(world.model.njnt)
                         if world.model.joint(j).name.startswith(robot.prefix)
                         and int(world.model.jnt_type[j]) in (int(mujoco.mjtJoint.mjJNT_HINGE),
@@ -268,7 +281,7 @@ class Recorder:
         for topic in CHANNELS:  # every channel is listed, even one that stays empty
             self._channel(topic)
             if self.live is not None:
-                self.live.channel(topic, CHANNELS[topic])
+                self.live.channel(self.namespace + topic, CHANNELS[topic])
         self.log(f"mission '{mission.name}' started (robot {robot.spec.name}, scene "
                  f"{world.scene.name}, seed {world.seed})")
         self._flush()
@@ -504,6 +517,8 @@ class Recorder:
         self.write("/flexbt/outcome", outcome)
         ended = outcome["status"] + (f": {error}" if error else "")
         self.log(f"mission ended: {ended}", "info" if outcome["status"] == "success" else "error")
+        if not self._owner:
+            return
         self._writer.finish()
         if self._file is not None:
             self._file.close()

@@ -142,6 +142,35 @@ class Recording:
             self.complete = True
 
     # --- views -----------------------------------------------------------------------------------
+    @property
+    def robots(self) -> list[str]:
+        """A fleet recording's robots (each one's channels under ``/<robot>``); [] for one."""
+        tree = self.first("/flexbt/tree") or {}
+        return list(tree.get("robots", []))
+
+    def for_robot(self, robot: str) -> Recording:
+        """One robot of a fleet recording, read as a one-robot recording: its channels without
+        the ``/<robot>`` prefix, the fleet's own where it has none (the starting state)."""
+        if robot not in self.robots:
+            from flexbt.errors import UnknownNameError
+
+            raise UnknownNameError("robot", robot, self.robots or ["(not a fleet recording)"])
+        prefix = f"/{robot}"
+        view = Recording(self.path, self.profile, [], self.metadata, self.attachments, {},
+                         self.complete, self.problem, self.skipped_chunks)
+        for topic, entries in self._by_topic.items():
+            if topic.startswith(prefix + "/"):
+                own = topic[len(prefix):]
+                view._by_topic[own] = [Entry(own, e.time, e.data) for e in entries]
+                view.schemas[own] = self.schemas.get(topic, "")
+        robots = tuple(f"/{r}/" for r in self.robots)
+        for topic, entries in self._by_topic.items():
+            if not topic.startswith(robots) and topic not in view._by_topic:
+                view._by_topic[topic] = entries
+        view.entries = sorted((e for es in view._by_topic.values() for e in es),
+                              key=lambda e: e.time)
+        return view
+
     def topic(self, topic: str) -> list[Entry]:
         return self._by_topic.get(topic, [])
 

@@ -190,12 +190,35 @@ def joints_by_time(rec: Recording) -> dict[float, dict[str, float]]:
 
 
 def diff(a: Recording, b: Recording) -> dict[str, Any]:
+    if a.robots or b.robots:
+        return _fleet_diff(a, b)
     ta, tb = a.ticks, b.ticks
     k = first_difference(ta, tb)
     out: dict[str, Any] = {"a": str(a.path), "b": str(b.path), "ticks_a": len(ta),
                            "ticks_b": len(tb), "diverged": k is not None}
     if k is not None:
         out["first_difference"] = describe_difference(a, ta, joints_by_time(b), tb, k)
+    return out
+
+
+def _fleet_diff(a: Recording, b: Recording) -> dict[str, Any]:
+    """Two fleet recordings, robot by robot: the earliest difference of any robot."""
+    if a.robots != b.robots:
+        return {"a": str(a.path), "b": str(b.path), "ticks_a": 0, "ticks_b": 0,
+                "diverged": True, "first_difference": {
+                    "tick": 0, "time": 0.0,
+                    "detail": f"robots differ: {a.robots or 'one'} vs {b.robots or 'one'}"}}
+    per = {r: diff(a.for_robot(r), b.for_robot(r)) for r in a.robots}
+    out: dict[str, Any] = {"a": str(a.path), "b": str(b.path),
+                           "ticks_a": max(p["ticks_a"] for p in per.values()),
+                           "ticks_b": max(p["ticks_b"] for p in per.values()),
+                           "diverged": any(p["diverged"] for p in per.values()),
+                           "robots": {r: p["diverged"] for r, p in per.items()}}
+    first = [(p["first_difference"]["time"], r, p["first_difference"])
+             for r, p in per.items() if p["diverged"]]
+    if first:
+        _, robot, what = min(first, key=lambda f: (f[0], f[1]))
+        out["first_difference"] = {**what, "robot": robot}
     return out
 
 
@@ -207,6 +230,7 @@ def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | Non
     against the one recorded, bit for bit, before the command runs again."""
     import tempfile
 
+    from flexbt.record.fleet_recorder import FleetRecorder
     from flexbt.record.recorder import Recorder
 
     tree = rec.tree
@@ -217,17 +241,20 @@ def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | Non
                 "first_difference": {"tick": 0, "time": 0.0, "detail": mismatch}}
     with tempfile.TemporaryDirectory() as tmp:
         path = record or Path(tmp) / "resim.mcap"
-        recorder = Recorder(path, command_line=["flexbt", "replay", "--resim", str(rec.path)])
+        recorder = (FleetRecorder if rec.robots else Recorder)(
+            path, command_line=["flexbt", "replay", "--resim", str(rec.path)])
         recorder.start(executive, tree.get("command", ""))
         result = None
+        ticks = max(len(rec.for_robot(r).ticks) for r in rec.robots) if rec.robots \
+            else len(rec.ticks)
         try:
-            result = executive.run(max_ticks=len(rec.ticks))
+            result = executive.run(max_ticks=ticks)
         finally:
             recorder.finish(result)
             executive.world.close()
         again = Recording.open(path)
     out = diff(rec, again)
-    out["ticks_compared"] = min(len(rec.ticks), len(again.ticks))
+    out["ticks_compared"] = min(out["ticks_a"], out["ticks_b"])
     out["resim_status"] = result.status
     return out
 
@@ -264,6 +291,10 @@ def _start_as_recorded(rec: Recording, mission: Any, registry: Any) -> tuple[Any
 
     info, start = rec.info, rec.first("/flexbt/start")
     rate = float(info["rate_hz"])
+    if mission.fleet:
+        from flexbt.trees.fleet_executive import FleetExecutive
+
+        return FleetExecutive(mission, rate=rate, seed=int(info["seed"])), ""
     if start is None or (not start["prelude"] and start["time"] == 0.0):
         return Executive(mission, rate=rate, seed=int(info["seed"])), ""
     session = CommandSession(mission.robot, mission.scene, int(info["seed"]), registry, rate)

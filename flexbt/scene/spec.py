@@ -27,6 +27,12 @@ class Location:
     center: tuple[float, float, float] | None = None    # top face centre of the surface
     half_extents: tuple[float, float] | None = None
     base_pose: tuple[float, float, float] | None = None  # x, y, yaw where the robot stands
+    capacity: int = 1  # robots of a fleet working here at once (a shared resource)
+
+    @property
+    def is_resource(self) -> bool:
+        """A place robots work at (a base pose at a surface or container): a fleet shares it."""
+        return self.base_pose is not None and self.kind in ("surface", "container")
 
     def base_distance(self, xy: np.ndarray) -> float | None:
         """How far ``xy`` (a base position) is from where the robot stands here, if anywhere."""
@@ -90,6 +96,7 @@ class SceneSpec:
     objects: ObjectDatabase | None = None
     defects: dict[str, str] = field(default_factory=dict)  # truth: which parts are flawed
     tools: ToolStand | None = None
+    parking: dict[str, tuple[float, float, float]] = field(default_factory=dict)  # fleet spots
 
     def location(self, name: str) -> Location:
         if name not in self.locations:
@@ -126,7 +133,7 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
     path = resolve_scene(str(name_or_path))
     top = Section(yamlio.load(path), "scene", str(path))
     top.check_keys(("name", "description", "model", "objects", "robot_mount", "robot_start",
-                    "locations", "spawn_regions", "spawn", "defects", "tools"))
+                    "locations", "spawn_regions", "spawn", "defects", "tools", "parking"))
     model_path = (path.parent / top.str("model")).resolve()
     if not model_path.is_file():
         raise ConfigError(f"{top.data.where('model') if hasattr(top.data, 'where') else path}: "
@@ -160,6 +167,11 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
         defects[str(obj_name)] = kind
     tools = _read_tools(Section(top.mapping("tools"), "tools", str(path)), locations) \
         if top.has("tools") else None
+    parking = _read_parking(Section(top.mapping("parking", {}), "parking", str(path)))
+    for spot, pose in parking.items():  # a parking spot is a place to drive to
+        if spot in locations:
+            raise ConfigError(f"{path}: parking spot '{spot}' is also a location; rename one")
+        locations[spot] = Location(spot, "place", base_pose=pose)
     return SceneSpec(
         name=top.str("name"),
         description=top.str("description", ""),
@@ -173,7 +185,13 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
         objects=objects,
         defects=defects,
         tools=tools,
+        parking=parking,
     )
+
+
+def _read_parking(sec: Section) -> dict[str, tuple[float, float, float]]:
+    """``parking: {park_1: [x, y, yaw], ...}``: a fleet's spots, one per robot."""
+    return {str(name): sec.numbers(name, 3) for name in sec.data}  # type: ignore[misc]
 
 
 def _read_tools(sec: Section, locations: dict[str, Location]) -> ToolStand:
@@ -200,7 +218,7 @@ def _read_tools(sec: Section, locations: dict[str, Location]) -> ToolStand:
 
 
 def _read_location(name: str, sec: Section) -> Location:
-    sec.check_keys(("kind", "surface", "base_pose"))
+    sec.check_keys(("kind", "surface", "base_pose", "capacity"))
     kind = sec.str("kind", "place")
     if kind not in LOCATION_KINDS:
         raise sec.error("kind", str(UnknownNameError("location kind", kind, LOCATION_KINDS)))
@@ -211,8 +229,11 @@ def _read_location(name: str, sec: Section) -> Location:
         center = surf.numbers("center", 3)
         half = surf.numbers("half_extents", 2, positive=True)
     base_pose = sec.numbers("base_pose", 3) if sec.has("base_pose") else None
+    capacity = sec.int("capacity", 1)
+    if capacity < 1:
+        raise sec.error("capacity", f"must be a whole number >= 1 (robots at once), got {capacity}")
     return Location(name=name, kind=kind, center=center, half_extents=half,  # type: ignore[arg-type]
-                    base_pose=base_pose)  # type: ignore[arg-type]
+                    base_pose=base_pose, capacity=capacity)  # type: ignore[arg-type]
 
 
 def _read_region(name: str, sec: Section, locations: dict[str, Location]) -> SpawnRegion:

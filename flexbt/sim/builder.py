@@ -29,6 +29,7 @@ class RobotPlacement:
 
     instance: str
     spec: RobotSpec
+    start: tuple[float, float, float] | None = None  # base pose at reset (None: the scene's)
 
     @property
     def prefix(self) -> str:

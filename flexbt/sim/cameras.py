@@ -32,4 +32,4 @@ class RobotCameras:
 
     def render(self, role: str, width: int | None = None, height: int | None = None,
                depth: bool | None = None) -> CameraImage:
-        return self._world.render(role, width, height, depth=depth)
+        return self._world.render(role, width, height, depth=depth, robot=self.robot)

@@ -46,19 +46,27 @@ _SPAWN_TRIES = 2000
 
 
 class World:
-    """A scene with one robot (more later: ``robots`` is keyed by instance name)."""
+    """A scene with its robots (keyed by instance name: one, or a fleet's)."""
 
     def __init__(self, robot: str | RobotSpec = DEFAULT_ROBOT,
                  scene: str | SceneSpec = DEFAULT_SCENE,
-                 instance: str | None = None) -> None:
-        robot_spec = robot if isinstance(robot, RobotSpec) else load_robot_spec(robot)
+                 instance: str | None = None,
+                 fleet: list[RobotPlacement] | None = None) -> None:
+        """One robot (``robot`` as ``instance``), or with ``fleet`` the robots it places, each
+        under its instance name, at its start."""
         self.scene = scene if isinstance(scene, SceneSpec) else load_scene_spec(scene)
-        placement = RobotPlacement(instance or robot_spec.name, robot_spec)
-        self.model = build_model(self.scene, [placement])
+        if fleet is None:
+            robot_spec = robot if isinstance(robot, RobotSpec) else load_robot_spec(robot)
+            fleet = [RobotPlacement(instance or robot_spec.name, robot_spec)]
+        if len({p.instance for p in fleet}) != len(fleet):
+            raise FlexbtError("robot instance names must differ: "
+                              f"{', '.join(p.instance for p in fleet)}")
+        self.model = build_model(self.scene, fleet)
         self._check_tools()
         self.data = mujoco.MjData(self.model)
-        self.robots = {placement.instance: RobotHandle(placement.instance, robot_spec,
-                                                       self.model, self.data)}
+        self.robots = {p.instance: RobotHandle(p.instance, p.spec, self.model, self.data)
+                       for p in fleet}
+        self._starts = {p.instance: p.start or self.scene.robot_start for p in fleet}
         self._batched: list[BatchController] = []
         self._renderers: dict[tuple[int, int, bool], OffscreenRenderer] = {}
         self.events = EventBus()  # what happens in a run, for observers (the recorder)
@@ -101,10 +109,11 @@ class World:
             names += list(handle.spec.cameras)
         return sorted(set(names))
 
-    def _camera_id(self, camera: str) -> int:
-        for handle in self.robots.values():
+    def _camera_id(self, camera: str, robot: RobotHandle | None = None) -> int:
+        for handle in [robot] if robot is not None else self.robots.values():
             if camera in handle.spec.cameras:
                 camera = handle.mj_name(handle.spec.cameras[camera].name)
+                break
         cid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
         if cid < 0:
             raise UnknownNameError("camera", camera, self.camera_names())
@@ -126,7 +135,7 @@ class World:
             else:
                 q_arm = spec.named_pose(arm_pose)  # raises with the list of poses
             head = next(iter(spec.head_poses.values()), None) if spec.head else None
-            start = self.scene.robot_start if base_pose is None else base_pose
+            start = self._starts[handle.instance] if base_pose is None else base_pose
             handle.reset_to(np.array(start, float), q_arm,
                             None if head is None else np.array(head))
         self._spawn_objects(np.random.default_rng(self.seed))
@@ -287,16 +296,19 @@ class World:
         return Intrinsics.from_fovy(width, height, float(self.model.cam_fovy[cid]))
 
     def render(self, camera: str, width: int | None = None, height: int | None = None,
-               depth: bool | None = None, preview: bool = False) -> CameraImage:
+               depth: bool | None = None, preview: bool = False,
+               robot: RobotHandle | None = None) -> CameraImage:
         """RGB (and metric depth) from one camera, headless; ``preview``: cheaper, for people
-        (no shadows, reflections or multisampling), never for perception."""
-        cid = self._camera_id(camera)
+        (no shadows, reflections or multisampling), never for perception. A role (``head``)
+        is ``robot``'s camera (by default the first robot's that has one)."""
+        cid = self._camera_id(camera, robot)
         spec_w, spec_h, spec_depth = self._camera_format(camera)
         width, height = width or spec_w, height or spec_h
         depth = spec_depth if depth is None else depth
         rgb, depth_img = self._renderer(width, height, preview).render(self.data, cid, depth)
         return CameraImage(camera=camera, time=self.time, rgb=rgb, depth=depth_img,
-                           intrinsics=self.intrinsics(camera, width, height))
+                           intrinsics=Intrinsics.from_fovy(width, height,
+                                                           float(self.model.cam_fovy[cid])))
 
     def prepare_camera(self, camera: str) -> None:
         """Make the camera's render context now (its textures and buffers: tens of ms under a

@@ -8,6 +8,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from flexbt.events import EventBus, LogEvent
+from flexbt.fleet.coordinator import FleetCoordinator
 from flexbt.motion.obstacle import Obstacle
 from flexbt.motion.pipeline import MotionPipeline
 from flexbt.perception.session import PerceptionSession
@@ -30,6 +31,12 @@ class SkillContext:
     held: str | None = None          # the object in the gripper
     held_drop: float = 0.0           # TCP height above the held object's bottom (m)
     tool: str | None = None          # the quick-change tool mounted on the flange
+    fleet: FleetCoordinator | None = None  # the cell's resources and traffic, in a fleet
+
+    @property
+    def namespace(self) -> str | None:
+        """The robot's blackboard namespace in a fleet (``/r1``); none alone."""
+        return None if self.fleet is None else f"/{self.robot.instance}"
 
     @property
     def time(self) -> float:

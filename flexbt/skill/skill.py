@@ -81,6 +81,7 @@ class Skill(py_trees.behaviour.Behaviour):
         self.params = dict(self.given)           # as this execution uses them
         self.context: SkillContext | None = None
         self._started = 0.0
+        self.waited = 0.0
         self._bad_ref = ""
 
     @classmethod
@@ -108,7 +109,7 @@ class Skill(py_trees.behaviour.Behaviour):
         if not isinstance(context, SkillContext):
             raise FlexbtError(f"skill '{self.name}' needs a SkillContext at setup()")
         self.context = context
-        self.blackboard = self.attach_blackboard_client(self.name)
+        self.blackboard = self.attach_blackboard_client(self.name, context.namespace)
         for value in self.given.values():  # "{key}" references: read when the skill starts
             key = blackboard_key(value)
             if key is not None:
@@ -119,6 +120,7 @@ class Skill(py_trees.behaviour.Behaviour):
 
     def initialise(self) -> None:
         self._started = self.ctx.time
+        self.waited = 0.0  # s spent waiting for other robots: outside the time limit
         self.feedback_message = ""
         self.params, self._bad_ref = self._resolve(self.given)
         self._emit("start")
@@ -146,7 +148,7 @@ class Skill(py_trees.behaviour.Behaviour):
     def update(self) -> Status:
         if self._bad_ref:
             return self.fail(self._bad_ref)
-        if self.ctx.time - self._started > self.TIME_LIMIT:
+        if self.ctx.time - self._started - self.waited > self.TIME_LIMIT:
             return self.fail(f"took longer than {self.TIME_LIMIT:g} s")
         return self.step()
 

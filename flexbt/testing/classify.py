@@ -6,6 +6,10 @@ from typing import Any
 
 # (class, words in a reason), first match wins: specific before general
 CLASSES: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("robot-robot collision", ("robot-robot collision",)),
+    ("deadlock", ("deadlock:",)),
+    ("resource starvation", ("resource starvation:",)),
+    ("traffic jam", ("traffic:",)),
     ("timeout", ("took longer than", "time limit", "timed out")),
     ("perception miss", ("in view of", "not seen in", "has not been perceived")),
     ("grasp slip", ("no longer between the fingers", "nothing held", "not a firm hold",

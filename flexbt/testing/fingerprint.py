@@ -18,14 +18,14 @@ from pathlib import Path
 
 import numpy as np
 
-from flexbt.trees.executive import Executive
+from flexbt.trees.fleet_executive import executive_for
 from flexbt.trees.loader import load_mission
 from flexbt.trees.registry import SkillRegistry
 
 
 def fingerprint(mission_path: Path, seed: int) -> str:
     """The hash of how ``mission_path`` ends at ``seed`` (16 hex digits)."""
-    executive = Executive(load_mission(mission_path, SkillRegistry.default()), seed=seed)
+    executive = executive_for(load_mission(mission_path, SkillRegistry.default()), seed=seed)
     result = executive.run()
     data = executive.world.data
     digest = hashlib.sha256()

@@ -77,9 +77,10 @@ class TrialResult:
 def run_trial(trial: Trial) -> TrialResult:
     """Run one trial in this process (a worker's job); never raises for a failed mission."""
     from flexbt.errors import FlexbtError
+    from flexbt.record.fleet_recorder import FleetRecorder
     from flexbt.record.recorder import Recorder
     from flexbt.testing.classify import classify
-    from flexbt.trees.executive import Executive
+    from flexbt.trees.fleet_executive import executive_for
     from flexbt.trees.loader import load_mission
     from flexbt.trees.registry import SkillRegistry
 
@@ -91,12 +92,12 @@ def run_trial(trial: Trial) -> TrialResult:
     except FlexbtError as exc:
         return TrialResult(trial.mission, name, trial.seed, None, time.perf_counter() - start,
                            error=str(exc), failure_class="bad input")
-    executive = Executive(mission, seed=trial.seed)
+    executive = executive_for(mission, seed=trial.seed)
     recorder = None
     if trial.record_dir:
         path = Path(trial.record_dir) / f"{mission.name}-seed{trial.seed}.mcap"
-        recorder = Recorder(path, command_line=["flexbt", "test", trial.mission, "--seeds",
-                                                str(trial.seed)])
+        recorder = (FleetRecorder if mission.fleet else Recorder)(
+            path, command_line=["flexbt", "test", trial.mission, "--seeds", str(trial.seed)])
         recorder.start(executive)
     result = None
     try:

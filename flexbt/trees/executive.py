@@ -38,6 +38,7 @@ class RunResult:
     expectations: list[dict[str, Any]] = field(default_factory=list)
     interrupted: bool = False
     faults: list[dict[str, str]] = field(default_factory=list)
+    fleet: dict[str, Any] | None = None  # a fleet run's robots, contacts, deadlocks and waits
 
     @property
     def rtf(self) -> float:
@@ -60,7 +61,7 @@ class RunResult:
                 "expectations": self.expectations, "sim_time_s": self.sim_time_s,
                 "wall_time_s": self.wall_time_s, "rtf": self.rtf, "ticks": self.ticks,
                 "failures": self.failures, "interrupted": self.interrupted,
-                "faults": self.faults}
+                "faults": self.faults, **({"fleet": self.fleet} if self.fleet else {})}
 
 
 class Executive:

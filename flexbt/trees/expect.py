@@ -25,11 +25,12 @@ class Expectation:
     def describe(self) -> str:
         s = self.spec
         if self.kind == "status":
-            return f"status is {s['status']}"
+            who = f"{s['robot']}'s " if "robot" in s else ""
+            return f"{who}status is {s['status']}"
         if self.kind == "sim_time_below":
             return f"simulated time below {s['sim_time_below']} s"
         if self.kind == "robot_at":
-            return f"robot at {s['robot_at']}"
+            return f"{s.get('robot', 'robot')} at {s['robot_at']}"
         rel = "in" if "in" in s else "on"
         return f"{s['object']} {rel} {s.get(rel)}"
 
@@ -47,26 +48,32 @@ def read_expectations(items: Any, source: str) -> list[Expectation]:
         if kind is None:
             raise ConfigError(f"{where}: unknown expectation {sorted(item)}; kinds are: "
                               f"{', '.join(KINDS)}")
-        if kind == "status" and item["status"] not in ("success", "failure"):
-            raise ConfigError(f"{where}: status is success or failure")
+        statuses = ("success", "failure", "broken") if "robot" in item else \
+            ("success", "failure")
+        if kind == "status" and item["status"] not in statuses:
+            raise ConfigError(f"{where}: status is {', '.join(statuses)}")
         if kind == "object" and not ({"on", "in"} & set(item)):
             raise ConfigError(f"{where}: an object expectation needs 'on:' or 'in:' a location")
         out.append(Expectation(kind, dict(item), where))
     return out
 
 
-def evaluate(exp: Expectation, world, status: str, sim_time: float) -> dict[str, Any]:
-    """``{"expectation", "ok", "measured"}``, reading ground truth (scoring only)."""
+def evaluate(exp: Expectation, world, status: str, sim_time: float,
+             robot_status: dict[str, str] | None = None) -> dict[str, Any]:
+    """``{"expectation", "ok", "measured"}``, reading ground truth (scoring only); in a fleet,
+    ``robot_status`` gives each robot's tree status, for ``robot:``."""
     from flexbt.sim.truth import GroundTruth
 
     s = exp.spec
     if exp.kind == "status":
+        if "robot" in s:
+            status = (robot_status or {}).get(s["robot"], "unknown")
         ok, measured = status == s["status"], status
     elif exp.kind == "sim_time_below":
         ok, measured = sim_time < float(s["sim_time_below"]), round(sim_time, 2)
     elif exp.kind == "robot_at":
         loc = world.scene.location(s["robot_at"])
-        pose = world.robot.base_pose()
+        pose = (world.robots[s["robot"]] if "robot" in s else world.robot).base_pose()
         dist = float(np.linalg.norm(pose[:2] - np.array(loc.base_pose[:2])))
         ok, measured = dist <= float(s.get("tolerance", 0.05)), f"{dist:.3f} m away"
     else:

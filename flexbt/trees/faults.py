@@ -19,7 +19,7 @@ from flexbt import yamlio
 from flexbt.errors import ConfigError
 from flexbt.events import FaultEvent
 
-KINDS = ("move", "push", "gripper_open", "block")
+KINDS = ("move", "push", "gripper_open", "block", "breakdown")
 
 
 @dataclass
@@ -40,6 +40,7 @@ class Fault:
         what = {"push": f"push {self.params.get('object')} with {self.params.get('force')} N",
                 "move": f"move {self.params.get('object')} by {self.params.get('by')} m",
                 "gripper_open": "force the gripper open",
+                "breakdown": f"break {self.params.get('robot')} down",
                 "block": f"block the way at {self.params.get('position')} with the "
                          f"{self.params.get('with', 'cart')}"}[self.kind]
         return f"{what} {trigger}"
@@ -68,6 +69,9 @@ def read_faults(items: Any, source: str, skills: set[str]) -> list[Fault]:
             raise ConfigError(f"{where}: block needs 'position: [x, y]' (m, world) and "
                               f"optionally "
                               f"'with:' (a movable scene body; default cart)")
+        if kind == "breakdown" and "robot" not in params:
+            raise ConfigError(f"{where}: breakdown needs 'robot:' (the fleet robot that stops "
+                              "for good)")
         if kind == "move" and ("object" not in params or "by" not in params):
             raise ConfigError(f"{where}: move needs 'object:' and 'by: [dx, dy]' (m)")
         out.append(Fault(kind, dict(params), None if at is None else float(at), when, where))
@@ -102,6 +106,10 @@ class FaultInjector:
                 fault.due = True
             if not fault.due:
                 continue
+            if fault.kind == "breakdown":
+                self._fire(fault, world)
+                executive.break_down(str(fault.params["robot"]))
+                continue
             if fault.kind != "move":
                 self._fire(fault, world)
                 continue
@@ -122,8 +130,10 @@ class FaultInjector:
         elif fault.kind == "block":
             x, y = (float(v) for v in fault.params["position"])
             world.place_body(str(fault.params.get("with", "cart")), x, y)
-        else:
-            world.robot.set_gripper(world.robot.spec.gripper.open_width)
+        elif fault.kind == "gripper_open":
+            robot = world.robots[fault.params["robot"]] if "robot" in fault.params \
+                else world.robot
+            robot.set_gripper(robot.spec.gripper.open_width)
         entry = {"fault": fault.describe(), "time": f"{world.time:.2f}"}
         if offset is not None and not np.allclose(offset, fault.params["by"]):
             entry["moved_by"] = f"[{offset[0]:.3f}, {offset[1]:.3f}]"

@@ -15,20 +15,21 @@ import py_trees
 
 from flexbt import yamlio
 from flexbt.config import Section
-from flexbt.errors import ConfigError, FlexbtError
+from flexbt.errors import ConfigError, FlexbtError, UnknownNameError
 from flexbt.robot.spec import DEFAULT_ROBOT, load_robot_spec
 from flexbt.scene.spec import DEFAULT_SCENE, load_scene_spec
 from flexbt.seeds import read_seeds
 from flexbt.trees.decorators import SimTimeout
 from flexbt.trees.expect import Expectation, read_expectations
 from flexbt.trees.faults import Fault, read_faults
+from flexbt.trees.fleet_mission import FleetMember, fleet_root, read_fleet
 from flexbt.trees.names import NameChecker
 from flexbt.trees.registry import SkillRegistry
 
 COMPOSITES = ("sequence", "selector", "fallback", "parallel")
 INCLUDE = "include"
 DECORATORS = ("retry", "timeout", "repeat", "inverter", "force_success", "force_failure")
-_TOP_KEYS = ("mission", "tree", "expect", "faults", "seeds")
+_TOP_KEYS = ("mission", "tree", "robots", "expect", "faults", "seeds")
 _META_KEYS = ("name", "robot", "scene", "seed", "time_limit")
 
 
@@ -47,6 +48,12 @@ class Mission:
     text: str = ""
     faults: list[Fault] = field(default_factory=list)
     seeds: list[int] | None = None  # the seeds `flexbt test` runs it over (None: just `seed`)
+    fleet: dict[str, FleetMember] | None = None  # a fleet mission's robots (root: all trees)
+
+    @property
+    def robots(self) -> list[str]:
+        """The robots' instance names (one robot: its config's name)."""
+        return list(self.fleet) if self.fleet else [self.robot]
 
 
 def load_mission(path: str | Path, registry: SkillRegistry | None = None,
@@ -64,11 +71,21 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None,
         if key not in _TOP_KEYS:
             raise ConfigError(f"{yamlio.where(data, key)}: unknown key '{key}'; keys are: "
                               f"{', '.join(_TOP_KEYS)}")
-    if "tree" not in data:
-        raise ConfigError(f"{path}:1:1: missing 'tree:' (the behavior tree to run)")
+    if ("tree" in data) == ("robots" in data):
+        raise ConfigError(f"{path}:1:1: a mission has 'tree:' (the behavior tree to run) or, "
+                          "for a fleet, 'robots:' (each robot's tree), not both"
+                          if "tree" in data else
+                          f"{path}:1:1: missing 'tree:' (the behavior tree to run)")
     meta = _meta(data, path)
     builder = _Builder(registry, [path.resolve()])
-    root = builder.node(data["tree"], data, "tree")
+    fleet = None
+    if "robots" in data:
+        scene_spec = _scene(meta, path)
+        fleet = read_fleet(data["robots"], yamlio.where(data, "robots") or str(path),
+                           scene_spec, builder.node)
+        root = fleet_root(str(meta.get("name", path.stem)), fleet)
+    else:
+        root = builder.node(data["tree"], data, "tree")
     mission = Mission(
         name=str(meta.get("name", path.stem)), source=path,
         robot=str(meta.get("robot", DEFAULT_ROBOT)), scene=str(meta.get("scene", DEFAULT_SCENE)),
@@ -78,9 +95,17 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None,
         faults=read_faults(data.get("faults") or [], str(path),
                            set(registry.skills) | {n.name for n in root.iterate()}),
         seeds=None if "seeds" not in data else read_seeds(data["seeds"],
-                                                          yamlio.where(data, "seeds") or str(path)))
+                                                          yamlio.where(data, "seeds") or str(path)),
+        fleet=fleet)
     _check_names(mission, meta, builder.skills, path)
     return mission
+
+
+def _scene(meta: Any, path: Path) -> Any:
+    try:
+        return load_scene_spec(str(meta.get("scene", DEFAULT_SCENE)))
+    except FlexbtError as exc:
+        raise ConfigError(f"{_value_at(meta, 'scene', path)}: {exc}") from None
 
 
 def _meta(data: Any, path: Path) -> Any:
@@ -103,8 +128,12 @@ def _value_at(mapping: Any, key: str, path: Path) -> str:
 def _check_names(mission: Mission, meta: dict[str, Any],
                  skills: list[tuple[Any, Any, str]], path: Path) -> None:
     """Every name the mission uses exists in its scene and robot (and those exist)."""
+    configs = sorted({m.robot for m in mission.fleet.values()}) if mission.fleet \
+        else [mission.robot]
     try:
-        robot = load_robot_spec(mission.robot)
+        robot = load_robot_spec(configs[0])
+        for other in configs[1:]:
+            load_robot_spec(other)
     except FlexbtError as exc:
         raise ConfigError(f"{_value_at(meta, 'robot', path)}: {exc}") from None
     try:
@@ -122,6 +151,14 @@ def _check_names(mission: Mission, meta: dict[str, Any],
     for fault in mission.faults:
         if "object" in fault.params:
             names.check("body", fault.params["object"], fault.where)
+    named = [(e.spec, e.where) for e in mission.expectations] + \
+        [(f.params, f.where) for f in mission.faults]
+    for spec, where in named:
+        if "robot" in spec and (mission.fleet is None or spec["robot"] not in mission.fleet):
+            known = UnknownNameError("robot", spec["robot"], mission.fleet or [])
+            raise ConfigError(f"{where}: {known}" if mission.fleet else
+                              f"{where}: 'robot:' names a robot of a fleet mission "
+                              "('robots:'); this mission has one robot")
 
 
 class _Builder:

@@ -1,0 +1,132 @@
+"""FleetRecorder: one MCAP file for a fleet run, each robot's channels under its name.
+
+The file's own channels are the fleet's: the mission, the world's starting state, faults, the
+log and the outcome. Each robot's part writes what a one-robot recording holds under
+``/<robot>``: ``/r1/flexbt/tick``, ``/r1/joint_states``, ``/r1/tf``, ``/r1/flexbt/skill_events``,
+``/r1/camera/head/compressed``, ... (Foxglove shows them side by side).
+"""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import json
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from flexbt import __version__
+from flexbt.record.recorder import (
+    START_STATE,
+    Recorder,
+    RecorderOptions,
+    describe_nodes,
+    file_hash,
+    world_state,
+)
+
+
+class _RobotWorld:
+    """The world as one robot's part records it: that robot, its own events."""
+
+    def __init__(self, world: Any, robot: Any, events: Any) -> None:
+        self._world, self.robot, self.events = world, robot, events
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._world, name)
+
+
+@dataclass
+class _RobotRun:
+    """What a recorder reads of an executive, for one robot of a fleet run."""
+
+    fleet: Any
+    unit: Any
+    observers: list[Any] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.world = _RobotWorld(self.fleet.world, self.fleet.world.robots[self.unit.name],
+                                 self.unit.events)
+        self.mission = self.fleet.mission
+        self.tree = self.unit.tree
+        self.rate, self.realtime = self.fleet.rate, self.fleet.realtime
+
+    @property
+    def ticks(self) -> int:
+        return self.unit.ticks
+
+
+@dataclass
+class _RobotOutcome:
+    """A robot's part of the result, as its channel ``/<robot>/flexbt/outcome`` holds it."""
+
+    unit: Any
+
+    def to_json(self) -> dict[str, Any]:
+        return {"status": self.unit.status, "failures": self.unit.failures,
+                "ticks": self.unit.ticks}
+
+
+class FleetRecorder:
+    """``start(fleet_executive)``; every tick written per robot; ``finish(result)``."""
+
+    def __init__(self, path: str | Path | None, options: RecorderOptions | None = None,
+                 command_line: list[str] | None = None, live: Any = None) -> None:
+        self.main = Recorder(path, options, command_line, live)
+        self.path = self.main.path
+        self.parts: dict[str, tuple[Recorder, _RobotRun]] = {}
+
+    @property
+    def live(self) -> Any:
+        return self.main.live
+
+    @live.setter
+    def live(self, value: Any) -> None:
+        self.main.live = value
+
+    def start(self, executive: Any, command: str = "", steps: Any = None,
+              prelude: Any = None) -> None:
+        main, world, mission = self.main, executive.world, executive.mission
+        main._executive, main._world_time = executive, world.time
+        main._writer.add_metadata("flexbt", {
+            "version": __version__, "mission": mission.name, "mission_path": str(mission.source),
+            "mission_hash": hashlib.sha256(mission.text.encode()).hexdigest()[:16],
+            "robots": json.dumps({n: h.spec.name for n, h in world.robots.items()}),
+            "robot": "fleet", "scene": world.scene.name,
+            "scene_hash": file_hash(world.scene.config_path, world.scene.model_path),
+            "seed": str(world.seed), "rate_hz": f"{executive.rate:g}",
+            "realtime": str(executive.realtime).lower(), "timestep": f"{world.timestep:g}",
+            "time_limit_s": f"{mission.time_limit:g}",
+            "command_line": json.dumps(main.command_line),
+            "started": datetime.now(UTC).isoformat(timespec="seconds")})
+        main._attach("scene config", Path(world.scene.config_path))
+        main.write("/flexbt/tree", {"mission": mission.name, "source": mission.text,
+                                    "command": command, "robots": list(executive.robots),
+                                    "nodes": describe_nodes(executive.tree.root)})
+        main.write("/flexbt/start", {"time": world.time, "spec": int(START_STATE),
+                                     "physics": base64.b64encode(world_state(world)).decode(),
+                                     "prelude": prelude or []})
+        world.events.subscribe(main.on_event)  # faults and the world's log
+        for name, unit in executive.robots.items():
+            part, run = main.share(f"/{name}"), _RobotRun(executive, unit)
+            part.start(run, command)
+            self.parts[name] = (part, run)
+        executive.observers.append(self.observe)
+        main.log(f"fleet mission '{mission.name}' started (robots "
+                 f"{', '.join(executive.robots)}, scene {world.scene.name}, seed {world.seed})")
+        main._flush()
+
+    def observe(self, executive: Any) -> None:
+        self.main._world_time = executive.world.time
+        for part, run in self.parts.values():
+            part.observe(run)
+        self.main.tick = executive.ticks
+
+    def finish(self, result: Any = None, error: str = "") -> None:
+        """Each robot's outcome, then the fleet's; the file closed (safe to call twice)."""
+        if self.main.finished:
+            return
+        for part, run in self.parts.values():
+            part.finish(_RobotOutcome(run.unit), error)
+        self.main.finish(result, error)

@@ -1,0 +1,97 @@
+"""Fleet missions: ``robots:`` checked at load, run in lockstep, recorded per robot."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from flexbt.errors import ConfigError
+from flexbt.trees.loader import load_mission
+
+TREES = Path(__file__).resolve().parents[2] / "trees"
+HEAD = "mission: {name: f, scene: fleet_cell}\n"
+
+
+def mission(tmp_path, text):
+    path = tmp_path / "f.tree"
+    path.write_text(HEAD + text)
+    return load_mission(path)
+
+
+def test_each_robot_gets_its_tree_and_a_parking_spot(tmp_path):
+    m = mission(tmp_path, "robots:\n  r1: {tree: {wait: {seconds: 1}}}\n"
+                          "  r2: {start: park_3, tree: {wait: {seconds: 1}}}\n")
+    assert m.robots == ["r1", "r2"]
+    assert m.fleet["r1"].start == (-0.7, 2.3, -1.5708) and m.fleet["r2"].start[1] == -2.3
+
+
+def test_an_unknown_parking_spot_lists_the_spots(tmp_path):
+    with pytest.raises(ConfigError, match="park_1, park_2, park_3"):
+        mission(tmp_path, "robots:\n  r1: {start: dock, tree: {wait: {seconds: 1}}}\n")
+
+
+def test_robots_starting_on_each_other_are_refused(tmp_path):
+    with pytest.raises(ConfigError, match="0.9 m apart"):
+        mission(tmp_path, "robots:\n  r1: {start: [0, 0, 0], tree: {wait: {seconds: 1}}}\n"
+                          "  r2: {start: [0.3, 0, 0], tree: {wait: {seconds: 1}}}\n")
+
+
+def test_a_bad_instance_name_says_what_names_may_be(tmp_path):
+    with pytest.raises(ConfigError, match="lower-case"):
+        mission(tmp_path, "robots:\n  R-1: {tree: {wait: {seconds: 1}}}\n")
+
+
+def test_tree_and_robots_together_are_refused(tmp_path):
+    with pytest.raises(ConfigError, match="not both"):
+        mission(tmp_path, "tree: {wait: {seconds: 1}}\nrobots:\n  r1: {tree: {wait: "
+                          "{seconds: 1}}}\n")
+
+
+def test_an_expectation_naming_an_unknown_robot_is_refused(tmp_path):
+    with pytest.raises(ConfigError, match="unknown robot 'r9'"):
+        mission(tmp_path, "robots:\n  r1: {tree: {wait: {seconds: 1}}}\n"
+                          "expect:\n  - {robot: r9, status: success}\n")
+
+
+def _run(tmp_path, name):
+    out = tmp_path / f"{name}.mcap"
+    mission = str(TREES / "fleet_breakdown.tree")
+    proc = subprocess.run([sys.executable, "-m", "flexbt", "run", mission, "--record", str(out),
+                           "--json"], capture_output=True, text=True, timeout=300)
+    return proc, out
+
+
+def test_a_fleet_run_is_recorded_per_robot_and_repeats_bitwise(tmp_path):
+    from flexbt.record.recording import Recording
+
+    proc, first = _run(tmp_path, "a")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    result = json.loads(proc.stdout)
+    assert result["fleet"]["robots"]["r2"]["status"] == "broken"
+    assert result["fleet"]["contacts"] == 0
+    rec = Recording.open(first)
+    assert rec.robots == ["r1", "r2"]
+    topics = set(rec.schemas)
+    assert {"/r1/joint_states", "/r2/flexbt/tick", "/r1/tf", "/flexbt/start"} <= topics
+    assert "/joint_states" not in topics
+    assert rec.for_robot("r1").ticks and rec.for_robot("r2").outcome["status"] == "broken"
+    _, second = _run(tmp_path, "b")
+    diff = subprocess.run([sys.executable, "-m", "flexbt", "replay", str(first), "--diff",
+                           str(second), "--json"], capture_output=True, text=True, timeout=120)
+    assert json.loads(diff.stdout)["diverged"] is False
+
+
+def test_replay_narrows_to_one_robot_and_asks_for_one_where_it_must(tmp_path):
+    proc, rec = _run(tmp_path, "a")
+    assert proc.returncode == 0
+    one = subprocess.run([sys.executable, "-m", "flexbt", "replay", str(rec), "--robot", "r1",
+                          "--json"], capture_output=True, text=True, timeout=120)
+    assert json.loads(one.stdout)["status"] == "success"
+    whole = subprocess.run([sys.executable, "-m", "flexbt", "replay", str(rec), "--json"],
+                           capture_output=True, text=True, timeout=120)
+    assert set(json.loads(whole.stdout)["robots"]) == {"r1", "r2"}
+    tick = subprocess.run([sys.executable, "-m", "flexbt", "replay", str(rec), "--tick", "5"],
+                          capture_output=True, text=True, timeout=120)
+    assert tick.returncode == 2 and "--robot" in tick.stderr
