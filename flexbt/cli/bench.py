@@ -108,6 +108,23 @@ def cmd_bench_record(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_bench_fleet(args: argparse.Namespace) -> int:
+    from flexbt.bench.fleet import run_fleet
+
+    sizes = [int(v) for v in args.robots.split(",") if v.strip()]
+    if not sizes or any(not 1 <= n <= 3 for n in sizes):
+        raise FlexbtError(f"--robots {args.robots}: a list of fleet sizes from 1 to 3, as 1,2,3")
+    rows = [run_fleet(n, args.seed) for n in sizes]
+    if args.json:
+        print_json({"mission": "fleet_three", "seed": args.seed, "per_robots": rows})
+        return EXIT_OK
+    for r in rows:
+        print(f"{r['robots']} robot(s): {r['status']}, {r['sim_time_s']:.1f} s simulated in "
+              f"{r['wall_time_s']:.1f} s (real-time factor {r['rtf']:.1f}); longest wait "
+              f"{r['max_wait_s']:.1f} s, contacts {r['contacts']}, deadlocks {r['deadlocks']}")
+    return EXIT_OK
+
+
 def cmd_bench_latency(args: argparse.Namespace) -> int:
     from flexbt.bench.latency import bench_latency
 
@@ -211,6 +228,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--repeats", type=positive_int, default=3, help="runs of each (default: 3)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_record)
+
+    p = bench_sub.add_parser("fleet", help="fleet_three's tasks by 1, 2 and 3 robots")
+    p.add_argument("--robots", default="1,2,3", help="fleet sizes, as 1,2,3 (default)")
+    p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_fleet)
 
     p = bench_sub.add_parser("perceive", help="perception on seeded, randomized scenes")
     p.add_argument("--scenes", type=positive_int, default=50, help="number of scenes (default: 50)")

@@ -29,7 +29,7 @@ from flexbt.trees.registry import SkillRegistry
 COMPOSITES = ("sequence", "selector", "fallback", "parallel")
 INCLUDE = "include"
 DECORATORS = ("retry", "timeout", "repeat", "inverter", "force_success", "force_failure")
-_TOP_KEYS = ("mission", "tree", "robots", "expect", "faults", "seeds")
+_TOP_KEYS = ("mission", "tree", "expect", "faults", "seeds", "robots")
 _META_KEYS = ("name", "robot", "scene", "seed", "time_limit")
 
 
