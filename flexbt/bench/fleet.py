@@ -8,11 +8,11 @@ simulated and wall time, the longest wait, robot-robot contacts and deadlocks br
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from flexbt import yamlio
 from flexbt.paths import robots_dir
 from flexbt.trees.fleet_executive import FleetExecutive
 from flexbt.trees.loader import load_mission
@@ -22,7 +22,7 @@ FLEET_THREE = robots_dir().parent / "trees" / "fleet_three.tree"
 
 def spread_text(source: Path, robots: int) -> str:
     """fleet_three's mission with its robots' task lists spread over ``robots`` robots."""
-    data = yaml.safe_load(source.read_text())
+    data = _plain(yamlio.load(source))
     names = list(data["robots"])
     if not 1 <= robots <= len(names):
         raise ValueError(f"--robots: 1 to {len(names)}, got {robots}")
@@ -35,7 +35,15 @@ def spread_text(source: Path, robots: int) -> str:
                                "tree": {"sequence": [*mine, {"navigate": {"to": park}}]}}
     data["robots"] = spread
     data["mission"]["time_limit"] = data["mission"]["time_limit"] * len(names)
-    return yaml.safe_dump(data, sort_keys=False)
+    return json.dumps(data, indent=1)  # JSON is YAML: the loader reads it, keys stay strings
+
+
+def _plain(node: Any) -> Any:
+    if isinstance(node, dict):
+        return {str(k): _plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_plain(v) for v in node]
+    return node
 
 
 def run_fleet(robots: int, seed: int = 0) -> dict[str, Any]:
