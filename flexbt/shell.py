@@ -22,7 +22,7 @@ from flexbt.running import LiveView, run_mission
 from flexbt.trees.view import LEGEND, tree_text
 
 META = {":help": "this help", ":tree": "the last command's tree", ":objects": "the world model",
-        ":locations": "the scene's locations",
+        ":locations": "the scene's locations", ":robots": "a fleet's robots and their state",
         ":save FILE.tree": "the commands since the last reset, as a mission",
         ":reset [seed]": "a fresh world", ":record on|off": "record each command (MCAP)",
         ":listen FILE.wav": "a spoken command (English)", ":quit": "leave (or Ctrl-D)"}
@@ -36,9 +36,12 @@ def history_path() -> Path:
 class Shell:
     """The interactive session: prompt, completion, questions, live trees and meta-commands."""
     def __init__(self, session: CommandSession, console: Console | None = None,
-                 record_dir: str | None = None, live: Any = None) -> None:
-        """``live``: a LiveStream that each command streams to (a live Foxglove view)."""
-        self.session = session
+                 record_dir: str | None = None, live: Any = None, fleet: Any = None) -> None:
+        """``live``: a LiveStream that each command streams to (a live Foxglove view);
+        ``fleet``: a FleetSession, whose robots the commands go to (``session`` is then the
+        robot the last command went to)."""
+        self.fleet = fleet
+        self.session = session if fleet is None else next(iter(fleet.robots.values()))
         self.live = live
         self.console = console or Console()
         self.record = record_dir is not None
@@ -92,6 +95,11 @@ class Shell:
                                    highlight=False, markup=False)
         elif word == ":objects":
             self.objects()
+        elif word == ":robots":
+            if self.fleet is None:
+                self.console.print(f"one robot: {s.robot_name} (a fleet: flexbt shell --robots N)")
+            else:
+                self.robots()
         elif word == ":locations":
             for name, loc in s.world.scene.locations.items():
                 zh = "、".join(s.lexicon.chinese("location", name)[:3])
@@ -164,7 +172,43 @@ class Shell:
         self.command(text)
 
     # --- commands --------------------------------------------------------------------------------
+    def _addressed(self, text: str) -> str | None:
+        """In a fleet: the robot the command is for becomes the session; the command without
+        its address (None: the address is wrong, said why)."""
+        try:
+            name, text = self.fleet.address(text)
+        except FlexbtError as exc:
+            self.console.print(f"[red]{exc}[/]; nothing ran", highlight=False)
+            return None
+        if name is None:
+            first = self.session.parse(text)
+            if first.error or first.question is not None or not first.steps:
+                return text  # the current robot's session says what is wrong
+            name = self.fleet.best_for(first)
+        self.session = self.fleet.robots[name]
+        self.console.print(f"-> {name}", highlight=False)
+        return text
+
+    def robots(self) -> None:
+        """``:robots``: each robot's place, load, tool, state, resources and last command."""
+        coord = self.fleet.coordinator
+        for name, rs in self.fleet.robots.items():
+            x, y, _ = rs.handle.base_pose()
+            held = ", ".join(coord.resources.held_by(name)) or "-"
+            last = rs.history[-1] if rs.history else None
+            ran = f"{last.outcome}: {last.text}" if last else "no command yet"
+            mark = " <-" if rs is self.session else ""
+            self.console.print(f"  {name}{mark}: at {rs.at or f'({x:.2f}, {y:.2f})'}, holding "
+                               f"{rs.context.held or 'nothing'}, tool {rs.context.tool or '-'}, "
+                               f"{coord.state_of(name)}, resources {held}; {ran}",
+                               highlight=False)
+
     def command(self, text: str) -> None:
+        if self.fleet is not None:
+            addressed = self._addressed(text)
+            if addressed is None:
+                return
+            text = addressed
         s = self.session
         parse = s.parse(text)
         if parse.question is not None:
@@ -212,9 +256,17 @@ class Shell:
 
     # --- loop ------------------------------------------------------------------------------------
     def loop(self) -> int:
-        self.console.print(f"flexbt shell: robot {self.session.robot_name} in scene "
-                           f"{self.session.scene_name} (seed {self.session.seed}). :help for "
-                           f"help, Ctrl-D to leave.")
+        if self.fleet is not None:
+            self.console.print(f"flexbt shell: robots {', '.join(self.fleet.robots)} in scene "
+                               f"{self.fleet.scene_name} (seed {self.fleet.seed}); address "
+                               "one ('r2: go to the tray', '二号机器人...') or let the nearest "
+                               "take it. :robots for their state, :help for help, Ctrl-D to "
+                               "leave.",
+                               highlight=False)
+        else:
+            self.console.print(f"flexbt shell: robot {self.session.robot_name} in scene "
+                               f"{self.session.scene_name} (seed {self.session.seed}). :help for "
+                               f"help, Ctrl-D to leave.")
         read = self._reader()
         while not self.done:
             try:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from rich.table import Table
 
-from flexbt.cli.arguments import positive_float, seed
+from flexbt.cli.arguments import positive_float, positive_int, seed
 from flexbt.cli.common import (
     EXIT_BAD_INPUT,
     EXIT_OK,
@@ -192,16 +192,25 @@ def cmd_do(args: argparse.Namespace) -> int:
 
 def cmd_shell(args: argparse.Namespace) -> int:
 
+    from flexbt.language.fleet_session import DEFAULT_FLEET_SCENE, FleetSession
     from flexbt.language.session import CommandSession
+    from flexbt.scene.spec import DEFAULT_SCENE
     from flexbt.shell import Shell
 
-    session = CommandSession(args.robot, args.scene, args.seed, skill_registry(args))
+    fleet = None
+    if args.robots:
+        scene = DEFAULT_FLEET_SCENE if args.scene == DEFAULT_SCENE else args.scene
+        fleet = FleetSession(args.robots, scene, args.seed, skill_registry(args),
+                             robot=args.robot)
+        session = None
+    else:
+        session = CommandSession(args.robot, args.scene, args.seed, skill_registry(args))
     record_dir = None if args.no_record else str(recordings_dir(args.record_dir))
     live = _live(args)
     try:
-        return Shell(session, console, record_dir, live).loop()
+        return Shell(session, console, record_dir, live, fleet).loop()
     finally:
-        session.close()
+        (fleet or session).close()
         if live is not None:
             live.close()
 
@@ -269,6 +278,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--record-dir", metavar="DIR", help="where each command's recording goes "
                    "(default: recordings/, or $FLEXBT_RECORDINGS)")
     p.add_argument("--no-record", action="store_true", help="start with recording off")
+    p.add_argument("--robots", type=positive_int, metavar="N", help="a fleet of N robots (in "
+                   "the fleet_cell scene unless --scene names another with parking spots)")
     add_live_arg(p)
     p.set_defaults(func=cmd_shell)
 

@@ -112,6 +112,12 @@ def _print_test_summary(results, summary: dict, args: argparse.Namespace) -> Non
                   f"%, 95% CI {lo * 100:.1f}-{hi * 100:.1f}%), {summary['wall_time_s']:.1f} s "
                   f"with {summary['workers']} worker(s): {summary['missions_per_minute']:.1f} "
                   f"missions per minute", highlight=False)
+    if "fleet" in summary:
+        f = summary["fleet"]
+        console.print(f"fleets ({f['trials']} trials): robot-robot contacts {f['contacts']} (in "
+                      f"{f['trials_with_contacts']} trials), deadlocks broken {f['deadlocks']}, "
+                      f"longest wait {f['max_wait_s']:.1f} s, longest wait on traffic not at "
+                      f"work {f['max_traffic_wait_s']:.1f} s", highlight=False)
     if args.stats:
         console.print(f"simulated time per mission: mean {summary['sim_time_mean_s']:.1f} s, "
                       f"p95 {summary['sim_time_p95_s']:.1f} s", highlight=False)

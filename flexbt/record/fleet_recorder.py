@@ -25,16 +25,7 @@ from flexbt.record.recorder import (
     file_hash,
     world_state,
 )
-
-
-class _RobotWorld:
-    """The world as one robot's part records it: that robot, its own events."""
-
-    def __init__(self, world: Any, robot: Any, events: Any) -> None:
-        self._world, self.robot, self.events = world, robot, events
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(self._world, name)
+from flexbt.sim.robot_world import RobotWorld
 
 
 @dataclass
@@ -46,7 +37,7 @@ class _RobotRun:
     observers: list[Any] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        self.world = _RobotWorld(self.fleet.world, self.fleet.world.robots[self.unit.name],
+        self.world = RobotWorld(self.fleet.world, self.fleet.world.robots[self.unit.name],
                                  self.unit.events)
         self.mission = self.fleet.mission
         self.tree = self.unit.tree

@@ -191,7 +191,8 @@ def stats(results: list[TrialResult], wall_s: float, workers: int) -> dict[str, 
     ok = sum(r.ok for r in results)
     lo, hi = wilson(ok, n)
     sims = [r.sim_time_s for r in results]
-    return {
+    fleet = fleet_stats(results)
+    return {**({"fleet": fleet} if fleet else {}),
         "trials": n, "successes": ok, "rate": ok / n if n else 0.0,
         "rate_ci95": [lo, hi],
         "sim_time_mean_s": sum(sims) / n if n else 0.0,
@@ -202,6 +203,18 @@ def stats(results: list[TrialResult], wall_s: float, workers: int) -> dict[str, 
         "failed": [{"mission": r.mission, "seed": r.seed, "class": r.failure_class,
                     "reason": r.reason, "recording": r.recording} for r in results if not r.ok],
     }
+
+
+def fleet_stats(results: list[TrialResult]) -> dict[str, Any] | None:
+    """Over the fleet trials: robot-robot contacts, deadlocks broken, the longest waits."""
+    runs = [r.run.fleet for r in results if r.run is not None and r.run.fleet]
+    if not runs:
+        return None
+    return {"trials": len(runs), "contacts": sum(f["contacts"] for f in runs),
+            "trials_with_contacts": sum(1 for f in runs if f["contacts"]),
+            "deadlocks": sum(f["deadlocks"] for f in runs),
+            "max_wait_s": max(f["max_wait_s"] for f in runs),
+            "max_traffic_wait_s": max(f["max_traffic_wait_s"] for f in runs)}
 
 
 def per_mission(results: list[TrialResult]) -> dict[str, dict[str, Any]]:
