@@ -26,6 +26,7 @@ from flexbt.cli.common import (
     skill_registry,
 )
 from flexbt.errors import FlexbtError
+from flexbt.record.fleet_recorder import FleetRecorder
 from flexbt.record.recorder import Recorder
 from flexbt.running import LiveView, exit_code, run_mission
 from flexbt.trees.view import tree_png, tree_svg, tree_text
@@ -39,9 +40,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     mission = load_mission(args.mission, skill_registry(args))
     fleet = bool(mission.fleet)
-    if fleet and (args.viewer or args.video or args.live is not None):
-        raise FlexbtError(f"{args.mission}: a fleet mission runs without --viewer, --video and "
-                          "--live for now; record it and replay the recording")
+    if fleet and (args.viewer or args.video):
+        raise FlexbtError(f"{args.mission}: a fleet mission runs without --viewer and --video "
+                          "for now; record it and film one robot's view with flexbt replay "
+                          "FILE --robot NAME --video OUT.mp4")
     if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         raise FlexbtError("--viewer needs a display (DISPLAY is not set); run headless without it")
     if args.video and not args.video.lower().endswith(".mp4"):
@@ -53,7 +55,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         recorder = Recorder(Path(tempfile.mkdtemp()) / f"{mission.name}.mcap")
     live = _live(args)
     if live is not None:  # streamed as it is recorded (or only streamed)
-        recorder = recorder or Recorder(None)
+        recorder = recorder or (FleetRecorder(None) if fleet else Recorder(None))
         recorder.live = live
     executive = executive_for(mission, rate=args.rate,
                               realtime=args.realtime or args.viewer or live is not None,

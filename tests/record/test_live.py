@@ -71,3 +71,29 @@ def test_bench_record_measures_the_live_stream_with_a_client(short_mission):
     out = bench_record(short_mission, seed=2, repeats=1)
     assert {"overhead_ratio", "overhead_ratio_live", "wall_s_live"} <= set(out)
     assert math.isfinite(out["overhead_ratio_live"]) and out["wall_s_live"] > 0
+
+
+def test_a_fleet_run_streams_each_robot_under_its_name(tmp_path):
+    mission = tmp_path / "fleet.tree"
+    mission.write_text("mission: {scene: fleet_cell}\nrobots:\n"
+                       "  r1: {tree: {sequence: [{move_arm: {pose: ready}},\n"
+                       "                         {wait: {seconds: 3}}]}}\n"
+                       "  r2: {tree: {wait: {seconds: 3}}}\n")
+    proc = subprocess.Popen([sys.executable, "-m", "flexbt", "run", str(mission), "--no-record",
+                             "--live", "0", "--json"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    found = re.search(r"ws://127\.0\.0\.1:(\d+)", proc.stderr.readline())
+    assert found
+    try:
+        with websockets.connect(f"ws://127.0.0.1:{found.group(1)}",
+                                subprotocols=["foxglove.sdk.v1"], open_timeout=10) as ws:
+            channels, end = set(), time.monotonic() + 10
+            wanted = {"/r1/joint_states", "/r2/flexbt/tick", "/r1/tf", "/flexbt/tree"}
+            while not wanted <= channels and time.monotonic() < end:
+                message = ws.recv(timeout=5)
+                if isinstance(message, str) and json.loads(message).get("op") == "advertise":
+                    channels |= {c["topic"] for c in json.loads(message)["channels"]}
+            assert wanted <= channels and "/joint_states" not in channels
+    finally:
+        out, _ = proc.communicate(timeout=60)
+    assert proc.returncode == 0 and json.loads(out)["status"] == "success"
