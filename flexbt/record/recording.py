@@ -55,6 +55,7 @@ class Recording:
     complete: bool = False
     problem: str = ""
     skipped_chunks: int = 0
+    robot_name: str = ""    # a fleet recording read as one robot's (for_robot)
     _schema_names: dict[int, str] = field(default_factory=dict, repr=False)
     _topics: dict[int, str] = field(default_factory=dict, repr=False)
     _orphans: list[Message] = field(default_factory=list, repr=False)
@@ -157,7 +158,7 @@ class Recording:
             raise UnknownNameError("robot", robot, self.robots or ["(not a fleet recording)"])
         prefix = f"/{robot}"
         view = Recording(self.path, self.profile, [], self.metadata, self.attachments, {},
-                         self.complete, self.problem, self.skipped_chunks)
+                         self.complete, self.problem, self.skipped_chunks, robot)
         for topic, entries in self._by_topic.items():
             if topic.startswith(prefix + "/"):
                 own = topic[len(prefix):]

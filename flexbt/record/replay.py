@@ -277,6 +277,13 @@ def executive_as_recorded(rec: Recording, skills: tuple[Path, ...] = ()) -> Any:
     executive, mismatch = _executive(rec, skills)
     if mismatch:
         raise FlexbtError(f"{rec.path}: {mismatch}")
+    if rec.robot_name:  # one robot of a fleet recording: the fleet runs, that robot is seen
+        from flexbt.trees.fleet_executive import RobotView
+
+        return RobotView(executive, rec.robot_name)
+    if getattr(executive, "robots", None):
+        raise FlexbtError(f"{rec.path} records a fleet ({', '.join(executive.robots)}): choose "
+                          "one with --robot NAME")
     return executive
 
 

@@ -23,6 +23,7 @@ from flexbt.fleet.coordinator import FleetCoordinator, FleetOptions
 from flexbt.robot.spec import load_robot_spec
 from flexbt.sim import World
 from flexbt.sim.builder import RobotPlacement
+from flexbt.sim.robot_world import RobotWorld
 from flexbt.skill.context import SkillContext
 from flexbt.trees.context import skill_context
 from flexbt.trees.executive import Observer, RunResult
@@ -235,3 +236,24 @@ def executive_for(mission: Mission, seed: int | None = None, rate: float = 50.0,
     if mission.fleet:
         return FleetExecutive(mission, rate, realtime, seed)
     return Executive(mission, rate=rate, realtime=realtime, seed=seed)
+
+
+class RobotView:
+    """One robot of a fleet run as a one-robot executive's readers see it (a picture, a video):
+    its world, context and tree; running it runs the fleet."""
+
+    def __init__(self, fleet: FleetExecutive, name: str) -> None:
+        unit = fleet.robots[name]
+        self.fleet, self.name = fleet, name
+        self.world = RobotWorld(fleet.world, fleet.world.robots[name], unit.events)
+        self.context, self.tree, self.mission = unit.context, unit.tree, fleet.mission
+        self.rate, self.realtime = fleet.rate, fleet.realtime
+        self.observers: list[Observer] = []
+        fleet.observers.append(lambda _: [observer(self) for observer in list(self.observers)])
+
+    @property
+    def ticks(self) -> int:
+        return self.fleet.ticks
+
+    def run(self, max_ticks: int | None = None) -> RunResult:
+        return self.fleet.run(max_ticks)

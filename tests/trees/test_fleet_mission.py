@@ -95,3 +95,9 @@ def test_replay_narrows_to_one_robot_and_asks_for_one_where_it_must(tmp_path):
     tick = subprocess.run([sys.executable, "-m", "flexbt", "replay", str(rec), "--tick", "5"],
                           capture_output=True, text=True, timeout=120)
     assert tick.returncode == 2 and "--robot" in tick.stderr
+    picture = tmp_path / "r2.png"
+    shot = subprocess.run([sys.executable, "-m", "flexbt", "replay", str(rec), "--robot", "r2",
+                           "--time", "3", "--snapshot", str(picture)], capture_output=True,
+                          text=True, timeout=240)
+    assert shot.returncode == 0, shot.stderr
+    assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
