@@ -91,7 +91,9 @@ class LiveView:
         if not self._started:
             self._live.start()
             self._started = True
-        if ex.ticks % 10 == 0 or ex.tree.root.status != py_trees.common.Status.RUNNING:
+        running = bool(ex.running) if hasattr(ex, "running") else \
+            ex.tree.root.status == py_trees.common.Status.RUNNING  # a fleet: any robot's tree
+        if ex.ticks % 10 == 0 or not running:
             self._live.update(self._render())
 
     def _render(self):

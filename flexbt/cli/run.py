@@ -63,7 +63,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.viewer:
         executive.observers.append(_viewer(executive))
     try:
-        with LiveView(executive, console, enabled=not args.json and not fleet):
+        with LiveView(executive, console, enabled=not args.json):
             result = run_mission(executive, recorder)
     finally:
         if live is not None:
