@@ -13,6 +13,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 
 from flexbt.errors import FlexbtError
@@ -70,6 +71,24 @@ class FleetOptions:
         if self.max_wait_s <= 0 or self.retry_detour_s <= 0 or self.detour_time <= 0:
             raise FlexbtError("fleet options: max_wait_s, retry_detour_s and detour_time must "
                               "be positive")
+
+
+def _padded(name: str, kind: int, size: np.ndarray, pos: np.ndarray,
+            quat: np.ndarray) -> Obstacle | None:
+    """A MuJoCo geom as an obstacle, grown by the arm padding (None: a shape with no
+    counterpart)."""
+    geom, p = mujoco.mjtGeom, _ARM_PADDING
+    where = (tuple(float(v) for v in pos), tuple(float(v) for v in quat))
+    if kind == geom.mjGEOM_CAPSULE:
+        return Obstacle(name, "capsule", (float(size[0]) + p, 2 * float(size[1])), *where)
+    if kind == geom.mjGEOM_CYLINDER:
+        return Obstacle(name, "cylinder", (float(size[0]) + p, 2 * float(size[1]) + 2 * p),
+                        *where)
+    if kind == geom.mjGEOM_BOX:
+        return Obstacle(name, "box", tuple(2 * float(s) + 2 * p for s in size), *where)
+    if kind == geom.mjGEOM_SPHERE:
+        return Obstacle(name, "sphere", (float(size[0]) + p,), *where)
+    return None
 
 
 def footprint_radius(handle: RobotHandle) -> float:
@@ -184,6 +203,10 @@ class FleetCoordinator:
                                 (length + 2 * _ARM_PADDING, width + 2 * _ARM_PADDING,
                                  _BODY_HEIGHT), (float(x), float(y), _BODY_HEIGHT / 2),
                                 (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))))
+            for k, shape in enumerate(handle.arm_shapes()):
+                padded = _padded(f"robot/{other}/arm{k}", *shape)
+                if padded is not None:
+                    out.append(padded)
         return out
 
     def aside_poses(self, robot: str) -> list[np.ndarray]:

@@ -153,6 +153,25 @@ class RobotHandle:
         """Arm joint positions (no state object built: cheap)."""
         return self._d.qpos[self.arm_qadr]
 
+    def arm_shapes(self) -> list[tuple[int, np.ndarray, np.ndarray, np.ndarray]]:
+        """The arm's collision geoms where they are now: (MuJoCo geom type, size, position,
+        quaternion w x y z) each; what a fleet shares of a robot's configuration."""
+        m, d = self._m, self._d
+        if not hasattr(self, "_arm_geoms"):
+            first = int(m.jnt_bodyid[self._id(mujoco.mjtObj.mjOBJ_JOINT, self.spec.arm.joints[0])])
+            def under(body: int) -> bool:
+                while body not in (0, first):
+                    body = int(m.body_parentid[body])
+                return body == first
+            self._arm_geoms = [g for g in range(m.ngeom) if under(int(m.geom_bodyid[g]))
+                               and (m.geom_contype[g] or m.geom_conaffinity[g])]
+        out = []
+        for g in self._arm_geoms:
+            quat = np.empty(4)
+            mujoco.mju_mat2Quat(quat, d.geom_xmat[g])
+            out.append((int(m.geom_type[g]), m.geom_size[g].copy(), d.geom_xpos[g].copy(), quat))
+        return out
+
     def gripper_width(self) -> float:
         if self.spec.gripper is None:
             return 0.0

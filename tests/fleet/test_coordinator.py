@@ -45,7 +45,7 @@ def test_a_robot_waiting_on_a_stopped_robot_is_no_cycle():
 def test_the_others_are_obstacles_for_the_arm_where_they_stand():
     world, coord = fleet(2)
     obstacles = coord.obstacles_for("r1")
-    assert [o.name for o in obstacles] == ["robot/r2"]
+    assert obstacles[0].name == "robot/r2" and len(obstacles) > 10  # and its arm's links
     assert np.allclose(obstacles[0].position[:2], world.robots["r2"].base_pose()[:2])
 
 
