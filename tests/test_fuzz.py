@@ -51,6 +51,29 @@ def test_random_yaml_as_a_mission_is_refused_cleanly(tmp_path, data):
     _load(tmp_path, yaml.safe_dump(data, allow_unicode=True).encode())
 
 
+ROBOT_WORDS = st.sampled_from(["r1", "r2", "R2", "robot", "start", "tree", "park_1", "park_9",
+                               "breakdown", ""])
+
+
+@FUZZ
+@given(st.dictionaries(st.one_of(ROBOT_WORDS, st.text(max_size=6)), YAML_DATA, max_size=3),
+       st.one_of(st.none(), YAML_DATA))
+def test_a_fleet_with_random_robots_is_refused_cleanly(tmp_path, robots, faults):
+    data = {"mission": {"scene": "fleet_cell"}, "robots": robots}
+    if faults is not None:
+        data["faults"] = faults
+    _load(tmp_path, yaml.safe_dump(data, allow_unicode=True).encode())
+
+
+@FUZZ
+@given(st.sampled_from(["r1", "r2"]), YAML_DATA, YAML_DATA)
+def test_a_fleet_robot_with_a_random_start_or_tree_is_refused_cleanly(tmp_path, name, start,
+                                                                      tree):
+    body = {"start": start, "tree": tree}
+    _load(tmp_path, yaml.safe_dump({"mission": {"scene": "fleet_cell"},
+                                    "robots": {name: body}}).encode())
+
+
 @FUZZ
 @given(st.dictionaries(WORDS, YAML_DATA, max_size=3), st.sampled_from(
     ["navigate", "grasp", "place", "perceive", "change_tool", "move_arm", "wait", "at"]))
