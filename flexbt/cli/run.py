@@ -96,8 +96,10 @@ def cmd_show(args: argparse.Namespace) -> int:
     from flexbt.trees.loader import load_mission
 
     mission = load_mission(args.mission, skill_registry(args))
-    print(f"mission '{mission.name}' (robot {mission.robot}, scene {mission.scene}, seed "
-          f"{mission.seed}, time limit {mission.time_limit:g} s)")
+    robots = (", ".join(f"{n} {m.robot}" for n, m in mission.fleet.items()) if mission.fleet
+              else mission.robot)
+    print(f"mission '{mission.name}' (robot{'s' if mission.fleet else ''} {robots}, scene "
+          f"{mission.scene}, seed {mission.seed}, time limit {mission.time_limit:g} s)")
     print(tree_text(mission.root))
     for exp in mission.expectations:
         print(f"expect: {exp.describe()}")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import base64
 import bisect
+import json
 from pathlib import Path
 from typing import Any
 
@@ -61,7 +62,7 @@ def summary(rec: Recording) -> dict[str, Any]:
         "duration_s": ticks[-1]["time"] - _start_time(rec) if ticks else 0.0,
         "complete": rec.complete, "problem": rec.problem,
         "mission": rec.tree["mission"], "seed": rec.info.get("seed"),
-        "robot": rec.info.get("robot"), "scene": rec.info.get("scene"),
+        "robot": _robot_of(rec), "scene": rec.info.get("scene"),
         "flexbt_version": rec.info.get("version"),
         "wall_time_s": outcome.get("wall_time_s"),
         "failures": failures(rec), "timeline": timeline(rec),
@@ -69,6 +70,14 @@ def summary(rec: Recording) -> dict[str, Any]:
         "expectations": outcome.get("expectations", []),
         "images": sum(1 for e in rec.entries if e.topic.startswith("/camera/")),
     }
+
+
+def _robot_of(rec: Recording) -> str | None:
+    """The robot's config (a fleet recording's robot: its name and config)."""
+    if rec.robot_name:
+        configs = json.loads(rec.info.get("robots", "{}"))
+        return f"{rec.robot_name} ({configs.get(rec.robot_name, '?')})"
+    return rec.info.get("robot")
 
 
 def _start_time(rec: Recording) -> float:
