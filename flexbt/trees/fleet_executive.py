@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 import py_trees
 
-from flexbt.events import EventBus, WorldModelEvent
+from flexbt.events import EventBus, LookEvent, WorldModelEvent
 from flexbt.fleet.coordinator import FleetCoordinator, FleetOptions
 from flexbt.robot.spec import load_robot_spec
 from flexbt.sim import World
@@ -90,17 +90,22 @@ class FleetExecutive:
         return FleetRobot(name, tree, ctx, events, list(root.iterate()))
 
     def _share(self, name: str, event: Any) -> None:
-        """What a robot puts down, the others learn from it (through the fleet, as a fleet
-        manager relays a robot's report): so that no one places onto it unseen."""
-        if not isinstance(event, WorldModelEvent):
+        """What a robot sees or puts down, the others learn from it (a fleet's shared world
+        model, as a fleet manager relays reports), where they know nothing newer: so that no
+        one places onto a part it has not seen itself."""
+        if not isinstance(event, WorldModelEvent | LookEvent):
             return
         for other, robot in self.robots.items():
             perception = robot.context.perception
             if other == name or perception is None:
                 continue
+            known = perception.world_model.objects
             for obj in event.changed:
-                if obj in event.world_model.objects:
-                    perception.world_model.objects[obj] = event.world_model.objects[obj]
+                if obj == robot.context.held:
+                    continue  # what it holds it knows best
+                new = event.world_model.objects.get(obj)
+                if new is not None and (obj not in known or known[obj].time <= new.time):
+                    known[obj] = new
 
     def _geom_owners(self) -> np.ndarray:
         """Each geom's robot (its index in the fleet's order), -1 for the rest."""
