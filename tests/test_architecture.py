@@ -17,7 +17,7 @@ RANK = {
     "skills": 5, "builtin_skills": 5,
     "trees": 6,
     "record": 7, "language": 7,
-    "running": 8, "shell": 8, "testing": 8, "bench": 8,
+    "running": 8, "shell": 8, "testing": 8, "bench": 8, "orders": 8,
     "cli": 9, "__main__": 9,
 }
 # ground truth is for expectations, benchmarks and tests: never for skills or perception

@@ -12,12 +12,12 @@ import sys
 from collections.abc import Callable, Sequence
 
 from flexbt import __version__
-from flexbt.cli import bench, replay, run, test, tools
+from flexbt.cli import bench, orders, replay, run, test, tools
 from flexbt.cli.arguments import Parser
 from flexbt.cli.common import EXIT_BAD_INPUT, EXIT_OK, err_console
 from flexbt.errors import FlexbtError
 
-GROUPS = (tools, run, test, replay, bench)  # the order of ``flexbt --help``
+GROUPS = (tools, run, test, replay, bench, orders)  # the order of ``flexbt --help``
 
 
 def build_parser() -> argparse.ArgumentParser:

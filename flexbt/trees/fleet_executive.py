@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import gc
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -76,6 +77,10 @@ class FleetExecutive:
         self.ticks = 0
         self.contacts: list[dict[str, Any]] = []
         self._geom_robot = self._geom_owners()
+        # an orchestrator's hooks: work for idle robots each tick (True while the shift goes on),
+        # and each tree's end; without them a robot whose tree ended stops for good
+        self.work: Callable[[FleetExecutive], bool] | None = None
+        self.ended: Callable[[FleetRobot], None] | None = None
 
     def _robot(self, name: str, root: py_trees.behaviour.Behaviour) -> FleetRobot:
         events = EventBus()
@@ -127,13 +132,16 @@ class FleetExecutive:
     def break_down(self, name: str) -> None:
         """A fault: the robot stops for good where it is (its tree halted, brakes on)."""
         robot = self.robots[name]
-        if robot.status != "running":
+        if robot.status == "broken" or (self.ended is None and robot.status != "running"):
             return
-        robot.tree.interrupt()
+        if robot.status == "running":
+            robot.tree.interrupt()
         robot.status = "broken"
         robot.failures.append({"node": name, "reason": "broke down",
                                "time": f"{self.world.time:.2f}"})
         self.coordinator.stop(name)
+        if self.ended is not None:
+            self.ended(robot)
 
     def _tick_robot(self, robot: FleetRobot) -> None:
         root = robot.tree.root
@@ -147,7 +155,22 @@ class FleetExecutive:
                                        "time": f"{self.world.time:.2f}"})
         if root.status != Status.RUNNING:
             robot.status = "success" if root.status == Status.SUCCESS else "failure"
-            self.coordinator.stop(robot.name)
+            if self.ended is None:
+                self.coordinator.stop(robot.name)
+            else:
+                self.ended(robot)
+
+    def assign(self, name: str, root: py_trees.behaviour.Behaviour) -> None:
+        """Give an idle robot a new tree (an orchestrator's step), set up in its context."""
+        robot = self.robots[name]
+        if robot.status in ("running", "broken"):
+            raise ValueError(f"robot '{name}' is {robot.status}: it takes no new tree")
+        for node in root.iterate():
+            node.setup(context=robot.context)
+        robot.tree = py_trees.trees.BehaviourTree(root)
+        robot.nodes = list(root.iterate())
+        robot.failures = []
+        robot.status = "running"
 
     def _count_contacts(self) -> None:
         d = self.world.data
@@ -170,7 +193,7 @@ class FleetExecutive:
         interrupted = False
         gc.freeze()
         try:
-            while self.running:
+            while self.running or (self.work is not None and self.work(self)):
                 for robot in self.running:
                     self._tick_robot(robot)
                 self.coordinator.tick()
@@ -178,7 +201,8 @@ class FleetExecutive:
                 self._count_contacts()
                 for observer in self.observers:
                     observer(self)
-                if not self.running or (max_ticks is not None and self.ticks >= max_ticks):
+                if (not self.running and self.work is None) or (
+                        max_ticks is not None and self.ticks >= max_ticks):
                     break
                 if self.world.time - start_sim >= self.mission.time_limit:
                     self._time_up()

@@ -1,0 +1,213 @@
+"""OrderCell: a shift of orders run by a fleet in the simulated cell.
+
+Every tick, before the robots tick, the cell hands ready steps to the robots that are free (idle,
+or driving to their parking spot: a drive home gives way to work); a robot with no work drives to
+its parking spot, out of the others' way. A step runs as its type's template (``trees/tasks/``),
+with a tool change first where the robot's tool is not the step's. A failed step goes back to
+the queue, to another robot where there is one, up to ``max_attempts``; then its order fails with
+the reasons, and so do the orders that depend on it. A robot that breaks down gives its step back.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from flexbt.orders.dispatcher import Assignment, Dispatcher, DispatchOptions, FreeRobot
+from flexbt.orders.order import Order, OrderStep
+from flexbt.orders.queue import ENDED, OrderQueue
+from flexbt.orders.task import TaskType, load_tasks, tasks_dir
+from flexbt.trees.fleet_executive import FleetExecutive, FleetRobot
+from flexbt.trees.loader import load_mission
+
+_PARK = "park"
+
+
+@dataclass
+class Job:
+    """What a robot is running: a step (with its assignment) or its drive home."""
+
+    kind: str                        # step | park
+    assignment: Assignment | None = None
+    started: float = 0.0
+
+
+@dataclass
+class ShiftLog:
+    """What happened, for the shift's figures."""
+
+    assignments: list[dict[str, Any]] = field(default_factory=list)
+    busy_s: dict[str, float] = field(default_factory=dict)
+    tool_changes: int = 0
+    priority_inversions: int = 0
+    allocation_ms: list[float] = field(default_factory=list)
+
+
+class OrderCell:
+    """A fleet of ``robots`` in ``scene`` working the orders of ``queue``."""
+
+    def __init__(self, queue: OrderQueue, robots: int = 3, scene: str = "fleet_cell",
+                 seed: int = 0, options: DispatchOptions | None = None,
+                 tasks: dict[str, TaskType] | None = None, time_limit: float = 3600.0) -> None:
+        self.queue = queue
+        self.tasks = tasks or load_tasks()
+        self.options = options or DispatchOptions()
+        spots = [f"park_{k + 1}" for k in range(robots)]
+        text = json.dumps({"mission": {"name": "shift", "scene": scene, "seed": seed,
+                                       "time_limit": time_limit},
+                           "robots": {f"r{k + 1}": {"start": spot, "tree": {"wait": {
+                               "seconds": 0.02}}} for k, spot in enumerate(spots)}})
+        self.ex = FleetExecutive(load_mission(tasks_dir() / "shift.tree", text=text))
+        self.scene = self.ex.world.scene
+        self.parking = {f"r{k + 1}": spot for k, spot in enumerate(spots)}
+        self.object_at = {o: self.scene.spawn_regions[r].location
+                          for o, r in self.scene.spawn.items()}
+        self.jobs: dict[str, Job] = {}
+        self.avoid: dict[str, set[tuple[str, int]]] = {r: set() for r in self.ex.robots}
+        self.log = ShiftLog(busy_s=dict.fromkeys(self.ex.robots, 0.0))
+        self.dispatcher = Dispatcher(self._travel, self._between, self._place_of, self.options)
+        self._travel_cache: dict[tuple[str, tuple[float, float], str], float] = {}
+        self.arrivals: list[tuple[float, Order]] = []
+        self.ex.work, self.ex.ended = self._work, self._ended
+
+    # --- estimates -----------------------------------------------------------------------------
+    def _place_of(self, step: OrderStep) -> str:
+        if step.type == "tool_change":
+            return self.scene.tools.location if self.scene.tools else "tool_stand"
+        obj = step.values.get("object")
+        return self.object_at.get(obj, "") if obj else next(iter(step.values.values()), "")
+
+    def _travel(self, robot: str, place: str) -> float:
+        """The navigation planner's path length from where the robot is (cached)."""
+        handle = self.ex.world.robots[robot]
+        here = tuple(np.round(handle.base_pose()[:2], 1))
+        key = (robot, here, place)
+        if key not in self._travel_cache:
+            loc = self.scene.locations.get(place)
+            if loc is None or loc.base_pose is None:
+                self._travel_cache[key] = 0.0
+            else:
+                motion = self.ex.robots[robot].context.motion
+                plan = motion.plan_base(handle.state(), np.array(loc.base_pose))
+                straight = float(np.hypot(*(np.array(loc.base_pose[:2]) - handle.base_pose()[:2])))
+                self._travel_cache[key] = plan.length if plan.success else 1.5 * straight
+        return self._travel_cache[key]
+
+    def _between(self, a: str, b: str) -> float:
+        pa, pb = self.scene.locations[a].base_pose, self.scene.locations[b].base_pose
+        if pa is None or pb is None:
+            return 0.0
+        return 1.25 * math.hypot(pa[0] - pb[0], pa[1] - pb[1])  # a way round the tables
+
+    # --- the shift ------------------------------------------------------------------------------
+    def submit_at(self, when: float, order: Order) -> None:
+        """An order that arrives ``when`` seconds into the shift (0: at the start)."""
+        self.arrivals.append((when, order))
+        self.arrivals.sort(key=lambda a: a[0])
+
+    def run(self) -> dict[str, Any]:
+        result = self.ex.run()
+        return {"result": result, "log": self.log}
+
+    def _work(self, ex: FleetExecutive) -> bool:
+        now = ex.world.time
+        while self.arrivals and self.arrivals[0][0] <= now:
+            self.queue.submit(self.arrivals.pop(0)[1], now)
+        self._fail_orphans(now)
+        free = [r for r in ex.robots.values() if r.status not in ("running", "broken")
+                or (r.status == "running" and self.jobs.get(r.name, Job(_PARK)).kind == _PARK)]
+        if free:
+            self._dispatch(free, now)
+        for robot in ex.robots.values():
+            if robot.status in ("success", "failure") and robot.name not in self.jobs:
+                self._park(robot)
+        pending = any(o["state"] not in ENDED for o in self.queue.orders())
+        return pending or bool(self.arrivals)
+
+    def _dispatch(self, free: list[FleetRobot], now: float) -> None:
+        ready = self.queue.ready()
+        if not ready:
+            return
+        t0 = time.perf_counter()
+        robots = [FreeRobot(r.name, r.context.tool, frozenset(self.avoid[r.name])) for r in free]
+        chosen = self.dispatcher.assign(ready, robots)
+        self.log.allocation_ms.append((time.perf_counter() - t0) * 1000)
+        taken = {(a.order_id, a.seq) for a in chosen}
+        left = [o["priority"] for o, s in ready if (o["id"], s.seq) not in taken]
+        for a in chosen:  # a step started while one of a higher priority stays waiting
+            self.log.priority_inversions += int(any(p > a.priority for p in left))
+            self._start(a, now)
+
+    def _start(self, a: Assignment, now: float) -> None:
+        robot = self.ex.robots[a.robot]
+        if robot.status == "running":  # driving home: it gives way to work
+            robot.tree.interrupt()
+        self.ex.assign(a.robot, self._tree(a))
+        self.jobs[a.robot] = Job("step", a, now)
+        self.log.tool_changes += int(a.tool_change is not None)
+        self.log.assignments.append({"time": round(now, 2), **a.to_json()})
+        self.queue.step_state(a.order_id, a.seq, "dispatched", now, a.robot,
+                              f"cost {a.cost_s:.1f} s (travel {a.travel_s:.1f}, tool "
+                              f"{a.tool_s:.1f})")
+        self.queue.step_state(a.order_id, a.seq, "running", now, a.robot)
+
+    def _tree(self, a: Assignment) -> Any:
+        task = self.tasks[a.step.type]
+        values = dict(a.step.values)
+        if task.uses_object:
+            values["at"] = self.object_at[values["object"]]
+        parts = []
+        if a.tool_change:
+            parts.append({"include": {"file": str(self.tasks["tool_change"].path.resolve()),
+                                      "params": {"end_effector": a.tool_change}}})
+        parts.append({"include": {"file": str(task.path.resolve()), "params": values}})
+        text = json.dumps({"mission": {"name": f"{a.order_id}/{a.seq}",
+                                       "scene": self.scene.name},
+                           "tree": {"sequence": parts}})
+        return load_mission(tasks_dir() / "step.tree", text=text).root
+
+    def _park(self, robot: FleetRobot) -> None:
+        spot = self.parking[robot.name]
+        pose = self.scene.locations[spot].base_pose
+        if pose is not None and np.hypot(*(robot.context.robot.base_pose()[:2] -
+                                           np.array(pose[:2]))) < 0.1:
+            return
+        text = json.dumps({"mission": {"name": f"{robot.name} home", "scene": self.scene.name},
+                           "tree": {"navigate": {"to": spot}}})
+        self.ex.assign(robot.name, load_mission(tasks_dir() / "park.tree", text=text).root)
+        self.jobs[robot.name] = Job(_PARK)
+
+    def _ended(self, robot: FleetRobot) -> None:
+        job = self.jobs.pop(robot.name, None)
+        if job is None or job.kind != "step":
+            return
+        a, now = job.assignment, self.ex.world.time
+        self.log.busy_s[robot.name] += now - job.started
+        if robot.status == "success":
+            self.queue.step_state(a.order_id, a.seq, "completed", now, robot.name)
+            obj, to = a.step.values.get("object"), a.step.values.get("to") or \
+                a.step.values.get("into")
+            if obj and to:
+                self.object_at[obj] = to
+            return
+        reason = robot.failures[-1]["reason"] if robot.failures else "failed"
+        self.avoid[robot.name].add((a.order_id, a.seq))
+        attempts = self.queue.retry(a.order_id, a.seq, now, reason, robot.name)
+        if attempts >= self.options.max_attempts:
+            self.queue.step_state(a.order_id, a.seq, "failed", now, robot.name,
+                                  f"step {a.seq} failed {attempts} times; last: {reason}")
+
+    def _fail_orphans(self, now: float) -> None:
+        """Orders whose dependency failed or was cancelled fail, saying which."""
+        states = {o["id"]: o["state"] for o in self.queue.orders()}
+        for order in self.queue.orders("stored"):
+            dead = [d for d in order["depends_on"] if states.get(d) in ("failed", "cancelled")]
+            if dead:
+                self.queue.step_state(order["id"], order["steps"][0]["seq"], "failed", now,
+                                      None, f"depends on {', '.join(dead)}, which did not "
+                                      "complete")

@@ -1,0 +1,69 @@
+"""A shift file is checked whole before anything moves; a shift runs its orders to the end."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from flexbt.errors import ConfigError
+from flexbt.orders.order import OrderChecker
+from flexbt.orders.shift import read_shift
+from flexbt.orders.task import load_tasks
+from flexbt.scene.spec import load_scene_spec
+
+CHECK = OrderChecker(load_scene_spec("fleet_cell"), load_tasks())
+STEP = "steps: [{seq: 1, type: quality_inspection, object: red_cup}]"
+
+
+def shift(tmp_path, text):
+    path = tmp_path / "shift.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_orders_and_later_arrivals_are_read_in_arrival_order(tmp_path):
+    out = read_shift(shift(tmp_path, f"arrivals:\n  - {{at_s: 40, order: {{id: R, priority: 10, "
+                                     f"{STEP}}}}}\norders:\n  - {{id: A, {STEP}}}\n"), CHECK)
+    assert [(at, o.id) for at, o in out] == [(0.0, "A"), (40.0, "R")]
+
+
+def test_a_bad_order_names_the_file_line_and_field(tmp_path):
+    with pytest.raises(ConfigError, match=r"shift.yaml:2:5: .*steps\[0\].object"):
+        read_shift(shift(tmp_path, "orders:\n  - {id: A, steps: [{seq: 1, type: "
+                                   "quality_inspection, object: mug}]}\n"), CHECK)
+
+
+def test_a_cycle_and_a_missing_dependency_are_refused(tmp_path):
+    with pytest.raises(ConfigError, match="cycle: A -> B -> A"):
+        read_shift(shift(tmp_path, f"orders:\n  - {{id: A, depends_on: [B], {STEP}}}\n"
+                                   f"  - {{id: B, depends_on: [A], {STEP}}}\n"), CHECK)
+    with pytest.raises(ConfigError, match="not in the shift"):
+        read_shift(shift(tmp_path, f"orders:\n  - {{id: A, depends_on: [Z], {STEP}}}\n"), CHECK)
+
+
+def test_a_shift_runs_its_orders_in_the_cell(tmp_path):
+    path = shift(tmp_path, "orders:\n"
+                 "  - {id: T, priority: 3, steps: [{seq: 1, type: tool_change, "
+                 "end_effector: suction}, {seq: 2, type: tool_change, end_effector: gripper}]}\n"
+                 "  - {id: P, priority: 8, steps: [{seq: 1, type: pick_and_place, "
+                 "object: blue_cup, to: tray}]}\n"
+                 "  - {id: Q, depends_on: [P], steps: [{seq: 1, type: quality_inspection, "
+                 "object: blue_cup}]}\n")
+    proc = subprocess.run([sys.executable, "-m", "flexbt", "orders", "run", str(path),
+                           "--robots", "2", "--json"], capture_output=True, text=True,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    out = json.loads(proc.stdout)
+    assert out["completed"] == 3 and out["dependency_violations"] == 0
+    by_id = {o["id"]: o for o in out["per_order"]}
+    assert by_id["Q"]["started_s"] >= by_id["P"]["ended_s"]
+    assert set(out["robot_utilization"]) == {"r1", "r2"}
+    assert out["assignments"][0]["order"] == "P"  # the higher priority first
+
+
+def test_a_bad_shift_is_exit_2_with_one_line(tmp_path):
+    path = shift(tmp_path, "orders:\n  - {id: A, priority: 12, " + STEP + "}\n")
+    proc = subprocess.run([sys.executable, "-m", "flexbt", "orders", "run", str(path)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "priority" in proc.stderr and "Traceback" not in proc.stderr
