@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import os
+from pathlib import Path
 
 from rich.table import Table
 
-from flexbt.cli.arguments import positive_int, seed
-from flexbt.cli.common import EXIT_FAILED, EXIT_OK, console, print_json
+from flexbt.cli.arguments import non_negative_int, positive_float, positive_int, seed
+from flexbt.cli.common import EXIT_FAILED, EXIT_OK, console, err_console, print_json
+from flexbt.errors import FlexbtError
 
 
 def cmd_orders_run(args: argparse.Namespace) -> int:
@@ -73,3 +76,63 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="simulated seconds the shift may last (default: 3600)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_orders_run)
+    register_serve(sub)
+
+
+def state_path(name: str) -> Path:
+    """A file under flexbt's state directory (``$XDG_STATE_HOME/flexbt``)."""
+    base = Path(os.environ.get("XDG_STATE_HOME") or Path.home() / ".local" / "state")
+    return base / "flexbt" / name
+
+
+def cmd_serve(args: argparse.Namespace) -> int:
+    import socket
+
+    import uvicorn
+
+    from flexbt.orders.server import make_app, read_token
+    from flexbt.orders.service import OrderService
+
+    if not args.token_file:
+        raise FlexbtError("flexbt serve needs --token-file FILE: a secret of 16 or more "
+                          "characters that every request sends as 'Authorization: Bearer "
+                          "TOKEN' (there is no default token)")
+    token = read_token(args.token_file)
+    db = Path(args.db) if args.db else state_path("orders.db")
+    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        sock.bind((args.host, args.port))
+    except OSError as exc:
+        raise FlexbtError(f"--host {args.host} --port {args.port}: cannot listen there "
+                          f"({exc.strerror})") from None
+    sock.listen(128)  # requests wait in the backlog until the server takes them
+    service = OrderService(str(db), args.robots, args.scene, args.seed, args.speed)
+    service.start()
+    host, port = sock.getsockname()[:2]
+    err_console.print(f"serving the cell on http://{host}:{port} (API /api/v1, docs /docs); "
+                      f"orders kept in {db}", highlight=False)
+    server = uvicorn.Server(uvicorn.Config(make_app(service, token), log_level="warning",
+                                           lifespan="off"))
+    try:
+        server.run(sockets=[sock])
+    finally:
+        service.stop()
+    return EXIT_OK
+
+
+def register_serve(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("serve", help="run the cell and serve its work-order HTTP API")
+    p.add_argument("--host", default="127.0.0.1", help="address to listen on (default: "
+                   "127.0.0.1, this machine only)")
+    p.add_argument("--port", type=non_negative_int, default=8080,
+                   help="port (default: 8080; 0: any free one)")
+    p.add_argument("--db", metavar="FILE", help="the orders' SQLite file (default: "
+                   "$XDG_STATE_HOME/flexbt/orders.db)")
+    p.add_argument("--token-file", metavar="FILE", help="the API token (required)")
+    p.add_argument("--robots", type=positive_int, default=3, help="robots (default: 3)")
+    p.add_argument("--scene", default="fleet_cell", help="the cell (default: fleet_cell)")
+    p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
+    p.add_argument("--speed", type=positive_float, default=1.0,
+                   help="simulated seconds per second (default: 1, real time)")
+    p.set_defaults(func=cmd_serve)

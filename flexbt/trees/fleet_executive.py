@@ -63,6 +63,8 @@ class FleetExecutive:
         self.world = World(scene=mission.scene, fleet=placements)
         self.world.reset(mission.seed if seed is None else seed)
         self.rate, self.realtime = rate, realtime
+        self.speed = 1.0              # realtime: simulated seconds per wall second
+        self.stop_requested = False   # set from another thread (a server shutting down)
         self.coordinator = FleetCoordinator(
             self.world.robots, self.world.scene, lambda: self.world.time,
             {m.instance: m.start for m in mission.fleet.values()}, options or FleetOptions())
@@ -207,9 +209,12 @@ class FleetExecutive:
                 if self.world.time - start_sim >= self.mission.time_limit:
                     self._time_up()
                     break
+                if self.stop_requested:
+                    break
                 self.world.step(self.steps_per_tick)
                 if self.realtime:
-                    ahead = self.world.time - start_sim - (time.perf_counter() - start_wall)
+                    ahead = (self.world.time - start_sim) / self.speed - (
+                        time.perf_counter() - start_wall)
                     if ahead > 0:
                         time.sleep(ahead)
         except KeyboardInterrupt:

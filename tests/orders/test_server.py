@@ -1,0 +1,130 @@
+"""flexbt serve: a real server process on 127.0.0.1, real HTTP requests, a real SIGKILL."""
+
+import json
+import re
+import signal
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+
+import pytest
+
+TOKEN = "test-token-0123456789"
+PICK = {"id": "WO-1", "priority": 7, "steps": [{"seq": 1, "type": "pick_and_place",
+                                                "object": "red_cup", "to": "tray"}]}
+
+
+class Server:
+    def __init__(self, tmp_path, speed="20"):
+        token = tmp_path / "token"
+        token.write_text(TOKEN + "\n")
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "flexbt", "serve", "--port", "0", "--token-file", str(token),
+             "--db", str(tmp_path / "orders.db"), "--speed", speed],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        line = self.proc.stderr.readline()
+        found = re.search(r"http://127\.0\.0\.1:(\d+)", line)
+        assert found, line + self.proc.stderr.read()
+        self.base = f"http://127.0.0.1:{found.group(1)}"
+
+    def request(self, method, path, body=None, token=TOKEN, raw=None):
+        data = raw if raw is not None else (None if body is None else json.dumps(body).encode())
+        headers = {"Content-Type": "application/json"}
+        if token:
+            headers["Authorization"] = f"Bearer {token}"
+        req = urllib.request.Request(self.base + path, data=data, method=method, headers=headers)
+        try:
+            with urllib.request.urlopen(req, timeout=30) as resp:
+                return resp.status, json.loads(resp.read() or b"null")
+        except urllib.error.HTTPError as exc:
+            return exc.code, json.loads(exc.read() or b"null")
+
+    def wait_for(self, oid, states=("completed", "failed"), seconds=90):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            code, order = self.request("GET", f"/api/v1/orders/{oid}")
+            if code == 200 and order["state"] in states:
+                return order
+            time.sleep(0.5)
+        raise AssertionError(f"{oid} did not reach {states}: {order}")
+
+    def stop(self, sig=signal.SIGTERM):
+        self.proc.send_signal(sig)
+        self.proc.wait(timeout=30)
+
+
+@pytest.fixture
+def server(tmp_path):
+    s = Server(tmp_path)
+    yield s
+    if s.proc.poll() is None:
+        s.stop()
+
+
+def test_every_request_needs_the_token(server):
+    assert server.request("GET", "/api/v1/health", token=None)[0] == 401
+    assert server.request("GET", "/api/v1/health", token="wrong-token-000000")[0] == 401
+    assert server.request("GET", "/api/v1/health")[1]["status"] == "ok"
+    with urllib.request.urlopen(server.base + "/docs", timeout=30) as resp:
+        assert resp.status == 200  # the description holds no data
+
+
+def test_submissions_are_created_repeated_or_refused_with_their_field(server):
+    assert server.request("POST", "/api/v1/orders", PICK)[0] == 201
+    assert server.request("POST", "/api/v1/orders", PICK)[0] == 200          # idempotent
+    code, out = server.request("POST", "/api/v1/orders", {**PICK, "priority": 2})
+    assert code == 409 and out["detail"][0]["field"] == "id"
+    code, out = server.request("POST", "/api/v1/orders", {"id": "X", "priority": 0,
+                                                          "steps": [{"seq": 1, "type": "weld"}]})
+    assert code == 422 and {d["field"] for d in out["detail"]} == {"priority", "steps[0].type"}
+    assert server.request("POST", "/api/v1/orders", raw=b"{not json")[0] == 422
+    assert server.request("POST", "/api/v1/orders", raw=b"x" * ((1 << 20) + 1))[0] == 413
+
+
+def test_a_dependency_cycle_is_refused(server):
+    a = {"id": "A", "depends_on": ["B"], "steps": [{"seq": 1, "type": "quality_inspection",
+                                                    "object": "red_box"}]}
+    assert server.request("POST", "/api/v1/orders", a)[0] == 201
+    code, out = server.request("POST", "/api/v1/orders", {**a, "id": "B", "depends_on": ["A"]})
+    assert code == 409 and "cycle" in out["detail"][0]["message"]
+
+
+def test_orders_are_listed_changed_cancelled_and_run(server):
+    blocked = {"id": "LATER", "depends_on": ["NEVER"], "priority": 3,
+               "steps": [{"seq": 1, "type": "quality_inspection", "object": "red_box"}]}
+    server.request("POST", "/api/v1/orders", blocked)
+    code, out = server.request("PATCH", "/api/v1/orders/LATER", {"priority": 9})
+    assert code == 200 and out["priority"] == 9
+    assert server.request("PATCH", "/api/v1/orders/LATER", {"priority": 99})[0] == 422
+    assert server.request("GET", "/api/v1/orders?status=stored")[1][0]["id"] == "LATER"
+    assert server.request("GET", "/api/v1/orders?status=lost")[0] == 422
+    assert server.request("POST", "/api/v1/orders/LATER/cancel")[0] == 200
+    assert server.request("POST", "/api/v1/orders/LATER/cancel")[0] == 409
+    assert server.request("GET", "/api/v1/orders/NOPE")[0] == 404
+    server.request("POST", "/api/v1/orders", PICK)
+    done = server.wait_for("WO-1")
+    assert done["state"] == "completed" and done["steps"][0]["robot"]
+    robots = server.request("GET", "/api/v1/robots")[1]
+    assert [r["name"] for r in robots] == ["r1", "r2", "r3"]
+    assert {"state", "tool", "step", "pose"} <= set(robots[0])
+
+
+def test_a_killed_server_loses_no_order_and_runs_none_twice(tmp_path):
+    first = Server(tmp_path, speed="5")
+    assert first.request("POST", "/api/v1/orders", PICK)[0] == 201
+    first.wait_for("WO-1", states=("running",))
+    first.stop(signal.SIGKILL)                     # mid-step
+    second = Server(tmp_path)
+    try:
+        assert "WO-1/1" in second.request("GET", "/api/v1/health")[1]["recovered_steps"]
+        done = second.wait_for("WO-1")
+        assert done["state"] == "completed" and done["steps"][0]["attempts"] == 2
+    finally:
+        second.stop()
+    from flexbt.orders.queue import OrderQueue
+
+    events = OrderQueue(tmp_path / "orders.db").events("WO-1")
+    assert sum(e["state"] == "completed" for e in events) == 1
+    assert any("restart" in e["detail"] for e in events)
