@@ -125,6 +125,22 @@ def cmd_bench_fleet(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_bench_orders(args: argparse.Namespace) -> int:
+    from flexbt.bench.orders import bench_orders
+
+    out = bench_orders(args.instances, seed=args.seed)
+    if args.json:
+        print_json(out)
+        return EXIT_OK
+    print(f"dispatcher vs CP-SAT optimum over {len(out['instances'])} instances: makespan ratio "
+          f"max {out['makespan_ratio_vs_optimal']:.3f}, mean {out['makespan_ratio_mean']:.3f} "
+          f"({out['proven_optimal']} optima proven); allocation p95 "
+          f"{out['allocation_ms_p95']:.2f} ms (100 orders, 10 robots); dependency violations "
+          f"{out['dependency_violations']}; {out['orders_per_sim_hour']:.0f} orders per "
+          f"simulated hour")
+    return EXIT_OK
+
+
 def cmd_bench_latency(args: argparse.Namespace) -> int:
     from flexbt.bench.latency import bench_latency
 
@@ -228,6 +244,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--repeats", type=positive_int, default=3, help="runs of each (default: 3)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_record)
+
+    p = bench_sub.add_parser("orders", help="the dispatcher against CP-SAT's optimum")
+    p.add_argument("--instances", type=positive_int, default=20, help="instances (default: 20)")
+    p.add_argument("--seed", type=seed, default=0, help="first instance's seed (default: 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_orders)
 
     p = bench_sub.add_parser("fleet", help="fleet_three's tasks by 1, 2 and 3 robots")
     p.add_argument("--robots", default="1,2,3", help="fleet sizes, as 1,2,3 (default)")

@@ -4,8 +4,10 @@ least.
 A step's cost on a robot is the estimated travel to where the step starts (the navigation
 planner's path length at the cell's average speed) plus a tool change where the robot's mounted
 tool is not the step's. Priority comes first: a step is never passed over for a lower one, so a
-rush order (priority 10) takes the next robot to free up; within a priority the earlier due date,
-then the older order. No preemption: a robot finishes its step (a step stopped mid-way leaves a
+rush order (priority 10) takes the next robot to free up; within a priority the order with the
+most work still ahead of it (its remaining steps and the orders waiting on it: the critical path,
+as list schedulers rank), then the earlier due date, then the older order. No preemption: a
+robot finishes its step (a step stopped mid-way leaves a
 part in the gripper or half placed), and a rush order waits at most one step.
 """
 
@@ -40,11 +42,14 @@ class DispatchOptions:
 
 @dataclass(frozen=True)
 class FreeRobot:
-    """A robot that may take a step now: where it stands, its tool, the steps it failed."""
+    """A robot: its tool, the steps it failed, and, busy, how long until it is free and where
+    it will be then (its step's end)."""
 
     name: str
     tool: str | None
     avoid: frozenset[tuple[str, int]] = frozenset()
+    busy_s: float = 0.0          # 0: free now
+    place: str | None = None     # where it will be when free (None: where it stands)
 
 
 @dataclass(frozen=True)
@@ -83,20 +88,36 @@ class Dispatcher:
 
     def assign(self, ready: list[tuple[dict[str, Any], OrderStep]],
                robots: list[FreeRobot]) -> list[Assignment]:
+        """Steps for the free robots now. Each ranked step goes to the robot that would finish
+        it first, busy ones included (a busy robot with the right tool nearby may be worth the
+        wait: the step is then left for it, and its load grows); a rush order only to a free
+        robot, so it starts on the first to free up."""
         opts = self.options
-        ranked = sorted(ready, key=lambda r: (-r[0]["priority"], r[0]["due_s"] or math.inf,
-                                              r[0]["submitted"], r[0]["id"]))
-        free = list(robots)
+        ranked = sorted(ready, key=lambda r: (-r[0]["priority"], -r[0].get("remaining_s", 0.0),
+                                              r[0]["due_s"] or math.inf, r[0]["submitted"],
+                                              r[0]["id"]))
+        load = {r.name: r for r in robots}
+        order_of = [r.name for r in robots]
         out: list[Assignment] = []
-        for order, step in ranked[:len(free) + opts.candidates]:
-            if not free:
+        for order, step in ranked[:len(robots) + opts.candidates]:
+            if not any(r.busy_s == 0.0 for r in load.values()):
                 break
             key = (order["id"], step.seq)
-            choices = [r for r in free if key not in r.avoid] or free
-            best = min((self._cost(order, step, r) for r in choices),
-                       key=lambda a: (a.cost_s, [r.name for r in robots].index(a.robot)))
-            out.append(best)
-            free = [r for r in free if r.name != best.robot]
+            pool = [r for r in load.values() if order["priority"] < 10 or r.busy_s == 0.0]
+            choices = [r for r in pool if key not in r.avoid] or pool
+            if not choices:
+                continue
+            costs = [(r.busy_s + c.cost_s, order_of.index(r.name), c, r)
+                     for r in choices for c in [self._cost(order, step, r)]]
+            _, _, best, robot = min(costs, key=lambda t: (t[0], t[1]))
+            if robot.busy_s == 0.0:
+                out.append(best)
+                del load[robot.name]
+            else:  # left for the busy robot: it is that much further from free
+                load[robot.name] = FreeRobot(
+                    robot.name, best.tool_change or robot.tool, robot.avoid,
+                    robot.busy_s + best.cost_s + opts.step_s.get(step.type, 0.0),
+                    self.place_of(step))
         return out
 
     def _cost(self, order: dict[str, Any], step: OrderStep, robot: FreeRobot) -> Assignment:
@@ -106,7 +127,8 @@ class Dispatcher:
         change = want if want is not None and want != robot.tool and step.type != \
             "tool_change" else None
         place = "tool_stand" if change else self.place_of(step)
-        travel = self.travel(robot.name, place) / opts.speed
+        travel = (self.travel(robot.name, place) if robot.place is None else
+                  self.between(robot.place, place)) / opts.speed
         tool = opts.tool_change_s if change else 0.0
         if change:  # then from the stand to the step's own start
             travel += self.between("tool_stand", self.place_of(step)) / opts.speed
