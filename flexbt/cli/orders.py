@@ -76,7 +76,73 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="simulated seconds the shift may last (default: 3600)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_orders_run)
+    for name, func, what in (("submit", cmd_orders_submit, "send orders (a file) to a server"),
+                             ("status", cmd_orders_status, "orders' state on a server")):
+        p = orders_sub.add_parser(name, help=what)
+        if name == "submit":
+            p.add_argument("file", help="one order (JSON or YAML) or {orders: [...]}")
+        else:
+            p.add_argument("id", nargs="?", help="one order (default: all)")
+        p.add_argument("--url", required=True, help="the server, as http://127.0.0.1:8080")
+        p.add_argument("--token-file", required=True, metavar="FILE", help="the API token")
+        p.add_argument("--json", action="store_true", help="print JSON")
+        p.set_defaults(func=func)
     register_serve(sub)
+
+
+def _client(args: argparse.Namespace, method: str, path: str, body: object = None) -> object:
+    """One request to a ``flexbt serve`` API; its JSON, or a one-line error."""
+    import json
+    import urllib.error
+    import urllib.request
+
+    from flexbt.orders.server import read_token
+
+    token = read_token(args.token_file)
+    data = None if body is None else json.dumps(body).encode()
+    req = urllib.request.Request(args.url.rstrip("/") + path, data=data, method=method,
+                                 headers={"Authorization": f"Bearer {token}",
+                                          "Content-Type": "application/json"})
+    try:
+        with urllib.request.urlopen(req, timeout=30) as resp:
+            return json.loads(resp.read())
+    except urllib.error.HTTPError as exc:
+        detail = json.loads(exc.read() or b"{}").get("detail", "")
+        if isinstance(detail, list):
+            detail = "; ".join(f"{d['field']}: {d['message']}" for d in detail)
+        raise FlexbtError(f"{args.url}{path}: HTTP {exc.code}: {detail}") from None
+    except urllib.error.URLError as exc:
+        raise FlexbtError(f"{args.url}: cannot reach the server ({exc.reason}); is flexbt "
+                          "serve running there?") from None
+
+
+def cmd_orders_submit(args: argparse.Namespace) -> int:
+    from flexbt import yamlio
+    from flexbt.orders.shift import _plain
+
+    data = _plain(yamlio.load(args.file))
+    bodies = data.get("orders", []) if isinstance(data, dict) and "orders" in data else [data]
+    results = [_client(args, "POST", "/api/v1/orders", body) for body in bodies]
+    if args.json:
+        print_json(results)
+    else:
+        for r in results:
+            console.print(f"{r['id']}: {r['state']}", highlight=False)
+    return EXIT_OK
+
+
+def cmd_orders_status(args: argparse.Namespace) -> int:
+    out = _client(args, "GET", f"/api/v1/orders/{args.id}" if args.id else "/api/v1/orders")
+    if args.json:
+        print_json(out)
+        return EXIT_OK
+    for o in [out] if args.id else out:
+        steps = ", ".join(f"{s['seq']} {s['type']} {s['state']}" + (f" ({s['robot']})"
+                                                                 if s["robot"] else "")
+                          for s in o["steps"])
+        console.print(f"{o['id']} (priority {o['priority']}): {o['state']}  [{steps}]"
+                      + (f"  {o['reason']}" if o["reason"] else ""), highlight=False)
+    return EXIT_OK
 
 
 def state_path(name: str) -> Path:

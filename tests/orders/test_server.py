@@ -128,3 +128,20 @@ def test_a_killed_server_loses_no_order_and_runs_none_twice(tmp_path):
     events = OrderQueue(tmp_path / "orders.db").events("WO-1")
     assert sum(e["state"] == "completed" for e in events) == 1
     assert any("restart" in e["detail"] for e in events)
+
+
+def test_the_cli_submits_and_reads_orders(server, tmp_path):
+    order = tmp_path / "order.yaml"
+    order.write_text("id: CLI-1\nsteps: [{seq: 1, type: quality_inspection, object: red_box}]\n")
+    token = tmp_path / "token"  # the server fixture wrote it
+    common = ["--url", server.base, "--token-file", str(token)]
+    sent = subprocess.run([sys.executable, "-m", "flexbt", "orders", "submit", str(order),
+                           *common, "--json"], capture_output=True, text=True, timeout=60)
+    assert sent.returncode == 0, sent.stderr
+    assert json.loads(sent.stdout)[0]["id"] == "CLI-1"
+    status = subprocess.run([sys.executable, "-m", "flexbt", "orders", "status", "CLI-1",
+                             *common], capture_output=True, text=True, timeout=60)
+    assert status.returncode == 0 and "CLI-1 (priority 5)" in status.stdout
+    bad = subprocess.run([sys.executable, "-m", "flexbt", "orders", "status", "NOPE", *common],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "HTTP 404" in bad.stderr
