@@ -28,7 +28,15 @@ def cmd_orders_run(args: argparse.Namespace) -> int:
     cell = OrderCell(queue, args.robots, args.scene, args.seed, time_limit=args.time_limit)
     for at, order in arrivals:
         cell.submit_at(at, order)
-    out = cell.run()
+    if args.record:
+        from flexbt.record.fleet_recorder import FleetRecorder
+        from flexbt.running import run_mission
+
+        cell.recorder = FleetRecorder(args.record)
+        result = run_mission(cell.ex, cell.recorder)
+        out = {"result": result, "log": cell.log}
+    else:
+        out = cell.run()
     report = shift_report(queue, out["log"], list(cell.ex.robots))
     report["sim_time_s"] = round(out["result"].sim_time_s, 2)
     report["wall_time_s"] = round(out["result"].wall_time_s, 2)
@@ -72,6 +80,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
     p.add_argument("--db", metavar="FILE", help="keep the queue in this SQLite file (default: "
                    "in memory)")
+    p.add_argument("--record", metavar="FILE.mcap", help="record the shift: every robot, and "
+                   "the orchestrator's decisions on /orders/decisions")
     p.add_argument("--time-limit", type=positive_int, default=3600,
                    help="simulated seconds the shift may last (default: 3600)")
     p.add_argument("--json", action="store_true", help="print JSON")

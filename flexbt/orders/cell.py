@@ -73,6 +73,7 @@ class OrderCell:
         self.dispatcher = Dispatcher(self._travel, self._between, self._place_of, self.options)
         self._travel_cache: dict[tuple[str, tuple[float, float], str], float] = {}
         self.arrivals: list[tuple[float, Order]] = []
+        self.recorder: Any = None  # a FleetRecorder: new trees and decisions go into it
         self.ex.work, self.ex.ended = self._work, self._ended
 
     # --- estimates -----------------------------------------------------------------------------
@@ -124,7 +125,7 @@ class OrderCell:
         if free:
             self._dispatch(free, now)
         for robot in ex.robots.values():
-            if robot.status in ("success", "failure") and robot.name not in self.jobs:
+            if robot.status in ("success", "failure", "idle") and robot.name not in self.jobs:
                 self._park(robot)
         pending = any(o["state"] not in ENDED for o in self.queue.orders())
         return pending or bool(self.arrivals)
@@ -146,11 +147,14 @@ class OrderCell:
     def _start(self, a: Assignment, now: float) -> None:
         robot = self.ex.robots[a.robot]
         if robot.status == "running":  # driving home: it gives way to work
-            robot.tree.interrupt()
+            self.ex.halt(a.robot)
         self.ex.assign(a.robot, self._tree(a))
         self.jobs[a.robot] = Job("step", a, now)
         self.log.tool_changes += int(a.tool_change is not None)
         self.log.assignments.append({"time": round(now, 2), **a.to_json()})
+        if self.recorder is not None:
+            self.recorder.retree(a.robot, f"{a.order_id}/{a.seq} {a.step.type}")
+            self.recorder.decision({"time": round(now, 3), "kind": "assign", **a.to_json()})
         self.queue.step_state(a.order_id, a.seq, "dispatched", now, a.robot,
                               f"cost {a.cost_s:.1f} s (travel {a.travel_s:.1f}, tool "
                               f"{a.tool_s:.1f})")
@@ -181,6 +185,8 @@ class OrderCell:
                            "tree": {"navigate": {"to": spot}}})
         self.ex.assign(robot.name, load_mission(tasks_dir() / "park.tree", text=text).root)
         self.jobs[robot.name] = Job(_PARK)
+        if self.recorder is not None:
+            self.recorder.retree(robot.name, f"{robot.name} to {spot}")
 
     def _ended(self, robot: FleetRobot) -> None:
         job = self.jobs.pop(robot.name, None)
@@ -198,6 +204,10 @@ class OrderCell:
         reason = robot.failures[-1]["reason"] if robot.failures else "failed"
         self.avoid[robot.name].add((a.order_id, a.seq))
         attempts = self.queue.retry(a.order_id, a.seq, now, reason, robot.name)
+        if self.recorder is not None:
+            self.recorder.decision({"time": round(now, 3), "kind": "retry", "order": a.order_id,
+                                    "seq": a.seq, "type": a.step.type, "robot": robot.name,
+                                    "reason": reason, "attempts": attempts})
         if attempts >= self.options.max_attempts:
             self.queue.step_state(a.order_id, a.seq, "failed", now, robot.name,
                                   f"step {a.seq} failed {attempts} times; last: {reason}")

@@ -23,6 +23,7 @@ from flexbt.record.recorder import (
     RecorderOptions,
     describe_nodes,
     file_hash,
+    tree_nodes,
     world_state,
 )
 from flexbt.sim.robot_world import RobotWorld
@@ -40,8 +41,11 @@ class _RobotRun:
         self.world = RobotWorld(self.fleet.world, self.fleet.world.robots[self.unit.name],
                                  self.unit.events)
         self.mission = self.fleet.mission
-        self.tree = self.unit.tree
         self.rate, self.realtime = self.fleet.rate, self.fleet.realtime
+
+    @property
+    def tree(self) -> Any:
+        return self.unit.tree  # an orchestrator gives the robot new trees
 
     @property
     def ticks(self) -> int:
@@ -107,6 +111,20 @@ class FleetRecorder:
         main.log(f"fleet mission '{mission.name}' started (robots "
                  f"{', '.join(executive.robots)}, scene {world.scene.name}, seed {world.seed})")
         main._flush()
+
+    def retree(self, robot: str, label: str) -> None:
+        """The robot was given a new tree (an orchestrator's step): its definition, so that
+        its ticks read against it."""
+        part, run = self.parts[robot]
+        part._nodes = tree_nodes(run.tree.root)
+        part.write("/flexbt/tree", {"mission": label, "source": "", "command": label,
+                                    "nodes": describe_nodes(run.tree.root)},
+                   self.main._world_time)
+
+    def decision(self, message: dict[str, Any]) -> None:
+        """One of the orchestrator's decisions (an assignment with its cost terms, a retry)."""
+        self.main.write("/orders/decisions", message, self.main._world_time,
+                        "flexbt.OrderDecision")
 
     def observe(self, executive: Any) -> None:
         self.main._world_time = executive.world.time

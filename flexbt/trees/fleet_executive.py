@@ -162,6 +162,13 @@ class FleetExecutive:
             else:
                 self.ended(robot)
 
+    def halt(self, name: str) -> None:
+        """Stop a robot's tree where it is (its motions halted), leaving the robot free."""
+        robot = self.robots[name]
+        if robot.status == "running":
+            robot.tree.interrupt()
+            robot.status = "idle"
+
     def assign(self, name: str, root: py_trees.behaviour.Behaviour) -> None:
         """Give an idle robot a new tree (an orchestrator's step), set up in its context."""
         robot = self.robots[name]
@@ -195,7 +202,11 @@ class FleetExecutive:
         interrupted = False
         gc.freeze()
         try:
-            while self.running or (self.work is not None and self.work(self)):
+            while True:
+                # an orchestrator hands out work every tick, before the robots tick
+                more = self.work(self) if self.work is not None else False
+                if not self.running and not more:
+                    break
                 for robot in self.running:
                     self._tick_robot(robot)
                 self.coordinator.tick()

@@ -67,3 +67,23 @@ def test_a_bad_shift_is_exit_2_with_one_line(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "flexbt", "orders", "run", str(path)],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and "priority" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_rush_order_starts_on_a_free_robot_at_once_and_decisions_are_recorded(tmp_path):
+    from flexbt.record.recording import Recording
+
+    path = shift(tmp_path, "orders:\n  - {id: A, steps: [{seq: 1, type: pick_and_place, "
+                 "object: red_cup, to: tray}]}\narrivals:\n  - {at_s: 5, order: {id: RUSH, "
+                 f"priority: 10, {STEP}}}}}\n")
+    rec = tmp_path / "shift.mcap"
+    proc = subprocess.run([sys.executable, "-m", "flexbt", "orders", "run", str(path),
+                           "--json", "--record", str(rec)], capture_output=True, text=True,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    out = json.loads(proc.stdout)
+    rush = next(a for a in out["assignments"] if a["order"] == "RUSH")
+    first = next(a for a in out["assignments"] if a["order"] == "A")
+    assert 5.0 <= rush["time"] < 5.2 and rush["robot"] != first["robot"]
+    decisions = [e.data for e in Recording.open(rec).topic("/orders/decisions")]
+    assert [d["order"] for d in decisions] == ["A", "RUSH"]
+    assert {"travel_s", "tool_s", "cost_s", "robot"} <= set(decisions[0])
