@@ -131,7 +131,10 @@ class OrderCell:
         return pending or bool(self.arrivals)
 
     def _dispatch(self, free: list[FleetRobot], now: float) -> None:
-        ready = self.queue.ready()
+        # a part one robot is working on is no one else's until that step ends
+        in_use = {job.assignment.step.values.get("object") for job in self.jobs.values()
+                  if job.assignment is not None} - {None}
+        ready = [r for r in self.queue.ready() if r[1].values.get("object") not in in_use]
         if not ready:
             return
         t0 = time.perf_counter()

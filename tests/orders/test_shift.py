@@ -74,7 +74,9 @@ def test_a_rush_order_starts_on_a_free_robot_at_once_and_decisions_are_recorded(
 
     path = shift(tmp_path, "orders:\n  - {id: A, steps: [{seq: 1, type: pick_and_place, "
                  "object: red_cup, to: tray}]}\narrivals:\n  - {at_s: 5, order: {id: RUSH, "
-                 f"priority: 10, {STEP}}}}}\n")
+                 "priority: 10, steps: [{seq: 1, type: quality_inspection, object: blue_cup}]}}"
+                 "\n  - {at_s: 6, order: {id: SAME, steps: [{seq: 1, type: quality_inspection, "
+                 "object: red_cup}]}}\n")
     rec = tmp_path / "shift.mcap"
     proc = subprocess.run([sys.executable, "-m", "flexbt", "orders", "run", str(path),
                            "--json", "--record", str(rec)], capture_output=True, text=True,
@@ -85,5 +87,8 @@ def test_a_rush_order_starts_on_a_free_robot_at_once_and_decisions_are_recorded(
     first = next(a for a in out["assignments"] if a["order"] == "A")
     assert 5.0 <= rush["time"] < 5.2 and rush["robot"] != first["robot"]
     decisions = [e.data for e in Recording.open(rec).topic("/orders/decisions")]
-    assert [d["order"] for d in decisions] == ["A", "RUSH"]
+    assert [d["order"] for d in decisions] == ["A", "RUSH", "SAME"]
+    same = next(a for a in out["assignments"] if a["order"] == "SAME")
+    ended_a = next(o for o in out["per_order"] if o["id"] == "A")["ended_s"]
+    assert same["time"] >= ended_a  # the red cup was A's until A ended
     assert {"travel_s", "tool_s", "cost_s", "robot"} <= set(decisions[0])
