@@ -263,13 +263,13 @@ class BaseFollower:
         remaining = dist_goal + 0.2 * abs(yaw_err)
         if remaining < self._best_dist - 0.005:
             self._best_dist, self._last_progress_t = remaining, self.world.time
+            self._best_index = max(self._best_index, self._progress)
         elif self._progress > self._best_index + 1:  # along a way round, away from the goal
-            self._last_progress_t = self.world.time
+            self._best_index, self._last_progress_t = self._progress, self.world.time
         elif self.world.time - self._last_progress_t > opts.stuck_time:
             self._finish(MotionStatus.FAILED, f"the base is blocked at ({pose[0]:.2f}, "
                          f"{pose[1]:.2f}): no progress for {opts.stuck_time:g} s, "
                          f"{dist_goal:.2f} m from the goal")
-        self._best_index = max(self._best_index, self._progress)
 
 
 @numba.njit(cache=True)

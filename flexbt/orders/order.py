@@ -173,8 +173,9 @@ class OrderChecker:
                 values[key] = self._name(task.params[key].names, value, f"{at}.{key}", errors)
         for name, param in task.params.items():
             if name not in values:
-                if param.default is not None:
-                    values[name] = param.default
+                if param.default is not None:  # a default must name something here too
+                    values[name] = self._name(param.names, param.default, f"{at}.{name}",
+                                              errors)
                 else:
                     listed = ", ".join(self.valid[param.names])
                     errors.append(FieldError(f"{at}.{name}", f"required for {kind} (a "

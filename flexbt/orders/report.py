@@ -48,7 +48,9 @@ def shift_report(queue: OrderQueue, log: Any, robots: list[str]) -> dict[str, An
                           ("completed", "failed", "cancelled") else None,
                           "robots": sorted({s["robot"] for s in o["steps"] if s["robot"]}),
                           "attempts": sum(s["attempts"] for s in o["steps"])})
-    return {"orders": len(orders),
+    rush = [{"id": o["id"], "waited_s": round(o["started_s"] - o["submitted_s"], 2)}
+            for o in per_order if o["priority"] >= 10 and o["started_s"] is not None]
+    return {"orders": len(orders), "rush": rush,
             "completed": sum(o["state"] == "completed" for o in orders),
             "failed": sum(o["state"] == "failed" for o in orders),
             "makespan_s": round(makespan, 2),

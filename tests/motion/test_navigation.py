@@ -79,3 +79,18 @@ def test_follower_reports_a_blocked_base(world):
         world.step(10)
     assert follower.status == "failed"
     assert "the base is blocked at" in follower.reason
+
+
+def test_a_long_way_round_away_from_the_goal_is_progress(world):
+    # out to the south for 2.4 m first (the goal 0.4 m north grows further away), then back:
+    # progress along the path counts, not only the straight distance to the goal
+    world.robot.set_arm_target(world.robot.spec.named_pose("stow"))
+    world.step_for(1.0)
+    start = world.robot.base_pose()
+    path = start + np.array([[0.0, 0.0, 0.0], [0.0, -1.2, 0.0], [-0.4, -1.2, 0.0],
+                             [-0.4, 0.4, 0.0], [0.0, 0.4, 0.0]])
+    follower = BaseFollower(world, world.robot, path, NavigationOptions(stuck_time=1.0))
+    follower.start()
+    while follower.status == "running" and world.time < 40:
+        world.step(10)
+    assert follower.status == "succeeded", follower.reason
