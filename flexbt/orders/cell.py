@@ -204,7 +204,9 @@ class OrderCell:
             if obj and to:
                 self.object_at[obj] = to
             return
-        reason = robot.failures[-1]["reason"] if robot.failures else "failed"
+        # the last skill's reason (the idioms' own nodes only say that they gave up)
+        skills = [f for f in robot.failures if "skill" in f or f["reason"] == "broke down"]
+        reason = (skills or robot.failures or [{"reason": "failed"}])[-1]["reason"]
         self.avoid[robot.name].add((a.order_id, a.seq))
         attempts = self.queue.retry(a.order_id, a.seq, now, reason, robot.name)
         if self.recorder is not None:

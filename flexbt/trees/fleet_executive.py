@@ -154,7 +154,9 @@ class FleetExecutive:
                     f["node"] == node.name and f["reason"] == node.feedback_message
                     for f in robot.failures):
                 robot.failures.append({"node": node.name, "reason": node.feedback_message,
-                                       "time": f"{self.world.time:.2f}"})
+                                       "time": f"{self.world.time:.2f}",
+                                       **({"skill": node.NAME} if hasattr(node, "NAME")
+                                          else {})})
         if root.status != Status.RUNNING:
             robot.status = "success" if root.status == Status.SUCCESS else "failure"
             if self.ended is None:

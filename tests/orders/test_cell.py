@@ -1,0 +1,30 @@
+"""OrderCell: a robot that breaks down gives its step back to another robot."""
+
+from flexbt.orders.cell import OrderCell
+from flexbt.orders.order import OrderChecker
+from flexbt.orders.queue import OrderQueue
+from flexbt.orders.task import load_tasks
+from flexbt.scene.spec import load_scene_spec
+
+
+def test_a_broken_robots_step_is_done_by_another():
+    queue = OrderQueue()
+    check = OrderChecker(load_scene_spec("fleet_cell"), load_tasks())
+    cell = OrderCell(queue, robots=2, time_limit=300)
+    cell.submit_at(0.0, check.check({"id": "A", "steps": [
+        {"seq": 1, "type": "pick_and_place", "object": "red_cup", "to": "tray"}]}))
+    broken = []
+
+    def break_the_worker(ex):
+        job = next((n for n, j in cell.jobs.items() if j.assignment is not None), None)
+        if ex.world.time > 0.5 and job and not broken:  # near its spot: in no one's way
+            broken.append(job)
+            ex.break_down(job)
+
+    cell.ex.observers.append(break_the_worker)
+    cell.run()
+    order = queue.order("A")
+    step = order["steps"][0]
+    assert order["state"] == "completed" and broken
+    assert step["robot"] != broken[0] and step["attempts"] == 2
+    assert step["reasons"] == [f"{broken[0]}: broke down"]
