@@ -9,7 +9,7 @@ from pathlib import Path
 from rich.table import Table
 
 from flexbt.cli.arguments import non_negative_int, positive_float, positive_int, seed
-from flexbt.cli.common import EXIT_FAILED, EXIT_OK, console, err_console, print_json
+from flexbt.cli.common import EXIT_FAILED, EXIT_OK, add_live_arg, console, err_console, print_json
 from flexbt.errors import FlexbtError
 
 
@@ -183,17 +183,26 @@ def cmd_serve(args: argparse.Namespace) -> int:
         raise FlexbtError(f"--host {args.host} --port {args.port}: cannot listen there "
                           f"({exc.strerror})") from None
     sock.listen(128)  # requests wait in the backlog until the server takes them
-    service = OrderService(str(db), args.robots, args.scene, args.seed, args.speed)
+    live = None
+    if args.live is not None:
+        from flexbt.record.live import LiveStream
+
+        live = LiveStream(args.live)
+        err_console.print(f"live view: {live.url} (in Foxglove: Open connection, Foxglove "
+                          f"WebSocket, {live.url})", highlight=False, markup=False, soft_wrap=True)
+    service = OrderService(str(db), args.robots, args.scene, args.seed, args.speed, live)
     service.start()
     host, port = sock.getsockname()[:2]
     err_console.print(f"serving the cell on http://{host}:{port} (API /api/v1, docs /docs); "
-                      f"orders kept in {db}", highlight=False)
+                      f"orders kept in {db}", highlight=False, soft_wrap=True)
     server = uvicorn.Server(uvicorn.Config(make_app(service, token), log_level="warning",
                                            lifespan="off"))
     try:
         server.run(sockets=[sock])
     finally:
         service.stop()
+        if live is not None:
+            live.close()
     return EXIT_OK
 
 
@@ -211,4 +220,5 @@ def register_serve(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
     p.add_argument("--speed", type=positive_float, default=1.0,
                    help="simulated seconds per second (default: 1, real time)")
+    add_live_arg(p)
     p.set_defaults(func=cmd_serve)

@@ -227,7 +227,7 @@ def _live(args: argparse.Namespace):
 
     live = LiveStream(args.live)
     err_console.print(f"live view: {live.url} (in Foxglove: Open connection, Foxglove "
-                      f"WebSocket, {live.url})", highlight=False, markup=False)
+                      f"WebSocket, {live.url})", highlight=False, markup=False, soft_wrap=True)
     return live
 
 

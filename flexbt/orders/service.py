@@ -21,7 +21,8 @@ class OrderService:
     """Submissions, queries and changes of orders, and the robots' state, for the API."""
 
     def __init__(self, db: str, robots: int = 3, scene: str = "fleet_cell", seed: int = 0,
-                 speed: float = 1.0) -> None:
+                 speed: float = 1.0, live: Any = None) -> None:
+        """``live``: a LiveStream the cell streams to (every robot, the decisions)."""
         self.lock = threading.RLock()
         self.queue = OrderQueue(db)
         self.checker = OrderChecker(load_scene_spec(scene), load_tasks())
@@ -33,6 +34,8 @@ class OrderService:
         self._ready = threading.Event()
         self._stop = False
         self.error = ""
+        self.live = live
+        self.recorder: Any = None
 
     def _make_cell(self) -> OrderCell:
         """The cell, made in its own thread: its renderers' GL contexts belong to it."""
@@ -78,6 +81,12 @@ class OrderService:
                 with self.lock:
                     self.cell = self._make_cell()
                     self.robots = self._robots()
+                    if self.live is not None:  # streamed, not recorded: a server runs for days
+                        from flexbt.record.fleet_recorder import FleetRecorder
+
+                        self.recorder = FleetRecorder(None, live=self.live)
+                        self.recorder.start(self.cell.ex, "flexbt serve")
+                        self.cell.recorder = self.recorder
                 self._ready.set()
                 self.cell.ex.run()
             except Exception as exc:  # the API says so at /health; the queue keeps its state
@@ -95,6 +104,8 @@ class OrderService:
             self.cell.ex.stop_requested = True
         if self._thread is not None:
             self._thread.join(timeout=10)
+        if self.recorder is not None:
+            self.recorder.finish()
         self.queue.close()
 
     @property

@@ -17,16 +17,20 @@ PICK = {"id": "WO-1", "priority": 7, "steps": [{"seq": 1, "type": "pick_and_plac
 
 
 class Server:
-    def __init__(self, tmp_path, speed="20"):
+    def __init__(self, tmp_path, speed="20", extra=()):
         token = tmp_path / "token"
         token.write_text(TOKEN + "\n")
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "flexbt", "serve", "--port", "0", "--token-file", str(token),
-             "--db", str(tmp_path / "orders.db"), "--speed", speed],
+             "--db", str(tmp_path / "orders.db"), "--speed", speed, *extra],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.live = ""
         line = self.proc.stderr.readline()
+        if line.startswith("live view"):
+            self.live = re.search(r"ws://127\.0\.0\.1:\d+", line).group(0)
+            line = self.proc.stderr.readline()
         found = re.search(r"http://127\.0\.0\.1:(\d+)", line)
-        assert found, line + self.proc.stderr.read()
+        assert found, line
         self.base = f"http://127.0.0.1:{found.group(1)}"
 
     def request(self, method, path, body=None, token=TOKEN, raw=None):
@@ -145,3 +149,22 @@ def test_the_cli_submits_and_reads_orders(server, tmp_path):
     bad = subprocess.run([sys.executable, "-m", "flexbt", "orders", "status", "NOPE", *common],
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "HTTP 404" in bad.stderr
+
+
+def test_the_served_cell_streams_its_robots_and_decisions_live(tmp_path):
+    websockets = pytest.importorskip("websockets.sync.client")
+    server = Server(tmp_path, extra=("--live", "0"))
+    try:
+        assert server.live
+        with websockets.connect(server.live, subprotocols=["foxglove.sdk.v1"],
+                                open_timeout=10) as ws:
+            server.request("POST", "/api/v1/orders", PICK)
+            channels, end = set(), time.monotonic() + 20
+            wanted = {"/r1/joint_states", "/r3/flexbt/tick", "/orders/decisions"}
+            while not wanted <= channels and time.monotonic() < end:
+                message = ws.recv(timeout=10)
+                if isinstance(message, str) and json.loads(message).get("op") == "advertise":
+                    channels |= {c["topic"] for c in json.loads(message)["channels"]}
+            assert wanted <= channels
+    finally:
+        server.stop()
