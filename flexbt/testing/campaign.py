@@ -210,7 +210,10 @@ def fleet_stats(results: list[TrialResult]) -> dict[str, Any] | None:
     runs = [r.run.fleet for r in results if r.run is not None and r.run.fleet]
     if not runs:
         return None
+    ok = [r.run.fleet for r in results if r.ok and r.run.fleet]
     return {"trials": len(runs), "contacts": sum(f["contacts"] for f in runs),
+            "max_traffic_wait_s_successes": max((f["max_traffic_wait_s"] for f in ok),
+                                                default=0.0),
             "trials_with_contacts": sum(1 for f in runs if f["contacts"]),
             "deadlocks": sum(f["deadlocks"] for f in runs),
             "max_wait_s": max(f["max_wait_s"] for f in runs),
