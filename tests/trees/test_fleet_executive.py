@@ -62,3 +62,20 @@ def test_robots_that_touch_are_a_robot_robot_collision(tmp_path):
     assert ex.contacts and ex.contacts[0]["robots"] == ["r1", "r2"]
     result = ex._result(1.0, 1.0, False)
     assert result.status == "failure" and "robot-robot collision" in result.reason
+
+
+def test_what_one_robot_sees_the_others_learn_but_not_of_what_they_hold(tmp_path):
+    import numpy as np
+
+    from flexbt.events import WorldModelEvent
+    from flexbt.perception.world_model import ObjectEstimate, WorldModel
+
+    ex = FleetExecutive(fleet_mission(tmp_path, "{wait: {seconds: 1}}", "{wait: {seconds: 1}}"))
+    seen = WorldModel()
+    for name in ("green_box", "red_cup"):
+        seen.objects[name] = ObjectEstimate(name, "box", "green", np.array([1.6, 1.2, 0.8]),
+                                            0.0, np.array([0.05] * 3), 0.9, "head", 5.0)
+    ex.robots["r2"].context.held = "red_cup"
+    ex.robots["r1"].events.emit(WorldModelEvent(seen, ["green_box", "red_cup"]))
+    r2 = ex.robots["r2"].context.perception.world_model.objects
+    assert "green_box" in r2 and "red_cup" not in r2
