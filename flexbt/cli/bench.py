@@ -245,17 +245,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_record)
 
-    p = bench_sub.add_parser("orders", help="the dispatcher against CP-SAT's optimum")
-    p.add_argument("--instances", type=positive_int, default=20, help="instances (default: 20)")
-    p.add_argument("--seed", type=seed, default=0, help="first instance's seed (default: 0)")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(func=cmd_bench_orders)
-
-    p = bench_sub.add_parser("fleet", help="fleet_three's tasks by 1, 2 and 3 robots")
-    p.add_argument("--robots", default="1,2,3", help="fleet sizes, as 1,2,3 (default)")
-    p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(func=cmd_bench_fleet)
+    _register_fleet_benches(bench_sub)
 
     p = bench_sub.add_parser("perceive", help="perception on seeded, randomized scenes")
     p.add_argument("--scenes", type=positive_int, default=50, help="number of scenes (default: 50)")
@@ -277,3 +267,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _usage(parser: argparse.ArgumentParser) -> int:
     parser.print_help(sys.stderr)
     return EXIT_BAD_INPUT
+
+
+def _register_fleet_benches(bench_sub: argparse._SubParsersAction) -> None:
+    p = bench_sub.add_parser("orders", help="the dispatcher against CP-SAT's optimum")
+    p.add_argument("--instances", type=positive_int, default=20, help="instances (default: 20)")
+    p.add_argument("--seed", type=seed, default=0, help="first instance's seed (default: 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_orders)
+
+    p = bench_sub.add_parser("fleet", help="fleet_three's tasks by 1, 2 and 3 robots")
+    p.add_argument("--robots", default="1,2,3", help="fleet sizes, as 1,2,3 (default)")
+    p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_fleet)

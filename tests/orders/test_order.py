@@ -49,9 +49,14 @@ def test_every_wrong_field_is_listed_at_once():
     assert {e.field for e in info.value.errors} == {"id", "priority", "steps"}
 
 
-def test_packaging_takes_its_default_bin():
-    order = CHECK.check({"id": "P-1", "steps": [{"seq": 1, "type": "packaging",
-                                                 "object": "red_box"}]})
+def test_a_default_must_name_something_in_the_cell():
+    # packaging goes into bin_a by default, and the fleet cell has no bin_a
+    with pytest.raises(OrderError, match=r"steps\[0\].into: unknown place 'bin_a'"):
+        CHECK.check({"id": "P-1", "steps": [{"seq": 1, "type": "packaging",
+                                             "object": "red_box"}]})
+    in_cell = OrderChecker(load_scene_spec("cell"), load_tasks())
+    order = in_cell.check({"id": "P-1", "steps": [{"seq": 1, "type": "packaging",
+                                                   "object": "red_box"}]})
     assert order.steps[0].values["into"] == "bin_a" and order.priority == 5
 
 
