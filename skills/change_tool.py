@@ -96,15 +96,25 @@ class ChangeTool(StepsSkill):
                             ("check the hold", lambda: self._mounted(tool, slot)))
         # over the slot the docked tool stops being an obstacle: the jaws go around it
         return [("open", s.gripper(open_width)), moves[0],
-                ("reach " + tool, lambda: self.ctx.motion.checker.remove_obstacle(slot.body)),
+                ("reach " + tool, lambda: self._undock(slot.body)),
                 *moves[1:]]
 
     def _set_back(self, s: Steps, tool: str, slot: ToolSlot, own: str) -> list:
         width = self.ctx.robot.spec.gripper.open_width
         return [*self._moves(s, slot, tool, ("release " + tool, s.gripper(width)),
                              ("dismounted", lambda: self._dismounted(tool, own))),
-                ("docked", lambda: self.ctx.motion.checker.add_obstacle(
-                    docked_tool(self.ctx.scene, tool)))]
+                ("docked", lambda: self._dock(tool))]
+
+    def _undock(self, body: str) -> None:
+        """The docked tool out of the planning scene (already out after a failed take)."""
+        checker = self.ctx.motion.checker
+        if any(o.name == body for o in checker.obstacles):
+            checker.remove_obstacle(body)
+
+    def _dock(self, tool: str) -> None:
+        checker, docked = self.ctx.motion.checker, docked_tool(self.ctx.scene, tool)
+        if not any(o.name == docked.name for o in checker.obstacles):
+            checker.add_obstacle(docked)
 
     def _mounted(self, tool: str, slot: ToolSlot) -> str | None:
         ctx = self.ctx

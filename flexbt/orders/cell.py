@@ -138,7 +138,12 @@ class OrderCell:
         if not ready:
             return
         t0 = time.perf_counter()
-        robots = [FreeRobot(r.name, r.context.tool, frozenset(self.avoid[r.name])) for r in free]
+        own = self.scene.tools.mounted if self.scene.tools else None
+        mounted = {r.name: r.context.tool for r in self.ex.robots.values()}
+        robots = [FreeRobot(r.name, r.context.tool, frozenset(self.avoid[r.name]),
+                            taken=frozenset(t for n, t in mounted.items()
+                                            if n != r.name and t not in (None, own)))
+                  for r in free]
         chosen = self.dispatcher.assign(ready, robots)
         self.log.allocation_ms.append((time.perf_counter() - t0) * 1000)
         taken = {(a.order_id, a.seq) for a in chosen}

@@ -50,6 +50,7 @@ class FreeRobot:
     avoid: frozenset[tuple[str, int]] = frozenset()
     busy_s: float = 0.0          # 0: free now
     place: str | None = None     # where it will be when free (None: where it stands)
+    taken: frozenset[str] = frozenset()  # tools mounted on other robots: not to be had
 
 
 @dataclass(frozen=True)
@@ -103,7 +104,8 @@ class Dispatcher:
             if not any(r.busy_s == 0.0 for r in load.values()):
                 break
             key = (order["id"], step.seq)
-            pool = [r for r in load.values() if order["priority"] < 10 or r.busy_s == 0.0]
+            pool = [r for r in load.values() if (order["priority"] < 10 or r.busy_s == 0.0)
+                    and self._wanted_tool(step, r) not in r.taken]
             choices = [r for r in pool if key not in r.avoid] or pool
             if not choices:
                 continue
@@ -119,6 +121,12 @@ class Dispatcher:
                     robot.busy_s + best.cost_s + opts.step_s.get(step.type, 0.0),
                     self.place_of(step))
         return out
+
+    @staticmethod
+    def _wanted_tool(step: OrderStep, robot: FreeRobot) -> str | None:
+        """The tool the robot would have to take for the step (None: none)."""
+        want = step.end_effector or step.values.get("end_effector")
+        return want if want is not None and want != robot.tool else None
 
     def _cost(self, order: dict[str, Any], step: OrderStep, robot: FreeRobot) -> Assignment:
         opts = self.options

@@ -85,3 +85,24 @@ def test_a_slot_for_the_robots_own_tool_is_an_error(tmp_path):
             (tmp_path / f.name).write_bytes(f.read_bytes())
     with pytest.raises(ConfigError, match="'gripper' is the robot's own tool: it has no slot"):
         load_scene_spec(str(tmp_path / "cell.yaml"))
+
+
+def test_a_take_tried_again_after_a_failed_one_does_not_lose_the_docked_tool():
+    # a failed take leaves the docked tool out of the planning scene; the next try (a retry, a
+    # work order given to the robot again) must not fail on taking it out again
+    from flexbt.builtin_skills.change_tool import ChangeTool
+
+    from flexbt.sim.world import World
+    from flexbt.trees.context import skill_context
+
+    ctx = skill_context(World())
+    skill = ChangeTool(tool="suction")
+    skill.setup(context=ctx)
+    names = lambda: [o.name for o in ctx.motion.checker.obstacles]  # noqa: E731
+    assert "suction_tool" in names()
+    skill._undock("suction_tool")
+    skill._undock("suction_tool")
+    assert "suction_tool" not in names()
+    skill._dock("suction")
+    skill._dock("suction")
+    assert names().count("suction_tool") == 1
