@@ -192,6 +192,14 @@ def cmd_serve(args: argparse.Namespace) -> int:
                           f"WebSocket, {live.url})", highlight=False, markup=False, soft_wrap=True)
     service = OrderService(str(db), args.robots, args.scene, args.seed, args.speed, live)
     service.start()
+    mes = None
+    if args.mes:
+        from flexbt.orders.mes import MesLink
+
+        mes = MesLink(service, args.mes, args.mes_interval,
+                      read_token(args.mes_token_file) if args.mes_token_file else None)
+        mes.start()
+        service.mes = mes
     host, port = sock.getsockname()[:2]
     err_console.print(f"serving the cell on http://{host}:{port} (API /api/v1, docs /docs); "
                       f"orders kept in {db}", highlight=False, soft_wrap=True)
@@ -200,6 +208,8 @@ def cmd_serve(args: argparse.Namespace) -> int:
     try:
         server.run(sockets=[sock])
     finally:
+        if mes is not None:
+            mes.stop()
         service.stop()
         if live is not None:
             live.close()
@@ -220,5 +230,10 @@ def register_serve(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
     p.add_argument("--speed", type=positive_float, default=1.0,
                    help="simulated seconds per second (default: 1, real time)")
+    p.add_argument("--mes", metavar="URL", help="poll this MES for active orders (GET "
+                   "URL/api/v1/orders/active) and post each job's state back")
+    p.add_argument("--mes-interval", type=positive_float, default=2.0,
+                   help="seconds between polls of the MES (default: 2)")
+    p.add_argument("--mes-token-file", metavar="FILE", help="the MES's token, if it asks one")
     add_live_arg(p)
     p.set_defaults(func=cmd_serve)

@@ -36,6 +36,7 @@ class OrderService:
         self.error = ""
         self.live = live
         self.recorder: Any = None
+        self.mes: Any = None  # a MesLink, when the server polls an MES
 
     def _make_cell(self) -> OrderCell:
         """The cell, made in its own thread: its renderers' GL contexts belong to it."""
@@ -180,5 +181,6 @@ class OrderService:
 
     def health(self) -> dict[str, Any]:
         return {"status": "error" if self.error else "ok", "error": self.error,
+                "mes_errors": list(self.mes.errors) if self.mes is not None else [],
                 "sim_time_s": round(self.now, 3), "robots": len(self.robots),
                 "recovered_steps": [f"{o}/{s}" for o, s in self.recovered]}

@@ -168,3 +168,54 @@ def test_the_served_cell_streams_its_robots_and_decisions_live(tmp_path):
             assert wanted <= channels
     finally:
         server.stop()
+
+
+FAKE_MES = '''
+import json, sys
+from http.server import BaseHTTPRequestHandler, HTTPServer
+orders, out = json.load(open(sys.argv[1])), sys.argv[2]
+class MES(BaseHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+    def do_GET(self):
+        body = json.dumps(orders).encode()
+        self.send_response(200)
+        self.send_header("Content-Length", str(len(body)))
+        self.end_headers()
+        self.wfile.write(body)
+    def do_POST(self):
+        data = self.rfile.read(int(self.headers["Content-Length"]))
+        with open(out, "a") as f:
+            f.write(json.dumps({"path": self.path, "body": json.loads(data)}) + "\\n")
+        self.send_response(204)
+        self.end_headers()
+server = HTTPServer(("127.0.0.1", 0), MES)
+print(server.server_address[1], flush=True)
+server.serve_forever()
+'''
+
+
+def test_orders_are_pulled_from_an_mes_and_their_states_posted_back(tmp_path):
+    script, active, responses = tmp_path / "mes.py", tmp_path / "active.json", tmp_path / "out"
+    script.write_text(FAKE_MES)
+    active.write_text(json.dumps([{**PICK, "id": "MES-1"},
+                                  {"id": "MES-BAD", "priority": 99, "steps": []}]))
+    mes = subprocess.Popen([sys.executable, str(script), str(active), str(responses)],
+                           stdout=subprocess.PIPE, text=True)
+    url = f"http://127.0.0.1:{mes.stdout.readline().strip()}"
+    server = Server(tmp_path, extra=("--mes", url, "--mes-interval", "0.5"))
+    try:
+        end, states = time.monotonic() + 120, {}
+        while time.monotonic() < end and states.get("MES-1") != "completed":
+            time.sleep(0.5)
+            if responses.exists():
+                for line in responses.read_text().splitlines():
+                    sent = json.loads(line)
+                    states[sent["body"]["id"]] = sent["body"]["state"]
+        assert states.get("MES-1") == "completed" and states.get("MES-BAD") == "rejected"
+        assert server.request("GET", "/api/v1/orders/MES-1")[1]["state"] == "completed"
+        posted = [json.loads(line)["path"] for line in responses.read_text().splitlines()]
+        assert "/api/v1/jobs/MES-1/response" in posted
+    finally:
+        server.stop()
+        mes.kill()
