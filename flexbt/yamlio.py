@@ -155,3 +155,13 @@ def where(container: Any, key: Any = None) -> str:
     if isinstance(container, YamlMap | YamlList):
         return container.where(key)
     return ""
+
+
+def plain(node: Any) -> Any:
+    """Loaded data as plain dicts (string keys) and lists, without positions: to hand on (as
+    JSON, to a checker that knows no YAML)."""
+    if isinstance(node, dict):
+        return {str(k): plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [plain(v) for v in node]
+    return node

@@ -22,7 +22,7 @@ FLEET_THREE = robots_dir().parent / "trees" / "fleet_three.tree"
 
 def spread_text(source: Path, robots: int) -> str:
     """fleet_three's mission with its robots' task lists spread over ``robots`` robots."""
-    data = _plain(yamlio.load(source))
+    data = yamlio.plain(yamlio.load(source))
     names = list(data["robots"])
     if not 1 <= robots <= len(names):
         raise ValueError(f"--robots: 1 to {len(names)}, got {robots}")
@@ -37,13 +37,6 @@ def spread_text(source: Path, robots: int) -> str:
     data["mission"]["time_limit"] = data["mission"]["time_limit"] * len(names)
     return json.dumps(data, indent=1)  # JSON is YAML: the loader reads it, keys stay strings
 
-
-def _plain(node: Any) -> Any:
-    if isinstance(node, dict):
-        return {str(k): _plain(v) for k, v in node.items()}
-    if isinstance(node, list):
-        return [_plain(v) for v in node]
-    return node
 
 
 def run_fleet(robots: int, seed: int = 0) -> dict[str, Any]:

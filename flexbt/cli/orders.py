@@ -128,9 +128,7 @@ def _client(args: argparse.Namespace, method: str, path: str, body: object = Non
 
 def cmd_orders_submit(args: argparse.Namespace) -> int:
     from flexbt import yamlio
-    from flexbt.orders.shift import _plain
-
-    data = _plain(yamlio.load(args.file))
+    data = yamlio.plain(yamlio.load(args.file))
     bodies = data.get("orders", []) if isinstance(data, dict) and "orders" in data else [data]
     results = [_client(args, "POST", "/api/v1/orders", body) for body in bodies]
     if args.json:

@@ -198,16 +198,16 @@ class OrderChecker:
         return value
 
 
-def dependency_cycle(orders: dict[str, Order]) -> list[str] | None:
-    """A cycle of ``depends_on`` among the orders (ids in order), or None."""
+def dependency_cycle(depends_on: dict[str, tuple[str, ...] | list[str]]) -> list[str] | None:
+    """A cycle in ``{order id: the ids it depends on}`` (ids in order), or None."""
     state: dict[str, int] = {}
     stack: list[str] = []
 
     def visit(oid: str) -> list[str] | None:
         state[oid] = 1
         stack.append(oid)
-        for dep in orders[oid].depends_on:
-            if dep not in orders:
+        for dep in depends_on[oid]:
+            if dep not in depends_on:
                 continue
             if state.get(dep) == 1:
                 return [*stack[stack.index(dep):], dep]
@@ -219,7 +219,7 @@ def dependency_cycle(orders: dict[str, Order]) -> list[str] | None:
         state[oid] = 2
         return None
 
-    for oid in orders:
+    for oid in depends_on:
         if oid not in state:
             found = visit(oid)
             if found:

@@ -149,10 +149,9 @@ class OrderQueue:
         if state not in STATES:
             raise FlexbtError(f"unknown state '{state}'; states are: {', '.join(STATES)}")
         with self._tx():
-            extra = ", attempts = attempts + 1" if state == "running" else ""
-            self.db.execute(f"UPDATE steps SET state = ?, robot = COALESCE(?, robot), updated = ?"
-                            f"{extra} WHERE order_id = ? AND seq = ?",
-                            (state, robot, now, oid, seq))
+            self.db.execute("UPDATE steps SET state = ?, robot = COALESCE(?, robot), updated = ?,"
+                            " attempts = attempts + ? WHERE order_id = ? AND seq = ?",
+                            (state, robot, now, int(state == "running"), oid, seq))
             if state == "failed" and detail:
                 reasons = json.loads(self.db.execute(
                     "SELECT reasons FROM steps WHERE order_id = ? AND seq = ?",

@@ -121,10 +121,9 @@ class OrderService:
         except OrderError as exc:
             return 422, {"detail": [{"field": e.field, "message": e.message} for e in exc.errors]}
         with self.lock:
-            known = {o["id"]: o for o in self.queue.orders()}
-            if order.id not in known:
-                graph = {oid: self.checker.check(self.queue_body(oid)) for oid in known}
-                graph[order.id] = order
+            graph = {o["id"]: o["depends_on"] for o in self.queue.orders()}
+            if order.id not in graph:
+                graph[order.id] = order.depends_on
                 cycle = dependency_cycle(graph)
                 if cycle:
                     return 409, {"detail": [{"field": "depends_on", "message":
@@ -134,12 +133,6 @@ class OrderService:
             except OrderConflict as exc:
                 return 409, {"detail": [{"field": "id", "message": str(exc)}]}
             return (201 if created else 200), self.queue.order(order.id)
-
-    def queue_body(self, oid: str) -> dict[str, Any]:
-        import json
-
-        row = self.queue.db.execute("SELECT body FROM orders WHERE id = ?", (oid,)).fetchone()
-        return json.loads(row["body"])
 
     def order(self, oid: str) -> dict[str, Any] | None:
         with self.lock:
@@ -152,13 +145,20 @@ class OrderService:
         with self.lock:
             return 200, self.queue.orders(status)
 
+    def _not_open(self, oid: str) -> tuple[int, Any] | None:
+        """404 for no such order, 409 for one that has ended; None for one open to change."""
+        order = self.queue.order(oid)
+        if order is None:
+            return 404, {"detail": f"no order '{oid}'"}
+        if order["state"] in ENDED:
+            return 409, {"detail": f"order '{oid}' is {order['state']} already"}
+        return None
+
     def cancel(self, oid: str) -> tuple[int, Any]:
         with self.lock:
-            order = self.queue.order(oid)
-            if order is None:
-                return 404, {"detail": f"no order '{oid}'"}
-            if order["state"] in ENDED:
-                return 409, {"detail": f"order '{oid}' is {order['state']} already"}
+            refused = self._not_open(oid)
+            if refused is not None:
+                return refused
             self.queue.cancel(oid, self.now)
             return 200, self.queue.order(oid)
 
@@ -171,11 +171,9 @@ class OrderService:
             return 422, {"detail": [{"field": "priority", "message": f"a whole number 1-10, "
                                      f"got {priority!r}"}]}
         with self.lock:
-            order = self.queue.order(oid)
-            if order is None:
-                return 404, {"detail": f"no order '{oid}'"}
-            if order["state"] in ENDED:
-                return 409, {"detail": f"order '{oid}' is {order['state']} already"}
+            refused = self._not_open(oid)
+            if refused is not None:
+                return refused
             self.queue.set_priority(oid, priority, self.now)
             return 200, self.queue.order(oid)
 

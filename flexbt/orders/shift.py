@@ -21,14 +21,6 @@ from flexbt.errors import ConfigError
 from flexbt.orders.order import Order, OrderChecker, OrderError, dependency_cycle
 
 
-def _plain(node: Any) -> Any:
-    if isinstance(node, dict):
-        return {str(k): _plain(v) for k, v in node.items()}
-    if isinstance(node, list):
-        return [_plain(v) for v in node]
-    return node
-
-
 def read_shift(path: str | Path, checker: OrderChecker) -> list[tuple[float, Order]]:
     """``(arrival s, order)`` pairs, in arrival order."""
     path = Path(path)
@@ -52,7 +44,7 @@ def read_shift(path: str | Path, checker: OrderChecker) -> list[tuple[float, Ord
     out = []
     for at, body, where in items:
         try:
-            order = checker.check(_plain(body))
+            order = checker.check(yamlio.plain(body))
         except OrderError as exc:
             raise ConfigError(f"{where}: {exc}") from None
         if order.id in orders:
@@ -64,7 +56,7 @@ def read_shift(path: str | Path, checker: OrderChecker) -> list[tuple[float, Ord
             if dep not in orders:
                 raise ConfigError(f"{path}: order '{order.id}' depends_on '{dep}', which is not "
                                   f"in the shift; orders are: {', '.join(orders)}")
-    cycle = dependency_cycle(orders)
+    cycle = dependency_cycle({oid: o.depends_on for oid, o in orders.items()})
     if cycle:
         raise ConfigError(f"{path}: depends_on makes a cycle: {' -> '.join(cycle)}; remove one "
                           "of these dependencies")

@@ -64,5 +64,6 @@ def test_a_dependency_cycle_is_found():
     a = CHECK.check({**GOOD, "id": "A", "depends_on": ["B"]})
     b = CHECK.check({**GOOD, "id": "B", "depends_on": ["C"]})
     c = CHECK.check({**GOOD, "id": "C", "depends_on": ["A"]})
-    assert dependency_cycle({"A": a, "B": b, "C": c}) == ["A", "B", "C", "A"]
-    assert dependency_cycle({"A": a, "B": b}) is None
+    graph = {o.id: o.depends_on for o in (a, b, c)}
+    assert dependency_cycle(graph) == ["A", "B", "C", "A"]
+    assert dependency_cycle({"A": a.depends_on, "B": b.depends_on}) is None

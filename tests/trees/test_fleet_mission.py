@@ -27,32 +27,22 @@ def test_each_robot_gets_its_tree_and_a_parking_spot(tmp_path):
     assert m.fleet["r1"].start == (-0.7, 2.3, -1.5708) and m.fleet["r2"].start[1] == -2.3
 
 
-def test_an_unknown_parking_spot_lists_the_spots(tmp_path):
-    with pytest.raises(ConfigError, match="park_1, park_2, park_3"):
-        mission(tmp_path, "robots:\n  r1: {start: dock, tree: {wait: {seconds: 1}}}\n")
+WAIT = "{tree: {wait: {seconds: 1}}}"
 
 
-def test_robots_starting_on_each_other_are_refused(tmp_path):
-    with pytest.raises(ConfigError, match="0.9 m apart"):
-        mission(tmp_path, "robots:\n  r1: {start: [0, 0, 0], tree: {wait: {seconds: 1}}}\n"
-                          "  r2: {start: [0.3, 0, 0], tree: {wait: {seconds: 1}}}\n")
-
-
-def test_a_bad_instance_name_says_what_names_may_be(tmp_path):
-    with pytest.raises(ConfigError, match="lower-case"):
-        mission(tmp_path, "robots:\n  R-1: {tree: {wait: {seconds: 1}}}\n")
-
-
-def test_tree_and_robots_together_are_refused(tmp_path):
-    with pytest.raises(ConfigError, match="not both"):
-        mission(tmp_path, "tree: {wait: {seconds: 1}}\nrobots:\n  r1: {tree: {wait: "
-                          "{seconds: 1}}}\n")
-
-
-def test_an_expectation_naming_an_unknown_robot_is_refused(tmp_path):
-    with pytest.raises(ConfigError, match="unknown robot 'r9'"):
-        mission(tmp_path, "robots:\n  r1: {tree: {wait: {seconds: 1}}}\n"
-                          "expect:\n  - {robot: r9, status: success}\n")
+@pytest.mark.parametrize("text,message", [
+    ("robots:\n  r1: {start: dock, tree: {wait: {seconds: 1}}}\n",  # the spots are listed
+     "park_1, park_2, park_3"),
+    ("robots:\n  r1: {start: [0, 0, 0], tree: {wait: {seconds: 1}}}\n"
+     "  r2: {start: [0.3, 0, 0], tree: {wait: {seconds: 1}}}\n", "0.9 m apart"),
+    (f"robots:\n  R-1: {WAIT}\n", "lower-case"),
+    (f"tree: {{wait: {{seconds: 1}}}}\nrobots:\n  r1: {WAIT}\n", "not both"),
+    (f"robots:\n  r1: {WAIT}\nexpect:\n  - {{robot: r9, status: success}}\n",
+     "unknown robot 'r9'"),
+])
+def test_a_bad_fleet_is_refused_with_the_fix(tmp_path, text, message):
+    with pytest.raises(ConfigError, match=message):
+        mission(tmp_path, text)
 
 
 def _run(tmp_path, name):
