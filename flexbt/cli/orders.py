@@ -28,15 +28,12 @@ def cmd_orders_run(args: argparse.Namespace) -> int:
     cell = OrderCell(queue, args.robots, args.scene, args.seed, time_limit=args.time_limit)
     for at, order in arrivals:
         cell.submit_at(at, order)
+    recorder = None
     if args.record:
         from flexbt.record.fleet_recorder import FleetRecorder
-        from flexbt.running import run_mission
 
-        cell.recorder = FleetRecorder(args.record)
-        result = run_mission(cell.ex, cell.recorder)
-        out = {"result": result, "log": cell.log}
-    else:
-        out = cell.run()
+        recorder = FleetRecorder(args.record)
+    out = cell.run(recorder)
     report = shift_report(queue, out["log"], list(cell.ex.robots))
     report["sim_time_s"] = round(out["result"].sim_time_s, 2)
     report["wall_time_s"] = round(out["result"].wall_time_s, 2)

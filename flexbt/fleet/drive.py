@@ -42,6 +42,7 @@ class FleetDrive:
         self._follower: BaseFollower | None = None
         self._direct: BasePlan | None = None
         self._direct_from: np.ndarray | None = None
+        self._direct_sweep: np.ndarray | None = None
         self._next_detour = -np.inf
 
     # --- the step -------------------------------------------------------------------------------
@@ -87,9 +88,12 @@ class FleetDrive:
         if self._direct is None or not np.allclose(self._direct_from, state.base_pose, atol=1e-3):
             self._direct = self.motion.plan_base(state, self._target)
             self._direct_from = state.base_pose.copy()
+            if self._direct.success:  # stamped once: a waiting robot checks it every tick
+                self._direct_sweep = fleet.traffic.footprint_sweep(self.me,
+                                                                   self._direct.waypoints)
         if not self._direct.success:
             return self._fail(self._direct.reason)
-        blockers = fleet.traffic.blockers(self.me, self._direct.waypoints)
+        blockers = fleet.traffic.blockers(self.me, sweep=self._direct_sweep)
         if not blockers and self._go(self._direct):
             return MotionStatus.RUNNING
         now = fleet.clock()

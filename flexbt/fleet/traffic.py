@@ -135,9 +135,16 @@ class TrafficGrid:
         self.claims[robot] = mask & self.claims[robot] | self._stamp(robot, pose[:2])
         self.version += 1
 
-    def blockers(self, robot: str, path: np.ndarray) -> list[str]:
-        """The robots whose claims lie on the footprint's sweep of ``path``."""
-        return self.conflicts(robot, self._stamp(robot, self._sweep(np.asarray(path))))
+    def footprint_sweep(self, robot: str, path: np.ndarray) -> np.ndarray:
+        """The cells the robot's footprint covers driving ``path``."""
+        return self._stamp(robot, self._sweep(np.asarray(path)))
+
+    def blockers(self, robot: str, path: np.ndarray | None = None,
+                 sweep: np.ndarray | None = None) -> list[str]:
+        """The robots whose claims lie on the footprint's sweep of ``path`` (or on ``sweep``,
+        one :meth:`footprint_sweep` made before)."""
+        return self.conflicts(robot, self.footprint_sweep(robot, path) if sweep is None
+                              else sweep)
 
     def free_check(self, robot: str) -> Callable[[float, float], bool]:
         """Is the robot's footprint at (x, y) clear of every other robot's claim (with the

@@ -74,6 +74,10 @@ class OrderCell:
         self._travel_cache: dict[tuple[str, tuple[float, float], str], float] = {}
         self.arrivals: list[tuple[float, Order]] = []
         self.recorder: Any = None  # a FleetRecorder: new trees and decisions go into it
+        # what the queue said at its last change, and the last dispatch's queue and free robots:
+        # the tick loop reads the database only when something changed
+        self._read_at, self._pending = -1, True
+        self._dispatched: tuple[int, tuple[str, ...]] | None = None
         self.ex.work, self.ex.ended = self._work, self._ended
 
     # --- estimates -----------------------------------------------------------------------------
@@ -111,24 +115,34 @@ class OrderCell:
         self.arrivals.append((when, order))
         self.arrivals.sort(key=lambda a: a[0])
 
-    def run(self) -> dict[str, Any]:
-        result = self.ex.run()
-        return {"result": result, "log": self.log}
+    def run(self, recorder: Any = None) -> dict[str, Any]:
+        """The shift to its end (with ``recorder``, a FleetRecorder, recorded)."""
+        if recorder is None:
+            return {"result": self.ex.run(), "log": self.log}
+        from flexbt.running import run_mission
+
+        self.recorder = recorder
+        return {"result": run_mission(self.ex, recorder), "log": self.log}
 
     def _work(self, ex: FleetExecutive) -> bool:
         now = ex.world.time
         while self.arrivals and self.arrivals[0][0] <= now:
             self.queue.submit(self.arrivals.pop(0)[1], now)
-        self._fail_orphans(now)
+        if self.queue.version != self._read_at:
+            self._fail_orphans(now)
         free = [r for r in ex.robots.values() if r.status not in ("running", "broken")
                 or (r.status == "running" and self.jobs.get(r.name, Job(_PARK)).kind == _PARK)]
-        if free:
+        key = (self.queue.version, tuple(r.name for r in free))
+        if free and key != self._dispatched:
             self._dispatch(free, now)
+            self._dispatched = key
         for robot in ex.robots.values():
             if robot.status in ("success", "failure", "idle") and robot.name not in self.jobs:
                 self._park(robot)
-        pending = any(o["state"] not in ENDED for o in self.queue.orders())
-        return pending or bool(self.arrivals)
+        if self.queue.version != self._read_at:
+            self._pending = any(o["state"] not in ENDED for o in self.queue.orders())
+            self._read_at = self.queue.version
+        return self._pending or bool(self.arrivals)
 
     def _dispatch(self, free: list[FleetRobot], now: float) -> None:
         # a part one robot is working on is no one else's until that step ends

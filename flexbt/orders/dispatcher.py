@@ -130,10 +130,8 @@ class Dispatcher:
 
     def _cost(self, order: dict[str, Any], step: OrderStep, robot: FreeRobot) -> Assignment:
         opts = self.options
-        want = step.end_effector or (step.values.get("end_effector") if step.type ==
-                                     "tool_change" else None)
-        change = want if want is not None and want != robot.tool and step.type != \
-            "tool_change" else None
+        # a tool_change step is itself the change; any other mounts its tool first
+        change = None if step.type == "tool_change" else self._wanted_tool(step, robot)
         place = "tool_stand" if change else self.place_of(step)
         travel = (self.travel(robot.name, place) if robot.place is None else
                   self.between(robot.place, place)) / opts.speed

@@ -52,6 +52,7 @@ class OrderQueue:
         self.db.execute("PRAGMA journal_mode=WAL")
         self.db.execute("PRAGMA synchronous=FULL")
         self.db.executescript(_SCHEMA)
+        self.version = 0  # counts the changes (each is an event): readers skip re-reading
 
     def close(self) -> None:
         self.db.close()
@@ -207,6 +208,7 @@ class OrderQueue:
                detail: str) -> None:
         self.db.execute("INSERT INTO events (time, order_id, seq, state, robot, detail) "
                         "VALUES (?, ?, ?, ?, ?, ?)", (now, oid, seq, state, robot, detail))
+        self.version += 1
 
     def _tx(self) -> _Transaction:
         return _Transaction(self.db)
