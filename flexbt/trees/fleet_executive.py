@@ -220,7 +220,7 @@ class FleetExecutive:
                         max_ticks is not None and self.ticks >= max_ticks):
                     break
                 if self.world.time - start_sim >= self.mission.time_limit:
-                    self._time_up()
+                    self._halt_all(f"mission time limit {self.mission.time_limit:g} s")
                     break
                 if self.stop_requested:
                     break
@@ -231,11 +231,7 @@ class FleetExecutive:
                     if ahead > 0:
                         time.sleep(ahead)
         except KeyboardInterrupt:
-            for robot in self.running:
-                robot.tree.interrupt()
-                robot.status = "failure"
-                robot.failures.append({"node": robot.name, "reason": "interrupted (Ctrl-C)",
-                                       "time": f"{self.world.time:.2f}"})
+            self._halt_all("interrupted (Ctrl-C)")
             self.world.step(self.steps_per_tick)
             interrupted = True
         finally:
@@ -243,12 +239,12 @@ class FleetExecutive:
         return self._result(time.perf_counter() - start_wall, self.world.time - start_sim,
                             interrupted)
 
-    def _time_up(self) -> None:
+    def _halt_all(self, reason: str) -> None:
+        """Every running tree halted and failed, with ``reason``."""
         for robot in self.running:
             robot.tree.interrupt()
             robot.status = "failure"
-            robot.failures.append({"node": robot.name, "reason": "mission time limit "
-                                   f"{self.mission.time_limit:g} s",
+            robot.failures.append({"node": robot.name, "reason": reason,
                                    "time": f"{self.world.time:.2f}"})
 
     def _result(self, wall: float, sim: float, interrupted: bool) -> RunResult:
