@@ -46,6 +46,22 @@ class FaultEvent(Event):
 
 
 @dataclass(frozen=True)
+class SafetyEvent(Event):
+    """The safety layer: a zone change, a protective stop or resume, a periodic status, or a
+    measured contact with a person."""
+
+    time: float
+    robot: str
+    kind: str            # "zone", "status", "contact", "violation"
+    zone: str            # "clear", "full", "reduced", "stop"
+    override: float      # the speed override's target
+    separation_m: float  # nearest intrusion to the robot (scanner), inf: none
+    protective_m: float  # S_p at the robot's speed now
+    link_speed_mps: float
+    detail: str = ""
+
+
+@dataclass(frozen=True)
 class ArmMotionEvent(Event):
     """An arm motion starts executing (its plan and timed trajectory)."""
 

@@ -12,7 +12,7 @@ RANK = {
     "flexbt": 0, "errors": 0, "yamlio": 0, "config": 0, "paths": 0, "seeds": 0, "events": 0,
     "robot": 1, "scene": 1,
     "sim": 2,
-    "motion": 3, "perception": 3, "fleet": 3,
+    "motion": 3, "perception": 3, "fleet": 3, "safety": 3,
     "skill": 4,
     "skills": 5, "builtin_skills": 5,
     "trees": 6,

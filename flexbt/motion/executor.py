@@ -4,12 +4,17 @@ It feeds the trajectory's reference to the servos every physics step (as a world
 reference is sampled once, at the physics rate, when the motion starts, so a step costs an index),
 watches the tracking error, and can halt: a jerk-limited stop from the current reference state
 (Ruckig's velocity interface). It never blocks: callers step the world and read :attr:`status`.
+
+Under a robot's speed override (the safety layer's) the trajectory's own time advances at the
+override's ``s`` per second: the same path, slower, stopped and resumed where it was; a stop that
+lasted too long fails the motion with the override's reason.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import mujoco
 import numba
 import numpy as np
 from ruckig import ControlInterface, InputParameter, Result, Ruckig, Trajectory
@@ -51,6 +56,8 @@ class TrajectoryExecutor:
         self._t0 = 0.0
         self._stop: JointTrajectory | None = None
         self._data, self._qadr, self._act = world.data, robot.arm_qadr, robot.arm_act
+        self._override = None
+        self._tau = 0.0  # the trajectory's time (under an override: not the world's)
 
     def start(self) -> None:
         self._t0 = self.world.time
@@ -62,6 +69,12 @@ class TrajectoryExecutor:
                            f"({joint}); plan from the current configuration")
             return
         self._play(self.trajectory, self._t0)
+        self._override = self.robot.override
+        if self._override is not None:
+            self._speed_table()
+            self.robot.motion = self
+            if self._override.watcher is not None:  # the safety layer sees the plan at once
+                self._override.watcher()
         self.world.add_batch_controller(self)
 
     @property
@@ -75,7 +88,7 @@ class TrajectoryExecutor:
         times = np.arange(int(np.ceil(trajectory.duration / dt)) + 1) * dt
         q, dq, _ = trajectory.sample_many(times)
         self._playing, self._play_t0, self._play_dt = trajectory, t0, dt
-        self._q_tab = q
+        self._q_tab, self._dq_tab = q, dq
         self._ctrl_tab = self.robot.arm_commands(q, dq)
 
     def _index(self, time: float | None = None) -> int:
@@ -84,13 +97,82 @@ class TrajectoryExecutor:
         return self._row(round((t - self._play_t0) / self._play_dt))
 
     def _reference(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return self._playing.sample(self._data.time - self._play_t0)
+        if self._override is None or self._stop is not None:
+            return self._playing.sample(self._data.time - self._play_t0)
+        q, dq, ddq = self._playing.sample(self._tau)
+        s, ds = self._override.state(self.world.time)
+        return q, dq * s, ddq * s * s + dq * ds
 
     def _finish(self, status: MotionStatus, reason: str = "", index: int | None = None) -> None:
         self.status, self.reason = status, reason
         # hold where the reference stopped
         self.robot.set_arm_target(self._q_tab[self._index() if index is None else index])
         self.world.remove_batch_controller(self)
+        if self.robot.motion is self:
+            self.robot.motion = None
+
+    # --- under a speed override -------------------------------------------------------------
+    def _speed_table(self) -> None:
+        """The arm's top point speed along the plan at full speed, every 10 ms: each
+        collision geom's centre speed plus its bounding radius times a bound on its links'
+        turn rate (the sum of the joint rates)."""
+        m, scratch = self.world.model, self.world.scratch()
+        scratch.qpos[:] = self._data.qpos
+        geoms = self.robot.arm_geoms()
+        stride = max(1, round(0.01 / self._play_dt))
+        rows = np.append(np.arange(0, len(self._q_tab) - 1, stride), len(self._q_tab) - 1)
+        pos = np.empty((len(rows), len(geoms), 3))
+        for i, r in enumerate(rows):
+            scratch.qpos[self._qadr] = self._q_tab[r]
+            mujoco.mj_kinematics(m, scratch)
+            pos[i] = scratch.geom_xpos[geoms]
+        step = np.maximum(np.diff(rows), 1)[:, None] * self._play_dt
+        lin = np.linalg.norm(np.diff(pos, axis=0), axis=2) / step
+        spin = np.abs(self._dq_tab[rows]).sum(1)
+        spin = np.maximum(spin[:-1], spin[1:])
+        self._v1 = np.max(lin + m.geom_rbound[geoms][None, :] * spin[:, None], axis=1) \
+            if len(rows) > 1 else np.zeros(1)
+        self._v1_dt = stride * self._play_dt
+
+    def speed_ahead(self, window: float) -> float:
+        """The arm's top point speed at full override over the next ``window`` seconds of
+        its trajectory (0 once it has played out)."""
+        if self._override is None or self._stop is not None:
+            return 0.0
+        i0 = int(self._tau / self._v1_dt)
+        i1 = int(np.ceil((self._tau + window) / self._v1_dt)) + 1
+        part = self._v1[i0:i1]
+        return float(part.max()) if part.size else 0.0
+
+    def _override_commands(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        dt, duration = self._play_dt, self.trajectory.duration
+        s = self._override.values(self._data.time + np.arange(n) * dt)
+        tau, t = np.empty(n), self._tau
+        for k in range(n):  # past the end, time runs on at its own pace: the settling time
+            tau[k] = t
+            t += dt * (s[k] if t < duration else 1.0)
+        self._tau_next = t
+        last = len(self._q_tab) - 1
+        u = np.minimum(tau, duration) / dt
+        i0 = np.minimum(np.floor(u).astype(int), last)
+        i1, f = np.minimum(i0 + 1, last), (u - i0)[:, None]
+        q = self._q_tab[i0] * (1 - f) + self._q_tab[i1] * f
+        dq = (self._dq_tab[i0] * (1 - f) + self._dq_tab[i1] * f) * (s * (tau < duration))[:, None]
+        self._block = tau, q
+        return self._act, self.robot.arm_commands(q, dq)
+
+    def _override_check(self, qpos: np.ndarray) -> None:
+        tau, q_ref = self._block
+        self._tau = self._tau_next
+        opts, dt = self.options, self._play_dt
+        if self._override.fault:
+            self._finish(MotionStatus.FAILED, self._override.fault,
+                         self._row(round(tau[-1] / dt)))
+            return
+        k, kind, worst, joint, peak = _first_event(
+            qpos, self._qadr, q_ref, 0, tau, self.trajectory.duration,
+            opts.tracking_tolerance, opts.goal_tolerance, opts.settle_time)
+        self._end_on(kind, k, worst, joint, peak, self._row(round(tau[k] / dt)), float(tau[k]))
 
     # --- as the world's batch controller --------------------------------------------------------
     def horizon(self) -> int:
@@ -98,6 +180,8 @@ class TrajectoryExecutor:
 
     def commands(self, n: int) -> tuple[np.ndarray, np.ndarray]:
         """The servo commands for the next ``n`` steps."""
+        if self._override is not None and self._stop is None:
+            return self._override_commands(n)
         i, table = self._index(), self._ctrl_tab
         if i + n <= len(table):
             return self._act, table[i:i + n]
@@ -105,6 +189,9 @@ class TrajectoryExecutor:
 
     def observe(self, qpos: np.ndarray, times: np.ndarray) -> None:
         """After stepping ahead: the checks, on the joint positions each step started from."""
+        if self._override is not None and self._stop is None:
+            self._override_check(qpos)
+            return
         self._check(qpos, times, self._index(float(times[0])))
 
     def _check(self, qpos: np.ndarray, times: np.ndarray, first: int) -> None:
@@ -122,8 +209,12 @@ class TrajectoryExecutor:
         k, kind, worst, joint, peak = _first_event(
             qpos, self._qadr, self._q_tab, first, times - t0, self.trajectory.duration,
             opts.tracking_tolerance, opts.goal_tolerance, opts.settle_time)
+        self._end_on(kind, k, worst, joint, peak, self._row(first + k), float(times[k] - t0))
+
+    def _end_on(self, kind: int, k: int, worst: float, joint: int, peak: float, row: int,
+                t: float) -> None:
+        opts = self.options
         self.max_tracking_error = max(self.max_tracking_error, peak)
-        row, t = self._row(first + k), float(times[k] - t0)
         if kind == _TRACKING:
             name = self.robot.spec.arm.joints[joint]
             self._finish(MotionStatus.FAILED, f"tracking error {worst:.3f} rad on {name} at "

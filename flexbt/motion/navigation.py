@@ -244,6 +244,10 @@ class BaseFollower:
     def _update(self) -> None:
         opts = self.options
         pose = self.robot.base_pose()
+        override = self.robot.override
+        if override is not None and override.fault:
+            self._finish(MotionStatus.FAILED, override.fault)
+            return
         goal = self.path[-1]
         self._progress, ahead, dist_goal = _track(self.path, self._progress, pose[0], pose[1],
                                                   opts.lookahead)
@@ -266,6 +270,8 @@ class BaseFollower:
             self._best_index = max(self._best_index, self._progress)
         elif self._progress > self._best_index + 1:  # along a way round, away from the goal
             self._best_index, self._last_progress_t = self._progress, self.world.time
+        elif override is not None and override.target < 1.0:  # slowed by safety: not blocked
+            self._last_progress_t = self.world.time
         elif self.world.time - self._last_progress_t > opts.stuck_time:
             self._finish(MotionStatus.FAILED, f"the base is blocked at ({pose[0]:.2f}, "
                          f"{pose[1]:.2f}): no progress for {opts.stuck_time:g} s, "

@@ -94,15 +94,30 @@ class MotionPipeline:
 
         return valid
 
-    def tcp_speed(self, q_full: np.ndarray):
-        model, data, frame, v_idx = self.model.model, self.model.model.createData(), \
-            self.model.tcp_frame, self.ik.v_idx
-        q = q_full.copy()
+    def link_speed(self, q_full: np.ndarray):
+        """The top speed of any point of the arm, ``speed(q_arm, dq_arm)``: each collision
+        shape's centre speed plus its bounding radius times its link's turn rate (what ISO
+        10218-1's reduced speed limits: every link, not only the TCP)."""
+        model, data, v_idx = self.model.model, self.model.model.createData(), self.ik.v_idx
+        first = model.getJointId(self.model.spec.arm.joints[0])
+        shapes = []
+        for g in self.model.collision_model.geometryObjects:
+            if first in model.supports[g.parentJoint].tolist():
+                g.geometry.computeLocalAABB()
+                shapes.append((g.parentJoint, g.placement.translation.copy(),
+                               float(g.geometry.aabb_radius)))
+        q, v = q_full.copy(), np.zeros(model.nv)
 
         def speed(q_arm: np.ndarray, dq_arm: np.ndarray) -> float:
-            q[self.model.arm_idx] = q_arm
-            jac = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
-            return float(np.linalg.norm(jac[:3, v_idx] @ dq_arm))
+            q[self.model.arm_idx], v[v_idx] = q_arm, dq_arm
+            pin.forwardKinematics(model, data, q, v)
+            best = 0.0
+            for joint, r, radius in shapes:
+                twist = data.v[joint]
+                point = twist.linear + np.cross(twist.angular, r)
+                best = max(best, float(np.linalg.norm(point) +
+                                       radius * np.linalg.norm(twist.angular)))
+            return best
 
         return speed
 
@@ -147,7 +162,7 @@ class MotionPipeline:
                 return fast.is_valid(q_arm) or exact(q_arm)
 
         traj = time_parameterize(plan.waypoints, self.limits, self.config.trajectory, valid,
-                                 self.tcp_speed(q_full))
+                                 self.link_speed(q_full))
         return ArmMotion(True, "", plan, traj, np.asarray(goal, float))
 
     def _sphere_checker(self, q_full: np.ndarray) -> SphereChecker | None:

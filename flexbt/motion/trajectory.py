@@ -18,7 +18,7 @@ from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
 
 from flexbt.errors import FlexbtError
 
-COLLABORATIVE_TCP_SPEED = 0.25  # m/s, ISO/TS 15066 figure for shared workspaces
+REDUCED_SPEED = 0.25  # m/s, ISO 10218-1's reduced speed, for every point of the robot
 
 
 @dataclass(frozen=True)
@@ -28,7 +28,7 @@ class TrajectoryOptions:
     velocity_scaling: float = 1.0
     acceleration_scaling: float = 1.0
     collaborative: bool = False
-    tcp_speed_limit: float = COLLABORATIVE_TCP_SPEED
+    link_speed_limit: float = REDUCED_SPEED  # collaborative: no point of the arm faster
     blend: bool = True            # pass through waypoints without stopping where it is safe
     check_step: float = 0.01      # rad, dense check of blended segments
 
@@ -37,8 +37,8 @@ class TrajectoryOptions:
             v = getattr(self, name)
             if not 0 < v <= 1:
                 raise FlexbtError(f"trajectory option {name} must be in (0, 1], got {v}")
-        if self.tcp_speed_limit <= 0 or self.check_step <= 0:
-            raise FlexbtError("trajectory options tcp_speed_limit and check_step must be positive")
+        if self.link_speed_limit <= 0 or self.check_step <= 0:
+            raise FlexbtError("trajectory options link_speed_limit and check_step must be positive")
 
 
 @dataclass(frozen=True)
@@ -161,11 +161,12 @@ def _segment_valid(traj: Trajectory, is_valid: Callable[[np.ndarray], bool], ste
 def time_parameterize(waypoints: np.ndarray, limits: Limits,
                       options: TrajectoryOptions = TrajectoryOptions(),
                       is_valid: Callable[[np.ndarray], bool] | None = None,
-                      tcp_speed: Callable[[np.ndarray, np.ndarray], float] | None = None
+                      link_speed: Callable[[np.ndarray, np.ndarray], float] | None = None
                       ) -> JointTrajectory:
     """Time a joint path (rows are waypoints) within the limits.
 
-    ``tcp_speed(q, dq)``: TCP speed (m/s), needed for the collaborative cap.
+    ``link_speed(q, dq)``: the top speed of any point of the arm (m/s), needed for the
+    collaborative cap (ISO 10218-1's reduced speed on every link).
     """
     waypoints = np.asarray(waypoints, float)
     if waypoints.ndim != 2 or len(waypoints) < 1:
@@ -194,15 +195,16 @@ def time_parameterize(waypoints: np.ndarray, limits: Limits,
         segments.append(traj)
     result = JointTrajectory(segments, waypoints)
     if options.collaborative:
-        if tcp_speed is None:
-            raise FlexbtError("collaborative mode needs the TCP speed of the robot")
-        peak = max_tcp_speed(result, tcp_speed)
-        if peak > options.tcp_speed_limit:
-            result = result.stretched(peak / options.tcp_speed_limit)
+        if link_speed is None:
+            raise FlexbtError("collaborative mode needs the link speeds of the robot")
+        peak = max_link_speed(result, link_speed)
+        if peak > options.link_speed_limit:
+            result = result.stretched(peak / options.link_speed_limit)
     return result
 
 
-def max_tcp_speed(traj: JointTrajectory, tcp_speed: Callable[[np.ndarray, np.ndarray], float],
-                  dt: float = 0.01) -> float:
+def max_link_speed(traj: JointTrajectory, link_speed: Callable[[np.ndarray, np.ndarray], float],
+                   dt: float = 0.01) -> float:
+    """The top of ``link_speed(q, dq)`` along the trajectory, sampled every ``dt``."""
     q, dq, _ = traj.sample_many(traj.times(dt))
-    return max((tcp_speed(a, b) for a, b in zip(q, dq, strict=True)), default=0.0)
+    return max((link_speed(a, b) for a, b in zip(q, dq, strict=True)), default=0.0)

@@ -12,6 +12,7 @@ from flexbt.config import Section
 from flexbt.errors import ConfigError, UnknownNameError
 from flexbt.paths import builtin_configs, resolve_config, scenes_dir
 from flexbt.scene.objects import ObjectDatabase, load_object_database
+from flexbt.scene.people import PersonSpec, read_people
 
 DEFAULT_SCENE = "cell"  # the one place that names the default scene
 LOCATION_KINDS = ("surface", "container", "place")
@@ -97,6 +98,7 @@ class SceneSpec:
     defects: dict[str, str] = field(default_factory=dict)  # truth: which parts are flawed
     tools: ToolStand | None = None
     parking: dict[str, tuple[float, float, float]] = field(default_factory=dict)  # fleet spots
+    people: tuple[PersonSpec, ...] = ()  # who walks the cell in every run of it
 
     def location(self, name: str) -> Location:
         if name not in self.locations:
@@ -133,7 +135,8 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
     path = resolve_scene(str(name_or_path))
     top = Section(yamlio.load(path), "scene", str(path))
     top.check_keys(("name", "description", "model", "objects", "robot_mount", "robot_start",
-                    "locations", "spawn_regions", "spawn", "defects", "tools", "parking"))
+                    "locations", "spawn_regions", "spawn", "defects", "tools", "parking",
+                    "people"))
     model_path = (path.parent / top.str("model")).resolve()
     if not model_path.is_file():
         raise ConfigError(f"{top.data.where('model') if hasattr(top.data, 'where') else path}: "
@@ -186,6 +189,8 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
         defects=defects,
         tools=tools,
         parking=parking,
+        people=read_people(top.raw("people"), "people", str(path))
+        if top.has("people") else (),
     )
 
 

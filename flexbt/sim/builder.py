@@ -17,7 +17,9 @@ from flexbt.errors import ConfigError
 from flexbt.robot.model_file import compile_spec, load_mjspec
 from flexbt.robot.spec import RobotSpec
 from flexbt.scene.objects import ObjectSpec
+from flexbt.scene.people import PersonSpec
 from flexbt.scene.spec import SceneSpec
+from flexbt.sim.people import add_people, let_robots_touch_people
 
 _TAG_CELL_PX = 16  # texture pixels per tag cell
 _GEOM = mujoco.mjtGeom
@@ -36,7 +38,8 @@ class RobotPlacement:
         return f"{self.instance}/"
 
 
-def build_model(scene: SceneSpec, robots: list[RobotPlacement]) -> mujoco.MjModel:
+def build_model(scene: SceneSpec, robots: list[RobotPlacement],
+                people: tuple[PersonSpec, ...] = ()) -> mujoco.MjModel:
     world = load_mjspec(scene.model_path)
     for placement in robots:
         _attach_robot(world, scene, placement)
@@ -45,7 +48,11 @@ def build_model(scene: SceneSpec, robots: list[RobotPlacement]) -> mujoco.MjMode
             body = _add_object(world, scene.objects.get(name), scene.objects.colours)
             if name in scene.defects:
                 _add_marks(body, scene.objects.get(name))
-    return compile_spec(world, scene.model_path)
+    add_people(world, people)
+    model = compile_spec(world, scene.model_path)
+    if people:
+        let_robots_touch_people(model, tuple(p.prefix for p in robots))
+    return model
 
 
 def _attach_robot(world: mujoco.MjSpec, scene: SceneSpec, placement: RobotPlacement) -> None:

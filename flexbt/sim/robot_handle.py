@@ -9,6 +9,7 @@ Joint positions are written only by :meth:`reset_to`, which the world calls from
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import mujoco
 import numba
@@ -16,6 +17,7 @@ import numpy as np
 
 from flexbt.errors import FlexbtError
 from flexbt.robot.spec import RobotSpec
+from flexbt.sim.speed_override import SpeedOverride
 from flexbt.sim.state import RobotState
 
 
@@ -47,6 +49,10 @@ class RobotHandle:
         self.grip_qadr = self._qadr(spec.gripper.joints) if spec.gripper else np.zeros(0, int)
         self.grip_act = (self._actuators((spec.gripper.actuator,))[0] if spec.gripper else -1)
         self._tcp_site, self._tcp_body = self._frame(spec.tcp)
+        # the safety layer's speed override (None: always full speed), and the arm motion
+        # playing now (for what speed it plans next)
+        self.override: SpeedOverride | None = None
+        self.motion: Any = None
         self._base_mode = "velocity"
         self._base_cmd = np.zeros(3)  # body-frame twist target, or world pose target
         self._base_vel = np.zeros(3)  # the ramped world-frame velocity being commanded
@@ -132,6 +138,21 @@ class RobotHandle:
         return self.spec.base is None or (self._base_mode == "velocity" and
                                           not self._base_cmd.any() and not self._base_vel.any())
 
+    def base_wanted_twist(self) -> np.ndarray:
+        """The world-frame twist the base's ramp heads for now, within the base's limits (its
+        velocity target, or the P control toward its pose target)."""
+        if self.spec.base is None or self.idle:
+            return np.zeros(3)
+        x, y, yaw = self._d.qpos[self.base_qadr]
+        cmd = self._base_cmd
+        if self._base_mode == "pose":
+            want = np.array([2.0 * (cmd[0] - x), 2.0 * (cmd[1] - y),
+                             2.0 * ((cmd[2] - yaw + math.pi) % (2 * math.pi) - math.pi)])
+        else:
+            c, s = math.cos(yaw), math.sin(yaw)
+            want = np.array([c * cmd[0] - s * cmd[1], s * cmd[0] + c * cmd[1], cmd[2]])
+        return np.clip(want, -self._base_vmax, self._base_vmax)
+
     def base_commands(self, n: int) -> np.ndarray | None:
         """The ramp's servo commands for the next ``n`` steps (None when standing still), from
         where the base is and where those commands will take it (the servos follow them
@@ -139,9 +160,13 @@ class RobotHandle:
         if self.idle:
             return None
         x, y, yaw = self._d.qpos[self.base_qadr]
+        cap, radius = math.inf, 0.0
+        if self.override is not None:  # no point faster than s times what safety allowed for
+            radius = self.override.radius
+            cap = self.override.state(float(self._d.time))[0] * self.override.base_speed
         # the ramp carries self._base_vel along (in place) to the last step's velocity
         return _ramp(n, self._base_mode == "pose", x, y, yaw, self._base_cmd, self._base_vel,
-                     self._base_vmax, self._base_dv, float(self._m.opt.timestep))
+                     self._base_vmax, self._base_dv, float(self._m.opt.timestep), cap, radius)
 
     # --- state -------------------------------------------------------------------------------
     def base_pose(self) -> np.ndarray:
@@ -157,6 +182,16 @@ class RobotHandle:
         """The arm's collision geoms where they are now: (MuJoCo geom type, size, position,
         quaternion w x y z) each; what a fleet shares of a robot's configuration."""
         m, d = self._m, self._d
+        out = []
+        for g in self.arm_geoms():
+            quat = np.empty(4)
+            mujoco.mju_mat2Quat(quat, d.geom_xmat[g])
+            out.append((int(m.geom_type[g]), m.geom_size[g].copy(), d.geom_xpos[g].copy(), quat))
+        return out
+
+    def arm_geoms(self) -> list[int]:
+        """The collision geoms of the arm (its links, hand and fingers)."""
+        m = self._m
         if not hasattr(self, "_arm_geoms"):
             first = int(m.jnt_bodyid[self._id(mujoco.mjtObj.mjOBJ_JOINT, self.spec.arm.joints[0])])
             def under(body: int) -> bool:
@@ -165,12 +200,16 @@ class RobotHandle:
                 return body == first
             self._arm_geoms = [g for g in range(m.ngeom) if under(int(m.geom_bodyid[g]))
                                and (m.geom_contype[g] or m.geom_conaffinity[g])]
-        out = []
-        for g in self._arm_geoms:
-            quat = np.empty(4)
-            mujoco.mju_mat2Quat(quat, d.geom_xmat[g])
-            out.append((int(m.geom_type[g]), m.geom_size[g].copy(), d.geom_xpos[g].copy(), quat))
-        return out
+        return self._arm_geoms
+
+    def geoms(self) -> list[int]:
+        """Every collision geom of the robot."""
+        m = self._m
+        if not hasattr(self, "_geoms"):
+            self._geoms = [g for g in range(m.ngeom)
+                           if m.body(int(m.geom_bodyid[g])).name.startswith(self.prefix)
+                           and (m.geom_contype[g] or m.geom_conaffinity[g])]
+        return self._geoms
 
     def gripper_width(self) -> float:
         if self.spec.gripper is None:
@@ -219,10 +258,11 @@ class RobotHandle:
 
 # --- compiled kernel ------------------------------------------------------------------------
 @numba.njit(cache=True)
-def _ramp(n, pose_mode, x, y, yaw, cmd, vel, vmax, dv, dt):
+def _ramp(n, pose_mode, x, y, yaw, cmd, vel, vmax, dv, dt, cap, radius):
     """``n`` steps of the ramp from ``vel`` (updated in place) toward the twist ``cmd`` (body
     frame), or toward the pose ``cmd`` (P control), each step's within the per-step velocity
-    change ``dv`` and the limits ``vmax``; the base assumed to follow the commands."""
+    change ``dv`` and the limits ``vmax``, and the twist no faster than ``cap`` at a point
+    ``radius`` from the centre (the speed override's); the base assumed to follow the commands."""
     rows = np.empty((n, 3))
     want = np.empty(3)
     for k in range(n):
@@ -233,7 +273,13 @@ def _ramp(n, pose_mode, x, y, yaw, cmd, vel, vmax, dv, dt):
             c, s = math.cos(yaw), math.sin(yaw)
             want[0], want[1], want[2] = c * cmd[0] - s * cmd[1], s * cmd[0] + c * cmd[1], cmd[2]
         for j in range(3):
-            w = min(max(want[j], -vmax[j]), vmax[j])
+            want[j] = min(max(want[j], -vmax[j]), vmax[j])
+        top = math.hypot(want[0], want[1]) + radius * abs(want[2])
+        if top > cap:
+            for j in range(3):
+                want[j] *= cap / top
+        for j in range(3):
+            w = want[j]
             vel[j] = vel[j] + min(max(w - vel[j], -dv[j]), dv[j])
             rows[k, j] = vel[j]
         x, y, yaw = x + vel[0] * dt, y + vel[1] * dt, yaw + vel[2] * dt

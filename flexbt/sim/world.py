@@ -7,17 +7,20 @@ through actuators and physics. Ground truth lives in :mod:`flexbt.sim.truth`, fo
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Protocol
+from typing import Any, Protocol
 
 import mujoco
 import numpy as np
 
 from flexbt.errors import FlexbtError, UnknownNameError
 from flexbt.events import EventBus
+from flexbt.robot.model_file import compile_spec, load_mjspec
 from flexbt.robot.spec import DEFAULT_ROBOT, RobotSpec, load_robot_spec
+from flexbt.scene.people import PersonSpec
 from flexbt.scene.spec import DEFAULT_SCENE, SceneSpec, load_scene_spec
 from flexbt.sim.builder import RobotPlacement, build_model
 from flexbt.sim.offscreen import OffscreenRenderer
+from flexbt.sim.people import PeopleMotion, check_paths
 from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.state import CameraImage, Intrinsics
 
@@ -51,9 +54,11 @@ class World:
     def __init__(self, robot: str | RobotSpec = DEFAULT_ROBOT,
                  scene: str | SceneSpec = DEFAULT_SCENE,
                  instance: str | None = None,
-                 fleet: list[RobotPlacement] | None = None) -> None:
+                 fleet: list[RobotPlacement] | None = None,
+                 people: tuple[PersonSpec, ...] | None = None) -> None:
         """One robot (``robot`` as ``instance``), or with ``fleet`` the robots it places, each
-        under its instance name, at its start."""
+        under its instance name, at its start; ``people`` walk their paths besides the scene's
+        own, moved by the simulation."""
         self.scene = scene if isinstance(scene, SceneSpec) else load_scene_spec(scene)
         if fleet is None:
             robot_spec = robot if isinstance(robot, RobotSpec) else load_robot_spec(robot)
@@ -61,13 +66,19 @@ class World:
         if len({p.instance for p in fleet}) != len(fleet):
             raise FlexbtError("robot instance names must differ: "
                               f"{', '.join(p.instance for p in fleet)}")
-        self.model = build_model(self.scene, fleet)
+        people = self.scene.people + tuple(people or ())
+        if people:
+            check_paths(compile_spec(load_mjspec(self.scene.model_path), self.scene.model_path),
+                        people)
+        self.model = build_model(self.scene, fleet, people)
+        self.people = PeopleMotion(self.model, people) if people else None
         self._check_tools()
         self.data = mujoco.MjData(self.model)
         self.robots = {p.instance: RobotHandle(p.instance, p.spec, self.model, self.data)
                        for p in fleet}
         self._starts = {p.instance: p.start or self.scene.robot_start for p in fleet}
         self._batched: list[BatchController] = []
+        self.monitors: dict[str, Any] = {}  # the safety layer's, by robot, once installed
         self._renderers: dict[tuple[int, int, bool], OffscreenRenderer] = {}
         self.events = EventBus()  # what happens in a run, for observers (the recorder)
         # when a list: the actuator commands (steps x nu) and force ranges of every stepping
@@ -139,6 +150,8 @@ class World:
             handle.reset_to(np.array(start, float), q_arm,
                             None if head is None else np.array(head))
         self._spawn_objects(np.random.default_rng(self.seed))
+        if self.people is not None:
+            self.people.apply(self.data, self.time)
         mujoco.mj_forward(self.model, self.data)
 
     def _spawn_objects(self, rng: np.random.Generator) -> None:
@@ -253,7 +266,8 @@ class World:
         positions each step started from."""
         m, d = self.model, self.data
         idle = all(h.idle for h in handles)
-        if idle and not self._batched and self.control_log is None:
+        people = self.people
+        if idle and not self._batched and self.control_log is None and people is None:
             mujoco.mj_step(m, d, n)  # nothing changes between the steps
             return
         ctrl = np.empty((n, m.nu))
@@ -269,10 +283,14 @@ class World:
             self.control_log.append((ctrl, m.actuator_forcerange.copy()))
         qpos, times = np.empty((n, m.nq)), np.empty(n)
         qpos_now, ctrl_now, step = d.qpos, d.ctrl, mujoco.mj_step  # views: no lookups per step
+        if people is not None:  # where the people are during each step (they set the pace)
+            mpos, mquat = people.poses(d.time + (np.arange(n) + 1) * m.opt.timestep)
         for k, row in enumerate(ctrl):  # plain steps cost less than mujoco.rollout's copies
             qpos[k] = qpos_now
             times[k] = d.time
             ctrl_now[:] = row
+            if people is not None:
+                d.mocap_pos[:], d.mocap_quat[:] = mpos[k], mquat[k]
             step(m, d)
         for batched in list(self._batched):
             batched.observe(qpos, times)
@@ -285,7 +303,15 @@ class World:
             m.actuator_forcerange[:] = limits
             for row in ctrl:
                 d.ctrl[:] = row
+                if self.people is not None:
+                    self.people.apply(d, d.time + m.opt.timestep)
                 mujoco.mj_step(m, d)
+
+    def scratch(self) -> mujoco.MjData:
+        """A second MjData of the model, for kinematics that must not touch the world's."""
+        if not hasattr(self, "_scratch"):
+            self._scratch = mujoco.MjData(self.model)
+        return self._scratch
 
     def step_for(self, seconds: float) -> None:
         self.step(max(1, round(seconds / self.timestep)))

@@ -120,7 +120,8 @@ class Skill(py_trees.behaviour.Behaviour):
 
     def initialise(self) -> None:
         self._started = self.ctx.time
-        self.waited = 0.0  # s spent waiting for other robots: outside the time limit
+        self.waited = 0.0  # s spent waiting (other robots, safety stops): outside the time limit
+        self._last_update = self._started
         self.feedback_message = ""
         self.params, self._bad_ref = self._resolve(self.given)
         self._emit("start")
@@ -148,7 +149,11 @@ class Skill(py_trees.behaviour.Behaviour):
     def update(self) -> Status:
         if self._bad_ref:
             return self.fail(self._bad_ref)
-        if self.ctx.time - self._started - self.waited > self.TIME_LIMIT:
+        now, override = self.ctx.time, self.ctx.robot.override
+        if override is not None:  # slowed or stopped for a person: the skill's clock slows too
+            self.waited += (now - self._last_update) * (1.0 - override.target)
+        self._last_update = now
+        if now - self._started - self.waited > self.TIME_LIMIT:
             return self.fail(f"took longer than {self.TIME_LIMIT:g} s")
         return self.step()
 

@@ -6,6 +6,8 @@ from typing import Any
 
 # (class, words in a reason), first match wins: specific before general
 CLASSES: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("safety violation", ("safety violation:",)),
+    ("protective stop", ("protective stop for",)),
     ("robot-robot collision", ("robot-robot collision",)),
     ("deadlock", ("deadlock:",)),
     ("resource starvation", ("resource starvation:",)),

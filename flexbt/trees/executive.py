@@ -15,12 +15,14 @@ from typing import Any
 import py_trees
 
 from flexbt.errors import FlexbtError
+from flexbt.safety import SafetyOptions, install_safety
 from flexbt.sim import World
 from flexbt.skill.context import SkillContext
 from flexbt.trees.context import skill_context
 from flexbt.trees.expect import evaluate
 from flexbt.trees.faults import FaultInjector
 from flexbt.trees.loader import Mission
+from flexbt.trees.safety_audit import SafetyAudit
 
 Status = py_trees.common.Status
 Observer = Callable[["Executive"], None]
@@ -39,6 +41,7 @@ class RunResult:
     interrupted: bool = False
     faults: list[dict[str, str]] = field(default_factory=list)
     fleet: dict[str, Any] | None = None  # a fleet run's robots, contacts, deadlocks and waits
+    safety: dict[str, Any] | None = None  # the safety layer's audit, where it ran
 
     @property
     def rtf(self) -> float:
@@ -54,14 +57,16 @@ class RunResult:
 
     @property
     def ok(self) -> bool:
-        return self.status == "success" and all(e["ok"] for e in self.expectations)
+        return self.status == "success" and all(e["ok"] for e in self.expectations) and \
+            not (self.safety and self.safety["violations"])
 
     def to_json(self) -> dict[str, Any]:
         return {"status": "success" if self.ok else "failure", "tree_status": self.status,
                 "expectations": self.expectations, "sim_time_s": self.sim_time_s,
                 "wall_time_s": self.wall_time_s, "rtf": self.rtf, "ticks": self.ticks,
                 "failures": self.failures, "interrupted": self.interrupted,
-                "faults": self.faults, **({"fleet": self.fleet} if self.fleet else {})}
+                "faults": self.faults, **({"fleet": self.fleet} if self.fleet else {}),
+                **({"safety": self.safety} if self.safety else {})}
 
 
 class Executive:
@@ -79,7 +84,8 @@ class Executive:
             self.world = world
         else:  # a fresh run: nothing on the blackboard from an earlier one
             py_trees.blackboard.Blackboard.clear()
-            self.world = world or World(mission.robot, mission.scene)
+            self.world = world or World(mission.robot, mission.scene,
+                                        people=mission.people or None)
             self.world.reset(mission.seed if seed is None else seed)
         self.rate = rate
         self.realtime = realtime
@@ -93,7 +99,18 @@ class Executive:
             self.observers.append(self.faults)
         self.failures: list[dict[str, str]] = []
         self.ticks = 0
+        self.safety = self._install_safety(mission.safety)
         self._nodes = list(self.tree.root.iterate())  # a mission's tree keeps its shape
+
+    def _install_safety(self, options: SafetyOptions | None) -> SafetyAudit | None:
+        """Speed and separation monitoring where people walk the cell (or as the mission
+        says), and its audit against the simulator's truth."""
+        options = options or (SafetyOptions() if self.world.people is not None else None)
+        if options is None or options.mode == "off" or self.world.monitors:
+            return None
+        audit = SafetyAudit(self.world, install_safety(self.world, options))
+        self.observers.append(audit)
+        return audit
 
     def _record_failures(self) -> None:
         for node in self._nodes:
@@ -159,5 +176,9 @@ class Executive:
         name = "success" if status == Status.SUCCESS else "failure"
         sim = self.world.time - start_sim
         expectations = [evaluate(e, self.world, name, sim) for e in self.mission.expectations]
+        safety = None
+        if self.safety is not None:
+            self.failures += self.safety.failures()
+            safety = self.safety.to_json()
         return RunResult(name, sim, wall, self.ticks, self.failures, expectations,
-                         interrupted, self.faults.log)
+                         interrupted, self.faults.log, safety=safety)

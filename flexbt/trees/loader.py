@@ -17,6 +17,8 @@ from flexbt import yamlio
 from flexbt.config import Section
 from flexbt.errors import ConfigError, FlexbtError, UnknownNameError
 from flexbt.robot.spec import DEFAULT_ROBOT, load_robot_spec
+from flexbt.safety.options import SafetyOptions, read_safety
+from flexbt.scene.people import PersonSpec, read_people
 from flexbt.scene.spec import DEFAULT_SCENE, load_scene_spec
 from flexbt.seeds import read_seeds
 from flexbt.trees.decorators import SimTimeout
@@ -29,7 +31,7 @@ from flexbt.trees.registry import SkillRegistry
 COMPOSITES = ("sequence", "selector", "fallback", "parallel")
 INCLUDE = "include"
 DECORATORS = ("retry", "timeout", "repeat", "inverter", "force_success", "force_failure")
-_TOP_KEYS = ("mission", "tree", "expect", "faults", "seeds", "robots")
+_TOP_KEYS = ("mission", "tree", "expect", "faults", "seeds", "robots", "people", "safety")
 _META_KEYS = ("name", "robot", "scene", "seed", "time_limit")
 
 
@@ -49,6 +51,8 @@ class Mission:
     faults: list[Fault] = field(default_factory=list)
     seeds: list[int] | None = None  # the seeds `flexbt test` runs it over (None: just `seed`)
     fleet: dict[str, FleetMember] | None = None  # a fleet mission's robots (root: all trees)
+    people: tuple[PersonSpec, ...] = ()  # who walks the cell besides the scene's own
+    safety: SafetyOptions | None = None  # as written (None: monitoring wherever people walk)
 
     @property
     def robots(self) -> list[str]:
@@ -96,7 +100,11 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None,
                            set(registry.skills) | {n.name for n in root.iterate()}),
         seeds=None if "seeds" not in data else read_seeds(data["seeds"],
                                                           yamlio.where(data, "seeds") or str(path)),
-        fleet=fleet)
+        fleet=fleet,
+        people=read_people(data["people"], "people", yamlio.where(data, "people") or str(path))
+        if "people" in data else ())
+    if "safety" in data:
+        mission.safety = read_safety(data["safety"], yamlio.where(data, "safety") or str(path))
     _check_names(mission, meta, builder.skills, path)
     return mission
 

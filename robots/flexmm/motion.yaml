@@ -14,7 +14,7 @@ ik:
 trajectory:
   velocity_scaling: 0.5
   acceleration_scaling: 0.5
-  collaborative: false     # true caps the TCP at 0.25 m/s (ISO/TS 15066)
+  collaborative: false     # true caps every point of the arm at 0.25 m/s (ISO 10218-1 reduced speed)
 navigation:
   time_limit: 2.0
   padding: 0.05            # m kept from fixtures while driving

@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from flexbt.errors import FlexbtError
-from flexbt.motion.trajectory import Limits, TrajectoryOptions, max_tcp_speed, time_parameterize
+from flexbt.motion.trajectory import Limits, TrajectoryOptions, max_link_speed, time_parameterize
 
 LIMITS = Limits(np.array([2.175, 2.175, 2.61]), np.array([15.0, 7.5, 20.0]),
                 np.array([7500.0, 3750.0, 10000.0]))
@@ -103,16 +103,16 @@ def test_blended_segment_that_collides_falls_back_to_a_stop():
         assert valid(traj.sample(t)[0])
 
 
-def test_collaborative_mode_caps_tcp_speed():
+def test_collaborative_mode_caps_link_speed():
     def tcp_speed(q, dq):  # a point 0.8 m out on joint 0
         return 0.8 * abs(dq[0])
 
     w = np.array([[0.0, 0, 0], [2.0, 0.5, 0.2]])
     fast = time_parameterize(w, LIMITS)
-    assert max_tcp_speed(fast, tcp_speed) > 0.25
+    assert max_link_speed(fast, tcp_speed) > 0.25
     slow = time_parameterize(w, LIMITS, TrajectoryOptions(collaborative=True),
-                             tcp_speed=tcp_speed)
-    assert max_tcp_speed(slow, tcp_speed, dt=1e-3) <= 0.25 * (1 + 1e-3)
+                             link_speed=tcp_speed)
+    assert max_link_speed(slow, tcp_speed, dt=1e-3) <= 0.25 * (1 + 1e-3)
     _check_limits(slow, LIMITS)
 
 

@@ -1,0 +1,299 @@
+"""SafetyMonitor: speed and separation monitoring of one robot, every scan.
+
+Each scan of the robot's laser scanner (:mod:`flexbt.sim.scanner`), once its reading arrives, the
+monitor takes the nearest intrusion to any of the robot's collision shapes, the robot's measured
+speed and the speed its motion plans next, and the protective separation distance S_p
+(:mod:`flexbt.safety.separation`) at full speed, at ISO 10218-1's reduced speed (every point of
+the robot at most 250 mm/s) and at the speed now. It sets the robot's speed override
+(:mod:`flexbt.sim.speed_override`): full speed where there is room to stop from full speed, the
+reduced speed where there is room to stop from that, else a protective stop (category 2: the
+motion decelerates along its path within the joint limits and holds, powered). It resumes once
+the room has been there for ``resume_delay``. A stop that lasts ``max_stop`` while a motion waits
+fails that motion with the reason. Stopping times and distances are the override's own profile
+(the same one the robot then follows), times the planned top speed of any point of the robot.
+
+``mode="stop_only"`` is the baseline that SSM is measured against: stop whenever anything is in
+the scanner's field.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from flexbt.errors import FlexbtError
+from flexbt.events import SafetyEvent
+from flexbt.motion.config import load_motion_config
+from flexbt.safety.options import SafetyOptions
+from flexbt.safety.separation import SeparationParams, intrusion_distance
+from flexbt.sim.robot_handle import RobotHandle
+from flexbt.sim.scanner import LaserScanner
+from flexbt.sim.speed_override import SpeedOverride, rate_limits
+from flexbt.sim.world import World
+
+ZONES = ("clear", "full", "scaled", "reduced", "stop")
+_REDUCED_BAND = 0.3  # m of separation held at the reduced speed before scaling up
+_NO_ACTUATORS = np.zeros(0, int)
+
+
+@dataclass
+class SafetyStats:
+    """What one robot's monitor saw over a run."""
+
+    scans: int = 0
+    stops: int = 0
+    stopped_s: float = 0.0
+    reduced_s: float = 0.0
+    min_margin_m: float = math.inf       # separation - S_p now, while moving
+    max_reduced_speed_mps: float = 0.0   # measured, once in the reduced zone
+    max_speed_mps: float = 0.0
+
+    def to_json(self) -> dict[str, float | int]:
+        return {k: (None if isinstance(v, float) and math.isinf(v) else round(v, 4))
+                for k, v in self.__dict__.items()}
+
+
+class SafetyMonitor:
+    """Speed and separation monitoring of one robot (a world batch controller with no
+    actuators: it runs between the world's steps, once per scan)."""
+
+    def __init__(self, world: World, robot: RobotHandle, options: SafetyOptions | None = None
+                 ) -> None:
+        options = options or SafetyOptions()
+        if robot.spec.base is None:
+            raise FlexbtError(f"robot '{robot.instance}' has no base to carry a safety scanner; "
+                              "speed and separation monitoring needs one")
+        self.world, self.robot, self.options = world, robot, options
+        index = list(world.robots).index(robot.instance)
+        self.scanner = LaserScanner(world.model, world.data, robot, world.scene.model_path,
+                                    options.scanner, seed=world.seed * 101 + index)
+        arm, traj = robot.spec.arm, load_motion_config(robot.spec.motion_config).trajectory
+        rate, jerk = rate_limits(np.array(arm.velocity_limits), np.array(arm.acceleration_limits),
+                                 np.array(arm.jerk_limits), traj.velocity_scaling,
+                                 traj.acceleration_scaling)
+        self.override = SpeedOverride(rate, jerk)
+        self.override.watcher = self.update
+        robot.override = self.override
+        sc = options.scanner
+        self.params = SeparationParams(
+            reaction_time=sc.response_time + options.processing_time,
+            intrusion=intrusion_distance(sc.height),
+            sensor_uncertainty=sc.tolerance + 3 * sc.noise,
+            robot_uncertainty=options.robot_uncertainty)
+        m = world.model
+        self._geoms = np.array(robot.geoms())
+        self._rbound = m.geom_rbound[self._geoms]
+        self._bodies, self._geom_body = np.unique(m.geom_bodyid[self._geoms], return_inverse=True)
+        acc = robot.spec.base.acceleration_limits
+        self._a_lin, self._a_yaw = float(min(acc[:2])), float(acc[2])
+        self._next = world.time
+        self._last_status = -math.inf
+        self._room_since: float | None = None
+        self._stop_since: float | None = None
+        self.zone = "clear"
+        self.zone_since, self.transition = world.time, 0.0
+        self._plan: tuple[float, tuple[float, float, float]] = (0.0, (0.0, 0.0, 0.0))
+        self.separation = math.inf
+        self.protective = 0.0
+        self.speed = 0.0
+        self.stats = SafetyStats()
+
+    # --- as the world's batch controller ---------------------------------------------------
+    def horizon(self) -> int:
+        return max(1, round((self._next - self.world.time) / self.world.timestep))
+
+    def commands(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        return _NO_ACTUATORS, np.zeros((n, 0))
+
+    def observe(self, qpos: np.ndarray, times: np.ndarray) -> None:
+        now = self.world.time
+        if now + 1e-9 < self._next:
+            return
+        while self._next <= now + 1e-9:
+            self._next += self.options.scanner.period
+        self.scanner.scan()
+        self.stats.scans += 1
+        self.update()
+
+    def close(self) -> None:
+        self.world.remove_batch_controller(self)
+        self.world.monitors.pop(self.robot.instance, None)
+        self.robot.override = None
+
+    # --- measuring ---------------------------------------------------------------------------
+    def _shapes(self) -> tuple[np.ndarray, np.ndarray]:
+        """The robot's collision shapes' centres (n x 3) and top surface speeds (n)."""
+        m, d = self.world.model, self.world.data
+        res = np.zeros(6)
+        vel = np.empty((len(self._bodies), 6))
+        for i, b in enumerate(self._bodies):
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, int(b), res, 0)
+            vel[i] = res
+        centres = d.geom_xpos[self._geoms]
+        w, v = vel[self._geom_body, :3], vel[self._geom_body, 3:]
+        arm = centres - d.xpos[self._bodies][self._geom_body]
+        speed = np.linalg.norm(v + np.cross(w, arm), axis=1) + self._rbound * np.linalg.norm(
+            w, axis=1)
+        return centres, speed
+
+    def _base_plan(self, centres: np.ndarray) -> tuple[float, float, float]:
+        """The base's linear and turn speeds at full override, as it is told to drive now,
+        and the radius its shapes sweep when it turns. The base's ramp holds every point of
+        the robot to the override's share of that speed until the next decision."""
+        xy = self.robot.base_pose()[:2]
+        radius = float(np.max(np.hypot(*(centres[:, :2] - xy).T) + self._rbound))
+        want = self.robot.base_wanted_twist()
+        lin, yaw = float(np.hypot(want[0], want[1])), abs(float(want[2]))
+        self.override.radius, self.override.base_speed = radius, lin + radius * yaw
+        return lin, yaw, radius
+
+    # --- deciding ---------------------------------------------------------------------------
+    def _stopping(self, s: float, arm1: float, base: tuple[float, float, float]
+                  ) -> tuple[float, float, float]:
+        """At override ``s``: the robot's top point speed, its stopping time and distance."""
+        t_ov, dtau = self.override.stop(s)
+        lin, yaw, radius = s * base[0], s * base[1], base[2]
+        t_arm = t_ov if arm1 > 0 else 0.0
+        # the base's ramp decelerates it, once the override has come down
+        t_base = max(lin / self._a_lin, yaw / self._a_yaw) + t_ov if lin + yaw > 0 else 0.0
+        s_base = lin ** 2 / (2 * self._a_lin) + radius * yaw ** 2 / (2 * self._a_yaw) + \
+            (lin + radius * yaw) * t_ov
+        return s * arm1 + lin + radius * yaw, max(t_arm, t_base), dtau * arm1 + s_base
+
+    @property
+    def top_speed(self) -> float:
+        """The robot's top point speed at full override, as its motions plan it now."""
+        arm1, (lin, yaw, radius) = self._plan
+        return arm1 + lin + radius * yaw
+
+    def stopping(self, s: float) -> tuple[float, float]:
+        """Stopping time and distance from override ``s`` (the motions planned now)."""
+        _, t, dist = self._stopping(s, *self._plan)
+        return t, dist
+
+    def _sp(self, s: float, arm1: float, base: tuple[float, float, float],
+            floor: float = 0.0) -> float:
+        v, t, dist = self._stopping(s, arm1, base)
+        return self.params.distance(max(v, floor), t, dist)
+
+    def update(self) -> None:
+        """Decide the override from the newest reading (each scan, and when a motion starts)."""
+        now = self.world.time
+        reading = self.scanner.reading(now)
+        points = reading.points if reading is not None else np.zeros((0, 2))
+        centres, speeds = self._shapes()
+        self.speed = float(speeds.max())
+        sep = math.inf
+        if len(points):
+            gap = np.linalg.norm(points[:, None, :] - centres[None, :, :2], axis=2)
+            sep = float(np.min(gap - self._rbound[None, :]))
+        self.separation = sep
+        motion = self.robot.motion
+        window = self.params.reaction_time + self.override.stop(1.0)[0]
+        arm1 = motion.speed_ahead(window) if motion is not None else 0.0
+        base = self._base_plan(centres)
+        self._plan = arm1, base
+        s_now = self.override.state(now)[0]
+        self.protective = self._sp(s_now, arm1, base, self.speed)
+        total1 = arm1 + base[0] + base[2] * base[1]
+        s_red = min(1.0, self.options.reduced_speed / total1) if total1 > 0 else 1.0
+        want, zone = self._decide(sep, len(points) > 0, s_now, arm1, base, s_red)
+        self._apply(want, zone, now, s_red)
+        moving = self.speed > 0.01
+        if moving and len(points):
+            self.stats.min_margin_m = min(self.stats.min_margin_m, sep - self.protective)
+        self.stats.max_speed_mps = max(self.stats.max_speed_mps, self.speed)
+        if self.zone == "reduced" and self.in_force(now):
+            self.stats.max_reduced_speed_mps = max(self.stats.max_reduced_speed_mps, self.speed)
+        if now - self._last_status >= self.options.status_period - 1e-9:
+            self._emit("status", now)
+
+    def _decide(self, sep: float, seen: bool, s_now: float, arm1: float,
+                base: tuple[float, float, float], s_red: float) -> tuple[float, str]:
+        """The override wanted for a nearest intrusion ``sep`` away, and its zone."""
+        if not seen:
+            return 1.0, "clear"
+        if self.options.mode == "stop_only":
+            return 0.0, "stop"
+        # kept beyond S_p: how far a person comes before the next decision takes effect
+        ahead = self.params.human_speed * (self.params.reaction_time + self.options.scanner.period)
+        room = sep - ahead
+        if room >= self._sp(1.0, arm1, base) + _REDUCED_BAND:
+            want, zone = 1.0, "full"
+        elif room >= self._sp(s_red, arm1, base) + _REDUCED_BAND:
+            lo, hi = s_red, 1.0  # the fastest override with S_p inside the room (S_p rises with s)
+            for _ in range(12):
+                mid = (lo + hi) / 2
+                fits = self._sp(mid, arm1, base) + _REDUCED_BAND <= room
+                lo, hi = (mid, hi) if fits else (lo, mid)
+            want, zone = lo, "scaled"
+        elif room >= self._sp(s_red, arm1, base):
+            want, zone = s_red, "reduced"
+        else:
+            return 0.0, "stop"
+        if want < s_now - 1e-9 and sep < self.protective:
+            return 0.0, "stop"  # no room to stop from the speed now: stop, do not just slow
+        return want, zone
+
+    def _apply(self, want: float, zone: str, now: float, s_red: float) -> None:
+        ov, opts = self.override, self.options
+        if want > ov.target + 1e-9:  # speeding up: only once the room has lasted
+            if self._room_since is None:
+                self._room_since = now
+            if now - self._room_since < opts.resume_delay or \
+                    self.separation < self.protective + opts.resume_margin:
+                want, zone = ov.target, self.zone
+        else:
+            self._room_since = None
+        if want <= 0 < ov.target:
+            self.stats.stops += 1
+        ov.set_target(want, now)
+        waiting = self.robot.motion is not None or not self.robot.idle
+        if ov.target <= 0 and waiting:
+            self._stop_since = self._stop_since if self._stop_since is not None else now
+            if now - self._stop_since >= opts.max_stop and not ov.fault:
+                ov.fault = (f"protective stop for {opts.max_stop:g} s: something "
+                            f"{self.separation:.2f} m from the robot, inside its protective "
+                            f"separation distance {self.protective:.2f} m (speed and separation "
+                            "monitoring); clear the robot's surroundings")
+        else:
+            self._stop_since = None
+            if ov.target > 0:
+                ov.fault = ""
+        period = opts.scanner.period
+        if zone == "stop" and waiting:
+            self.stats.stopped_s += period
+        elif zone == "reduced":
+            self.stats.reduced_s += period
+        if zone != self.zone:
+            self.zone, self.zone_since = zone, now
+            # until the robot has slowed from whatever speed it had, a zone is not yet in force
+            self.transition = self._stopping(1.0, *self._plan)[1]
+            self._emit("zone", now)
+
+    def in_force(self, now: float) -> bool:
+        """Has the zone's speed taken effect (the slow-down from the last has had time)?"""
+        return now - self.zone_since >= self.transition and self.override.settled(now)
+
+    def _emit(self, kind: str, now: float) -> None:
+        self._last_status = now
+        self.world.events.emit(SafetyEvent(
+            now, self.robot.instance, kind, self.zone, self.override.target,
+            self.separation, self.protective, self.speed))
+
+
+def install_safety(world: World, options: SafetyOptions | None = None
+                   ) -> dict[str, SafetyMonitor]:
+    """A monitor on every robot of the world that has a base (its scanner's carrier)."""
+    monitors = {}
+    for name, robot in world.robots.items():
+        if robot.spec.base is None:
+            continue
+        monitor = SafetyMonitor(world, robot, options)
+        world.add_batch_controller(monitor)
+        monitors[name] = monitor
+    world.monitors.update(monitors)
+    return monitors

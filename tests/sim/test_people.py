@@ -1,0 +1,57 @@
+"""People in the world: moved by the simulation, touching robots only, round the fixtures."""
+
+import mujoco
+import pytest
+
+from flexbt.errors import ConfigError
+from flexbt.scene.people import PersonSpec, Waypoint
+from flexbt.sim import World
+
+
+def _world(path, **kw):
+    return World(people=(PersonSpec("ann", tuple(Waypoint(p) for p in path), **kw),))
+
+
+def test_the_simulation_walks_them_along_their_path():
+    world = _world([(-3.0, -0.6), (-1.0, -0.6)], speed=1.0)
+    world.step_for(1.0)
+    body = world.model.body("person/ann").id
+    assert world.data.xpos[body][0] == pytest.approx(-2.0, abs=0.01)
+
+
+def test_they_collide_with_robots_and_nothing_else():
+    world = _world([(-3.0, -0.6)])
+    m = world.model
+    person = [g for g in range(m.ngeom) if m.geom(g).name.startswith("person/")]
+    robot = world.robot.geoms()
+    others = [g for g in range(m.ngeom) if g not in person and g not in robot and
+              (m.geom_contype[g] or m.geom_conaffinity[g])]
+
+    def touch(a, b):
+        return bool(m.geom_contype[a] & m.geom_conaffinity[b] or
+                    m.geom_contype[b] & m.geom_conaffinity[a])
+
+    assert all(touch(person[0], g) for g in robot)
+    assert not any(touch(person[0], g) for g in others)
+
+
+def test_a_person_walking_into_the_robot_pushes_on_it():
+    world = _world([(0.0, 1.2), (0.0, 0.0)], speed=0.5)
+    m, d = world.model, world.data
+    robot, touched = set(world.robot.geoms()), False
+    for _ in range(30):
+        world.step_for(0.1)
+        pairs = [(m.geom(int(c.geom1)).name, int(c.geom2)) for c in d.contact[:d.ncon]] + \
+            [(m.geom(int(c.geom2)).name, int(c.geom1)) for c in d.contact[:d.ncon]]
+        touched |= any(name.startswith("person/ann/") and g in robot for name, g in pairs)
+    assert touched
+    assert world.robot.base_pose()[1] < -0.05  # pushed away: the person is not stopped by it
+
+
+def test_a_path_through_a_table_is_refused():
+    with pytest.raises(ConfigError, match=r"person 'ann'.*runs through 'station_a_top'.*waypoint"):
+        _world([(0.5, 0.55), (2.0, 0.55)])
+
+
+def test_no_people_no_mocap():
+    assert World().model.nmocap == 0 and mujoco.mjtObj  # the plain cell is as it was
