@@ -92,6 +92,9 @@ class SafetyMonitor:
         self._next = world.time
         self._last_status = -math.inf
         self._room_since: float | None = None
+        self._enabled = False
+        self.override.set_target(0.0, world.time)  # held until the first reading
+        self.override.settle(world.time)
         self._stop_since: float | None = None
         self.zone = "clear"
         self.zone_since, self.transition = world.time, 0.0
@@ -200,7 +203,12 @@ class SafetyMonitor:
         self.protective = self._sp(s_now, arm1, base, self.speed)
         total1 = arm1 + base[0] + base[2] * base[1]
         s_red = min(1.0, self.options.reduced_speed / total1) if total1 > 0 else 1.0
-        want, zone = self._decide(sep, len(points) > 0, s_now, arm1, base, s_red)
+        if reading is None:  # nothing measured yet: held, as a safety controller starts
+            want, zone = 0.0, "stop"
+        else:
+            want, zone = self._decide(sep, len(points) > 0, s_now, arm1, base, s_red)
+            if not self._enabled:  # the first reading enables motion at once
+                self._enabled, self._room_since = True, -math.inf
         self._apply(want, zone, now, s_red)
         moving = self.speed > 0.01
         if moving and len(points):
@@ -248,7 +256,7 @@ class SafetyMonitor:
                 want, zone = ov.target, self.zone
         else:
             self._room_since = None
-        if want <= 0 < ov.target:
+        if want <= 0 < ov.target and self._enabled:
             self.stats.stops += 1
         ov.set_target(want, now)
         waiting = self.robot.motion is not None or not self.robot.idle

@@ -74,6 +74,10 @@ class SpeedOverride:
         self.target, self._t0, self._s0 = target, time, s
         self._profile = self._plan(s, ds, target)
 
+    def settle(self, time: float) -> None:
+        """Be at the target now (a robot standing still when it is set)."""
+        self._profile, self._s0, self._t0 = None, self.target, time
+
     def values(self, times: np.ndarray) -> np.ndarray:
         """``s`` at each of ``times`` (at or after the last target's time)."""
         times = np.asarray(times, float)

@@ -141,3 +141,85 @@ def test_a_replayed_control_log_is_the_same_physics(world):
     world.reset(0)
     world.replay(log)
     np.testing.assert_array_equal(world.data.qpos, end)
+
+
+# --- under a speed override (the safety layer's) ----------------------------------------------
+def _override(world, scaling=0.5):
+    from flexbt.sim.speed_override import SpeedOverride, rate_limits
+
+    arm = world.robot.spec.arm
+    rate, jerk = rate_limits(np.array(arm.velocity_limits), np.array(arm.acceleration_limits),
+                             np.array(arm.jerk_limits), scaling, scaling)
+    world.robot.override = SpeedOverride(rate, jerk)
+    return world.robot.override
+
+
+def _scaled(spec, factor=0.5):
+    lim = _limits(spec)
+    return Limits(lim.velocity * factor, lim.acceleration * factor, lim.jerk * factor)
+
+
+def test_an_override_of_a_half_plays_the_path_at_half_speed(world):
+    spec = world.robot.spec
+    lim = _scaled(spec)
+    traj = time_parameterize(np.array([spec.named_pose("home"), spec.named_pose("ready")]), lim)
+    _override(world).set_target(0.5, world.time)
+    ex = TrajectoryExecutor(world, world.robot, traj, lim)
+    assert _run_ahead(world, ex) == MotionStatus.SUCCEEDED, ex.reason
+    assert 1.9 * traj.duration < ex.elapsed < 2.0 * traj.duration + 0.5
+
+
+def test_a_stop_holds_the_arm_on_its_path_and_it_resumes_there(world):
+    spec = world.robot.spec
+    lim = _scaled(spec)
+    traj = time_parameterize(np.array([spec.named_pose("home"), spec.named_pose("look")]), lim)
+    ov = _override(world)
+    ex = TrajectoryExecutor(world, world.robot, traj, lim)
+    ex.start()
+    world.step(250)
+    ov.set_target(0.0, world.time)
+    world.step(500)
+    q, dq = world.robot.state().q_arm, world.robot.state().dq_arm
+    assert ex.status == MotionStatus.RUNNING and np.abs(dq).max() < 0.02
+    samples = traj.sample_many(traj.times(0.002))[0]
+    assert np.min(np.abs(samples - q).max(axis=1)) < 0.01  # still on the planned path
+    ov.set_target(1.0, world.time)
+    while ex.status == MotionStatus.RUNNING:
+        world.step(10)
+    assert ex.status == MotionStatus.SUCCEEDED, ex.reason
+    np.testing.assert_allclose(world.robot.state().q_arm, spec.named_pose("look"), atol=0.01)
+
+
+def test_slowing_and_stopping_keep_the_joints_within_their_limits(world):
+    spec = world.robot.spec
+    lim, full = _scaled(spec), _limits(spec)
+    traj = time_parameterize(np.array([spec.named_pose("home"), spec.named_pose("look")]), lim)
+    ov = _override(world)
+    ex = TrajectoryExecutor(world, world.robot, traj, lim)
+    ex.start()
+    refs = []
+    for k in range(900):
+        if k == 200:
+            ov.set_target(0.0, world.time)
+        if k == 600:
+            ov.set_target(1.0, world.time)
+        world.step()
+        refs.append(ex._block[1][0].copy())
+    q = np.array(refs)
+    dt = world.timestep
+    vel, acc = np.diff(q, axis=0) / dt, np.diff(q, 2, axis=0) / dt ** 2
+    assert np.all(np.abs(vel) <= full.velocity * 1.01)
+    assert np.all(np.abs(acc) <= full.acceleration * 1.05)
+
+
+def test_a_stop_that_lasted_too_long_fails_the_motion_with_its_reason(world):
+    spec = world.robot.spec
+    lim = _scaled(spec)
+    traj = time_parameterize(np.array([spec.named_pose("home"), spec.named_pose("ready")]), lim)
+    ov = _override(world)
+    ex = TrajectoryExecutor(world, world.robot, traj, lim)
+    ex.start()
+    world.step(100)
+    ov.fault = "protective stop for 60 s: a person"
+    world.step(10)
+    assert ex.status == MotionStatus.FAILED and ex.reason.startswith("protective stop for 60 s")
