@@ -59,6 +59,7 @@ class SafetyEvent(Event):
     protective_m: float  # S_p at the robot's speed now
     link_speed_mps: float
     detail: str = ""
+    scan: Any = None    # on status events: (x, y, yaw, first angle, last angle, ranges)
 
 
 @dataclass(frozen=True)

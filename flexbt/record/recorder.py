@@ -10,6 +10,7 @@ from __future__ import annotations
 import base64
 import hashlib
 import json
+import math
 import sys
 import time
 import zlib
@@ -33,6 +34,7 @@ from flexbt.events import (
     FaultEvent,
     LogEvent,
     LookEvent,
+    SafetyEvent,
     SkillEvent,
     WorldModelEvent,
 )
@@ -381,6 +383,28 @@ class Recorder:
         if event == "failure":
             self.log(f"{node} failed: {reason}", level="warning", name=node)
 
+    def _on_safety(self, e: SafetyEvent) -> None:
+        t = e.time
+        sep = e.separation_m if math.isfinite(e.separation_m) else -1.0
+        self.write("/flexbt/safety", {"time": round(t, 6), "robot": e.robot, "kind": e.kind,
+                                      "zone": e.zone, "override": round(e.override, 4),
+                                      "separation_m": round(sep, 4),
+                                      "protective_m": round(e.protective_m, 4),
+                                      "link_speed_mps": round(e.link_speed_mps, 4),
+                                      "detail": e.detail}, t)
+        if e.kind in ("zone", "violation"):
+            self.log(f"safety: {e.robot} {e.kind} {e.zone or e.detail}",
+                     level="warning" if e.kind == "violation" else "info", name="safety")
+        if e.scan is not None:
+            x, y, yaw, first, last, ranges = e.scan
+            self.write("/safety/scan", {
+                "timestamp": stamp(t), "frame_id": "world",
+                "pose": {"position": {"x": x, "y": y, "z": 0.2},
+                         "orientation": {"x": 0.0, "y": 0.0, "z": math.sin(yaw / 2),
+                                         "w": math.cos(yaw / 2)}},
+                "start_angle": first, "end_angle": last,
+                "ranges": np.round(ranges, 3).tolist(), "intensities": []}, t)
+
     def _on_log(self, e: LogEvent) -> None:
         self.log(e.text, e.level)
 
@@ -492,7 +516,7 @@ class Recorder:
     HANDLERS: ClassVar[dict[type, Callable[[Recorder, Any], None]]] = {
         SkillEvent: _on_skill, LogEvent: _on_log, FaultEvent: _on_fault,
         ArmMotionEvent: _on_arm_motion, BasePathEvent: _on_base_path, LookEvent: _on_look,
-        WorldModelEvent: _on_world_model}
+        WorldModelEvent: _on_world_model, SafetyEvent: _on_safety}
 
     # --- end -------------------------------------------------------------------------------------
     def _flush(self) -> None:

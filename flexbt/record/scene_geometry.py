@@ -26,12 +26,12 @@ def object_frame(body: str) -> str:
 
 
 def moving_bodies(model: mujoco.MjModel, prefix: str) -> tuple[list[int], list[str]]:
-    """(body ids, frame names) of what moves: free bodies and the robot's links."""
+    """(body ids, frame names) of what moves: free bodies, people and the robot's links."""
     free = free_bodies(model)
     ids, frames = [], []
     for b in range(1, model.nbody):
         name = model.body(b).name
-        if b in free:
+        if b in free or int(model.body_mocapid[b]) >= 0:
             ids.append(b)
             frames.append(object_frame(name))
         elif name.startswith(prefix) and int(model.body_weldid[b]) != 0:

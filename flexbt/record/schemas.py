@@ -37,6 +37,8 @@ FOXGLOVE: dict[str, dict[str, Any]] = {
     "foxglove.CompressedImage": _obj(timestamp=_TIME, frame_id=_STR,
                                      data={"type": "string", "contentEncoding": "base64"},
                                      format=_STR),
+    "foxglove.LaserScan": _obj(timestamp=_TIME, frame_id=_STR, pose=_POSE, start_angle=_NUM,
+                               end_angle=_NUM, ranges=_arr(_NUM), intensities=_arr(_NUM)),
     "foxglove.Log": _obj(timestamp=_TIME, level=_INT, message=_STR, name=_STR, file=_STR,
                          line=_INT),
     "foxglove.SceneUpdate": _obj(
@@ -79,6 +81,9 @@ FLEXBT: dict[str, dict[str, Any]] = {
     "flexbt.OrderDecision": _obj(time=_NUM, kind=_STR, order=_STR, seq=_INT, type=_STR,
                                  robot=_STR, priority=_INT, travel_s=_NUM, tool_s=_NUM,
                                  tool_change=_STR, cost_s=_NUM, reason=_STR, attempts=_INT),
+    "flexbt.Safety": _obj(time=_NUM, robot=_STR, kind=_STR, zone=_STR, override=_NUM,
+                          separation_m=_NUM, protective_m=_NUM, link_speed_mps=_NUM,
+                          detail=_STR),
     "flexbt.Outcome": _obj(status=_STR, tree_status=_STR, ticks=_INT, sim_time_s=_NUM,
                            wall_time_s=_NUM, failures=_ANY_ARRAY, expectations=_ANY_ARRAY,
                            interrupted={"type": "boolean"}, error=_STR),
@@ -102,6 +107,8 @@ CHANNELS: dict[str, str] = {
     "/markers": "foxglove.SceneUpdate",
     "/scene": "foxglove.SceneUpdate",
     "/log": "foxglove.Log",
+    "/flexbt/safety": "flexbt.Safety",
+    "/safety/scan": "foxglove.LaserScan",
 }
 IMAGE_SCHEMA = "foxglove.CompressedImage"  # one channel per camera: /camera/<role>/compressed
 

@@ -288,9 +288,14 @@ class SafetyMonitor:
 
     def _emit(self, kind: str, now: float) -> None:
         self._last_status = now
+        scan = None
+        reading = self.scanner.latest
+        if kind == "status" and reading is not None:
+            a = self.scanner.angles
+            scan = (*reading.origin, reading.yaw, float(a[0]), float(a[-1]), reading.ranges)
         self.world.events.emit(SafetyEvent(
             now, self.robot.instance, kind, self.zone, self.override.target,
-            self.separation, self.protective, self.speed))
+            self.separation, self.protective, self.speed, scan=scan))
 
 
 def install_safety(world: World, options: SafetyOptions | None = None

@@ -63,6 +63,7 @@ class Scan:
 
     time: float
     origin: np.ndarray      # x, y of the scanner
+    yaw: float              # the base's heading: beam angles are from it
     points: np.ndarray      # k x 2: where beams ended short of the contour
     ranges: np.ndarray      # every beam's measured range (range + 1 where nothing)
 
@@ -112,7 +113,8 @@ class LaserScanner:
         short = (measured < np.minimum(contour, o.range) - o.tolerance) & (measured <= o.range)
         r = measured[short]
         points = np.stack([x + r * np.cos(ang[short]), y + r * np.sin(ang[short])], 1)
-        self._pending.append(Scan(float(self._d.time), origin[:2].copy(), points, measured))
+        self._pending.append(Scan(float(self._d.time), origin[:2].copy(), float(yaw), points,
+                                  measured))
 
     def reading(self, now: float) -> Scan | None:
         """The newest scan whose reading has arrived by ``now``."""

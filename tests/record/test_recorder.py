@@ -105,3 +105,28 @@ def test_the_scene_and_the_robot_are_in_the_recording_as_geometry(tmp_path):
     assert len(links) >= 8 and all(entities[e]["frame_locked"] for e in links)
     posed = {f["child_frame_id"] for m in rec.topic("/tf") for f in m.data["transforms"]}
     assert {e["frame_id"] for e in entities.values()} - {"world"} <= posed
+
+
+def test_people_and_the_safety_layer_are_recorded(tmp_path):
+    # people move in /tf like objects; the monitor's zones, stops and scans on their channels
+    from flexbt.record.recorder import Recorder
+    from flexbt.record.recording import Recording
+    from flexbt.trees.executive import Executive
+    from flexbt.trees.loader import load_mission
+
+    path = tmp_path / "m.tree"
+    path.write_text("mission: {time_limit: 30}\n"
+                    "people: [{name: ann, path: [[0.45, 3.0], {at: [0.45, 0.8], dwell: 2}, [0.45, 3.0]]}]\n"
+                    "tree:\n  sequence:\n    - move_arm: {pose: look}\n"
+                    "    - move_arm: {pose: ready}\n")
+    executive = Executive(load_mission(path))
+    recorder = Recorder(tmp_path / "r.mcap")
+    recorder.start(executive)
+    recorder.finish(executive.run())
+    rec = Recording.open(tmp_path / "r.mcap")
+    zones = [m.data["zone"] for m in rec.topic("/flexbt/safety") if m.data["kind"] == "zone"]
+    assert "stop" in zones and zones[-1] in ("full", "clear")
+    scan = rec.first("/safety/scan")
+    assert len(scan["ranges"]) == 360 and scan["start_angle"] < 0 < scan["end_angle"]
+    entities = {e["id"] for e in rec.first("/scene")["entities"]}
+    assert any("person/ann" in e for e in entities)
