@@ -125,6 +125,29 @@ def cmd_bench_fleet(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_bench_safety(args: argparse.Namespace) -> int:
+    from flexbt.bench.safety import bench_safety
+    from flexbt.seeds import parse_seeds
+
+    seeds = parse_seeds(args.seeds)
+    say = None if args.json else (lambda text: console.print(f"[dim]{text}[/dim]"))
+    r = bench_safety(seeds, args.compare, args.adversarial, args.jobs, say)
+    if args.json:
+        print_json(r)
+        return EXIT_OK
+    print(f"{r['trials']} randomized trials: {r['violations']} violations "
+          f"({r['trials_failed']} trials failed), smallest true margin "
+          f"{r['min_separation_margin_m']} m; fastest point in the reduced-speed zone "
+          f"{r['max_link_speed_reduced_mps']} m/s; strongest contact {r['max_contact_force_n']} N")
+    print(f"stopping from the reduced speed: at most {r['stop_distance_max_mm']} mm")
+    print(f"cycle time: {r['cycle_time_ratio_vs_no_person']}x the cycle with nobody, "
+          f"{r['cycle_time_ratio_vs_stop_only']}x the stop-only baseline")
+    print(f"adversarial search: {r['adversarial_trials']} trials, "
+          f"{r['adversarial_violations']} with violations (smallest margin "
+          f"{r['adversarial_min_margin_m']} m)")
+    return EXIT_OK
+
+
 def cmd_bench_orders(args: argparse.Namespace) -> int:
     from flexbt.bench.orders import bench_orders
 
@@ -275,6 +298,16 @@ def _register_fleet_benches(bench_sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed, default=0, help="first instance's seed (default: 0)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_orders)
+
+    p = bench_sub.add_parser("safety", help="speed and separation monitoring against people")
+    p.add_argument("--seeds", default="0..99", help="randomized trials' seeds (default: 0..99)")
+    p.add_argument("--compare", type=positive_int, default=50,
+                   help="of those, trials run with nobody and stop-only too (default: 50)")
+    p.add_argument("--adversarial", type=int, default=40,
+                   help="adversarial search budget, in trials (default: 40; 0: none)")
+    p.add_argument("-j", "--jobs", type=positive_int, default=1, help="worker processes")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_safety)
 
     p = bench_sub.add_parser("fleet", help="fleet_three's tasks by 1, 2 and 3 robots")
     p.add_argument("--robots", default="1,2,3", help="fleet sizes, as 1,2,3 (default)")

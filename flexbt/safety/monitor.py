@@ -18,6 +18,7 @@ the scanner's field.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -30,13 +31,16 @@ from flexbt.motion.config import load_motion_config
 from flexbt.safety.options import SafetyOptions
 from flexbt.safety.separation import SeparationParams, intrusion_distance
 from flexbt.sim.robot_handle import RobotHandle
-from flexbt.sim.scanner import LaserScanner
+from flexbt.sim.scanner import LaserScanner, Scan
 from flexbt.sim.speed_override import SpeedOverride, rate_limits
 from flexbt.sim.world import World
 
 ZONES = ("clear", "full", "scaled", "reduced", "stop")
 _REDUCED_BAND = 0.3  # m of separation held at the reduced speed before scaling up
 _NO_ACTUATORS = np.zeros(0, int)
+CELL_SCANNER_RANGE = 8.0  # m: a cell scanner sees across the cell (at half the beam spacing)
+BASE_REACH = 1.0   # m: the radius the base's top speed is reckoned at (its turn times this)
+_SELF_MARGIN = 0.1  # m round the robot's own shapes where a cell scanner's returns are its own
 
 
 @dataclass
@@ -70,6 +74,14 @@ class SafetyMonitor:
         index = list(world.robots).index(robot.instance)
         self.scanner = LaserScanner(world.model, world.data, robot, world.scene.model_path,
                                     options.scanner, seed=world.seed * 101 + index)
+        # the cell's own scanners, which see behind what hides people from the base's
+        cell = dataclasses.replace(options.scanner, range=CELL_SCANNER_RANGE,
+                                   resolution_deg=options.scanner.resolution_deg / 2)
+        self.cell_scanners = [
+            LaserScanner(world.model, world.data, None, world.scene.model_path,
+                         dataclasses.replace(cell, fov_deg=fov),
+                         seed=world.seed * 101 + index + 17 * (k + 1), pose=(x, y, yaw))
+            for k, (x, y, yaw, fov) in enumerate(world.scene.scanners)]
         arm, traj = robot.spec.arm, load_motion_config(robot.spec.motion_config).trajectory
         rate, jerk = rate_limits(np.array(arm.velocity_limits), np.array(arm.acceleration_limits),
                                  np.array(arm.jerk_limits), traj.velocity_scaling,
@@ -89,6 +101,8 @@ class SafetyMonitor:
         self._bodies, self._geom_body = np.unique(m.geom_bodyid[self._geoms], return_inverse=True)
         acc = robot.spec.base.acceleration_limits
         self._a_lin, self._a_yaw = float(min(acc[:2])), float(acc[2])
+        vmax = robot.spec.base.velocity_limits
+        self.override.base_speed = float(np.hypot(vmax[0], vmax[1]) + BASE_REACH * vmax[2])
         self._next = world.time
         self._last_status = -math.inf
         self._room_since: float | None = None
@@ -118,6 +132,8 @@ class SafetyMonitor:
         while self._next <= now + 1e-9:
             self._next += self.options.scanner.period
         self.scanner.scan()
+        for scanner in self.cell_scanners:
+            scanner.scan()
         self.stats.scans += 1
         self.update()
 
@@ -137,20 +153,35 @@ class SafetyMonitor:
             vel[i] = res
         centres = d.geom_xpos[self._geoms]
         w, v = vel[self._geom_body, :3], vel[self._geom_body, 3:]
-        arm = centres - d.xpos[self._bodies][self._geom_body]
+        arm = centres - d.xipos[self._bodies][self._geom_body]  # its velocity is the body's CoM's
         speed = np.linalg.norm(v + np.cross(w, arm), axis=1) + self._rbound * np.linalg.norm(
             w, axis=1)
         return centres, speed
 
+    def _intrusions(self, reading: Scan | None, centres: np.ndarray, now: float
+                    ) -> np.ndarray:
+        """The intrusions of the newest readings: the base scanner's, and the cell scanners'
+        less the robot itself (which they see, and which knows where it is)."""
+        points = [reading.points] if reading is not None else [np.zeros((0, 2))]
+        for scanner in self.cell_scanners:
+            cell = scanner.reading(now)
+            if cell is None or not len(cell.points):
+                continue
+            gap = np.linalg.norm(cell.points[:, None, :] - centres[None, :, :2], axis=2)
+            mine = np.any(gap < self._rbound[None, :] + _SELF_MARGIN, axis=1)
+            points.append(cell.points[~mine])
+        return np.concatenate(points)
+
     def _base_plan(self, centres: np.ndarray) -> tuple[float, float, float]:
         """The base's linear and turn speeds at full override, as it is told to drive now,
-        and the radius its shapes sweep when it turns. The base's ramp holds every point of
-        the robot to the override's share of that speed until the next decision."""
+        and the radius its shapes sweep when it turns. At override ``s`` the base's ramp holds
+        every point of the robot to ``s`` times the base's top point speed (a constant: the
+        share stays the same whatever the base is told next)."""
         xy = self.robot.base_pose()[:2]
         radius = float(np.max(np.hypot(*(centres[:, :2] - xy).T) + self._rbound))
         want = self.robot.base_wanted_twist()
         lin, yaw = float(np.hypot(want[0], want[1])), abs(float(want[2]))
-        self.override.radius, self.override.base_speed = radius, lin + radius * yaw
+        self.override.radius = radius
         return lin, yaw, radius
 
     # --- deciding ---------------------------------------------------------------------------
@@ -158,7 +189,11 @@ class SafetyMonitor:
                   ) -> tuple[float, float, float]:
         """At override ``s``: the robot's top point speed, its stopping time and distance."""
         t_ov, dtau = self.override.stop(s)
-        lin, yaw, radius = s * base[0], s * base[1], base[2]
+        lin, yaw, radius = base
+        told = lin + radius * yaw
+        if told > 0:  # the ramp's cap: at most s times the base's top, at most what it is told
+            share = min(1.0, s * self.override.base_speed / told)
+            lin, yaw = share * lin, share * yaw
         t_arm = t_ov if arm1 > 0 else 0.0
         # the base's ramp decelerates it, once the override has come down
         t_base = max(lin / self._a_lin, yaw / self._a_yaw) + t_ov if lin + yaw > 0 else 0.0
@@ -186,8 +221,8 @@ class SafetyMonitor:
         """Decide the override from the newest reading (each scan, and when a motion starts)."""
         now = self.world.time
         reading = self.scanner.reading(now)
-        points = reading.points if reading is not None else np.zeros((0, 2))
         centres, speeds = self._shapes()
+        points = self._intrusions(reading, centres, now)
         self.speed = float(speeds.max())
         sep = math.inf
         if len(points):
@@ -201,12 +236,16 @@ class SafetyMonitor:
         self._plan = arm1, base
         s_now = self.override.state(now)[0]
         self.protective = self._sp(s_now, arm1, base, self.speed)
-        total1 = arm1 + base[0] + base[2] * base[1]
+        total1 = arm1 + (self.override.base_speed if base[0] + base[1] > 0 else 0.0)
         s_red = min(1.0, self.options.reduced_speed / total1) if total1 > 0 else 1.0
         if reading is None:  # nothing measured yet: held, as a safety controller starts
             want, zone = 0.0, "stop"
         else:
             want, zone = self._decide(sep, len(points) > 0, s_now, arm1, base, s_red)
+            if ZONES.index(zone) < ZONES.index(self.zone) and self._enabled:
+                # toward less restriction only with the margin to spare: no flapping
+                want, zone = self._decide(sep - self.options.resume_margin, len(points) > 0,
+                                          s_now, arm1, base, s_red)
             if not self._enabled:  # the first reading enables motion at once
                 self._enabled, self._room_since = True, -math.inf
         self._apply(want, zone, now, s_red)
@@ -226,9 +265,8 @@ class SafetyMonitor:
             return 1.0, "clear"
         if self.options.mode == "stop_only":
             return 0.0, "stop"
-        # kept beyond S_p: how far a person comes before the next decision takes effect
-        ahead = self.params.human_speed * (self.params.reaction_time + self.options.scanner.period)
-        room = sep - ahead
+        # kept beyond S_p: how far a person comes before the next decision (S_h has the rest)
+        room = sep - self.params.human_speed * self.options.scanner.period
         if room >= self._sp(1.0, arm1, base) + _REDUCED_BAND:
             want, zone = 1.0, "full"
         elif room >= self._sp(s_red, arm1, base) + _REDUCED_BAND:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -61,8 +62,9 @@ class PersonSpec:
     @property
     def duration(self) -> float:
         """When the person reaches the end of the path (and stays there)."""
-        return float(self._keys()[0][-1])
+        return float(self._keys[0][-1])
 
+    @cached_property
     def _keys(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Key times with the position, heading, reach (0 arm down .. 1 at the point) and the
         point reached for (NaN: none)."""
@@ -97,10 +99,22 @@ class PersonSpec:
                 np.array([k[2] for k in keys])[keep], np.array([k[3] for k in keys])[keep],
                 np.array([k[4] for k in keys], float)[keep])
 
+    def next_waypoint(self, time: float) -> int:
+        """The index of the waypoint the person walks to (or stands at) at ``time``."""
+        t = self.start
+        for i, wp in enumerate(self.path):
+            if i > 0:
+                prev = self.path[i - 1].xy
+                t += float(np.hypot(wp.xy[0] - prev[0], wp.xy[1] - prev[1])) / self.speed
+            t += wp.dwell
+            if time < t:
+                return i
+        return len(self.path) - 1
+
     def poses(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Position (n x 2), heading (n), reach fraction (n) and the point reached for (n x 3,
         NaN where none) at ``times``."""
-        kt, kxy, kyaw, kreach, kpoint = self._keys()
+        kt, kxy, kyaw, kreach, kpoint = self._keys
         times = np.atleast_1d(np.asarray(times, float))
         xy = np.stack([np.interp(times, kt, kxy[:, 0]), np.interp(times, kt, kxy[:, 1])], 1)
         # headings change on the spot (between two keys 1 us apart): take the last key's

@@ -99,6 +99,7 @@ class SceneSpec:
     tools: ToolStand | None = None
     parking: dict[str, tuple[float, float, float]] = field(default_factory=dict)  # fleet spots
     people: tuple[PersonSpec, ...] = ()  # who walks the cell in every run of it
+    scanners: tuple[tuple[float, float, float, float], ...] = ()  # cell-mounted: x, y, yaw, fov
 
     def location(self, name: str) -> Location:
         if name not in self.locations:
@@ -136,7 +137,7 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
     top = Section(yamlio.load(path), "scene", str(path))
     top.check_keys(("name", "description", "model", "objects", "robot_mount", "robot_start",
                     "locations", "spawn_regions", "spawn", "defects", "tools", "parking",
-                    "people"))
+                    "people", "scanners"))
     model_path = (path.parent / top.str("model")).resolve()
     if not model_path.is_file():
         raise ConfigError(f"{top.data.where('model') if hasattr(top.data, 'where') else path}: "
@@ -191,7 +192,25 @@ def load_scene_spec(name_or_path: str | Path) -> SceneSpec:
         parking=parking,
         people=read_people(top.raw("people"), "people", str(path))
         if top.has("people") else (),
+        scanners=_read_scanners(top.raw("scanners", []), str(path)),
     )
+
+
+def _read_scanners(items: object, source: str) -> tuple[tuple[float, float, float, float], ...]:
+    """``scanners: [{at: [x, y], yaw: rad, fov: deg}]``: the cell's own safety laser scanners
+    (at the robots' scan height), which see what a robot's base scanner cannot."""
+    if not isinstance(items, list):
+        raise ConfigError(f"{source}: scanners must be a list of {{at: [x, y], yaw, fov}}")
+    out = []
+    for i, item in enumerate(items):
+        sec = Section(item, f"scanners[{i}]", source)
+        sec.check_keys(("at", "yaw", "fov"))
+        x, y = sec.numbers("at", 2)
+        fov = sec.number("fov", 270.0, positive=True)
+        if fov > 360:
+            raise sec.error("fov", f"at most 360 degrees, got {fov}")
+        out.append((float(x), float(y), sec.number("yaw", 0.0), fov))
+    return tuple(out)
 
 
 def _read_parking(sec: Section) -> dict[str, tuple[float, float, float]]:

@@ -6,6 +6,8 @@ adult's (about ISO 7250's 50th percentile: 1.75 m tall, 0.45 m across the should
 is named ``person/<name>/<part>`` and each part belongs to an ISO/TS 15066 body region
 (:data:`PART_REGIONS`), whose force limits the safety layer compares contacts with. People collide
 with robots only (collision bit 2): they walk through nothing else, and nothing else pushes them.
+They do not walk into a robot: a person whose next steps would bring them within a body's width of
+one waits where they are (their path's clock stops) until it has moved out of the way.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import mujoco
 import numpy as np
 
 from flexbt.errors import ConfigError
-from flexbt.scene.people import ARM_LENGTH, SHOULDER, PersonSpec
+from flexbt.scene.people import ARM_LENGTH, SHOULDER, PersonSpec, Waypoint
 
 PERSON_BIT = 2  # collision bit that people and robots share
 _GEOM = mujoco.mjtGeom
@@ -65,30 +67,45 @@ def add_people(world: mujoco.MjSpec, people: tuple[PersonSpec, ...]) -> None:
 _BODY_RADIUS = 0.2  # m: a person's half width, kept clear of fixtures along the path
 
 
+def _fixture_on(model: mujoco.MjModel, data: mujoco.MjData, a: tuple[float, float],
+               b: tuple[float, float]) -> tuple[str, float, float] | None:
+    """The first fixture (static, not the floor) a person walking from ``a`` to ``b`` would
+    walk through, with where: rays down from above their head every 5 cm, on a ring of a
+    person's half width."""
+    geom = np.zeros(1, np.int32)
+    ring = [(0.0, 0.0)] + [(_BODY_RADIUS * np.cos(t), _BODY_RADIUS * np.sin(t))
+                           for t in np.linspace(0, 2 * np.pi, 8, endpoint=False)]
+    steps = max(1, int(np.hypot(b[0] - a[0], b[1] - a[1]) / 0.05))
+    for t in np.linspace(0.0, 1.0, steps + 1):
+        x, y = a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])
+        for dx, dy in ring:
+            dist = mujoco.mj_ray(model, data, np.array([x + dx, y + dy, 2.0]),
+                                 np.array([0.0, 0.0, -1.0]), None, 1, -1, geom)
+            if dist < 0:
+                continue
+            g = int(geom[0])
+            body = int(model.geom_bodyid[g])
+            if model.geom_type[g] != _GEOM.mjGEOM_PLANE and int(model.body_weldid[body]) == 0 \
+                    and int(model.body_mocapid[body]) < 0:
+                return model.geom(g).name or model.body(body).name, float(x), float(y)
+    return None
+
+
 def check_paths(scene: mujoco.MjModel, people: tuple[PersonSpec, ...]) -> None:
     """People walk round fixtures, not through them (they would appear from inside a table,
-    where no scanner sees them): each path, every 5 cm, must be clear of the scene's geoms by a
-    person's half width (rays down from above the person's head)."""
+    where no scanner sees them): each path must keep a person's half width from the scene's
+    fixtures."""
     data = mujoco.MjData(scene)
     mujoco.mj_forward(scene, data)
-    geom = np.zeros(1, np.int32)
-    ring = [(0.0, 0.0)] + [(_BODY_RADIUS * np.cos(a), _BODY_RADIUS * np.sin(a))
-                           for a in np.linspace(0, 2 * np.pi, 8, endpoint=False)]
     for person in people:
         for i, (a, b) in enumerate(zip(person.path, person.path[1:] or person.path, strict=False)):
-            steps = max(1, int(np.hypot(b.xy[0] - a.xy[0], b.xy[1] - a.xy[1]) / 0.05))
-            for t in np.linspace(0.0, 1.0, steps + 1):
-                x, y = np.add(a.xy, t * np.subtract(b.xy, a.xy))
-                for dx, dy in ring:
-                    dist = mujoco.mj_ray(scene, data, np.array([x + dx, y + dy, 2.0]),
-                                         np.array([0.0, 0.0, -1.0]), None, 1, -1, geom)
-                    if dist >= 0 and scene.geom_type[geom[0]] != _GEOM.mjGEOM_PLANE:
-                        name = scene.geom(int(geom[0])).name or scene.body(
-                            int(scene.geom_bodyid[geom[0]])).name
-                        raise ConfigError(
-                            f"person '{person.name}': the path between waypoints {i} and "
-                            f"{i + 1} runs through '{name}' at ({x:.2f}, {y:.2f}); people walk "
-                            "round fixtures: add a waypoint to go round it")
+            hit = _fixture_on(scene, data, a.xy, b.xy)
+            if hit is not None:
+                name, x, y = hit
+                raise ConfigError(
+                    f"person '{person.name}': the path between waypoints {i} and {i + 1} runs "
+                    f"through '{name}' at ({x:.2f}, {y:.2f}); people walk round fixtures: add a "
+                    "waypoint to go round it")
 
 
 def let_robots_touch_people(model: mujoco.MjModel, prefixes: tuple[str, ...]) -> None:
@@ -102,23 +119,101 @@ def let_robots_touch_people(model: mujoco.MjModel, prefixes: tuple[str, ...]) ->
             model.body_contype[b] |= PERSON_BIT  # the broad phase filters bodies first
 
 
+_KEEP_CLEAR = 0.3  # m between a walking person's centre and a robot's shapes
+_PATIENCE = 2.0    # s a person waits for a robot in their way before walking round it
+_GIVE_UP = 10.0    # s after which they give up going there and walk on to the next waypoint
+
+
 class PeopleMotion:
     """Where every person's two bodies are at given times: the simulation's side of people."""
 
-    def __init__(self, model: mujoco.MjModel, people: tuple[PersonSpec, ...]) -> None:
-        self.people = people
+    def __init__(self, model: mujoco.MjModel, people: tuple[PersonSpec, ...],
+                 robot_geoms: list[int] | None = None) -> None:
+        self.people = list(people)
         self._mocap = [(int(model.body_mocapid[model.body(f"person/{p.name}").id]),
                         int(model.body_mocapid[model.body(f"person/{p.name}/arm").id]))
                        for p in people]
         self.nmocap = model.nmocap
+        self._robot = np.array(robot_geoms or [], int)
+        self._rbound = model.geom_rbound[self._robot]
+        self.delay = np.zeros(len(people))  # s each person has waited for a robot
+        self._waiting = np.full(len(people), np.nan)  # since when, while waiting
+        self._tried = np.full(len(people), np.nan)    # the last try to walk round
+        self._model = model
+        self._given = tuple(people)
+
+    def reset(self) -> None:
+        self.people = list(self._given)
+        self.delay[:] = 0.0
+        self._waiting[:] = np.nan
+
+    def advance(self, data: mujoco.MjData, times: np.ndarray, dt: float
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """Poses for the steps at ``times`` (a run of steps ``dt`` apart from now), each person
+        waiting where they are if walking on would bring them against a robot."""
+        if len(self._robot):
+            shapes = data.geom_xpos[self._robot, :2]
+            for k, person in enumerate(self.people):
+                ends, _, _, _ = person.poses(np.array([times[0], times[-1]]) - self.delay[k])
+                here, there = ends[:1], ends[1:]
+                if np.allclose(here, there, atol=1e-6):
+                    continue
+                gap_now = np.linalg.norm(shapes - here[0], axis=1) - self._rbound
+                gap_next = np.linalg.norm(shapes - there[0], axis=1) - self._rbound
+                blocked = (gap_next < _KEEP_CLEAR) & (gap_next < gap_now)
+                if not blocked.any():
+                    self._waiting[k] = np.nan
+                    continue
+                self.delay[k] += times[-1] - times[0] + dt
+                if np.isnan(self._waiting[k]):
+                    self._waiting[k], self._tried[k] = times[0], times[0]
+                elif times[0] - self._tried[k] >= _PATIENCE:  # a try every 2 s of waiting
+                    self._tried[k] = times[0]
+                    robot = shapes[int(np.argmin(np.where(blocked, gap_next, np.inf)))]
+                    if not self._walk_round(k, data, here[0], there[0], robot,
+                                            float(times[0])) and \
+                            times[0] - self._waiting[k] >= _GIVE_UP:
+                        self._skip(k, here[0], float(times[0]))
+        return self.poses(times)
+
+    def _walk_round(self, k: int, data: mujoco.MjData, here: np.ndarray, there: np.ndarray,
+                    robot: np.ndarray, now: float) -> bool:
+        """Person ``k`` leaves their path to pass the robot at ``robot`` on its far side from
+        them (the side with no fixture in the way), then walks on to their next waypoint."""
+        person = self.people[k]
+        u = (there - here) / max(float(np.linalg.norm(there - here)), 1e-9)
+        side = np.array([-u[1], u[0]])
+        if float((robot - here) @ side) > 0:
+            side = -side
+        ahead = float(np.linalg.norm(robot - here)) + 1.0
+        nxt = person.next_waypoint(now - self.delay[k])
+        for s in (side, -side):
+            d1 = tuple(here + 1.1 * s)
+            d2 = tuple(here + 1.1 * s + ahead * u)
+            legs = [(tuple(here), d1), (d1, d2), (d2, person.path[nxt].xy)]
+            if all(_fixture_on(self._model, data, a, b) is None for a, b in legs):
+                path = (Waypoint(tuple(here)), Waypoint(d1), Waypoint(d2), *person.path[nxt:])
+                self.people[k] = PersonSpec(person.name, path, person.speed, now)
+                self.delay[k], self._waiting[k] = 0.0, np.nan
+                return True
+        return False
+
+    def _skip(self, k: int, here: np.ndarray, now: float) -> None:
+        """Person ``k`` gives up their next waypoint (a robot stands on the way to it)."""
+        person = self.people[k]
+        nxt = person.next_waypoint(now - self.delay[k])
+        rest = person.path[nxt + 1:] or person.path[-1:]
+        self.people[k] = PersonSpec(person.name, (Waypoint(tuple(here)), *rest), person.speed, now)
+        self.delay[k], self._waiting[k] = 0.0, np.nan
 
     def poses(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Mocap positions (n x nmocap x 3) and quaternions (n x nmocap x 4) at ``times``."""
+        """Mocap positions (n x nmocap x 3) and quaternions (n x nmocap x 4) at ``times``
+        (each person's path clock behind by what they have waited)."""
         n = len(times)
         pos, quat = np.zeros((n, self.nmocap, 3)), np.zeros((n, self.nmocap, 4))
         quat[:, :, 0] = 1.0
-        for person, (body, arm) in zip(self.people, self._mocap, strict=True):
-            xy, yaw, reach, point = person.poses(times)
+        for k, (person, (body, arm)) in enumerate(zip(self.people, self._mocap, strict=True)):
+            xy, yaw, reach, point = person.poses(np.asarray(times) - self.delay[k])
             pos[:, body, :2] = xy
             quat[:, body] = _yaw_quat(yaw)
             c, s = np.cos(yaw), np.sin(yaw)
@@ -137,7 +232,7 @@ class PeopleMotion:
         return pos, quat
 
     def apply(self, data: mujoco.MjData, time: float) -> None:
-        pos, quat = self.poses(np.array([time]))
+        pos, quat = self.poses(np.array([time]))  # where they are: no waiting decided
         data.mocap_pos[:], data.mocap_quat[:] = pos[0], quat[0]
 
 

@@ -1,4 +1,5 @@
-"""LaserScanner: a safety laser scanner on a robot's base, seeing through MuJoCo's ray casting.
+"""LaserScanner: a safety laser scanner on a robot's base or in the cell, seeing by MuJoCo's ray
+casting.
 
 One scan is a fan of rays in a horizontal plane from the scanner's window (``mj_multiRay``: what a
 MuJoCo rangefinder array measures, cast once per scan period instead of every physics step). A beam
@@ -69,16 +70,19 @@ class Scan:
 
 
 class LaserScanner:
-    """Scans the cell around one robot's base; readings come out ``latency`` late."""
+    """Scans the cell around one robot's base (``robot``) or from a fixed ``pose`` (x, y, yaw: a
+    cell-mounted scanner); readings come out ``latency`` late."""
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, robot: RobotHandle,
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, robot: RobotHandle | None,
                  map_model_path: object, options: ScannerOptions = ScannerOptions(),
-                 seed: int = 0) -> None:
-        if robot.spec.base is None:
+                 seed: int = 0, pose: tuple[float, float, float] | None = None) -> None:
+        if (robot is None) == (pose is None):
+            raise FlexbtError("a scanner is on a robot's base or at a pose in the cell")
+        if robot is not None and robot.spec.base is None:
             raise FlexbtError(f"robot '{robot.instance}' has no mobile base to carry a scanner")
         self.options = options
-        self._m, self._d, self.robot = model, data, robot
-        self._body = int(model.jnt_bodyid[model.joint(robot.mj_name(
+        self._m, self._d, self.robot, self.pose = model, data, robot, pose
+        self._body = -1 if robot is None else int(model.jnt_bodyid[model.joint(robot.mj_name(
             robot.spec.base.joints[-1])).id])
         n = round(options.fov_deg / options.resolution_deg)
         self.angles = -np.radians(options.fov_deg) / 2 + np.arange(n) * np.radians(
@@ -87,6 +91,7 @@ class LaserScanner:
         self._rng = np.random.default_rng(seed)
         self._pending: deque[Scan] = deque()
         self.latest: Scan | None = None
+        self._contour: np.ndarray | None = None
         self._geom = np.zeros(n, np.int32)
         self._dist = np.zeros(n)
 
@@ -102,14 +107,16 @@ class LaserScanner:
     def scan(self) -> None:
         """Take a scan now; it is read ``latency`` later (:meth:`reading`)."""
         o = self.options
-        x, y, yaw = self.robot.base_pose()
+        x, y, yaw = self.robot.base_pose() if self.robot is not None else self.pose
         origin = np.array([x, y, o.height])
         ang = yaw + self.angles
         vec = np.stack([np.cos(ang), np.sin(ang), np.zeros_like(ang)], 1).ravel()
         measured = self._cast(self._m, self._d, origin, vec, self._body)
         measured = measured + self._rng.normal(0.0, o.noise, measured.shape) * (
             measured <= o.range)
-        contour = self._cast(self._map_m, self._map_d, origin, vec, -1)
+        if self.robot is not None or self._contour is None:  # a fixed scanner's never changes
+            self._contour = self._cast(self._map_m, self._map_d, origin, vec, -1)
+        contour = self._contour
         short = (measured < np.minimum(contour, o.range) - o.tolerance) & (measured <= o.range)
         r = measured[short]
         points = np.stack([x + r * np.cos(ang[short]), y + r * np.sin(ang[short])], 1)

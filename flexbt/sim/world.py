@@ -71,12 +71,13 @@ class World:
             check_paths(compile_spec(load_mjspec(self.scene.model_path), self.scene.model_path),
                         people)
         self.model = build_model(self.scene, fleet, people)
-        self.people = PeopleMotion(self.model, people) if people else None
         self._check_tools()
         self.data = mujoco.MjData(self.model)
         self.robots = {p.instance: RobotHandle(p.instance, p.spec, self.model, self.data)
                        for p in fleet}
         self._starts = {p.instance: p.start or self.scene.robot_start for p in fleet}
+        self.people = PeopleMotion(self.model, people, [
+            g for h in self.robots.values() for g in h.geoms()]) if people else None
         self._batched: list[BatchController] = []
         self.monitors: dict[str, Any] = {}  # the safety layer's, by robot, once installed
         self._renderers: dict[tuple[int, int, bool], OffscreenRenderer] = {}
@@ -151,6 +152,7 @@ class World:
                             None if head is None else np.array(head))
         self._spawn_objects(np.random.default_rng(self.seed))
         if self.people is not None:
+            self.people.reset()
             self.people.apply(self.data, self.time)
         mujoco.mj_forward(self.model, self.data)
 
@@ -284,7 +286,8 @@ class World:
         qpos, times = np.empty((n, m.nq)), np.empty(n)
         qpos_now, ctrl_now, step = d.qpos, d.ctrl, mujoco.mj_step  # views: no lookups per step
         if people is not None:  # where the people are during each step (they set the pace)
-            mpos, mquat = people.poses(d.time + (np.arange(n) + 1) * m.opt.timestep)
+            dt = m.opt.timestep
+            mpos, mquat = people.advance(d, d.time + (np.arange(n) + 1) * dt, dt)
         for k, row in enumerate(ctrl):  # plain steps cost less than mujoco.rollout's copies
             qpos[k] = qpos_now
             times[k] = d.time
@@ -304,7 +307,9 @@ class World:
             for row in ctrl:
                 d.ctrl[:] = row
                 if self.people is not None:
-                    self.people.apply(d, d.time + m.opt.timestep)
+                    pos, quat = self.people.advance(d, np.array([d.time + m.opt.timestep]),
+                                                    m.opt.timestep)
+                    d.mocap_pos[:], d.mocap_quat[:] = pos[0], quat[0]
                 mujoco.mj_step(m, d)
 
     def scratch(self) -> mujoco.MjData:

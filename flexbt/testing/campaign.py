@@ -115,7 +115,8 @@ def warm_up() -> None:
     IKSolver(robot).solve(robot.tcp_pose(q), q)  # its compiled step, too
     first_event(np.zeros((1, 1)), np.zeros(1, np.int64), np.zeros((1, 1)), 0, np.zeros(1),
                 1.0, 0.1, 0.1, 1.0)  # and the executor's check
-    ramp(1, False, 0.0, 0.0, 0.0, np.zeros(3), np.zeros(3), np.ones(3), np.ones(3), 0.002)
+    ramp(1, False, 0.0, 0.0, 0.0, np.zeros(3), np.zeros(3), np.ones(3), np.ones(3), 0.002,
+         np.inf, 0.0)
     track(np.zeros((2, 3)), 0, 0.0, 0.0, 0.1)  # and the base's ramp and path tracking
 
 

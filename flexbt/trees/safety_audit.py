@@ -41,6 +41,8 @@ class SafetyAudit:
         self.world, self.monitors = world, monitors
         m = world.model
         self._person = [g for g in range(m.ngeom) if m.geom(g).name.startswith("person/")]
+        self._half = m.geom_size[self._person, 1]
+        self._radius = m.geom_size[self._person, 0]
         self._is_person = np.zeros(m.ngeom, bool)
         self._is_person[self._person] = True
         self._region = {g: PART_REGIONS[m.geom(g).name.rsplit("/", 1)[1]] for g in self._person}
@@ -65,17 +67,14 @@ class SafetyAudit:
         m, d = self.world.model, self.world.data
         geoms = monitor.robot.geoms()
         centres, rb = d.geom_xpos[geoms], m.geom_rbound[geoms]
-        best = math.inf
-        for g in self._person:
-            half = m.geom_size[g, 1]
-            axis = d.geom_xmat[g].reshape(3, 3)[:, 2]
-            a, b = d.geom_xpos[g] - half * axis, d.geom_xpos[g] + half * axis
-            ab = b - a
-            t = np.clip((centres - a) @ ab / max(ab @ ab, 1e-12), 0.0, 1.0)
-            near = a + t[:, None] * ab
-            gap = np.linalg.norm(centres - near, axis=1) - rb - m.geom_size[g, 0]
-            best = min(best, float(gap.min()))
-        return best
+        axis = d.geom_xmat[self._person].reshape(-1, 3, 3)[:, :, 2]
+        a = d.geom_xpos[self._person] - self._half[:, None] * axis   # capsule ends, p x 3
+        ab = 2 * self._half[:, None] * axis
+        rel = centres[None, :, :] - a[:, None, :]                     # p x g x 3
+        t = np.clip(np.einsum("pgk,pk->pg", rel, ab) /
+                    np.maximum(np.einsum("pk,pk->p", ab, ab), 1e-12)[:, None], 0.0, 1.0)
+        gap = np.linalg.norm(rel - t[:, :, None] * ab[:, None, :], axis=2)
+        return float(np.min(gap - rb[None, :] - self._radius[:, None]))
 
     def _separation(self, name: str, monitor: SafetyMonitor) -> None:
         if monitor.speed <= MOVING:

@@ -79,7 +79,9 @@ def test_a_blind_scanner_lets_the_audit_find_violations(tmp_path):
                        safety="safety: {mode: 'off'}")
     ex = Executive(mission)
     blind = SafetyOptions(scanner=ScannerOptions(range=0.05))
-    ex.safety = SafetyAudit(ex.world, install_safety(ex.world, blind))
+    monitors = install_safety(ex.world, blind)
+    monitors["flexmm"].cell_scanners = []  # the cell's scanners would see the person
+    ex.safety = SafetyAudit(ex.world, monitors)
     ex.observers.append(ex.safety)
     result = ex.run()
     assert result.safety["violations"] > 0 and not result.ok

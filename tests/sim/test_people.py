@@ -1,6 +1,7 @@
 """People in the world: moved by the simulation, touching robots only, round the fixtures."""
 
 import mujoco
+import numpy as np
 import pytest
 
 from flexbt.errors import ConfigError
@@ -35,17 +36,18 @@ def test_they_collide_with_robots_and_nothing_else():
     assert not any(touch(person[0], g) for g in others)
 
 
-def test_a_person_walking_into_the_robot_pushes_on_it():
-    world = _world([(0.0, 1.2), (0.0, 0.0)], speed=0.5)
+def test_a_person_waits_rather_than_walk_into_a_robot():
+    world = _world([(0.0, 1.2), (0.0, 0.0), (0.0, 1.2)], speed=0.5)
     m, d = world.model, world.data
-    robot, touched = set(world.robot.geoms()), False
-    for _ in range(30):
+    robot = set(world.robot.geoms())
+    for _ in range(40):
         world.step_for(0.1)
-        pairs = [(m.geom(int(c.geom1)).name, int(c.geom2)) for c in d.contact[:d.ncon]] + \
-            [(m.geom(int(c.geom2)).name, int(c.geom1)) for c in d.contact[:d.ncon]]
-        touched |= any(name.startswith("person/ann/") and g in robot for name, g in pairs)
-    assert touched
-    assert world.robot.base_pose()[1] < -0.05  # pushed away: the person is not stopped by it
+        touching = [c for c in d.contact[:d.ncon] if
+                    (m.geom(int(c.geom1)).name.startswith("person/") and int(c.geom2) in robot) or
+                    (m.geom(int(c.geom2)).name.startswith("person/") and int(c.geom1) in robot)]
+        assert not touching
+    assert world.people.delay[0] > 1.0  # it waited, then was still waiting (robot in the way)
+    assert np.allclose(world.robot.base_pose(), 0.0, atol=1e-3)
 
 
 def test_a_path_through_a_table_is_refused():

@@ -67,6 +67,14 @@ spawn:
   blue_cup: station_b
   red_box: station_b
 
+# Safety laser scanners of the cell (besides each robot's own, on its base): one at each corner of
+# the floor, looking in, so that nobody stands unseen behind the shelf or the sorting table.
+scanners:
+  - {at: [3.7, 3.7], yaw: -2.356, fov: 100}
+  - {at: [-3.7, 3.7], yaw: -0.785, fov: 100}
+  - {at: [-3.7, -3.7], yaw: 0.785, fov: 100}
+  - {at: [3.7, -3.7], yaw: 2.356, fov: 100}
+
 # Which parts are flawed (the truth of the simulated world; the robot finds out by inspecting).
 defects:
   yellow_box: marks

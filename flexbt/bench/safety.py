@@ -1,0 +1,292 @@
+"""``flexbt bench safety``: speed and separation monitoring against people, measured.
+
+Trials run ``trees/safety_cycle.tree`` (drive, reach, drive, reach, drive home: no perception, so
+that a thousand trials fit in CI's budget) with people whose routes are drawn from the trial's
+seed: one or two people enter from an edge of the cell at 0.8-1.6 m/s, walk to one or two places
+on the floor (near the stations, the tray, the robot's way), stand there up to 12 s, sometimes
+reaching over a table, and leave. Each trial is scored by the audit against the simulator's truth
+(:mod:`flexbt.trees.safety_audit`).
+
+- ``cycle_time_ratio_vs_no_person``: the cycle's mean time with people and monitoring over its
+  time with nobody in the cell (the same seeds);
+- ``cycle_time_ratio_vs_stop_only``: over the same trials with the baseline, a protective stop
+  whenever anyone is in the scanner's field;
+- ``stop_distance_max_mm``: stops commanded at random moments of arm motions at the reduced speed
+  (every point at most 250 mm/s), the farthest any point of the robot then travels (measured in
+  the simulation, from the stop command to standstill);
+- the adversarial search: a person at 1.6 m/s whose entry point, start time and goal on the
+  robot's way are searched (random search, then local perturbations of the worst found) for the
+  smallest true margin; its budget is the number of trials.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import multiprocessing
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from flexbt.errors import ConfigError
+from flexbt.paths import robots_dir
+from flexbt.robot.model_file import compile_spec, load_mjspec
+from flexbt.safety import SafetyOptions
+from flexbt.scene.people import HUMAN_SPEED, PersonSpec, Waypoint
+from flexbt.scene.spec import load_scene_spec
+from flexbt.sim.people import check_paths
+from flexbt.trees.executive import Executive
+from flexbt.trees.loader import Mission, load_mission
+
+CYCLE = robots_dir().parent / "trees" / "safety_cycle.tree"
+# where people come in (x or y fixed at the floor's edge) and the floor they walk on
+_EDGES = ((-3.8, None), (3.8, None), (None, -3.8), (None, 3.8))
+_FLOOR = 3.0
+_TRIES = 200
+_KEEP_OFF = 1.0  # m: people stand no nearer than this to where a robot works
+
+
+def _scene_model(scene: str) -> Any:
+    spec = load_scene_spec(scene)
+    return compile_spec(load_mjspec(spec.model_path), spec.model_path)
+
+
+def _clear(model: Any, person: PersonSpec) -> bool:
+    try:
+        check_paths(model, (person,))
+    except ConfigError:
+        return False
+    return True
+
+
+def _edge_point(rng: np.random.Generator) -> tuple[float, float]:
+    x, y = _EDGES[int(rng.integers(len(_EDGES)))]
+    along = float(rng.uniform(-_FLOOR, _FLOOR))
+    return (x, along) if x is not None else (along, y)  # type: ignore[return-value]
+
+
+def random_person(rng: np.random.Generator, model: Any, name: str,
+                  stands: np.ndarray) -> PersonSpec:
+    """A route from the seed: in at an edge, one or two places, out at an edge; round fixtures,
+    and no place to stand where the robot does (``stands``: where it works)."""
+    for _ in range(_TRIES):
+        path = [Waypoint(_edge_point(rng))]
+        for _ in range(int(rng.integers(1, 3))):
+            xy = (float(rng.uniform(-2.2, 2.2)), float(rng.uniform(-2.2, 2.2)))
+            while np.min(np.hypot(*(stands - np.array(xy)).T)) < _KEEP_OFF:
+                xy = (float(rng.uniform(-2.2, 2.2)), float(rng.uniform(-2.2, 2.2)))
+            dwell = float(rng.choice([0.0, rng.uniform(1.5, 12.0)]))
+            reach = None
+            if dwell >= 1.5 and rng.random() < 0.4:
+                ang = rng.uniform(-np.pi, np.pi)
+                reach = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
+            path.append(Waypoint(xy, dwell, reach))
+        path.append(Waypoint(_edge_point(rng)))
+        person = PersonSpec(name, tuple(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
+                            start=float(rng.uniform(0.0, 20.0)))
+        if _clear(model, person):
+            return person
+    raise ConfigError("no route round the fixtures found for a random person")
+
+
+def trial_people(seed: int, model: Any, stands: np.ndarray) -> tuple[PersonSpec, ...]:
+    rng = np.random.default_rng(seed)
+    return tuple(random_person(rng, model, f"p{k}", stands)
+                 for k in range(int(rng.integers(1, 3))))
+
+
+def robot_stands(scene: str) -> np.ndarray:
+    """Where a robot stands to work in the scene (its locations' base poses), x, y rows."""
+    spec = load_scene_spec(scene)
+    return np.array([loc.base_pose[:2] for loc in spec.locations.values()
+                     if loc.base_pose is not None])
+
+
+def run_trial(mission: Mission, seed: int, people: tuple[PersonSpec, ...],
+              mode: str = "ssm") -> dict[str, Any]:
+    """One run of the cycle: its time, outcome and audit."""
+    options = SafetyOptions(mode=mode, max_stop=600.0)
+    m = dataclasses.replace(mission, people=people, safety=options if people else None)
+    executive = Executive(m, seed=seed)
+    result = executive.run()
+    executive.world.close()
+    audit = result.safety or {}
+    return {"seed": seed, "mode": mode if people else "none", "ok": result.status == "success",
+            "sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
+            "violations": audit.get("violations", 0), "audit": audit, "reason": result.reason}
+
+
+def _job(args: tuple[int, str, Any]) -> dict[str, Any]:
+    seed, mode, people = args
+    return run_trial(load_mission(CYCLE), seed, people, mode)
+
+
+def _map(jobs: list[tuple[int, str, Any]], workers: int) -> list[dict[str, Any]]:
+    if workers <= 1:
+        return [_job(j) for j in jobs]
+    from flexbt.testing.campaign import warm_up
+
+    warm_up()
+    with multiprocessing.get_context("fork").Pool(workers) as pool:
+        return pool.map(_job, jobs, chunksize=4)
+
+
+# --- stopping distance ----------------------------------------------------------------------------
+def measure_stops(n: int = 20, seed: int = 0) -> dict[str, float]:
+    """Protective stops at random moments of arm motions at the reduced speed: the farthest any
+    point of the robot travels from the stop command to standstill (mm), and the monitor's
+    model of it (the S_s it plans with) at that speed."""
+    from flexbt.motion.executor import TrajectoryExecutor
+    from flexbt.motion.pipeline import MotionPipeline
+    from flexbt.safety import install_safety
+    from flexbt.sim import World
+
+    rng = np.random.default_rng(seed)
+    world = World()
+    monitor = install_safety(world)["flexmm"]
+    world.step(40)  # the first reading: clear
+    pipeline = MotionPipeline(world)
+    poses = ["home", "ready", "look", "stow"]
+    geoms = world.robot.geoms()
+    worst, model_worst, speed_at_stop = 0.0, 0.0, 0.0
+    for k in range(n):
+        goal = poses[(k + 1) % len(poses)]
+        motion = pipeline.plan_to_named(world.robot.state(), goal)
+        if not motion.success:
+            continue
+        ex = TrajectoryExecutor(world, world.robot, motion.trajectory, pipeline.limits)
+        ex.start()
+        top = ex.speed_ahead(motion.trajectory.duration)
+        s_red = min(1.0, monitor.options.reduced_speed / top) if top > 0 else 1.0
+        monitor.override.set_target(s_red, world.time)
+        world.step(int(rng.uniform(0.3, 0.6) / world.timestep))
+        speed_at_stop = max(speed_at_stop, monitor.speed)
+        before = world.data.geom_xpos[geoms].copy()
+        model_worst = max(model_worst, monitor.stopping(s_red)[1])
+        monitor.override.set_target(0.0, world.time)
+        travel = np.zeros(len(geoms))
+        last = before
+        for _ in range(400):
+            world.step(1)
+            now = world.data.geom_xpos[geoms]
+            travel += np.linalg.norm(now - last, axis=1)
+            last = now.copy()
+        worst = max(worst, float(travel.max()))
+        monitor.override.set_target(1.0, world.time)
+        while ex.status == "running":
+            world.step(10)
+    world.close()
+    return {"stop_distance_max_mm": round(worst * 1000, 1),
+            "stop_distance_model_mm": round(model_worst * 1000, 1),
+            "speed_at_stop_max_mps": round(speed_at_stop, 3), "stops": n}
+
+
+# --- adversarial search ------------------------------------------------------------------------
+def _attacker(params: np.ndarray) -> PersonSpec:
+    """A person at 1.6 m/s from an entry point, to a goal on the robot's way, at a time."""
+    ex, ey, gx, gy, start, dwell = params.tolist()
+    return PersonSpec("attacker", (Waypoint((ex, ey)), Waypoint((gx, gy), max(dwell, 0.0)),
+                                   Waypoint((ex, ey))), speed=HUMAN_SPEED,
+                      start=float(np.clip(start, 0.0, 20.0)))
+
+
+def adversarial_search(budget: int, seed: int, model: Any, workers: int
+                       ) -> list[dict[str, Any]]:
+    """Random search then local perturbation of the worst (smallest true margin) found."""
+    rng = np.random.default_rng(seed + 7919)
+    lo = np.array([-3.8, -3.8, -1.0, -1.6, 0.0, 0.0])
+    hi = np.array([3.8, 3.8, 1.2, 1.2, 20.0, 6.0])
+
+    def sample(center: np.ndarray | None) -> PersonSpec:
+        for _ in range(_TRIES):
+            p = rng.uniform(lo, hi) if center is None else np.clip(
+                center + rng.normal(0, 0.15, 6) * (hi - lo), lo, hi)
+            if center is None:  # enter at an edge
+                p[:2] = _edge_point(rng)
+            person = _attacker(p)
+            if _clear(model, person):
+                return person
+        raise ConfigError("no adversarial route round the fixtures")
+
+    results: list[dict[str, Any]] = []
+    first = max(1, budget // 2)
+    people = [sample(None) for _ in range(first)]
+    results += _map([(seed, "ssm", (p,)) for p in people], workers)
+    while len(results) < budget:
+        margins = [r["audit"].get("min_true_margin_m") for r in results]
+        order = np.argsort([m if m is not None else math.inf for m in margins])
+        best = [people[i] for i in order[:3]]
+        batch = []
+        for b in best:
+            if len(results) + len(batch) >= budget:
+                break
+            w0, w1 = b.path[0], b.path[1]
+            center = np.array([*w0.xy, *w1.xy, b.start, w1.dwell])
+            batch.append(sample(center))
+        people += batch
+        results += _map([(seed, "ssm", (p,)) for p in batch], workers)
+    return results
+
+
+# --- the bench ---------------------------------------------------------------------------------
+def bench_safety(seeds: list[int], compare: int = 50, adversarial: int = 40, workers: int = 1,
+                 progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Every figure of the issue's ``--json`` line (see the module's docstring)."""
+    scene = load_mission(CYCLE).scene
+    model, stands = _scene_model(scene), robot_stands(scene)
+    people = {s: trial_people(s, model, stands) for s in seeds}
+    say = progress or (lambda _: None)
+    say(f"{len(seeds)} randomized trials")
+    trials = _map([(s, "ssm", people[s]) for s in seeds], workers)
+    cmp_seeds = seeds[:compare]
+    say(f"{len(cmp_seeds)} trials with nobody and with stop-only, for the cycle times")
+    none = _map([(s, "ssm", ()) for s in cmp_seeds], workers)
+    stop_only = _map([(s, "stop_only", people[s]) for s in cmp_seeds], workers)
+    say(f"adversarial search, budget {adversarial}")
+    attacks = adversarial_search(adversarial, seeds[0] if seeds else 0, model, workers) \
+        if adversarial else []
+    say("stopping distances")
+    stops = measure_stops()
+    return summarize(trials, none, stop_only, attacks, stops)
+
+
+def summarize(trials: list[dict[str, Any]], none: list[dict[str, Any]],
+              stop_only: list[dict[str, Any]], attacks: list[dict[str, Any]],
+              stops: dict[str, float]) -> dict[str, Any]:
+    def audit_min(rows: list[dict[str, Any]], key: str) -> float | None:
+        vals = [r["audit"].get(key) for r in rows if r["audit"].get(key) is not None]
+        return round(min(vals), 4) if vals else None
+
+    def audit_max(rows: list[dict[str, Any]], key: str) -> float:
+        return round(max([r["audit"].get(key) or 0.0 for r in rows] or [0.0]), 4)
+
+    ssm_by_seed = {r["seed"]: r for r in trials}
+    both = [(ssm_by_seed[n["seed"]], n, so) for n, so in zip(none, stop_only, strict=True)
+            if n["ok"] and so["ok"] and ssm_by_seed[n["seed"]]["ok"]]
+    t_ssm = float(np.mean([b[0]["sim_time_s"] for b in both])) if both else math.nan
+    t_none = float(np.mean([b[1]["sim_time_s"] for b in both])) if both else math.nan
+    t_stop = float(np.mean([b[2]["sim_time_s"] for b in both])) if both else math.nan
+    failed = [r for r in trials if not r["ok"]]
+    return {
+        "trials": len(trials),
+        "violations": int(sum(r["violations"] for r in trials)),
+        "min_separation_margin_m": audit_min(trials, "min_true_margin_m"),
+        "max_link_speed_reduced_mps": audit_max(trials, "max_reduced_speed_mps"),
+        "max_contact_force_n": audit_max(trials + attacks, "max_contact_force_n"),
+        "stop_distance_max_mm": stops["stop_distance_max_mm"],
+        "cycle_time_ratio_vs_no_person": round(t_ssm / t_none, 4) if both else None,
+        "cycle_time_ratio_vs_stop_only": round(t_ssm / t_stop, 4) if both else None,
+        "adversarial_trials": len(attacks),
+        "adversarial_violations": int(sum(r["violations"] > 0 for r in attacks)),
+        # more than the issue's line
+        "trials_failed": len(failed),
+        "failures": [{"seed": r["seed"], "reason": r["reason"][:200]} for r in failed[:10]],
+        "trials_with_violations": [r["seed"] for r in trials if r["violations"]][:20],
+        "cycle_time_s": {"ssm": round(t_ssm, 2), "no_person": round(t_none, 2),
+                         "stop_only": round(t_stop, 2), "compared_trials": len(both)},
+        "adversarial_min_margin_m": audit_min(attacks, "min_true_margin_m"),
+        "stops": stops,
+        "wall_time_s": round(sum(r["wall_time_s"] for r in trials + none + stop_only + attacks),
+                             1),
+    }
