@@ -10,7 +10,10 @@ from flexbt.motion.frames import DOWN
 from flexbt.skill import Param, Steps, StepsSkill
 
 APPROACH = 0.10   # m above the place pose for the approach and the retreat
-DROP = 0.01       # m above the surface at release
+DROP = 0.01       # m above the surface at release, as perceived
+TOUCH = 0.03      # m of the descent done slowly, guarded: it stops on contact
+TOUCH_FORCE = 4.0   # N at the wrist that counts as the part touching down
+TOUCH_SPEED = 0.1   # of the arm's configured speed, for the guarded descent
 GAP = 0.012       # m kept between the object and the others the robot knows of
 EDGE = 0.06       # m kept from the edges (walls) of the place
 MAX_SPOTS = 12    # free spots tried for reach
@@ -60,7 +63,12 @@ class Place(StepsSkill):
             ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre,
                                                                  True))),
             ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
-                                                                 [0, 0, -1], APPROACH))),
+                                                                 [0, 0, -1], APPROACH - TOUCH))),
+            # the last part slowly, stopping where the part touches down (a force-guarded
+            # place: a surface higher than perceived is met gently, not pushed into)
+            ("touch down", s.move(lambda: ctx.motion.plan_cartesian(
+                ctx.robot.state(), [0, 0, -1], TOUCH, TOUCH_SPEED),
+                guard=TOUCH_FORCE)),
             ("release", s.gripper(self._release_width())),
             ("detach", self._detach),
             ("retreat", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),

@@ -33,9 +33,11 @@ class ExecutionOptions:
     tracking_tolerance: float = 0.05   # rad, largest joint error during the motion
     goal_tolerance: float = 0.01       # rad, at the end
     settle_time: float = 1.0           # s allowed after the trajectory's end to reach the goal
+    contact_limit: float = 80.0        # N at the wrist sensor beyond its reading at the start
 
     def __post_init__(self) -> None:
-        if min(self.tracking_tolerance, self.goal_tolerance, self.settle_time) <= 0:
+        if min(self.tracking_tolerance, self.goal_tolerance, self.settle_time,
+               self.contact_limit) <= 0:
             raise FlexbtError("execution options must be positive")
 
 
@@ -57,6 +59,9 @@ class TrajectoryExecutor:
         self._stop: JointTrajectory | None = None
         self._data, self._qadr, self._act = world.data, robot.arm_qadr, robot.arm_act
         self._override = None
+        self._tare: np.ndarray | None = None  # the wrist sensor's reading at the start
+        self._guard: float | None = None      # N: a guarded move stops at this push
+        self.touched = False                  # a guarded move stopped on contact
         self._tau = 0.0  # the trajectory's time (under an override: not the world's)
 
     def start(self) -> None:
@@ -69,6 +74,7 @@ class TrajectoryExecutor:
                            f"({joint}); plan from the current configuration")
             return
         self._play(self.trajectory, self._t0)
+        self._tare = None  # taken once the motion is under way (a reset's transient passes)
         self._override = self.robot.override
         if self._override is not None:
             self._speed_table()
@@ -176,7 +182,17 @@ class TrajectoryExecutor:
 
     # --- as the world's batch controller --------------------------------------------------------
     def horizon(self) -> int:
+        if self._guard is not None:  # a guarded move feels for contact every step
+            return 1
         return 1 << 30  # the whole reference is known: any number of steps
+
+    def guard(self, limit: float) -> None:
+        """Make this a guarded move: a push of ``limit`` (N) at the wrist sensor stops it,
+        with :attr:`touched` set (halted, on contact: what it was for)."""
+        if self.robot.wrist_force() is None:
+            raise FlexbtError(f"robot '{self.robot.instance}' has no wrist force/torque sensor "
+                              "for a guarded move")
+        self._guard = float(limit)
 
     def commands(self, n: int) -> tuple[np.ndarray, np.ndarray]:
         """The servo commands for the next ``n`` steps."""
@@ -191,8 +207,31 @@ class TrajectoryExecutor:
         """After stepping ahead: the checks, on the joint positions each step started from."""
         if self._override is not None and self._stop is None:
             self._override_check(qpos)
+        else:
+            self._check(qpos, times, self._index(float(times[0])))
+        self._check_contact()
+
+    def _check_contact(self) -> None:
+        """Where people share the cell (the safety layer is on), a push at the wrist beyond
+        ``contact_limit`` stops the arm: power and force limiting's unexpected-contact stop
+        (contacts on the other links show as tracking errors). A guarded move stops at its own
+        limit, always."""
+        if self._guard is None and self._override is None:
             return
-        self._check(qpos, times, self._index(float(times[0])))
+        force = self.robot.wrist_force()
+        if force is None or self.status != MotionStatus.RUNNING or self._stop is not None:
+            return
+        if self._tare is None:
+            if self.elapsed >= _TARE_AFTER or self._guard is not None:
+                self._tare = force.copy()
+            return
+        push = float(np.linalg.norm(force - self._tare))
+        if self._guard is not None and push > self._guard:
+            self.touched = True
+            self.halt("contact")
+        elif push > self.options.contact_limit:
+            self.halt(f"unexpected contact: {push:.0f} N at the wrist (limit "
+                      f"{self.options.contact_limit:g} N)")
 
     def _check(self, qpos: np.ndarray, times: np.ndarray, first: int) -> None:
         """Tracking, halting and arrival, step by step (full joint positions ``qpos`` at
@@ -260,6 +299,9 @@ def stop_trajectory(q: np.ndarray, dq: np.ndarray, ddq: np.ndarray, limits: Limi
         raise FlexbtError(f"Ruckig could not compute a stop ({result})")
     end = np.array(traj.at_time(traj.duration)[0])
     return JointTrajectory([traj], np.array([q, end]))
+
+
+_TARE_AFTER = 0.05  # s into a motion when the wrist sensor's reference reading is taken
 
 
 # --- compiled kernel ------------------------------------------------------------------------

@@ -175,15 +175,19 @@ class MotionPipeline:
         except FlexbtError:  # meshes: stay with the exact checker
             return None
 
-    def plan_cartesian(self, state: RobotState, direction: np.ndarray, distance: float
-                       ) -> ArmMotion:
-        """A straight TCP line (approach, retreat), each small IK step checked, then timed."""
+    def plan_cartesian(self, state: RobotState, direction: np.ndarray, distance: float,
+                       speed: float = 1.0) -> ArmMotion:
+        """A straight TCP line (approach, retreat), each small IK step checked, then timed
+        (``speed``: a fraction of the configured speeds, for a slow, guarded move)."""
         q_full = self.configuration(state)
         with self._with_others():
             path, reason = self.ik.cartesian_path(q_full, np.asarray(direction, float), distance)
         if path is None:
             return ArmMotion(False, reason)
-        traj = time_parameterize(path, self.limits, replace(self.config.trajectory, blend=False))
+        opts = self.config.trajectory
+        traj = time_parameterize(path, self.limits, replace(
+            opts, blend=False, velocity_scaling=opts.velocity_scaling * speed,
+            acceleration_scaling=opts.acceleration_scaling * speed))
         return ArmMotion(True, "", None, traj, path[-1])
 
     def plan_to_named(self, state: RobotState, name: str) -> ArmMotion:

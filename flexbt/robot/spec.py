@@ -22,7 +22,7 @@ from flexbt.robot.model_file import compile_spec, load_mjspec, model_format
 DEFAULT_ROBOT = "flexmm"  # the one place that names the default robot
 _TOP_KEYS = ("name", "description", "model", "root_body", "package_dirs", "srdf", "base", "arm",
              "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo", "motion",
-             "inertia")
+             "inertia", "force_torque")
 INERTIA_CHOICES = ("as_written", "from_geometry")
 
 
@@ -117,6 +117,7 @@ class RobotSpec:
     servo: ServoSpec = ServoSpec()
     motion_config: Path | None = None
     inertia_from_geometry: bool = False   # "inertia: from_geometry" in the config
+    force_torque: tuple[str, str] | None = None  # the wrist sensor's force and torque sensors
 
     @property
     def model_format(self) -> str:
@@ -192,8 +193,23 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
         servo=_read_servo(top),
         motion_config=(path.parent / top.str("motion")).resolve() if top.has("motion") else None,
         inertia_from_geometry=inertia == "from_geometry",
+        force_torque=_read_force_torque(top, names),
     )
     return spec
+
+
+def _read_force_torque(top: Section, names: _ModelNames) -> tuple[str, str] | None:
+    """``force_torque: {force: SENSOR, torque: SENSOR}``: a wrist force/torque sensor, two
+    MuJoCo sensors of the model (force and torque at one site)."""
+    if not top.has("force_torque"):
+        return None
+    sec = Section(top.mapping("force_torque"), "force_torque", top.source)
+    sec.check_keys(("force", "torque"))
+    force, torque = sec.str("force"), sec.str("torque")
+    for key, name, kind in (("force", force, "mjSENS_FORCE"), ("torque", torque, "mjSENS_TORQUE")):
+        sensors = [s for s, t in names.sensors if t == getattr(mujoco.mjtSensor, kind)]
+        names._check(sec, key, f"{key} sensor", name, sensors)
+    return force, torque
 
 
 class _ModelNames:
@@ -209,6 +225,8 @@ class _ModelNames:
         self.bodies = [model.body(i).name for i in range(1, model.nbody)]
         self.sites = [model.site(i).name for i in range(model.nsite)]
         self.geoms = [model.geom(i).name for i in range(model.ngeom)]
+        self.sensors = [(model.sensor(i).name, int(model.sensor_type[i]))
+                        for i in range(model.nsensor)]
         self._obj = obj
 
     def first_body(self) -> str:

@@ -40,7 +40,6 @@ _REDUCED_BAND = 0.3  # m of separation held at the reduced speed before scaling 
 _NO_ACTUATORS = np.zeros(0, int)
 CELL_SCANNER_RANGE = 8.0  # m: a cell scanner sees across the cell (at half the beam spacing)
 BASE_REACH = 1.0   # m: the radius the base's top speed is reckoned at (its turn times this)
-_SELF_MARGIN = 0.1  # m round the robot's own shapes where a cell scanner's returns are its own
 
 
 @dataclass
@@ -158,19 +157,26 @@ class SafetyMonitor:
             w, axis=1)
         return centres, speed
 
-    def _intrusions(self, reading: Scan | None, centres: np.ndarray, now: float
-                    ) -> np.ndarray:
-        """The intrusions of the newest readings: the base scanner's, and the cell scanners'
-        less the robot itself (which they see, and which knows where it is)."""
+    def _intrusions(self, reading: Scan | None, now: float) -> np.ndarray:
+        """The intrusions of the newest readings, the base scanner's and the cell scanners',
+        less what falls on a robot's base (this one's or a fleet's other robots', whose poses
+        the cell knows): inside its footprint, padded by the scanner's tolerance."""
         points = [reading.points] if reading is not None else [np.zeros((0, 2))]
         for scanner in self.cell_scanners:
             cell = scanner.reading(now)
-            if cell is None or not len(cell.points):
+            if cell is not None:
+                points.append(cell.points)
+        found = np.concatenate(points)
+        for robot in self.world.robots.values():
+            if robot.spec.base is None or not len(found):
                 continue
-            gap = np.linalg.norm(cell.points[:, None, :] - centres[None, :, :2], axis=2)
-            mine = np.any(gap < self._rbound[None, :] + _SELF_MARGIN, axis=1)
-            points.append(cell.points[~mine])
-        return np.concatenate(points)
+            x, y, yaw = robot.base_pose()
+            c, s = math.cos(yaw), math.sin(yaw)
+            dx, dy = found[:, 0] - x, found[:, 1] - y
+            half = np.array(robot.spec.base.footprint) / 2 + self.options.scanner.tolerance
+            inside = (np.abs(c * dx + s * dy) <= half[0]) & (np.abs(-s * dx + c * dy) <= half[1])
+            found = found[~inside]
+        return found
 
     def _base_plan(self, centres: np.ndarray) -> tuple[float, float, float]:
         """The base's linear and turn speeds at full override, as it is told to drive now,
@@ -222,7 +228,7 @@ class SafetyMonitor:
         now = self.world.time
         reading = self.scanner.reading(now)
         centres, speeds = self._shapes()
-        points = self._intrusions(reading, centres, now)
+        points = self._intrusions(reading, now)
         self.speed = float(speeds.max())
         sep = math.inf
         if len(points):

@@ -211,6 +211,28 @@ class RobotHandle:
                            and (m.geom_contype[g] or m.geom_conaffinity[g])]
         return self._geoms
 
+    def wrist_force(self) -> np.ndarray | None:
+        """The external force on the hand (N, world frame) from the wrist force/torque sensor:
+        the sensor's reading less what the hand's own weight and motion take (its links' masses
+        times their accelerations, as a controller knows them from its model); what the hand
+        holds or touches. None without a sensor."""
+        if self.spec.force_torque is None:
+            return None
+        m, d = self._m, self._d
+        if not hasattr(self, "_ft"):
+            sid = self._id(mujoco.mjtObj.mjOBJ_SENSOR, self.spec.force_torque[0])
+            site = int(m.sensor_objid[sid])
+            top = int(m.site_bodyid[site])
+            subtree = [b for b in range(m.nbody) if _under(m, b, top)]
+            self._ft = (int(m.sensor_adr[sid]), site, subtree, m.body_mass[subtree].copy())
+        adr, site, subtree, masses = self._ft
+        parent = d.site_xmat[site].reshape(3, 3) @ d.sensordata[adr:adr + 3]
+        acc, res = np.zeros(3), np.zeros(6)
+        for body, mass in zip(subtree, masses, strict=True):  # accelerations less gravity
+            mujoco.mj_objectAcceleration(m, d, mujoco.mjtObj.mjOBJ_BODY, body, res, 0)
+            acc += mass * res[3:]
+        return acc - parent
+
     def gripper_width(self) -> float:
         if self.spec.gripper is None:
             return 0.0
@@ -254,6 +276,14 @@ class RobotHandle:
         self._base_mode, self._base_cmd, self._base_vel = "velocity", np.zeros(3), np.zeros(3)
         if self.spec.base is not None:
             d.ctrl[self.base_act] = 0.0
+
+
+def _under(model: mujoco.MjModel, body: int, top: int) -> bool:
+    while body > 0:
+        if body == top:
+            return True
+        body = int(model.body_parentid[body])
+    return False
 
 
 # --- compiled kernel ------------------------------------------------------------------------

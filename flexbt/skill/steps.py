@@ -72,8 +72,11 @@ class Steps:
         return MotionStatus.SUCCEEDED
 
     # --- building blocks ----------------------------------------------------------------------
-    def move(self, plan: Callable[[], ArmMotion]) -> Step:
-        """Plan when first reached (from the state then), then wait for the execution."""
+    def move(self, plan: Callable[[], ArmMotion], guard: float | None = None) -> Step:
+        """Plan when first reached (from the state then), then wait for the execution. With
+        ``guard`` (N) and a wrist force/torque sensor, a push at the wrist beyond it (from its
+        reading when the motion starts) stops the arm and ends the step: a guarded move, done
+        on contact or at its end."""
         started = [False]
 
         def step() -> MotionStatus | str | None:
@@ -82,10 +85,15 @@ class Steps:
                 if not motion.success:
                     return motion.reason
                 self.executor = self.ctx.motion.executor(motion)
+                if guard is not None and self.ctx.robot.wrist_force() is not None:
+                    self.executor.guard(guard)
                 self.executor.start()
                 started[0] = True
             if self.executor.status == MotionStatus.RUNNING:
                 return MotionStatus.RUNNING
+            if self.executor.status == MotionStatus.HALTED and self.executor.touched:
+                self.executor = None
+                return None  # stopped on contact: what a guarded move is for
             if self.executor.status != MotionStatus.SUCCEEDED:
                 return self.executor.reason
             self.executor = None

@@ -15,14 +15,13 @@ from typing import Any
 import py_trees
 
 from flexbt.errors import FlexbtError
-from flexbt.safety import SafetyOptions, install_safety
 from flexbt.sim import World
 from flexbt.skill.context import SkillContext
 from flexbt.trees.context import skill_context
 from flexbt.trees.expect import evaluate
 from flexbt.trees.faults import FaultInjector
 from flexbt.trees.loader import Mission
-from flexbt.trees.safety_audit import SafetyAudit
+from flexbt.trees.safety_audit import install_audited
 
 Status = py_trees.common.Status
 Observer = Callable[["Executive"], None]
@@ -99,18 +98,8 @@ class Executive:
             self.observers.append(self.faults)
         self.failures: list[dict[str, str]] = []
         self.ticks = 0
-        self.safety = self._install_safety(mission.safety)
+        self.safety = install_audited(self.world, mission.safety, self.observers)
         self._nodes = list(self.tree.root.iterate())  # a mission's tree keeps its shape
-
-    def _install_safety(self, options: SafetyOptions | None) -> SafetyAudit | None:
-        """Speed and separation monitoring where people walk the cell (or as the mission
-        says), and its audit against the simulator's truth."""
-        options = options or (SafetyOptions() if self.world.people is not None else None)
-        if options is None or options.mode == "off" or self.world.monitors:
-            return None
-        audit = SafetyAudit(self.world, install_safety(self.world, options))
-        self.observers.append(audit)
-        return audit
 
     def _record_failures(self) -> None:
         for node in self._nodes:

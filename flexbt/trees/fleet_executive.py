@@ -31,6 +31,7 @@ from flexbt.trees.executive import Observer, RunResult
 from flexbt.trees.expect import evaluate
 from flexbt.trees.faults import FaultInjector
 from flexbt.trees.loader import Mission
+from flexbt.trees.safety_audit import install_audited
 
 Status = py_trees.common.Status
 
@@ -60,7 +61,7 @@ class FleetExecutive:
         self.mission = mission
         placements = [RobotPlacement(m.instance, load_robot_spec(m.robot), m.start)
                       for m in mission.fleet.values()]
-        self.world = World(scene=mission.scene, fleet=placements)
+        self.world = World(scene=mission.scene, fleet=placements, people=mission.people or None)
         self.world.reset(mission.seed if seed is None else seed)
         self.rate, self.realtime = rate, realtime
         self.speed = 1.0              # realtime: simulated seconds per wall second
@@ -79,6 +80,7 @@ class FleetExecutive:
         self.ticks = 0
         self.contacts: list[dict[str, Any]] = []
         self._geom_robot = self._geom_owners()
+        self.safety = install_audited(self.world, mission.safety, self.observers)
         # an orchestrator's hooks: work for idle robots each tick (True while the shift goes on),
         # and each tree's end; without them a robot whose tree ended stops for good
         self.work: Callable[[FleetExecutive], bool] | None = None
@@ -267,8 +269,12 @@ class FleetExecutive:
                  "max_wait_s": round(max([w.seconds for w in coord.records], default=0.0), 3),
                  "max_traffic_wait_s": round(max(waits, default=0.0), 3),
                  "waits": len(coord.records)}
+        safety = None
+        if self.safety is not None:
+            failures += self.safety.failures()
+            safety = self.safety.to_json()
         return RunResult(name, sim, wall, self.ticks, failures, expectations, interrupted,
-                         self.faults.log, fleet=fleet)
+                         self.faults.log, fleet=fleet, safety=safety)
 
 
 def executive_for(mission: Mission, seed: int | None = None, rate: float = 50.0,

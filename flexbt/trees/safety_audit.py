@@ -25,6 +25,7 @@ import mujoco
 import numpy as np
 
 from flexbt.events import SafetyEvent
+from flexbt.safety import SafetyOptions, install_safety
 from flexbt.safety.monitor import SafetyMonitor
 from flexbt.safety.regions import body_region_limits
 from flexbt.sim.people import PART_REGIONS
@@ -32,6 +33,19 @@ from flexbt.sim.world import World
 
 MOVING = 0.01          # m/s: slower than this, a robot is standing
 SPEED_TOLERANCE = 1.02
+
+
+def install_audited(world: World, options: SafetyOptions | None,
+                    observers: list[Any]) -> SafetyAudit | None:
+    """Speed and separation monitoring wherever people walk the cell (or as ``options`` say),
+    and its audit among ``observers``; None where it is off (or already there: a shell's world
+    goes on)."""
+    options = options or (SafetyOptions() if world.people is not None else None)
+    if options is None or options.mode == "off" or world.monitors:
+        return None
+    audit = SafetyAudit(world, install_safety(world, options))
+    observers.append(audit)
+    return audit
 
 
 class SafetyAudit:

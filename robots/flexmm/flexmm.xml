@@ -116,6 +116,7 @@
                             <geom name="hand_c" type="box" size="0.025 0.095 0.03" pos="0 0 0.03" mass="0.73"
                                   rgba="0.92 0.92 0.9 1"/>
                             <site name="tcp" pos="0 0 0.1034" size="0.005" rgba="1 0 0 1"/>
+                            <site name="wrist_ft" pos="0 0 0" size="0.005" group="4"/>
                             <camera name="wrist_camera" pos="0.055 0 0.03" xyaxes="0 -1 0 -1 0 0" fovy="60"/>
                             <geom name="wrist_cam_box" class="visual" type="box" size="0.012 0.025 0.012"
                                   pos="0.04 0 0.03" rgba="0.15 0.15 0.17 1"/>
@@ -188,4 +189,9 @@
     <position name="gripper" tendon="gripper_split" kp="4000" kv="20" ctrlrange="0 0.04"
               forcerange="-140 140"/>
   </actuator>
+  <sensor>
+    <!-- Wrist force/torque sensor between link7 and the hand (in the site's frame). -->
+    <force name="wrist_force" site="wrist_ft"/>
+    <torque name="wrist_torque" site="wrist_ft"/>
+  </sensor>
 </mujoco>

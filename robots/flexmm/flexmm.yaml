@@ -32,6 +32,7 @@ head:
   actuators: [head_pan, head_tilt]
 
 tcp: tcp
+force_torque: {force: wrist_force, torque: wrist_torque}   # the wrist's sensor, in the model
 
 cameras:
   head:

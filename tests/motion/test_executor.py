@@ -223,3 +223,18 @@ def test_a_stop_that_lasted_too_long_fails_the_motion_with_its_reason(world):
     ov.fault = "protective stop for 60 s: a person"
     world.step(10)
     assert ex.status == MotionStatus.FAILED and ex.reason.startswith("protective stop for 60 s")
+
+
+def test_an_unexpected_push_at_the_wrist_stops_the_arm(world):
+    from flexbt.motion.pipeline import MotionPipeline
+
+    world.place_body("cart", 0.5, 0.0)  # under the hand, and not in the planning scene
+    _override(world)  # where people share the cell
+    pipeline = MotionPipeline(world)
+    motion = pipeline.plan_cartesian(world.robot.state(), [0, 0, -1], 0.25)
+    ex = pipeline.executor(motion)
+    ex.start()
+    while ex.status == MotionStatus.RUNNING:
+        world.step(10)
+    assert ex.status == MotionStatus.HALTED
+    assert ex.reason.startswith("unexpected contact:") and "at the wrist" in ex.reason

@@ -96,3 +96,12 @@ def test_camera_lookup_by_role_or_name(flexmm_spec):
     assert flexmm_spec.camera("wrist_camera").role == "wrist"
     with pytest.raises(UnknownNameError, match="cameras are: head, wrist"):
         flexmm_spec.camera("tail")
+
+
+def test_the_wrist_sensor_is_read_and_checked(robot_dir, flexmm_spec):
+    assert flexmm_spec.force_torque == ("wrist_force", "wrist_torque")
+    cfg = robot_dir / "flexmm.yaml"
+    _edit(cfg, "{force: wrist_force,", "{force: wrist_torque,")
+    with pytest.raises(ConfigError, match="unknown force sensor 'wrist_torque'; force sensors "
+                                          "are: wrist_force"):
+        load_robot_spec(cfg)

@@ -88,3 +88,24 @@ def test_a_blind_scanner_lets_the_audit_find_violations(tmp_path):
     assert result.safety["by_kind"]["separation"] > 0
     assert "safety violation" in result.reason
     assert not math.isinf(result.safety["min_true_margin_m"] or math.inf)
+
+
+FLEET = """
+mission: {name: fleet_people, scene: fleet_cell, time_limit: 300}
+people:
+  - name: dan
+    start: 3
+    path: [[-3.8, 0.0], {at: [0.0, 0.0], dwell: 4}, [-3.8, 0.0]]
+robots:
+  r1: {start: park_1, tree: {sequence: [{navigate: {to: station_a}}, {navigate: {to: park_1}}]}}
+  r2: {start: park_2, tree: {sequence: [{navigate: {to: station_b}}, {navigate: {to: park_2}}]}}
+"""
+
+
+def test_each_robot_of_a_fleet_is_monitored_and_the_others_are_not_people(tmp_path):
+    from flexbt.trees.fleet_executive import FleetExecutive
+
+    result = FleetExecutive(load_mission(tmp_path / "f.tree", text=FLEET)).run()
+    assert result.ok, result.reason
+    assert set(result.safety["robots"]) == {"r1", "r2"}
+    assert result.safety["violations"] == 0
