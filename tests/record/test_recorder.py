@@ -116,7 +116,8 @@ def test_people_and_the_safety_layer_are_recorded(tmp_path):
 
     path = tmp_path / "m.tree"
     path.write_text("mission: {time_limit: 30}\n"
-                    "people: [{name: ann, path: [[0.45, 3.0], {at: [0.45, 0.8], dwell: 2}, [0.45, 3.0]]}]\n"
+                    "people: [{name: ann, path: [[0.45, 3.0], {at: [0.45, 0.8], dwell: 2},"
+                    " [0.45, 3.0]]}]\n"
                     "tree:\n  sequence:\n    - move_arm: {pose: look}\n"
                     "    - move_arm: {pose: ready}\n")
     executive = Executive(load_mission(path))
