@@ -31,76 +31,19 @@ import numpy as np
 
 from flexbt.errors import ConfigError
 from flexbt.paths import robots_dir
-from flexbt.robot.model_file import compile_spec, load_mjspec
 from flexbt.safety import SafetyOptions
 from flexbt.scene.people import HUMAN_SPEED, PersonSpec, Waypoint
 from flexbt.scene.spec import load_scene_spec
-from flexbt.sim.people import check_paths
+from flexbt.sim.crowd import Crowd
 from flexbt.trees.executive import Executive
 from flexbt.trees.loader import Mission, load_mission
 
 CYCLE = robots_dir().parent / "trees" / "safety_cycle.tree"
-# where people come in (x or y fixed at the floor's edge) and the floor they walk on
-_EDGES = ((-3.8, None), (3.8, None), (None, -3.8), (None, 3.8))
-_FLOOR = 3.0
-_TRIES = 200
-_KEEP_OFF = 1.0  # m: people stand no nearer than this to where a robot works
+_ATTACK_TRIES = 200
 
 
-def _scene_model(scene: str) -> Any:
-    spec = load_scene_spec(scene)
-    return compile_spec(load_mjspec(spec.model_path), spec.model_path)
-
-
-def _clear(model: Any, person: PersonSpec) -> bool:
-    try:
-        check_paths(model, (person,))
-    except ConfigError:
-        return False
-    return True
-
-
-def _edge_point(rng: np.random.Generator) -> tuple[float, float]:
-    x, y = _EDGES[int(rng.integers(len(_EDGES)))]
-    along = float(rng.uniform(-_FLOOR, _FLOOR))
-    return (x, along) if x is not None else (along, y)  # type: ignore[return-value]
-
-
-def random_person(rng: np.random.Generator, model: Any, name: str,
-                  stands: np.ndarray) -> PersonSpec:
-    """A route from the seed: in at an edge, one or two places, out at an edge; round fixtures,
-    and no place to stand where the robot does (``stands``: where it works)."""
-    for _ in range(_TRIES):
-        path = [Waypoint(_edge_point(rng))]
-        for _ in range(int(rng.integers(1, 3))):
-            xy = (float(rng.uniform(-2.2, 2.2)), float(rng.uniform(-2.2, 2.2)))
-            while np.min(np.hypot(*(stands - np.array(xy)).T)) < _KEEP_OFF:
-                xy = (float(rng.uniform(-2.2, 2.2)), float(rng.uniform(-2.2, 2.2)))
-            dwell = float(rng.choice([0.0, rng.uniform(1.5, 12.0)]))
-            reach = None
-            if dwell >= 1.5 and rng.random() < 0.4:
-                ang = rng.uniform(-np.pi, np.pi)
-                reach = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
-            path.append(Waypoint(xy, dwell, reach))
-        path.append(Waypoint(_edge_point(rng)))
-        person = PersonSpec(name, tuple(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
-                            start=float(rng.uniform(0.0, 20.0)))
-        if _clear(model, person):
-            return person
-    raise ConfigError("no route round the fixtures found for a random person")
-
-
-def trial_people(seed: int, model: Any, stands: np.ndarray) -> tuple[PersonSpec, ...]:
-    rng = np.random.default_rng(seed)
-    return tuple(random_person(rng, model, f"p{k}", stands)
-                 for k in range(int(rng.integers(1, 3))))
-
-
-def robot_stands(scene: str) -> np.ndarray:
-    """Where a robot stands to work in the scene (its locations' base poses), x, y rows."""
-    spec = load_scene_spec(scene)
-    return np.array([loc.base_pose[:2] for loc in spec.locations.values()
-                     if loc.base_pose is not None])
+def _crowd(scene: str) -> Crowd:
+    return Crowd(load_scene_spec(scene))
 
 
 def run_trial(mission: Mission, seed: int, people: tuple[PersonSpec, ...],
@@ -191,7 +134,7 @@ def _attacker(params: np.ndarray) -> PersonSpec:
                       start=float(np.clip(start, 0.0, 20.0)))
 
 
-def adversarial_search(budget: int, seed: int, model: Any, workers: int
+def adversarial_search(budget: int, seed: int, crowd: Crowd, workers: int
                        ) -> list[dict[str, Any]]:
     """Random search then local perturbation of the worst (smallest true margin) found."""
     rng = np.random.default_rng(seed + 7919)
@@ -199,13 +142,13 @@ def adversarial_search(budget: int, seed: int, model: Any, workers: int
     hi = np.array([3.8, 3.8, 1.2, 1.2, 20.0, 6.0])
 
     def sample(center: np.ndarray | None) -> PersonSpec:
-        for _ in range(_TRIES):
+        for _ in range(_ATTACK_TRIES):
             p = rng.uniform(lo, hi) if center is None else np.clip(
                 center + rng.normal(0, 0.15, 6) * (hi - lo), lo, hi)
             if center is None:  # enter at an edge
-                p[:2] = _edge_point(rng)
+                p[:2] = crowd._edge_point(rng)
             person = _attacker(p)
-            if _clear(model, person):
+            if crowd._clear(person):
                 return person
         raise ConfigError("no adversarial route round the fixtures")
 
@@ -233,9 +176,8 @@ def adversarial_search(budget: int, seed: int, model: Any, workers: int
 def bench_safety(seeds: list[int], compare: int = 50, adversarial: int = 40, workers: int = 1,
                  progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Every figure of the issue's ``--json`` line (see the module's docstring)."""
-    scene = load_mission(CYCLE).scene
-    model, stands = _scene_model(scene), robot_stands(scene)
-    people = {s: trial_people(s, model, stands) for s in seeds}
+    crowd = _crowd(load_mission(CYCLE).scene)
+    people = {s: crowd.people(s) for s in seeds}
     say = progress or (lambda _: None)
     say(f"{len(seeds)} randomized trials")
     trials = _map([(s, "ssm", people[s]) for s in seeds], workers)
@@ -244,7 +186,7 @@ def bench_safety(seeds: list[int], compare: int = 50, adversarial: int = 40, wor
     none = _map([(s, "ssm", ()) for s in cmp_seeds], workers)
     stop_only = _map([(s, "stop_only", people[s]) for s in cmp_seeds], workers)
     say(f"adversarial search, budget {adversarial}")
-    attacks = adversarial_search(adversarial, seeds[0] if seeds else 0, model, workers) \
+    attacks = adversarial_search(adversarial, seeds[0] if seeds else 0, crowd, workers) \
         if adversarial else []
     say("stopping distances")
     stops = measure_stops()

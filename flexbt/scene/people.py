@@ -122,6 +122,14 @@ class PersonSpec:
         return xy, kyaw[idx], np.interp(times, kt, kreach), kpoint[idx]
 
 
+@dataclass(frozen=True)
+class RandomPerson:
+    """A person whose route is drawn from the run's seed when the run starts
+    (:mod:`flexbt.sim.crowd`)."""
+
+    name: str
+
+
 def _first_heading(path: tuple[Waypoint, ...]) -> float:
     for a, b in itertools.pairwise(path):
         d = np.subtract(b.xy, a.xy)
@@ -130,21 +138,29 @@ def _first_heading(path: tuple[Waypoint, ...]) -> float:
     return 0.0
 
 
-def read_people(items: object, what: str, source: str) -> tuple[PersonSpec, ...]:
+def read_people(items: object, what: str, source: str, random: bool = False
+                ) -> tuple[PersonSpec | RandomPerson, ...]:
     """``people:`` of a scene or mission: a list of ``{name, path: [...], speed, start}``, each
-    waypoint ``[x, y]`` or ``{at: [x, y], dwell, reach: [x, y, z], face: [x, y]}``."""
+    waypoint ``[x, y]`` or ``{at: [x, y], dwell, reach: [x, y, z], face: [x, y]}``; where
+    ``random`` is allowed (a mission), ``{name, random: true}``: a route drawn from the seed."""
     if not isinstance(items, list):
         raise ConfigError(f"{source}: {what} must be a list of people, each with a name and a "
                           "path")
     people, names = [], set()
     for i, item in enumerate(items):
         sec = Section(item, f"{what}[{i}]", source)
-        sec.check_keys(("name", "path", "speed", "start"))
+        sec.check_keys(("name", "path", "speed", "start", *(("random",) if random else ())))
         name = sec.str("name")
         if name in names or "/" in name:
             raise sec.error("name", f"'{name}' is used twice or holds a '/'; give each person "
                             "a name of their own")
         names.add(name)
+        if sec.has("random"):
+            if not sec.bool("random") or sec.has("path"):
+                raise sec.error("random", "a random person is {name: NAME, random: true}, "
+                                "with no path: the seed draws their route")
+            people.append(RandomPerson(name))
+            continue
         raw = sec.raw("path")
         if not isinstance(raw, list) or not raw:
             raise sec.error("path", "expected a list of waypoints ([x, y] or {at: [x, y], "

@@ -15,7 +15,10 @@ from typing import Any
 import py_trees
 
 from flexbt.errors import FlexbtError
+from flexbt.scene.people import PersonSpec
+from flexbt.scene.spec import load_scene_spec
 from flexbt.sim import World
+from flexbt.sim.crowd import resolve_people
 from flexbt.skill.context import SkillContext
 from flexbt.trees.context import skill_context
 from flexbt.trees.expect import evaluate
@@ -68,6 +71,13 @@ class RunResult:
                 **({"safety": self.safety} if self.safety else {})}
 
 
+def mission_people(mission: Mission, seed: int) -> tuple[PersonSpec, ...] | None:
+    """The mission's people for a run with ``seed`` (random routes drawn from it)."""
+    if not mission.people:
+        return None
+    return resolve_people(mission.people, load_scene_spec(mission.scene), seed)
+
+
 class Executive:
     """Ticks a mission's tree at its rate, stepping the world between ticks."""
     def __init__(self, mission: Mission, world: World | None = None, rate: float = 50.0,
@@ -83,9 +93,10 @@ class Executive:
             self.world = world
         else:  # a fresh run: nothing on the blackboard from an earlier one
             py_trees.blackboard.Blackboard.clear()
+            run_seed = mission.seed if seed is None else seed
             self.world = world or World(mission.robot, mission.scene,
-                                        people=mission.people or None)
-            self.world.reset(mission.seed if seed is None else seed)
+                                        people=mission_people(mission, run_seed))
+            self.world.reset(run_seed)
         self.rate = rate
         self.realtime = realtime
         self.context = context or skill_context(self.world)

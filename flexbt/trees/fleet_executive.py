@@ -27,7 +27,7 @@ from flexbt.sim.builder import RobotPlacement
 from flexbt.sim.robot_world import RobotWorld
 from flexbt.skill.context import SkillContext
 from flexbt.trees.context import skill_context
-from flexbt.trees.executive import Observer, RunResult
+from flexbt.trees.executive import Observer, RunResult, mission_people
 from flexbt.trees.expect import evaluate
 from flexbt.trees.faults import FaultInjector
 from flexbt.trees.loader import Mission
@@ -61,8 +61,10 @@ class FleetExecutive:
         self.mission = mission
         placements = [RobotPlacement(m.instance, load_robot_spec(m.robot), m.start)
                       for m in mission.fleet.values()]
-        self.world = World(scene=mission.scene, fleet=placements, people=mission.people or None)
-        self.world.reset(mission.seed if seed is None else seed)
+        run_seed = mission.seed if seed is None else seed
+        self.world = World(scene=mission.scene, fleet=placements,
+                           people=mission_people(mission, run_seed))
+        self.world.reset(run_seed)
         self.rate, self.realtime = rate, realtime
         self.speed = 1.0              # realtime: simulated seconds per wall second
         self.stop_requested = False   # set from another thread (a server shutting down)

@@ -18,7 +18,7 @@ from flexbt.config import Section
 from flexbt.errors import ConfigError, FlexbtError, UnknownNameError
 from flexbt.robot.spec import DEFAULT_ROBOT, load_robot_spec
 from flexbt.safety.options import SafetyOptions, read_safety
-from flexbt.scene.people import PersonSpec, read_people
+from flexbt.scene.people import PersonSpec, RandomPerson, read_people
 from flexbt.scene.spec import DEFAULT_SCENE, load_scene_spec
 from flexbt.seeds import read_seeds
 from flexbt.trees.decorators import SimTimeout
@@ -51,7 +51,7 @@ class Mission:
     faults: list[Fault] = field(default_factory=list)
     seeds: list[int] | None = None  # the seeds `flexbt test` runs it over (None: just `seed`)
     fleet: dict[str, FleetMember] | None = None  # a fleet mission's robots (root: all trees)
-    people: tuple[PersonSpec, ...] = ()  # who walks the cell besides the scene's own
+    people: tuple[PersonSpec | RandomPerson, ...] = ()  # besides the scene's own
     safety: SafetyOptions | None = None  # as written (None: monitoring wherever people walk)
 
     @property
@@ -101,8 +101,8 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None,
         seeds=None if "seeds" not in data else read_seeds(data["seeds"],
                                                           yamlio.where(data, "seeds") or str(path)),
         fleet=fleet,
-        people=read_people(data["people"], "people", yamlio.where(data, "people") or str(path))
-        if "people" in data else ())
+        people=read_people(data["people"], "people", yamlio.where(data, "people") or str(path),
+                           random=True) if "people" in data else ())
     if "safety" in data:
         mission.safety = read_safety(data["safety"], yamlio.where(data, "safety") or str(path))
     _check_names(mission, meta, builder.skills, path)

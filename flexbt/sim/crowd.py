@@ -1,0 +1,92 @@
+"""Crowd: people on routes drawn from a seed, round the scene's fixtures.
+
+A random person enters at an edge of the floor at 0.8-1.6 m/s, walks to one or two places (never
+where a robot stands to work), stands there up to 12 s (sometimes reaching out over a table), and
+leaves at an edge. Routes through a fixture are drawn again. The same seed gives the same people.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from flexbt.errors import ConfigError
+from flexbt.robot.model_file import compile_spec, load_mjspec
+from flexbt.scene.people import HUMAN_SPEED, PersonSpec, RandomPerson, Waypoint
+from flexbt.scene.spec import SceneSpec
+from flexbt.sim.people import check_paths
+
+EDGE = 3.8        # m from the centre: where people come in and leave (the floor's edge)
+ALONG = 3.0       # m either way along an edge
+FLOOR = 2.2       # m: places to go to lie within this of the centre
+KEEP_OFF = 1.0    # m: people stand no nearer than this to where a robot works
+_TRIES = 200
+
+
+class Crowd:
+    """Draws people for one scene."""
+
+    def __init__(self, scene: SceneSpec) -> None:
+        self.scene = scene
+        self.model: mujoco.MjModel = compile_spec(load_mjspec(scene.model_path),
+                                                  scene.model_path)
+        self.stands = np.array([loc.base_pose[:2] for loc in scene.locations.values()
+                                if loc.base_pose is not None] or [[0.0, 0.0]])
+
+    def _clear(self, person: PersonSpec) -> bool:
+        try:
+            check_paths(self.model, (person,))
+        except ConfigError:
+            return False
+        return True
+
+    @staticmethod
+    def _edge_point(rng: np.random.Generator) -> tuple[float, float]:
+        side = int(rng.integers(4))
+        along = float(rng.uniform(-ALONG, ALONG))
+        return [(-EDGE, along), (EDGE, along), (along, -EDGE), (along, EDGE)][side]
+
+    def _place(self, rng: np.random.Generator) -> tuple[float, float]:
+        while True:
+            xy = (float(rng.uniform(-FLOOR, FLOOR)), float(rng.uniform(-FLOOR, FLOOR)))
+            if np.min(np.hypot(*(self.stands - np.array(xy)).T)) >= KEEP_OFF:
+                return xy
+
+    def person(self, rng: np.random.Generator, name: str) -> PersonSpec:
+        """One person on a route from ``rng``."""
+        for _ in range(_TRIES):
+            path = [Waypoint(self._edge_point(rng))]
+            for _ in range(int(rng.integers(1, 3))):
+                xy = self._place(rng)
+                dwell = float(rng.choice([0.0, rng.uniform(1.5, 12.0)]))
+                reach = None
+                if dwell >= 1.5 and rng.random() < 0.4:
+                    ang = rng.uniform(-np.pi, np.pi)
+                    reach = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
+                path.append(Waypoint(xy, dwell, reach))
+            path.append(Waypoint(self._edge_point(rng)))
+            person = PersonSpec(name, tuple(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
+                                start=float(rng.uniform(0.0, 20.0)))
+            if self._clear(person):
+                return person
+        raise ConfigError(f"scene '{self.scene.name}': no route round its fixtures found for a "
+                          "random person")
+
+    def people(self, seed: int, names: list[str] | None = None) -> tuple[PersonSpec, ...]:
+        """People for ``seed``: ``names`` (one person each), or one or two drawn from it."""
+        rng = np.random.default_rng(seed)
+        if names is None:
+            names = [f"p{k}" for k in range(int(rng.integers(1, 3)))]
+        return tuple(self.person(rng, name) for name in names)
+
+
+def resolve_people(people: tuple[PersonSpec | RandomPerson, ...], scene: SceneSpec, seed: int
+                   ) -> tuple[PersonSpec, ...]:
+    """A mission's people for a run with ``seed``: the random ones' routes drawn from it."""
+    names = [p.name for p in people if isinstance(p, RandomPerson)]
+    if not names:
+        return tuple(p for p in people if isinstance(p, PersonSpec))
+    drawn = iter(Crowd(scene).people(seed, names))
+    return tuple(next(drawn) if isinstance(p, RandomPerson) else p for p in people)
