@@ -153,3 +153,32 @@ def test_random_bytes_as_a_recording_are_refused_cleanly(tmp_path, content):
     path.write_bytes(content)
     with contextlib.suppress(FlexbtError):
         Recording.open(path)
+
+
+PEOPLE_WORDS = st.sampled_from(["name", "path", "speed", "start", "at", "dwell", "reach", "face",
+                                "random", "ann", "mode", "ssm", "stop_only", "off", "max_stop"])
+PEOPLE_DATA = st.recursive(st.one_of(SCALARS, PEOPLE_WORDS), lambda inner: st.one_of(
+    st.lists(inner, max_size=4), st.dictionaries(PEOPLE_WORDS, inner, max_size=4)),
+    max_leaves=20)
+
+
+@FUZZ
+@given(PEOPLE_DATA, st.one_of(st.none(), PEOPLE_DATA))
+def test_random_people_and_safety_sections_are_refused_cleanly(tmp_path, people, safety):
+    data = {"tree": {"wait": {"seconds": 1}}, "people": people}
+    if safety is not None:
+        data["safety"] = safety
+    _load(tmp_path, yaml.safe_dump(data, allow_unicode=True).encode())
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(st.lists(st.tuples(st.floats(-4, 4), st.floats(-4, 4)), min_size=1, max_size=4),
+       st.floats(0.1, 1.6))
+def test_any_path_builds_a_world_or_is_refused_cleanly(points, speed):
+    from flexbt.scene.people import PersonSpec, Waypoint
+    from flexbt.sim import World
+
+    try:
+        World(people=(PersonSpec("p", tuple(Waypoint(p) for p in points), speed=speed),))
+    except FlexbtError as exc:
+        assert "\n" not in str(exc) and "people walk round fixtures" in str(exc)
