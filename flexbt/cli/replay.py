@@ -201,6 +201,13 @@ def _print_summary(info: dict) -> None:
     for e in info["expectations"]:
         mark = "[green]ok[/]" if e["ok"] else "[red]FAILED[/]"
         console.print(f"  {mark} {e['expectation']}: {e['measured']}", highlight=False)
+    safety = info.get("safety")
+    if safety:
+        console.print(f"  safety: {safety['stops']} protective stops, nearest intrusion "
+                      f"{safety['min_separation_m']} m, {safety['contacts']} contacts, "
+                      f"{len(safety['violations'])} violations", highlight=False)
+        for v in safety["violations"][:3]:
+            console.print(f"    [red]{v}[/]", highlight=False)
 
 
 def _print_state(state: dict) -> None:

@@ -69,7 +69,23 @@ def summary(rec: Recording) -> dict[str, Any]:
         "faults": [e.data for e in rec.topic("/flexbt/faults")],
         "expectations": outcome.get("expectations", []),
         "images": sum(1 for e in rec.entries if e.topic.startswith("/camera/")),
+        **({"safety": s} if (s := safety_summary(rec)) else {}),
     }
+
+
+def safety_summary(rec: Recording) -> dict[str, Any] | None:
+    """What the safety layer did (``/flexbt/safety``): stops, time in each zone, the nearest
+    separation seen, contacts and violations; None where it did not run."""
+    events = [e.data for e in rec.topic("/flexbt/safety")]
+    if not events:
+        return None
+    zones = [e for e in events if e["kind"] == "zone"]
+    seen = [e["separation_m"] for e in events if e["separation_m"] >= 0]
+    return {"stops": sum(1 for e in zones if e["zone"] == "stop"),
+            "zones": [[round(e["time"], 2), e["zone"]] for e in zones],
+            "min_separation_m": round(min(seen), 3) if seen else None,
+            "contacts": sum(1 for e in events if e["kind"] == "contact"),
+            "violations": [e["detail"] for e in events if e["kind"] == "violation"]}
 
 
 def _robot_of(rec: Recording) -> str | None:

@@ -131,3 +131,7 @@ def test_people_and_the_safety_layer_are_recorded(tmp_path):
     assert len(scan["ranges"]) == 360 and scan["start_angle"] < 0 < scan["end_angle"]
     entities = {e["id"] for e in rec.first("/scene")["entities"]}
     assert any("person/ann" in e for e in entities)
+    from flexbt.record.replay import summary
+
+    safety = summary(rec)["safety"]
+    assert safety["stops"] >= 1 and safety["violations"] == [] and safety["min_separation_m"] < 2
