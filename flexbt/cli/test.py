@@ -118,6 +118,13 @@ def _print_test_summary(results, summary: dict, args: argparse.Namespace) -> Non
                       f"{f['trials_with_contacts']} trials), deadlocks broken {f['deadlocks']}, "
                       f"longest wait {f['max_wait_s']:.1f} s, longest wait on traffic not at "
                       f"work {f['max_traffic_wait_s']:.1f} s", highlight=False)
+    if "safety" in summary:
+        s = summary["safety"]
+        console.print(f"safety ({s['trials']} trials with people): {s['violations']} violations "
+                      f"(in {s['trials_with_violations']} trials), smallest true margin "
+                      f"{s['min_true_margin_m']} m, strongest contact {s['max_contact_force_n']} "
+                      f"N, {s['stops']} protective stops ({s['stopped_s']:.0f} s)",
+                      highlight=False)
     if args.stats:
         console.print(f"simulated time per mission: mean {summary['sim_time_mean_s']:.1f} s, "
                       f"p95 {summary['sim_time_p95_s']:.1f} s", highlight=False)

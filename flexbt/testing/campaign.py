@@ -192,8 +192,8 @@ def stats(results: list[TrialResult], wall_s: float, workers: int) -> dict[str, 
     ok = sum(r.ok for r in results)
     lo, hi = wilson(ok, n)
     sims = [r.sim_time_s for r in results]
-    fleet = fleet_stats(results)
-    return {**({"fleet": fleet} if fleet else {}),
+    fleet, safety = fleet_stats(results), safety_stats(results)
+    return {**({"fleet": fleet} if fleet else {}), **({"safety": safety} if safety else {}),
         "trials": n, "successes": ok, "rate": ok / n if n else 0.0,
         "rate_ci95": [lo, hi],
         "sim_time_mean_s": sum(sims) / n if n else 0.0,
@@ -219,6 +219,22 @@ def fleet_stats(results: list[TrialResult]) -> dict[str, Any] | None:
             "deadlocks": sum(f["deadlocks"] for f in runs),
             "max_wait_s": max(f["max_wait_s"] for f in runs),
             "max_traffic_wait_s": max(f["max_traffic_wait_s"] for f in runs)}
+
+
+def safety_stats(results: list[TrialResult]) -> dict[str, Any] | None:
+    """Over the trials with people: violations, the smallest true margin, the strongest
+    contact, protective stops."""
+    runs = [r.run.safety for r in results if r.run is not None and r.run.safety]
+    if not runs:
+        return None
+    margins = [s["min_true_margin_m"] for s in runs if s["min_true_margin_m"] is not None]
+    return {"trials": len(runs), "violations": sum(s["violations"] for s in runs),
+            "trials_with_violations": sum(1 for s in runs if s["violations"]),
+            "min_true_margin_m": min(margins) if margins else None,
+            "max_contact_force_n": max(s["max_contact_force_n"] for s in runs),
+            "stops": sum(r["stops"] for s in runs for r in s["robots"].values()),
+            "stopped_s": round(sum(r["stopped_s"] for s in runs for r in s["robots"].values()),
+                               2)}
 
 
 def per_mission(results: list[TrialResult]) -> dict[str, dict[str, Any]]:
