@@ -79,7 +79,8 @@ def _map(jobs: list[tuple[int, str, Any]], workers: int) -> list[dict[str, Any]]
 def measure_stops(n: int = 20, seed: int = 0) -> dict[str, float]:
     """Protective stops at random moments of arm motions at the reduced speed: the farthest any
     point of the robot travels from the stop command to standstill (mm), and the monitor's
-    model of it (the S_s it plans with) at that speed."""
+    model of it (the S_s it plans with) at that speed. The monitor measures here; the override
+    is commanded by hand (nobody is in the cell for it to decide on)."""
     from flexbt.motion.executor import TrajectoryExecutor
     from flexbt.motion.pipeline import MotionPipeline
     from flexbt.safety import install_safety
@@ -88,41 +89,45 @@ def measure_stops(n: int = 20, seed: int = 0) -> dict[str, float]:
     rng = np.random.default_rng(seed)
     world = World()
     monitor = install_safety(world)["flexmm"]
-    world.step(40)  # the first reading: clear
+    world.remove_batch_controller(monitor)
+    override = monitor.override
+    override.set_target(1.0, world.time)
+    override.settle(world.time)
     pipeline = MotionPipeline(world)
-    poses = ["home", "ready", "look", "stow"]
+    poses = ["home", "ready", "look", "carry", "stow"]
     geoms = world.robot.geoms()
-    worst, model_worst, speed_at_stop = 0.0, 0.0, 0.0
+    worst, model_worst, speed_at_stop, stops = 0.0, 0.0, 0.0, 0
     for k in range(n):
-        goal = poses[(k + 1) % len(poses)]
-        motion = pipeline.plan_to_named(world.robot.state(), goal)
+        motion = pipeline.plan_to_named(world.robot.state(), poses[(k + 1) % len(poses)])
         if not motion.success:
             continue
         ex = TrajectoryExecutor(world, world.robot, motion.trajectory, pipeline.limits)
         ex.start()
         top = ex.speed_ahead(motion.trajectory.duration)
         s_red = min(1.0, monitor.options.reduced_speed / top) if top > 0 else 1.0
-        monitor.override.set_target(s_red, world.time)
-        world.step(int(rng.uniform(0.3, 0.6) / world.timestep))
-        speed_at_stop = max(speed_at_stop, monitor.speed)
-        before = world.data.geom_xpos[geoms].copy()
-        model_worst = max(model_worst, monitor.stopping(s_red)[1])
-        monitor.override.set_target(0.0, world.time)
-        travel = np.zeros(len(geoms))
-        last = before
-        for _ in range(400):
+        override.set_target(s_red, world.time)
+        world.step(int(rng.uniform(0.4, 0.8) / world.timestep))
+        if ex.status != "running":
+            continue
+        speed_at_stop = max(speed_at_stop, float(monitor._shapes()[1].max()))
+        model_worst = max(model_worst, override.stop(s_red)[1] * top)
+        override.set_target(0.0, world.time)
+        travel, last = np.zeros(len(geoms)), world.data.geom_xpos[geoms].copy()
+        for _ in range(int(1.0 / world.timestep)):
             world.step(1)
             now = world.data.geom_xpos[geoms]
             travel += np.linalg.norm(now - last, axis=1)
             last = now.copy()
-        worst = max(worst, float(travel.max()))
-        monitor.override.set_target(1.0, world.time)
+            if float(monitor._shapes()[1].max()) < 1e-3:
+                break
+        worst, stops = max(worst, float(travel.max())), stops + 1
+        override.set_target(1.0, world.time)
         while ex.status == "running":
             world.step(10)
     world.close()
     return {"stop_distance_max_mm": round(worst * 1000, 1),
             "stop_distance_model_mm": round(model_worst * 1000, 1),
-            "speed_at_stop_max_mps": round(speed_at_stop, 3), "stops": n}
+            "speed_at_stop_max_mps": round(speed_at_stop, 3), "stops": stops}
 
 
 # --- adversarial search ------------------------------------------------------------------------

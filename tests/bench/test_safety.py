@@ -1,0 +1,28 @@
+"""flexbt bench safety: the stopping measurement and the summary of its trials."""
+
+from flexbt.bench.safety import measure_stops, summarize
+
+
+def test_a_stop_from_the_reduced_speed_stays_within_the_monitors_model():
+    stops = measure_stops(n=4)
+    assert stops["stops"] >= 3
+    assert 0 < stops["stop_distance_max_mm"] <= stops["stop_distance_model_mm"] <= 50.0
+    assert stops["speed_at_stop_max_mps"] <= 0.25 * 1.02
+
+
+def _row(seed, t, ok=True, violations=0, margin=0.5):
+    return {"seed": seed, "ok": ok, "sim_time_s": t, "wall_time_s": 1.0, "reason": "",
+            "violations": violations,
+            "audit": {"min_true_margin_m": margin, "max_reduced_speed_mps": 0.2,
+                      "max_contact_force_n": 0.0}}
+
+
+def test_the_summary_compares_the_same_trials():
+    trials = [_row(0, 30.0), _row(1, 40.0, violations=2, margin=-0.1), _row(2, 99.0, ok=False)]
+    none = [_row(0, 20.0), _row(1, 20.0), _row(2, 20.0)]
+    stop_only = [_row(0, 60.0), _row(1, 40.0), _row(2, 50.0)]
+    r = summarize(trials, none, stop_only, [], {"stop_distance_max_mm": 17.0})
+    assert r["trials"] == 3 and r["violations"] == 2 and r["trials_failed"] == 1
+    assert r["cycle_time_ratio_vs_no_person"] == 1.75      # (30 + 40) / (20 + 20); seed 2 failed
+    assert r["cycle_time_ratio_vs_stop_only"] == 0.7       # (30 + 40) / (60 + 40)
+    assert r["min_separation_margin_m"] == -0.1 and r["trials_with_violations"] == [1]
