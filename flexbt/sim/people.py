@@ -122,6 +122,7 @@ def let_robots_touch_people(model: mujoco.MjModel, prefixes: tuple[str, ...]) ->
 _KEEP_CLEAR = 0.3  # m between a walking person's centre and a robot's shapes
 _PATIENCE = 2.0    # s a person waits for a robot in their way before walking round it
 _GIVE_UP = 10.0    # s after which they give up going there and walk on to the next waypoint
+_DETOURS = 3       # ways round for one waypoint, then they give it up
 
 
 class PeopleMotion:
@@ -141,11 +142,21 @@ class PeopleMotion:
         self._tried = np.full(len(people), np.nan)    # the last try to walk round
         self._model = model
         self._given = tuple(people)
+        self._lead = np.zeros(len(people), int)     # leading points of a path not the person's
+        self._detours = np.zeros(len(people), int)  # walks round for the same next waypoint
+        self._goal = np.full(len(people), -1)       # which: how many of their own points remain
 
     def reset(self) -> None:
         self.people = list(self._given)
         self.delay[:] = 0.0
         self._waiting[:] = np.nan
+        self._lead[:], self._detours[:], self._goal[:] = 0, 0, -1
+
+    def _remaining(self, k: int, now: float) -> tuple[Waypoint, ...]:
+        """Person ``k``'s own waypoints still ahead (not a way round they are on)."""
+        person = self.people[k]
+        nxt = person.next_waypoint(now - self.delay[k])
+        return person.path[max(nxt, int(self._lead[k])):] or person.path[-1:]
 
     def advance(self, data: mujoco.MjData, times: np.ndarray, dt: float
                 ) -> tuple[np.ndarray, np.ndarray]:
@@ -180,31 +191,34 @@ class PeopleMotion:
                     robot: np.ndarray, now: float) -> bool:
         """Person ``k`` leaves their path to pass the robot at ``robot`` on its far side from
         them (the side with no fixture in the way), then walks on to their next waypoint."""
-        person = self.people[k]
+        person, rest = self.people[k], self._remaining(k, now)
+        if len(rest) == self._goal[k] and self._detours[k] >= _DETOURS:
+            return False  # walked round for this one often enough: give it up instead
         u = (there - here) / max(float(np.linalg.norm(there - here)), 1e-9)
         side = np.array([-u[1], u[0]])
         if float((robot - here) @ side) > 0:
             side = -side
         ahead = float(np.linalg.norm(robot - here)) + 1.0
-        nxt = person.next_waypoint(now - self.delay[k])
         for s in (side, -side):
             d1 = tuple(here + 1.1 * s)
             d2 = tuple(here + 1.1 * s + ahead * u)
-            legs = [(tuple(here), d1), (d1, d2), (d2, person.path[nxt].xy)]
+            legs = [(tuple(here), d1), (d1, d2), (d2, rest[0].xy)]
             if all(_fixture_on(self._model, data, a, b) is None for a, b in legs):
-                path = (Waypoint(tuple(here)), Waypoint(d1), Waypoint(d2), *person.path[nxt:])
+                path = (Waypoint(tuple(here)), Waypoint(d1), Waypoint(d2), *rest)
                 self.people[k] = PersonSpec(person.name, path, person.speed, now)
-                self.delay[k], self._waiting[k] = 0.0, np.nan
+                self._detours[k] = self._detours[k] + 1 if len(rest) == self._goal[k] else 1
+                self._goal[k], self._lead[k] = len(rest), 3
+                self.delay[k] = 0.0
                 return True
         return False
 
     def _skip(self, k: int, here: np.ndarray, now: float) -> None:
         """Person ``k`` gives up their next waypoint (a robot stands on the way to it)."""
-        person = self.people[k]
-        nxt = person.next_waypoint(now - self.delay[k])
-        rest = person.path[nxt + 1:] or person.path[-1:]
+        person, rest = self.people[k], self._remaining(k, now)
+        rest = rest[1:] or rest[-1:]
         self.people[k] = PersonSpec(person.name, (Waypoint(tuple(here)), *rest), person.speed, now)
         self.delay[k], self._waiting[k] = 0.0, np.nan
+        self._lead[k], self._detours[k], self._goal[k] = 1, 0, -1
 
     def poses(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Mocap positions (n x nmocap x 3) and quaternions (n x nmocap x 4) at ``times``
