@@ -24,7 +24,6 @@ APPROACH = 0.12    # m above the handle for the approach and the retreat
 AT_STAND = 0.15    # m: how close to the stand's base pose counts as standing there
 BELOW_TOP = 0.02   # m: the jaws close this far below the top of the handle
 FORCE = 40.0       # N squeeze on the handle
-SEAT_FORCE = 10.0  # N at the wrist: the tool set back touches down in its slot
 TOOL_RADIUS = 0.035  # m, the collision shape of a held tool (a cylinder around the handle)
 LIP = 0.015        # m at the bottom of a held tool that the collision shape leaves out
 
@@ -79,13 +78,13 @@ class ChangeTool(StepsSkill):
         return pin.SE3(DOWN, np.array([slot.at[0], slot.at[1], z]))
 
     def _moves(self, s: Steps, slot: ToolSlot, what: str, jaws: tuple[str, object],
-               after: tuple[str, object], guard: float | None = None) -> list:
+               after: tuple[str, object]) -> list:
         ctx = self.ctx
         return [
             (f"over the {what} slot", s.move(lambda: ctx.motion.plan_to_pose(
                 ctx.robot.state(), self._grip_pose(slot, APPROACH), True))),
             ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, -1],
-                                                                 APPROACH), guard)),
+                                                                 APPROACH))),
             jaws, after,
             ("rise", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, 1],
                                                               APPROACH))),
@@ -102,9 +101,8 @@ class ChangeTool(StepsSkill):
 
     def _set_back(self, s: Steps, tool: str, slot: ToolSlot, own: str) -> list:
         width = self.ctx.robot.spec.gripper.open_width
-        # down until the tool stands in its slot: a guarded move, done when it touches
         return [*self._moves(s, slot, tool, ("release " + tool, s.gripper(width)),
-                             ("dismounted", lambda: self._dismounted(tool, own)), SEAT_FORCE),
+                             ("dismounted", lambda: self._dismounted(tool, own))),
                 ("docked", lambda: self._dock(tool))]
 
     def _undock(self, body: str) -> None:
