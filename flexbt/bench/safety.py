@@ -151,9 +151,9 @@ def adversarial_search(budget: int, seed: int, crowd: Crowd, workers: int
             p = rng.uniform(lo, hi) if center is None else np.clip(
                 center + rng.normal(0, 0.15, 6) * (hi - lo), lo, hi)
             if center is None:  # enter at an edge
-                p[:2] = crowd._edge_point(rng)
+                p[:2] = crowd.edge_point(rng)
             person = _attacker(p)
-            if crowd._clear(person):
+            if crowd.clear(person):
                 return person
         raise ConfigError("no adversarial route round the fixtures")
 

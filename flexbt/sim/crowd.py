@@ -35,7 +35,7 @@ class Crowd:
         self.stands = np.array([loc.base_pose[:2] for loc in scene.locations.values()
                                 if loc.base_pose is not None] or [[0.0, 0.0]])
 
-    def _clear(self, person: PersonSpec) -> bool:
+    def clear(self, person: PersonSpec) -> bool:
         try:
             check_paths(self.model, (person,))
         except ConfigError:
@@ -43,7 +43,7 @@ class Crowd:
         return True
 
     @staticmethod
-    def _edge_point(rng: np.random.Generator) -> tuple[float, float]:
+    def edge_point(rng: np.random.Generator) -> tuple[float, float]:
         side = int(rng.integers(4))
         along = float(rng.uniform(-ALONG, ALONG))
         return [(-EDGE, along), (EDGE, along), (along, -EDGE), (along, EDGE)][side]
@@ -57,7 +57,7 @@ class Crowd:
     def person(self, rng: np.random.Generator, name: str) -> PersonSpec:
         """One person on a route from ``rng``."""
         for _ in range(_TRIES):
-            path = [Waypoint(self._edge_point(rng))]
+            path = [Waypoint(self.edge_point(rng))]
             for _ in range(int(rng.integers(1, 3))):
                 xy = self._place(rng)
                 dwell = float(rng.choice([0.0, rng.uniform(1.5, 12.0)]))
@@ -66,10 +66,10 @@ class Crowd:
                     ang = rng.uniform(-np.pi, np.pi)
                     reach = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
                 path.append(Waypoint(xy, dwell, reach))
-            path.append(Waypoint(self._edge_point(rng)))
+            path.append(Waypoint(self.edge_point(rng)))
             person = PersonSpec(name, tuple(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
                                 start=float(rng.uniform(0.0, 20.0)))
-            if self._clear(person):
+            if self.clear(person):
                 return person
         raise ConfigError(f"scene '{self.scene.name}': no route round its fixtures found for a "
                           "random person")

@@ -159,6 +159,17 @@ def _scaled(spec, factor=0.5):
     return Limits(lim.velocity * factor, lim.acceleration * factor, lim.jerk * factor)
 
 
+def _started_under_override(world, goal):
+    """A motion from home to ``goal`` planned at half the limits, started under an override."""
+    spec = world.robot.spec
+    lim = _scaled(spec)
+    traj = time_parameterize(np.array([spec.named_pose("home"), spec.named_pose(goal)]), lim)
+    ov = _override(world)
+    ex = TrajectoryExecutor(world, world.robot, traj, lim)
+    ex.start()
+    return traj, ov, ex
+
+
 def test_an_override_of_a_half_plays_the_path_at_half_speed(world):
     spec = world.robot.spec
     lim = _scaled(spec)
@@ -171,11 +182,7 @@ def test_an_override_of_a_half_plays_the_path_at_half_speed(world):
 
 def test_a_stop_holds_the_arm_on_its_path_and_it_resumes_there(world):
     spec = world.robot.spec
-    lim = _scaled(spec)
-    traj = time_parameterize(np.array([spec.named_pose("home"), spec.named_pose("look")]), lim)
-    ov = _override(world)
-    ex = TrajectoryExecutor(world, world.robot, traj, lim)
-    ex.start()
+    traj, ov, ex = _started_under_override(world, "look")
     world.step(250)
     ov.set_target(0.0, world.time)
     world.step(500)
@@ -191,12 +198,8 @@ def test_a_stop_holds_the_arm_on_its_path_and_it_resumes_there(world):
 
 
 def test_slowing_and_stopping_keep_the_joints_within_their_limits(world):
-    spec = world.robot.spec
-    lim, full = _scaled(spec), _limits(spec)
-    traj = time_parameterize(np.array([spec.named_pose("home"), spec.named_pose("look")]), lim)
-    ov = _override(world)
-    ex = TrajectoryExecutor(world, world.robot, traj, lim)
-    ex.start()
+    full = _limits(world.robot.spec)
+    _, ov, ex = _started_under_override(world, "look")
     refs = []
     for k in range(900):
         if k == 200:
@@ -213,12 +216,7 @@ def test_slowing_and_stopping_keep_the_joints_within_their_limits(world):
 
 
 def test_a_stop_that_lasted_too_long_fails_the_motion_with_its_reason(world):
-    spec = world.robot.spec
-    lim = _scaled(spec)
-    traj = time_parameterize(np.array([spec.named_pose("home"), spec.named_pose("ready")]), lim)
-    ov = _override(world)
-    ex = TrajectoryExecutor(world, world.robot, traj, lim)
-    ex.start()
+    _, ov, ex = _started_under_override(world, "ready")
     world.step(100)
     ov.fault = "protective stop for 60 s: a person"
     world.step(10)
