@@ -1,14 +1,17 @@
 """``flexbt bench safety``: speed and separation monitoring against people, measured.
 
 Trials run ``trees/safety_cycle.tree`` (drive, reach, drive, reach, drive home: no perception, so
-that a thousand trials fit in CI's budget) with people whose routes are drawn from the trial's
-seed: one or two people enter from an edge of the cell at 0.8-1.6 m/s, walk to one or two places
-on the floor (near the stations, the tray, the robot's way), stand there up to 12 s, sometimes
-reaching over a table, and leave. Each trial is scored by the audit against the simulator's truth
+that a thousand trials fit in CI's budget) with one or two people whose routes are drawn from the
+trial's seed (:mod:`flexbt.sim.crowd`): on even seeds *visitors* (in from an edge of the cell at
+0.8-1.6 m/s, to one or two places anywhere on the floor: near the stations, the tray, the
+robot's way; standing there up to 12 s, sometimes reaching over a table; out again), on odd seeds
+*coworkers* (in to a bench of their own at least 2.4 m from where the robot works, 10-40 s there,
+half of them then across the cell to a second, out by the nearest edge). Each trial is scored
+by the audit against the simulator's truth
 (:mod:`flexbt.trees.safety_audit`).
 
 - ``cycle_time_ratio_vs_no_person``: the cycle's mean time with people and monitoring over its
-  time with nobody in the cell (the same seeds);
+  time with nobody in the cell (the same seeds; ``by_crowd`` has each kind's);
 - ``cycle_time_ratio_vs_stop_only``: over the same trials with the baseline, a protective stop
   whenever anyone is in the scanner's field;
 - ``stop_distance_max_mm``: stops commanded at random moments of arm motions at the reduced speed
@@ -34,7 +37,7 @@ from flexbt.paths import robots_dir
 from flexbt.safety import SafetyOptions
 from flexbt.scene.people import HUMAN_SPEED, PersonSpec, Waypoint
 from flexbt.scene.spec import load_scene_spec
-from flexbt.sim.crowd import Crowd
+from flexbt.sim.crowd import KINDS, Crowd
 from flexbt.trees.executive import Executive
 from flexbt.trees.loader import Mission, load_mission
 
@@ -60,9 +63,16 @@ def run_trial(mission: Mission, seed: int, people: tuple[PersonSpec, ...],
             "violations": audit.get("violations", 0), "audit": audit, "reason": result.reason}
 
 
+def crowd_kind(seed: int) -> str:
+    """Which kind of people a trial's seed brings: visitors on even seeds, coworkers on odd."""
+    return KINDS[seed % len(KINDS)]
+
+
 def _job(args: tuple[int, str, Any]) -> dict[str, Any]:
     seed, mode, people = args
-    return run_trial(load_mission(CYCLE), seed, people, mode)
+    row = run_trial(load_mission(CYCLE), seed, people, mode)
+    row["crowd"] = crowd_kind(seed)
+    return row
 
 
 def _map(jobs: list[tuple[int, str, Any]], workers: int) -> list[dict[str, Any]]:
@@ -71,7 +81,8 @@ def _map(jobs: list[tuple[int, str, Any]], workers: int) -> list[dict[str, Any]]
     from flexbt.testing.campaign import warm_up
 
     warm_up()
-    with multiprocessing.get_context("fork").Pool(workers) as pool:
+    # fresh workers now and then: a run leaves a few MB behind in the C libraries
+    with multiprocessing.get_context("fork").Pool(workers, maxtasksperchild=40) as pool:
         return pool.map(_job, jobs, chunksize=4)
 
 
@@ -136,7 +147,7 @@ def _attacker(params: np.ndarray) -> PersonSpec:
     ex, ey, gx, gy, start, dwell = params.tolist()
     return PersonSpec("attacker", (Waypoint((ex, ey)), Waypoint((gx, gy), max(dwell, 0.0)),
                                    Waypoint((ex, ey))), speed=HUMAN_SPEED,
-                      start=float(np.clip(start, 0.0, 20.0)))
+                      start=float(np.clip(start, 0.0, 20.0)), walks_in=True)
 
 
 def adversarial_search(budget: int, seed: int, crowd: Crowd, workers: int
@@ -182,7 +193,7 @@ def bench_safety(seeds: list[int], compare: int = 50, adversarial: int = 40, wor
                  progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Every figure of the issue's ``--json`` line (see the module's docstring)."""
     crowd = _crowd(load_mission(CYCLE).scene)
-    people = {s: crowd.people(s) for s in seeds}
+    people = {s: crowd.people(s, kind=crowd_kind(s)) for s in seeds}
     say = progress or (lambda _: None)
     say(f"{len(seeds)} randomized trials")
     trials = _map([(s, "ssm", people[s]) for s in seeds], workers)
@@ -198,6 +209,14 @@ def bench_safety(seeds: list[int], compare: int = 50, adversarial: int = 40, wor
     return summarize(trials, none, stop_only, attacks, stops)
 
 
+def _mean_times(rows: list[tuple[dict[str, Any], ...]]) -> tuple[float, float, float]:
+    """Mean cycle times (with monitoring, nobody, stop-only) over compared trials."""
+    if not rows:
+        return math.nan, math.nan, math.nan
+    t = np.mean([[r["sim_time_s"] for r in row] for row in rows], axis=0)
+    return float(t[0]), float(t[1]), float(t[2])
+
+
 def summarize(trials: list[dict[str, Any]], none: list[dict[str, Any]],
               stop_only: list[dict[str, Any]], attacks: list[dict[str, Any]],
               stops: dict[str, float]) -> dict[str, Any]:
@@ -211,9 +230,17 @@ def summarize(trials: list[dict[str, Any]], none: list[dict[str, Any]],
     ssm_by_seed = {r["seed"]: r for r in trials}
     both = [(ssm_by_seed[n["seed"]], n, so) for n, so in zip(none, stop_only, strict=True)
             if n["ok"] and so["ok"] and ssm_by_seed[n["seed"]]["ok"]]
-    t_ssm = float(np.mean([b[0]["sim_time_s"] for b in both])) if both else math.nan
-    t_none = float(np.mean([b[1]["sim_time_s"] for b in both])) if both else math.nan
-    t_stop = float(np.mean([b[2]["sim_time_s"] for b in both])) if both else math.nan
+    t_ssm, t_none, t_stop = _mean_times(both)
+    by_crowd = {}
+    for kind in KINDS:
+        rows = [b for b in both if crowd_kind(b[0]["seed"]) == kind]
+        k_ssm, k_none, k_stop = _mean_times(rows)
+        by_crowd[kind] = {
+            "compared_trials": len(rows),
+            "cycle_time_ratio_vs_no_person": round(k_ssm / k_none, 4) if rows else None,
+            "cycle_time_ratio_vs_stop_only": round(k_ssm / k_stop, 4) if rows else None,
+            "violations": int(sum(r["violations"] for r in trials
+                                  if crowd_kind(r["seed"]) == kind))}
     failed = [r for r in trials if not r["ok"]]
     return {
         "trials": len(trials),
@@ -232,6 +259,7 @@ def summarize(trials: list[dict[str, Any]], none: list[dict[str, Any]],
         "trials_with_violations": [r["seed"] for r in trials if r["violations"]][:20],
         "cycle_time_s": {"ssm": round(t_ssm, 2), "no_person": round(t_none, 2),
                          "stop_only": round(t_stop, 2), "compared_trials": len(both)},
+        "by_crowd": by_crowd,
         "adversarial_min_margin_m": audit_min(attacks, "min_true_margin_m"),
         "stops": stops,
         "wall_time_s": round(sum(r["wall_time_s"] for r in trials + none + stop_only + attacks),

@@ -37,6 +37,7 @@ from flexbt.sim.world import World
 
 ZONES = ("clear", "full", "scaled", "reduced", "stop")
 _REDUCED_BAND = 0.3  # m of separation held at the reduced speed before scaling up
+_CREEP = 0.05       # the slowest override worth moving at, rather than stopping
 _NO_ACTUATORS = np.zeros(0, int)
 CELL_SCANNER_RANGE = 8.0  # m: a cell scanner sees across the cell (at half the beam spacing)
 BASE_REACH = 1.0   # m: the radius the base's top speed is reckoned at (its turn times this)
@@ -207,11 +208,17 @@ class SafetyMonitor:
             (lin + radius * yaw) * t_ov
         return s * arm1 + lin + radius * yaw, max(t_arm, t_base), dtau * arm1 + s_base
 
-    @property
-    def top_speed(self) -> float:
-        """The robot's top point speed at full override, as its motions plan it now."""
-        arm1, (lin, yaw, radius) = self._plan
-        return arm1 + lin + radius * yaw
+    def override_at(self, speed: float) -> float:
+        """The override at which the motions planned now move the robot's top point at
+        ``speed`` (1 where even full speed is slower): the base's share is capped, not scaled,
+        so this is no plain ratio."""
+        lo, hi = 0.0, 1.0
+        if self._stopping(1.0, *self._plan)[0] <= speed:
+            return 1.0
+        for _ in range(20):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if self._stopping(mid, *self._plan)[0] < speed else (lo, mid)
+        return hi
 
     def stopping(self, s: float) -> tuple[float, float]:
         """Stopping time and distance from override ``s`` (the motions planned now)."""
@@ -276,19 +283,27 @@ class SafetyMonitor:
         if room >= self._sp(1.0, arm1, base) + _REDUCED_BAND:
             want, zone = 1.0, "full"
         elif room >= self._sp(s_red, arm1, base) + _REDUCED_BAND:
-            lo, hi = s_red, 1.0  # the fastest override with S_p inside the room (S_p rises with s)
-            for _ in range(12):
-                mid = (lo + hi) / 2
-                fits = self._sp(mid, arm1, base) + _REDUCED_BAND <= room
-                lo, hi = (mid, hi) if fits else (lo, mid)
-            want, zone = lo, "scaled"
+            want = self._fastest(s_red, 1.0, room - _REDUCED_BAND, arm1, base)
+            zone = "scaled"
         elif room >= self._sp(s_red, arm1, base):
             want, zone = s_red, "reduced"
-        else:
-            return 0.0, "stop"
+        else:  # slower than the reduced speed where S_p fits at all, else a stop
+            want = self._fastest(0.0, s_red, room, arm1, base)
+            if want < _CREEP:
+                return 0.0, "stop"
+            zone = "reduced"
         if want < s_now - 1e-9 and sep < self.protective:
             return 0.0, "stop"  # no room to stop from the speed now: stop, do not just slow
         return want, zone
+
+    def _fastest(self, lo: float, hi: float, room: float, arm1: float,
+                 base: tuple[float, float, float]) -> float:
+        """The fastest override in [lo, hi] with S_p inside ``room`` (S_p rises with s; S_p at
+        ``lo`` is taken to fit: the caller checked, or ``lo`` is 0 and the answer is checked)."""
+        for _ in range(12):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if self._sp(mid, arm1, base) <= room else (lo, mid)
+        return lo
 
     def _apply(self, want: float, zone: str, now: float, s_red: float) -> None:
         ov, opts = self.override, self.options

@@ -4,7 +4,9 @@ A person is moved by the simulation, never by the robot's code: the path is a va
 the run, that :meth:`PersonSpec.poses` turns into where the person is at any time. People walk at
 most at ISO 13855's 1.6 m/s; they turn on the spot at a waypoint, and while standing there may
 reach with the right hand to a point (the arm swings up over ``REACH_TIME`` and back before they
-walk on).
+walk on). A person who ``walks_in`` is outside the cell (far off the floor, out of every scanner's
+range) until ``start`` and again once past the last waypoint: they come in and leave, as visitors
+do; otherwise they stand at the first waypoint until ``start`` and stay at the last.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ HUMAN_SPEED = 1.6     # m/s, ISO 13855's walking speed: the fastest a person her
 REACH_TIME = 0.6      # s to swing the arm up to a reach point (and as long back down)
 SHOULDER = (0.0, -0.2, 1.42)  # right shoulder in the person's frame (x forward, m)
 ARM_LENGTH = 0.68     # shoulder to fingertips (m)
+OUTSIDE = (100.0, 100.0)  # where a person who has left the cell is: beyond any scanner's range
 
 
 @dataclass(frozen=True)
@@ -49,6 +52,7 @@ class PersonSpec:
     path: tuple[Waypoint, ...]
     speed: float = 1.2       # m/s while walking
     start: float = 0.0       # s: standing at the first waypoint until then
+    walks_in: bool = False   # outside the cell until start and after the last waypoint
 
     def __post_init__(self) -> None:
         if not self.path:
@@ -61,7 +65,7 @@ class PersonSpec:
 
     @property
     def duration(self) -> float:
-        """When the person reaches the end of the path (and stays there)."""
+        """When the person reaches the end of the path (and stays there, or leaves)."""
         return float(self._keys[0][-1])
 
     @cached_property
@@ -119,6 +123,9 @@ class PersonSpec:
         xy = np.stack([np.interp(times, kt, kxy[:, 0]), np.interp(times, kt, kxy[:, 1])], 1)
         # headings change on the spot (between two keys 1 us apart): take the last key's
         idx = np.clip(np.searchsorted(kt, times, side="right") - 1, 0, len(kt) - 1)
+        if self.walks_in:  # not yet come in, or gone
+            away = (times < self.start) | (times > kt[-1])
+            xy[away] = OUTSIDE
         return xy, kyaw[idx], np.interp(times, kt, kreach), kpoint[idx]
 
 
@@ -140,7 +147,8 @@ def _first_heading(path: tuple[Waypoint, ...]) -> float:
 
 def read_people(items: object, what: str, source: str, random: bool = False
                 ) -> tuple[PersonSpec | RandomPerson, ...]:
-    """``people:`` of a scene or mission: a list of ``{name, path: [...], speed, start}``, each
+    """``people:`` of a scene or mission: a list of ``{name, path: [...], speed, start,
+    walks_in}``, each
     waypoint ``[x, y]`` or ``{at: [x, y], dwell, reach: [x, y, z], face: [x, y]}``; where
     ``random`` is allowed (a mission), ``{name, random: true}``: a route drawn from the seed."""
     if not isinstance(items, list):
@@ -149,7 +157,8 @@ def read_people(items: object, what: str, source: str, random: bool = False
     people, names = [], set()
     for i, item in enumerate(items):
         sec = Section(item, f"{what}[{i}]", source)
-        sec.check_keys(("name", "path", "speed", "start", *(("random",) if random else ())))
+        sec.check_keys(("name", "path", "speed", "start", "walks_in",
+                        *(("random",) if random else ())))
         name = sec.str("name")
         if name in names or "/" in name:
             raise sec.error("name", f"'{name}' is used twice or holds a '/'; give each person "
@@ -168,8 +177,9 @@ def read_people(items: object, what: str, source: str, random: bool = False
         path = tuple(_read_waypoint(p, f"{sec.what}.path[{k}]", source)
                      for k, p in enumerate(raw))
         speed, start = sec.number("speed", 1.2), sec.number("start", 0.0)
+        walks_in = sec.bool("walks_in") if sec.has("walks_in") else False
         try:
-            people.append(PersonSpec(name, path, speed, start))
+            people.append(PersonSpec(name, path, speed, start, walks_in))
         except ConfigError as exc:
             raise sec.error("speed" if "speed" in str(exc) else "start", str(exc)) from None
     return tuple(people)

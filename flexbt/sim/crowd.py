@@ -1,8 +1,16 @@
 """Crowd: people on routes drawn from a seed, round the scene's fixtures.
 
-A random person enters at an edge of the floor at 0.8-1.6 m/s, walks to one or two places (never
-where a robot stands to work), stands there up to 12 s (sometimes reaching out over a table), and
-leaves at an edge. Routes through a fixture are drawn again. The same seed gives the same people.
+Two kinds of people (``KINDS``), as a cell without fences meets them:
+
+- a **visitor** enters at an edge of the floor at 0.8-1.6 m/s, walks to one or two places
+  anywhere (never where a robot stands to work), stands there up to 12 s (sometimes reaching out
+  over a table), and leaves at an edge;
+- a **coworker** comes in to a place of their own away from the robots' work (at least
+  ``WORK_OFF`` from where any robot stands to work), works there 10-40 s reaching to their
+  bench; half of them then cross the cell to a second such place; they leave by the nearest edge.
+
+Both are outside the cell before they come in and after they leave (``walks_in``). Routes through
+a fixture are drawn again. The same seed gives the same people.
 """
 
 from __future__ import annotations
@@ -12,7 +20,7 @@ import math
 import mujoco
 import numpy as np
 
-from flexbt.errors import ConfigError
+from flexbt.errors import ConfigError, UnknownNameError
 from flexbt.robot.model_file import compile_spec, load_mjspec
 from flexbt.scene.people import HUMAN_SPEED, PersonSpec, RandomPerson, Waypoint
 from flexbt.scene.spec import SceneSpec
@@ -22,6 +30,9 @@ EDGE = 3.8        # m from the centre: where people come in and leave (the floor
 ALONG = 3.0       # m either way along an edge
 FLOOR = 2.2       # m: places to go to lie within this of the centre
 KEEP_OFF = 1.0    # m: people stand no nearer than this to where a robot works
+WORK_OFF = 2.4    # m: a coworker's own place is at least this far from where a robot works
+WORK_FLOOR = 3.3  # m: ... and within this of the centre
+KINDS = ("visitor", "coworker")
 _TRIES = 200
 
 
@@ -48,38 +59,63 @@ class Crowd:
         along = float(rng.uniform(-ALONG, ALONG))
         return [(-EDGE, along), (EDGE, along), (along, -EDGE), (along, EDGE)][side]
 
-    def _place(self, rng: np.random.Generator) -> tuple[float, float]:
+    @staticmethod
+    def nearest_edge(xy: tuple[float, float]) -> tuple[float, float]:
+        x, y = xy
+        return (math.copysign(EDGE, x), y) if abs(x) >= abs(y) else (x, math.copysign(EDGE, y))
+
+    def _place(self, rng: np.random.Generator, floor: float, keep_off: float
+               ) -> tuple[float, float]:
         while True:
-            xy = (float(rng.uniform(-FLOOR, FLOOR)), float(rng.uniform(-FLOOR, FLOOR)))
-            if np.min(np.hypot(*(self.stands - np.array(xy)).T)) >= KEEP_OFF:
+            xy = (float(rng.uniform(-floor, floor)), float(rng.uniform(-floor, floor)))
+            if np.min(np.hypot(*(self.stands - np.array(xy)).T)) >= keep_off:
                 return xy
 
-    def person(self, rng: np.random.Generator, name: str) -> PersonSpec:
-        """One person on a route from ``rng``."""
+    def person(self, rng: np.random.Generator, name: str, kind: str = "visitor") -> PersonSpec:
+        """One person of ``kind`` on a route from ``rng``."""
+        if kind not in KINDS:
+            raise UnknownNameError("kind of person", kind, KINDS)
         for _ in range(_TRIES):
-            path = [Waypoint(self.edge_point(rng))]
-            for _ in range(int(rng.integers(1, 3))):
-                xy = self._place(rng)
-                dwell = float(rng.choice([0.0, rng.uniform(1.5, 12.0)]))
-                reach = None
-                if dwell >= 1.5 and rng.random() < 0.4:
-                    ang = rng.uniform(-np.pi, np.pi)
-                    reach = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
-                path.append(Waypoint(xy, dwell, reach))
-            path.append(Waypoint(self.edge_point(rng)))
-            person = PersonSpec(name, tuple(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
-                                start=float(rng.uniform(0.0, 20.0)))
+            person = self._coworker(rng, name) if kind == "coworker" else self._visitor(rng, name)
             if self.clear(person):
                 return person
         raise ConfigError(f"scene '{self.scene.name}': no route round its fixtures found for a "
-                          "random person")
+                          f"random {kind}")
 
-    def people(self, seed: int, names: list[str] | None = None) -> tuple[PersonSpec, ...]:
-        """People for ``seed``: ``names`` (one person each), or one or two drawn from it."""
+    def _visitor(self, rng: np.random.Generator, name: str) -> PersonSpec:
+        path = [Waypoint(self.edge_point(rng))]
+        for _ in range(int(rng.integers(1, 3))):
+            xy = self._place(rng, FLOOR, KEEP_OFF)
+            dwell = float(rng.choice([0.0, rng.uniform(1.5, 12.0)]))
+            reach = None
+            if dwell >= 1.5 and rng.random() < 0.4:
+                ang = rng.uniform(-np.pi, np.pi)
+                reach = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
+            path.append(Waypoint(xy, dwell, reach))
+        path.append(Waypoint(self.edge_point(rng)))
+        return PersonSpec(name, tuple(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
+                          start=float(rng.uniform(0.0, 20.0)), walks_in=True)
+
+    def _coworker(self, rng: np.random.Generator, name: str) -> PersonSpec:
+        places = [self._place(rng, WORK_FLOOR, WORK_OFF)
+                  for _ in range(1 + int(rng.random() < 0.5))]
+        path = [Waypoint(self.nearest_edge(places[0]))]
+        for xy in places:
+            ang = rng.uniform(-np.pi, np.pi)
+            bench = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
+            path.append(Waypoint(xy, float(rng.uniform(10.0, 40.0)), bench))
+        path.append(Waypoint(self.nearest_edge(places[-1])))
+        return PersonSpec(name, tuple(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
+                          start=float(rng.uniform(0.0, 10.0)), walks_in=True)
+
+    def people(self, seed: int, names: list[str] | None = None, kind: str = "visitor"
+               ) -> tuple[PersonSpec, ...]:
+        """People of ``kind`` for ``seed``: ``names`` (one person each), or one or two drawn
+        from it."""
         rng = np.random.default_rng(seed)
         if names is None:
             names = [f"p{k}" for k in range(int(rng.integers(1, 3)))]
-        return tuple(self.person(rng, name) for name in names)
+        return tuple(self.person(rng, name, kind) for name in names)
 
 
 def resolve_people(people: tuple[PersonSpec | RandomPerson, ...], scene: SceneSpec, seed: int

@@ -12,6 +12,8 @@ one waits where they are (their path's clock stops) until it has moved out of th
 
 from __future__ import annotations
 
+import dataclasses
+
 import mujoco
 import numpy as np
 
@@ -123,6 +125,7 @@ _KEEP_CLEAR = 0.3  # m between a walking person's centre and a robot's shapes
 _PATIENCE = 2.0    # s a person waits for a robot in their way before walking round it
 _GIVE_UP = 10.0    # s after which they give up going there and walk on to the next waypoint
 _DETOURS = 3       # ways round for one waypoint, then they give it up
+EXIT = 3.8         # m from the centre: a person who came in (walks_in) leaves beyond this
 
 
 class PeopleMotion:
@@ -184,7 +187,7 @@ class PeopleMotion:
                     if not self._walk_round(k, data, here[0], there[0], robot,
                                             float(times[0])) and \
                             times[0] - self._waiting[k] >= _GIVE_UP:
-                        self._skip(k, here[0], float(times[0]))
+                        self._skip(k, data, here[0], robot, float(times[0]))
         return self.poses(times)
 
     def _walk_round(self, k: int, data: mujoco.MjData, here: np.ndarray, there: np.ndarray,
@@ -205,20 +208,38 @@ class PeopleMotion:
             legs = [(tuple(here), d1), (d1, d2), (d2, rest[0].xy)]
             if all(_fixture_on(self._model, data, a, b) is None for a, b in legs):
                 path = (Waypoint(tuple(here)), Waypoint(d1), Waypoint(d2), *rest)
-                self.people[k] = PersonSpec(person.name, path, person.speed, now)
+                self.people[k] = dataclasses.replace(person, path=path, start=now)
                 self._detours[k] = self._detours[k] + 1 if len(rest) == self._goal[k] else 1
                 self._goal[k], self._lead[k] = len(rest), 3
                 self.delay[k] = 0.0
                 return True
         return False
 
-    def _skip(self, k: int, here: np.ndarray, now: float) -> None:
-        """Person ``k`` gives up their next waypoint (a robot stands on the way to it)."""
+    def _skip(self, k: int, data: mujoco.MjData, here: np.ndarray, robot: np.ndarray,
+              now: float) -> None:
+        """Person ``k`` gives up their next waypoint (a robot stands on the way to it); one
+        who came in and finds their way out blocked leaves by another."""
         person, rest = self.people[k], self._remaining(k, now)
+        if len(rest) <= 1 and person.walks_in:
+            rest = self._other_exit(data, here, robot) or rest
         rest = rest[1:] or rest[-1:]
-        self.people[k] = PersonSpec(person.name, (Waypoint(tuple(here)), *rest), person.speed, now)
+        self.people[k] = dataclasses.replace(person, path=(Waypoint(tuple(here)), *rest),
+                                             start=now)
         self.delay[k], self._waiting[k] = 0.0, np.nan
         self._lead[k], self._detours[k], self._goal[k] = 1, 0, -1
+
+    def _other_exit(self, data: mujoco.MjData, here: np.ndarray, robot: np.ndarray
+                    ) -> tuple[Waypoint, ...]:
+        """A way out of the floor (beyond ``EXIT`` of the centre) that leads away from the
+        robot at ``robot`` and through no fixture, nearest first; () where there is none."""
+        exits = [np.array(p) for p in ((EXIT, here[1]), (-EXIT, here[1]),
+                                       (here[0], EXIT), (here[0], -EXIT))]
+        exits.sort(key=lambda p: float(np.linalg.norm(p - here)))
+        for p in exits:
+            if float((p - here) @ (here - robot)) > 0 and \
+                    _fixture_on(self._model, data, tuple(here), tuple(p)) is None:
+                return (Waypoint(tuple(here)), Waypoint((float(p[0]), float(p[1]))))
+        return ()
 
     def poses(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Mocap positions (n x nmocap x 3) and quaternions (n x nmocap x 4) at ``times``

@@ -97,8 +97,7 @@ class SafetyAudit:
         p = monitor.params
         # stopping as the monitor models it, from the faster of the speed measured now and the
         # one the override is heading for
-        top = monitor.top_speed
-        s = max(min(1.0, monitor.speed / top) if top > 0 else 1.0, monitor.override.target)
+        s = max(monitor.override_at(monitor.speed), monitor.override.target)
         stop_time, stop_distance = monitor.stopping(s)
         reacting = monitor.override.target > 0  # not yet told to stop
         need = p.human_speed * (stop_time + (p.reaction_time if reacting else 0.0)) + \
