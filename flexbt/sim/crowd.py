@@ -74,7 +74,7 @@ class Crowd:
     def person(self, rng: np.random.Generator, name: str, kind: str = "visitor") -> PersonSpec:
         """One person of ``kind`` on a route from ``rng``."""
         if kind not in KINDS:
-            raise UnknownNameError("kind of person", kind, KINDS)
+            raise UnknownNameError("person kind", kind, KINDS)
         for _ in range(_TRIES):
             person = self._coworker(rng, name) if kind == "coworker" else self._visitor(rng, name)
             if self.clear(person):

@@ -13,6 +13,7 @@ one waits where they are (their path's clock stops) until it has moved out of th
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import mujoco
 import numpy as np
@@ -168,7 +169,10 @@ class PeopleMotion:
         if len(self._robot):
             shapes = data.geom_xpos[self._robot, :2]
             for k, person in enumerate(self.people):
-                ends, _, _, _ = person.poses(np.array([times[0], times[-1]]) - self.delay[k])
+                ahead = np.array([times[0], times[-1]]) - self.delay[k]
+                if person.walks_in:  # where they go, not that they will be gone
+                    ahead = np.minimum(ahead, person.duration)
+                ends, _, _, _ = person.poses(ahead)
                 here, there = ends[:1], ends[1:]
                 if np.allclose(here, there, atol=1e-6):
                     continue
@@ -230,14 +234,19 @@ class PeopleMotion:
 
     def _other_exit(self, data: mujoco.MjData, here: np.ndarray, robot: np.ndarray
                     ) -> tuple[Waypoint, ...]:
-        """A way out of the floor (beyond ``EXIT`` of the centre) that leads away from the
-        robot at ``robot`` and through no fixture, nearest first; () where there is none."""
-        exits = [np.array(p) for p in ((EXIT, here[1]), (-EXIT, here[1]),
-                                       (here[0], EXIT), (here[0], -EXIT))]
+        """A straight way off the floor (to ``EXIT`` of the centre) that never comes nearer
+        the robot at ``robot`` and runs through no fixture, shortest first; () where none."""
+        exits = []
+        for ang in np.linspace(-np.pi, np.pi, 16, endpoint=False):
+            u = np.array([math.cos(ang), math.sin(ang)])
+            if float(u @ (here - robot)) < 0:
+                continue  # would pass the robot nearer than now
+            run = min((EXIT - here[i] * math.copysign(1, u[i])) / abs(u[i])
+                      for i in range(2) if abs(u[i]) > 1e-9)
+            exits.append(here + run * u)
         exits.sort(key=lambda p: float(np.linalg.norm(p - here)))
         for p in exits:
-            if float((p - here) @ (here - robot)) > 0 and \
-                    _fixture_on(self._model, data, tuple(here), tuple(p)) is None:
+            if _fixture_on(self._model, data, tuple(here), tuple(p)) is None:
                 return (Waypoint(tuple(here)), Waypoint((float(p[0]), float(p[1]))))
         return ()
 

@@ -7,7 +7,14 @@ from hypothesis import strategies as st
 
 from flexbt import yamlio
 from flexbt.errors import ConfigError
-from flexbt.scene.people import HUMAN_SPEED, REACH_TIME, PersonSpec, Waypoint, read_people
+from flexbt.scene.people import (
+    HUMAN_SPEED,
+    OUTSIDE,
+    REACH_TIME,
+    PersonSpec,
+    Waypoint,
+    read_people,
+)
 
 
 def _person(**kw):
@@ -57,3 +64,18 @@ def test_reading_names_the_line_and_the_fix():
     with pytest.raises(ConfigError, match="used twice"):
         read_people([{"name": "x", "path": [[0, 0]]}, {"name": "x", "path": [[0, 0]]}],
                     "people", "m.tree")
+
+
+def test_one_who_walks_in_is_outside_before_their_start_and_after_their_path():
+    p = _person(speed=1.5, start=2.0, walks_in=True)
+    xy, *_ = p.poses(np.array([1.0, 2.5, p.duration - 0.1, p.duration + 0.1]))
+    np.testing.assert_allclose(xy[[0, 3]], [OUTSIDE, OUTSIDE])
+    assert np.hypot(*xy[1]) < 3 and np.hypot(*xy[2]) < 3
+
+
+def test_walks_in_is_read_from_a_mission():
+    (p,) = read_people([{"name": "v", "path": [[0, 3], [0, 2]], "walks_in": True}], "people",
+                       "m.tree")
+    assert p.walks_in
+    with pytest.raises(ConfigError, match="walks_in"):
+        read_people([{"name": "v", "path": [[0, 3]], "walks_in": "often"}], "people", "m.tree")

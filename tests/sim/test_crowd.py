@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from flexbt.errors import ConfigError
+from flexbt.errors import ConfigError, FlexbtError
 from flexbt.scene.people import RandomPerson, read_people
 from flexbt.scene.spec import load_scene_spec
-from flexbt.sim.crowd import KEEP_OFF, Crowd, resolve_people
+from flexbt.sim.crowd import KEEP_OFF, WORK_OFF, Crowd, resolve_people
 from flexbt.sim.people import check_paths
 
 
@@ -41,3 +41,19 @@ def test_a_mission_names_random_people_and_the_run_seed_draws_them():
                     random=True)
     with pytest.raises(ConfigError, match="unknown key in people"):
         read_people([{"name": "v", "random": True}], "people", "scene.yaml")
+
+
+def test_coworkers_work_away_from_the_robots_and_leave_the_cell(crowd):
+    for seed in range(10):
+        for person in crowd.people(seed, kind="coworker"):
+            check_paths(crowd.model, (person,))
+            assert person.walks_in
+            for wp in person.path[1:-1]:
+                assert np.min(np.hypot(*(crowd.stands - np.array(wp.xy)).T)) >= WORK_OFF
+                assert wp.dwell >= 10.0
+            assert max(abs(v) for v in person.path[-1].xy) == pytest.approx(3.8)
+
+
+def test_an_unknown_kind_of_person_lists_the_kinds(crowd):
+    with pytest.raises(FlexbtError, match="person kinds are: coworker, visitor"):
+        crowd.people(0, kind="inspector")

@@ -57,3 +57,13 @@ def test_a_path_through_a_table_is_refused():
 
 def test_no_people_no_mocap():
     assert World().model.nmocap == 0 and mujoco.mjtObj  # the plain cell is as it was
+
+
+def test_one_who_came_in_and_finds_the_way_out_blocked_leaves_by_another():
+    # their last waypoint is where the robot stands: they wait, then give it up and go
+    world = _world([(0.8, 3.8), (0.0, 0.0)], speed=1.0, walks_in=True)
+    for _ in range(100):
+        world.step_for(0.4)
+    body = world.model.body("person/ann").id
+    assert world.data.xpos[body][0] == pytest.approx(100.0)  # gone out of the cell
+    assert np.allclose(world.robot.base_pose(), 0.0, atol=1e-3)
