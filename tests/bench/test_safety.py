@@ -26,3 +26,13 @@ def test_the_summary_compares_the_same_trials():
     assert r["cycle_time_ratio_vs_no_person"] == 1.75      # (30 + 40) / (20 + 20); seed 2 failed
     assert r["cycle_time_ratio_vs_stop_only"] == 0.7       # (30 + 40) / (60 + 40)
     assert r["min_separation_margin_m"] == -0.1 and r["trials_with_violations"] == [1]
+
+
+def test_the_summary_gives_each_kind_of_crowd_its_own_ratios():
+    trials = [_row(0, 30.0), _row(1, 22.0)]  # seed 0 brings visitors, seed 1 coworkers
+    none = [_row(0, 20.0), _row(1, 20.0)]
+    stop_only = [_row(0, 32.0), _row(1, 44.0)]
+    r = summarize(trials, none, stop_only, [], {"stop_distance_max_mm": 17.0})
+    assert r["by_crowd"]["visitor"]["cycle_time_ratio_vs_no_person"] == 1.5
+    assert r["by_crowd"]["coworker"]["cycle_time_ratio_vs_stop_only"] == 0.5
+    assert r["by_crowd"]["coworker"]["compared_trials"] == 1

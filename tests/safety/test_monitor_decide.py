@@ -1,0 +1,37 @@
+"""SafetyMonitor's decision from one reading: the speed it allows at a separation, and the
+override it infers from a measured speed (the base's share is capped, not scaled)."""
+
+import pytest
+
+from flexbt.safety import install_safety
+from flexbt.sim import World
+
+
+@pytest.fixture(scope="module")
+def monitor():
+    world = World()
+    mon = install_safety(world)["flexmm"]
+    mon._plan = (0.6, (0.0, 0.0, 0.0))  # the arm planned at 0.6 m/s, the base standing
+    return mon
+
+
+def test_between_the_stop_and_the_reduced_speed_it_creeps_rather_than_stops(monitor):
+    arm1, base = monitor._plan
+    s_red = 0.25 / arm1
+    lo = monitor._sp(0.0, arm1, base)
+    hi = monitor._sp(s_red, arm1, base)
+    period_gap = monitor.params.human_speed * monitor.options.scanner.period
+    want, zone = monitor._decide((lo + hi) / 2 + period_gap, True, 0.0, arm1, base, s_red)
+    assert zone == "reduced" and 0.05 <= want < s_red
+    assert monitor._sp(want, arm1, base) <= (lo + hi) / 2 + 1e-9
+    assert monitor._decide(lo - 0.01, True, 0.0, arm1, base, s_red) == (0.0, "stop")
+
+
+def test_the_override_inferred_from_a_speed_moves_the_robot_at_that_speed(monitor):
+    for plan in [(0.6, (0.0, 0.0, 0.0)), (0.0, (0.8, 0.0, 0.75)), (0.3, (0.5, 0.4, 0.8))]:
+        monitor._plan = plan
+        for speed in (0.05, 0.25, 0.5):
+            s = monitor.override_at(speed)
+            if s < 1.0:
+                assert monitor._stopping(s, *plan)[0] == pytest.approx(speed, rel=1e-4)
+    monitor._plan = (0.6, (0.0, 0.0, 0.0))
