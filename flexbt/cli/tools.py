@@ -4,7 +4,9 @@ detections without running a mission."""
 from __future__ import annotations
 
 import argparse
+import re
 from pathlib import Path
+from typing import Any
 
 from rich.table import Table
 
@@ -17,7 +19,7 @@ def cmd_robots_init(args: argparse.Namespace) -> int:
     import os
 
     from flexbt.robot.spec import load_robot_spec
-    from flexbt.robot.template import RobotTemplate
+    from flexbt.robot.template import RobotTemplate, servo_gains
 
     model = Path(args.model)
     if model.suffix.lower() != ".urdf" or not model.is_file():
@@ -25,6 +27,8 @@ def cmd_robots_init(args: argparse.Namespace) -> int:
                           f"written by hand: see robots/flexmm/flexmm.yaml)")
     srdf = Path(args.srdf) if args.srdf else None
     template = RobotTemplate.from_urdf(model, srdf)
+    template.inertia_note = _refused_inertia(model)
+    template.servo = servo_gains(model, template.arm)
     out = Path(args.out) if args.out else None
     here = (out.parent if out else Path(".")).resolve()
 
@@ -41,10 +45,58 @@ def cmd_robots_init(args: argparse.Namespace) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text, encoding="utf-8")
     spec = load_robot_spec(out)  # it must load as written
+    home = _clear_home(spec)
+    if home is not None:  # the home written is in self-collision: the nearest clear one found
+        values = ", ".join(f"{v:.4g}" for v in home)
+        text = re.sub(r"(?m)^  home: \[.*$", f"  home: [{values}]   # CHECK: near the "
+                      "joints' zeros, clear of itself and the floor (found by sampling)", text)
+        out.write_text(text, encoding="utf-8")
+        spec = load_robot_spec(out)
     print(f"wrote {out}: {spec.arm.dof}-DoF arm {', '.join(spec.arm.joints)}, TCP {spec.tcp}, "
           f"{len(spec.named_poses)} named poses; check the lines marked CHECK, then: flexbt "
           f"robots check {out}")
     return EXIT_OK
+
+
+def _clear_home(spec: Any) -> list[float] | None:
+    """A home pose clear of the robot itself and of the floor it stands on, nearest the
+    written one of seeded samples about it (None: the written one is clear, or none found)."""
+    import numpy as np
+
+    from flexbt.robot.model import RobotModel
+    from flexbt.sim import World
+    from flexbt.testing.robot_check import Clearance
+
+    world = World(spec, "empty")
+    try:
+        clear, rng = Clearance(world, RobotModel(spec)), np.random.default_rng(0)
+        home = np.array(spec.named_poses["home"])
+        if clear(home):
+            return None
+        lower, upper = np.array(spec.arm.lower), np.array(spec.arm.upper)
+        for k in range(2000):
+            q = np.clip(home + rng.normal(0.0, 0.05 + k / 1000, home.shape), lower, upper)
+            if clear(q):
+                return [float(v) for v in q]
+        return None
+    finally:
+        world.close()
+
+
+def _refused_inertia(model: Path) -> str:
+    """Why MuJoCo refuses the model's inertias as written ("" where it takes them)."""
+    from flexbt.errors import ModelError
+    from flexbt.robot.model_file import compile_spec, load_mjspec
+
+    try:
+        compile_spec(load_mjspec(model), model)
+    except ModelError as exc:
+        text = str(exc)
+        if "inertia" in text.lower() or "mass" in text.lower():
+            detail = text.split("Error: ")[-1].split(";")[0].replace("\\n", " ")
+            return f"MuJoCo refused some of the URDF's inertias ({detail})"
+        raise
+    return ""
 
 
 def cmd_robots_check(args: argparse.Namespace) -> int:

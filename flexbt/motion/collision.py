@@ -22,7 +22,8 @@ from flexbt.errors import FlexbtError, UnknownNameError
 from flexbt.motion.obstacle import Obstacle
 from flexbt.robot.model import RobotModel
 
-_FILTER_VERSION = 4  # 3: "always" from real contacts, not margin hits; 4: convex meshes
+_FILTER_VERSION = 5  # 3: "always" from real contacts, not margin hits; 4: convex meshes;
+# 5: joints the config does not name held at neutral
 
 
 @dataclass(frozen=True)
@@ -244,8 +245,14 @@ def _compute_pairs(robot: RobotModel, options: PairFilterOptions) -> list[tuple[
     rng = np.random.default_rng(options.seed)
     near = np.zeros(len(candidates), int)
     touch = np.zeros(len(candidates), int)
+    # joints the config does not name (a URDF's jaws with no actuator, a hand's fingers) stay
+    # where the model puts them: links they carry that touch there touch by design
+    named = np.concatenate([robot.arm_idx, robot.base_idx, robot.head_idx, robot.grip_idx])
+    still = np.setdiff1d(np.arange(model.nq), named.astype(int))
+    neutral = pin.neutral(model)
     for _ in range(options.samples):
         q = robot.random_configuration(rng)
+        q[still] = neutral[still]
         pin.computeCollisions(model, data, gm, near_data, q, False)
         pin.computeCollisions(model, data, gm, touch_data, q, False)
         near += [near_data.collisionResults[k].isCollision() for k in range(len(candidates))]

@@ -5,12 +5,15 @@ The same file is handed to Pinocchio by :mod:`flexbt.robot.model`; this module i
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
 import mujoco
+import numpy as np
 
 from flexbt.errors import ModelError
+from flexbt.robot.mesh_convert import for_mujoco
 
 # MuJoCo's URDF reader: keep fixed links as bodies (TCP frames live there), collision geometry only.
 _URDF_MUJOCO_TAG = (
@@ -44,6 +47,58 @@ def resolve_packages(text: str, package_dirs: tuple[Path, ...]) -> str:
     return re.sub(r"package://([^\"'<>\s]+)", repl, text)
 
 
+def find_package_dirs(path: Path) -> tuple[Path, ...]:
+    """Where the ``package://NAME/`` paths of the URDF at ``path`` lead, found as ROS does
+    without a workspace: a folder above the file named NAME, or holding a package.xml whose
+    <name> is NAME (then the folder above it, or it), or under ``ROS_PACKAGE_PATH``."""
+    import os
+
+    try:
+        names = set(re.findall(r"package://([^/\"'<>\s]+)/", path.read_text(encoding="utf-8")))
+    except OSError:
+        return ()
+    found: list[Path] = []
+    roots = [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    for name in sorted(names):
+        for folder in [*path.resolve().parents, *roots]:
+            manifest = folder / "package.xml"
+            if folder.name == name:
+                found.append(folder.parent)
+                break
+            if manifest.is_file() and f"<name>{name}</name>" in \
+                    manifest.read_text(encoding="utf-8", errors="replace"):
+                found.append(folder)  # package:// with the package's own name dropped
+                break
+            if (folder / name).is_dir():
+                found.append(folder)
+                break
+    return tuple(dict.fromkeys(found))
+
+
+CONTINUOUS_RANGE = 2 * math.pi  # a continuous joint planned within one turn either way
+_CONTINUOUS = re.compile(r"<joint\b[^>]*?(type\s*=\s*[\"']continuous[\"'])[^>]*>.*?</joint>",
+                         re.S)
+
+
+def bounded_continuous(text: str) -> str:
+    """Continuous joints as revolute ones within +-``CONTINUOUS_RANGE``: Pinocchio gives a
+    continuous joint two coordinates (cos, sin) where MuJoCo and the planner count one angle;
+    a turn either way of the start is room enough for any motion planned here."""
+    lim = f'lower="{-CONTINUOUS_RANGE:.6f}" upper="{CONTINUOUS_RANGE:.6f}"'
+
+    def repl(match: re.Match[str]) -> str:
+        kind = match.group(1)
+        joint = match.group(0).replace(kind, kind.replace("continuous", "revolute"), 1)
+        limit = re.search(r"<limit\b[^>]*>", joint)
+        if limit and "lower" in limit.group(0) and "upper" in limit.group(0):
+            return joint  # its own bounds, as written
+        if limit:
+            return re.sub(r"<limit\b", f"<limit {lim}", joint, count=1)
+        return joint.replace("</joint>", f'<limit {lim} effort="0" velocity="1"/></joint>', 1)
+
+    return _CONTINUOUS.sub(repl, text)
+
+
 def resolve_relative(text: str, folder: Path) -> str:
     """Mesh (and other) file names written relative to the URDF made absolute: MuJoCo, given the
     text, would look for them from the current directory, not beside the file."""
@@ -64,15 +119,58 @@ def urdf_text(path: Path, package_dirs: tuple[Path, ...]) -> str:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ModelError(f"{path}: cannot read: {exc.strerror}") from None
-    text = resolve_packages(text, package_dirs or (path.parent,))
+    text = bounded_continuous(text)
+    text = resolve_packages(text, (*package_dirs, *find_package_dirs(path)) or (path.parent,))
     return resolve_relative(text, path.parent.resolve())
 
 
+_MIN_INERTIA = 1e-12
+
+
+def _refused(body: mujoco.MjsBody) -> bool:
+    """Would MuJoCo refuse this body's inertia as written (no mass, or not positive definite)?"""
+    if body.mass <= _MIN_INERTIA:
+        return True
+    f = body.fullinertia
+    if not np.isnan(f[0]):
+        tensor = np.array([[f[0], f[3], f[4]], [f[3], f[1], f[5]], [f[4], f[5], f[2]]])
+        return float(np.linalg.eigvalsh(tensor).min()) <= _MIN_INERTIA
+    return float(np.min(body.inertia)) <= _MIN_INERTIA
+
+
+def repair_inertia(spec: mujoco.MjSpec) -> list[str]:
+    """The bodies whose inertias MuJoCo would refuse take theirs from their collision shapes
+    (a body with none: a 1 g point mass); every other keeps what the file says. Their names."""
+    fixed = [b.name for b in spec.bodies if b.name != "world" and _refused(b)]
+    if not fixed:
+        return fixed
+    shapes = spec.copy()  # every body's inertia from its shapes, to take the refused ones'
+    shapes.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_TRUE
+    for body in shapes.bodies:
+        body.explicitinertial, body.fullinertia = False, np.full(6, np.nan)
+    model = shapes.compile()
+    for name in fixed:
+        body, b = spec.body(name), model.body(name).id
+        body.fullinertia = np.full(6, np.nan)
+        if model.body_mass[b] > _MIN_INERTIA:
+            body.mass, body.inertia = float(model.body_mass[b]), model.body_inertia[b].copy()
+            body.ipos, body.iquat = model.body_ipos[b].copy(), model.body_iquat[b].copy()
+        else:  # no shapes either: a gram at the frame
+            body.mass, body.inertia = 1e-3, np.full(3, 1e-9)
+    return fixed
+
+
+INERTIA_CHOICES = ("as_written", "repaired", "from_geometry")
+
+
 def load_mjspec(path: Path, package_dirs: tuple[Path, ...] = (),
-                inertia_from_geometry: bool = False) -> mujoco.MjSpec:
-    """Parse the robot file into an editable MuJoCo spec; ``inertia_from_geometry``: every
-    link's mass and inertia computed from its collision shapes (for descriptions whose links
-    have none, or inertias MuJoCo refuses)."""
+                inertia: str = "as_written") -> mujoco.MjSpec:
+    """Parse the robot file into an editable MuJoCo spec. ``inertia``: as the file writes it;
+    ``repaired``: the links whose inertias MuJoCo refuses get theirs from their shapes; or
+    ``from_geometry``: every link's mass and inertia from its collision shapes."""
+    if inertia not in INERTIA_CHOICES:
+        raise ModelError(f"unknown inertia '{inertia}'; choices are: "
+                         f"{', '.join(INERTIA_CHOICES)}")
     if not path.is_file():
         raise ModelError(f"{path}: model file not found")
     fmt = model_format(path)
@@ -80,13 +178,18 @@ def load_mjspec(path: Path, package_dirs: tuple[Path, ...] = (),
         if fmt == "mjcf":
             spec = mujoco.MjSpec.from_file(str(path))
         else:
-            text = urdf_text(path, package_dirs)
+            text = for_mujoco(urdf_text(path, package_dirs))
             text = re.sub(r"(<robot\b[^>]*>)", r"\1" + _URDF_MUJOCO_TAG, text, count=1)
             spec = mujoco.MjSpec.from_string(text)
     except ValueError as exc:
         raise ModelError(f"{path}: MuJoCo could not load the model: {exc}{_hint(exc)}") from None
-    if inertia_from_geometry:
+    if inertia == "repaired":
+        repair_inertia(spec)
+    if inertia == "from_geometry":
         spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_TRUE
+        for body in spec.bodies:  # what the file wrote is checked even when replaced: unset it
+            body.explicitinertial = False
+            body.fullinertia = np.full(6, np.nan)
     return spec
 
 
@@ -95,8 +198,8 @@ def _hint(exc: Exception) -> str:
     text = str(exc).lower()
     if "inertia" in text or "mass" in text:
         return ("; many published descriptions have links with no or inconsistent inertia: set "
-                "'inertia: from_geometry' in the robot config to compute them from the links' "
-                "collision shapes")
+                "'inertia: repaired' in the robot config (those links' inertias from their "
+                "collision shapes) or 'inertia: from_geometry' (every link's)")
     return ""
 
 

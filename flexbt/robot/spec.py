@@ -17,13 +17,12 @@ from flexbt import yamlio
 from flexbt.config import Section
 from flexbt.errors import ConfigError, UnknownNameError
 from flexbt.paths import builtin_configs, resolve_config, robots_dir
-from flexbt.robot.model_file import compile_spec, load_mjspec, model_format
+from flexbt.robot.model_file import INERTIA_CHOICES, compile_spec, load_mjspec, model_format
 
 DEFAULT_ROBOT = "flexmm"  # the one place that names the default robot
 _TOP_KEYS = ("name", "description", "model", "root_body", "package_dirs", "srdf", "base", "arm",
              "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo", "motion",
              "inertia", "force_torque")
-INERTIA_CHOICES = ("as_written", "from_geometry")
 
 
 @dataclass(frozen=True)
@@ -90,8 +89,14 @@ class CameraSpec:
 class ServoSpec:
     """Gains of the position servos added for a model that has no actuators (URDF)."""
 
-    kp: float = 400.0
-    kv: float = 40.0
+    kp: float | tuple[float, ...] = 400.0   # one for every arm joint, or one per joint
+    kv: float | tuple[float, ...] = 40.0
+
+    def gains(self, joint: int) -> tuple[float, float]:
+        """The gains of arm joint ``joint``."""
+        kp = self.kp if isinstance(self.kp, float) else self.kp[joint]
+        kv = self.kv if isinstance(self.kv, float) else self.kv[joint]
+        return kp, kv
 
 
 @dataclass(frozen=True)
@@ -116,7 +121,7 @@ class RobotSpec:
     srdf_path: Path | None = None
     servo: ServoSpec = ServoSpec()
     motion_config: Path | None = None
-    inertia_from_geometry: bool = False   # "inertia: from_geometry" in the config
+    inertia: str = "as_written"   # or repaired, from_geometry (the config's inertia:)
     force_torque: tuple[str, str] | None = None  # the wrist sensor's force and torque sensors
 
     @property
@@ -171,7 +176,7 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
         raise top.error("inertia", f"unknown inertia '{inertia}'; choices are: "
                         f"{', '.join(INERTIA_CHOICES)}")
     model = compile_spec(load_mjspec(model_path, package_dirs or (model_path.parent,),
-                                     inertia == "from_geometry"), model_path)
+                                     inertia), model_path)
     names = _ModelNames(model, str(path))
     arm = _read_arm(top, names)
     spec = RobotSpec(
@@ -192,7 +197,7 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
         srdf_path=(path.parent / top.str("srdf")).resolve() if top.has("srdf") else None,
         servo=_read_servo(top),
         motion_config=(path.parent / top.str("motion")).resolve() if top.has("motion") else None,
-        inertia_from_geometry=inertia == "from_geometry",
+        inertia=inertia,
         force_torque=_read_force_torque(top, names),
     )
     return spec
@@ -412,4 +417,15 @@ def _read_servo(top: Section) -> ServoSpec:
     if sec is None:
         return ServoSpec()
     sec.check_keys(("kp", "kv"))
-    return ServoSpec(kp=sec.number("kp", positive=True), kv=sec.number("kv", positive=True))
+    dof = len(top.section("arm").raw("joints") or ())
+    out = []
+    for key in ("kp", "kv"):
+        raw = sec.raw(key)
+        if isinstance(raw, list):
+            values = sec.numbers(key, dof)
+            if min(values) <= 0:
+                raise sec.error(key, f"every {key} must be positive, got {list(values)}")
+            out.append(tuple(float(v) for v in values))
+        else:
+            out.append(sec.number(key, positive=True))
+    return ServoSpec(kp=out[0], kv=out[1])

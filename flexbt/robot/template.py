@@ -5,6 +5,7 @@ comment wherever a person must decide."""
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,7 +14,7 @@ from flexbt.errors import ModelError
 
 _MOVING = ("revolute", "continuous", "prismatic")
 _TCP_WORDS = ("tcp", "grasp", "tool", "ee", "end_effector", "flange")
-_FINGER_WORDS = ("finger", "jaw", "gripper")
+_FINGER_WORDS = ("finger", "jaw", "gripper", "hand_", "thumb", "knuckle")
 
 
 @dataclass(frozen=True)
@@ -27,6 +28,7 @@ class Joint:
     lower: float | None = None
     upper: float | None = None
     velocity: float | None = None
+    friction: float = 0.0   # the URDF's <dynamics friction>: what a servo must overcome
 
 
 @dataclass
@@ -40,6 +42,9 @@ class RobotTemplate:
     gripper: list[Joint] = field(default_factory=list)
     poses: dict[str, list[float]] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
+    pose_notes: dict[str, str] = field(default_factory=dict)
+    servo: tuple[list[float], list[float]] | None = None  # per-joint kp, kv (None: defaults)
+    inertia_note: str = ""   # why the config computes inertias from geometry ("": it does not)
 
     @classmethod
     def from_urdf(cls, path: Path, srdf: Path | None = None) -> RobotTemplate:
@@ -47,10 +52,13 @@ class RobotTemplate:
             root = ET.parse(path).getroot()
         except (ET.ParseError, OSError) as exc:
             raise ModelError(f"{path}: not a readable URDF ({exc})") from None
-        joints = [_joint(j) for j in root.iter("joint")]
-        links = [link.get("name", "") for link in root.iter("link")]
+        # the robot's own joints and links (a <transmission> names joints too)
+        joints = [_joint(j) for j in root.findall("joint")]
+        links = [link.get("name", "") for link in root.findall("link")]
         children = {j.child for j in joints}
         base = next((link for link in links if link not in children), links[0] if links else "")
+        if base == "world":  # MuJoCo makes a link named world its worldbody: root at its child
+            base = next((j.child for j in joints if j.parent == "world"), base)
         chain = _longest_chain(base, joints)
         # the jaws: every moving joint named like a finger (they branch off the arm's end)
         grip = [j for j in joints if j.kind in _MOVING and any(
@@ -59,7 +67,8 @@ class RobotTemplate:
         tcp, notes = _tcp(arm, joints)
         out = cls(root.get("name", path.stem), base, arm, tcp, grip, {}, notes)
         if srdf is not None:
-            out.poses = _group_states(srdf, [j.name for j in arm])
+            out.poses, out.pose_notes = _fit_poses(_group_states(srdf, [j.name for j in arm]),
+                                                   arm)
         if not arm:
             raise ModelError(f"{path}: no chain of moving joints found for an arm")
         return out
@@ -96,14 +105,27 @@ class RobotTemplate:
                       f"#   joints: [{joint_names}]",
                       "#   actuator: ACTUATOR",
                       f"#   open_width: {opening:g}", "#   max_force: 70", ""]
-        lines += ["servo: {kp: 800, kv: 80}   # CHECK: PD position servos added for MuJoCo",
+        if self.inertia_note:
+            lines += [f"inertia: repaired   # CHECK: {self.inertia_note}: those links'",
+                      "# inertias from their collision shapes (from_geometry: every link's)", ""]
+        if self.servo is None:
+            servo = "servo: {kp: 800, kv: 80}   # CHECK: PD position servos added for MuJoCo"
+        else:
+            kp, kv = (", ".join(_num(v) for v in gains) for gains in self.servo)
+            servo = (f"servo: {{kp: [{kp}], kv: [{kv}]}}   # CHECK: PD servos added for MuJoCo, "
+                     "from each joint's least inertia")
+        lines += [servo,
                   f"tcp: {self.tcp}" + ("   # " + "; ".join(self.notes) if self.notes else ""),
                   "", "named_poses:"]
         poses = dict(self.poses) or {"home": [_mid(j) for j in self.arm]}
         if "home" not in poses:
             poses = {"home": [_mid(j) for j in self.arm], **poses}
         for pose, values in poses.items():
-            lines.append(f"  {pose}: [{', '.join(f'{v:.4g}' for v in values)}]")
+            note = self.pose_notes.get(pose)
+            lines.append(f"  {pose}: [{', '.join(f'{v:.4g}' for v in values)}]" +
+                         (f"   # CHECK: {note}" if note else ""))
+        lines += [f"  # {pose}: left out: {note}" for pose, note in self.pose_notes.items()
+                  if pose not in poses]
         return "\n".join(lines) + "\n"
 
 
@@ -113,9 +135,11 @@ def _joint(element: ET.Element) -> Joint:
     def number(key: str) -> float | None:
         return None if limit is None or limit.get(key) is None else float(limit.get(key))
 
+    dynamics = element.find("dynamics")
+    friction = float(dynamics.get("friction", 0.0)) if dynamics is not None else 0.0
     return Joint(element.get("name", ""), element.get("type", "fixed"),
                  element.find("parent").get("link", ""), element.find("child").get("link", ""),
-                 number("lower"), number("upper"), number("velocity"))
+                 number("lower"), number("upper"), number("velocity"), friction)
 
 
 def _longest_chain(base: str, joints: list[Joint]) -> list[Joint]:
@@ -164,7 +188,76 @@ def _group_states(srdf: Path, arm: list[str]) -> dict[str, list[float]]:
     return out
 
 
+def _fit_poses(poses: dict[str, list[float]], arm: list[Joint]
+               ) -> tuple[dict[str, list[float]], dict[str, str]]:
+    """Group states whose angles lie outside a joint's range by a turn brought into it (the
+    same link orientation); those that cannot be are left out, each with a note."""
+    kept, notes = {}, {}
+    for name, values in poses.items():
+        fitted, wrapped, bad = [], [], []
+        for j, v in zip(arm, values, strict=True):
+            lo = -math.inf if j.lower is None else j.lower
+            hi = math.inf if j.upper is None else j.upper
+            turn = next((v + k * 2 * math.pi for k in (0, 1, -1, 2, -2)
+                         if j.kind != "prismatic" and lo <= v + k * 2 * math.pi <= hi), None)
+            if lo <= v <= hi:
+                fitted.append(v)
+            elif turn is not None:
+                fitted.append(turn)
+                wrapped.append(j.name)
+            else:
+                fitted.append(v)
+                bad.append(f"{j.name} = {v:g} outside [{lo:g}, {hi:g}]")
+        if bad:
+            notes[name] = "; ".join(bad)
+            continue
+        kept[name] = fitted
+        if wrapped:
+            notes[name] = f"{', '.join(wrapped)} brought into range by a full turn"
+    return kept, notes
+
+
+def _num(v: float) -> str:
+    """A number as YAML reads it back as one (PyYAML takes '2e+03' for a string)."""
+    text = f"{v:.4g}"
+    return text if "e" not in text else f"{v:.6f}".rstrip("0").rstrip(".")
+
+
 def _mid(joint: Joint) -> float:
     if joint.lower is None or joint.upper is None:
         return 0.0
     return 0.0 if joint.lower <= 0.0 <= joint.upper else (joint.lower + joint.upper) / 2
+
+
+SERVO_OMEGA = 40.0      # rad/s: the servos' bandwidth at each joint's least inertia
+SERVO_RESIDUAL = 0.005  # rad a joint's friction may hold it off its target
+_PHYSICS_DT = 0.002     # s: the scenes' timestep (a stiffer servo there integrates unstably)
+
+
+def servo_gains(path: Path, arm: list[Joint], samples: int = 64, seed: int = 0
+                ) -> tuple[list[float], list[float]]:
+    """Per-joint PD gains for the servos added to a URDF arm: critically damped at
+    ``SERVO_OMEGA`` on the joint's least reflected inertia over seeded configurations, stiff
+    enough to beat its friction, never so stiff that MuJoCo's explicit spring goes unstable."""
+    import numpy as np
+    import pinocchio as pin
+
+    from flexbt.robot.model_file import urdf_text
+
+    model = pin.buildModelFromXML(urdf_text(path, ()))
+    data = model.createData()
+    ids = [model.getJointId(j.name) for j in arm]
+    qi = [model.idx_qs[i] for i in ids]
+    vi = [model.idx_vs[i] for i in ids]
+    lo = np.where(np.isfinite(model.lowerPositionLimit), model.lowerPositionLimit, -np.pi)
+    hi = np.where(np.isfinite(model.upperPositionLimit), model.upperPositionLimit, np.pi)
+    rng, least = np.random.default_rng(seed), np.full(len(arm), np.inf)
+    for _ in range(samples):
+        q = pin.neutral(model)
+        q[qi] = rng.uniform(lo[qi], hi[qi])
+        least = np.minimum(least, np.diag(pin.crba(model, data, q))[vi])
+    least = np.maximum(least, 1e-6)
+    kp = np.maximum(least * SERVO_OMEGA ** 2, [j.friction / SERVO_RESIDUAL for j in arm])
+    kp = np.minimum(kp, 0.1 * least / _PHYSICS_DT ** 2)
+    kv = 2.0 * np.sqrt(kp * least)
+    return [float(v) for v in kp], [float(v) for v in kv]

@@ -7,6 +7,7 @@ a free joint, a collision primitive and an AprilTag plate on their top face.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import cv2
@@ -57,8 +58,11 @@ def build_model(scene: SceneSpec, robots: list[RobotPlacement],
 
 def _attach_robot(world: mujoco.MjSpec, scene: SceneSpec, placement: RobotPlacement) -> None:
     spec = placement.spec
-    robot = load_mjspec(spec.model_path, spec.package_dirs, spec.inertia_from_geometry)
+    robot = load_mjspec(spec.model_path, spec.package_dirs, spec.inertia)
     _add_missing_servos(robot, spec)
+    if spec.model_format == "urdf":
+        for a, b in unchecked_link_pairs(spec):
+            robot.add_exclude(bodyname1=a, bodyname2=b)
     root = robot.body(spec.root_body)
     if root is None:
         raise ConfigError(f"{spec.config_path}: root body '{spec.root_body}' not in the model")
@@ -70,6 +74,30 @@ def _attach_robot(world: mujoco.MjSpec, scene: SceneSpec, placement: RobotPlacem
     frame.attach_body(root, placement.prefix, "")
 
 
+_UNCHECKED: dict[tuple[str, str], tuple[tuple[str, str], ...]] = {}
+
+
+def unchecked_link_pairs(spec: RobotSpec) -> tuple[tuple[str, str], ...]:
+    """The pairs of links with collision shapes that the planner does not check against each
+    other (adjacent, disabled by the SRDF, touching by design, never near), for MuJoCo to leave
+    out too: a URDF's links that touch by design (a telescoping torso, wheels in their wells)
+    would otherwise jam the robot; a pair the planner checks is always collided."""
+    from flexbt.motion.collision import self_collision_pairs
+    from flexbt.robot.model import RobotModel
+
+    key = (str(spec.config_path), str(spec.model_path))
+    if key in _UNCHECKED:
+        return _UNCHECKED[key]
+    robot = RobotModel(spec)
+    objs, frames = robot.collision_model.geometryObjects, robot.model.frames
+    link = [frames[o.parentFrame].name for o in objs]
+    checked = {frozenset((link[i], link[j])) for i, j in self_collision_pairs(robot)}
+    links = sorted(set(link))
+    _UNCHECKED[key] = tuple((a, b) for a, b in itertools.combinations(links, 2)
+                            if frozenset((a, b)) not in checked)
+    return _UNCHECKED[key]
+
+
 def _add_missing_servos(robot: mujoco.MjSpec, spec: RobotSpec) -> None:
     """A model without arm actuators (a URDF) gets PD position servos from the config gains,
     with gravity compensated as a torque-controlled arm's firmware does."""
@@ -77,9 +105,10 @@ def _add_missing_servos(robot: mujoco.MjSpec, spec: RobotSpec) -> None:
         return
     for body in robot.bodies:
         body.gravcomp = 1.0
-    for joint in spec.arm.joints:
+    for k, joint in enumerate(spec.arm.joints):
         act = robot.add_actuator(name=joint, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        act.set_to_position(kp=spec.servo.kp, kv=spec.servo.kv)
+        kp, kv = spec.servo.gains(k)
+        act.set_to_position(kp=kp, kv=kv)
 
 
 def tag_texture(tag_id: int) -> np.ndarray:

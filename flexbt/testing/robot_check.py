@@ -6,6 +6,7 @@ fix."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -170,19 +171,87 @@ def _limits(spec: Any) -> list[str]:
     return problems
 
 
-def _tracking(world: Any, opts: CheckOptions) -> tuple[float, list[str]]:
-    """The servos driven to the middle of each joint's range: the error left after settling."""
+_STEP = 0.3  # rad (m for a slide) of the test motion per joint
+
+
+class Clearance:
+    """Is an arm configuration clear: free of self-collision for the planner, and no link the
+    arm moves touching anything in MuJoCo (the floor, say)? Kinematics in a copy of the world's
+    data: the world itself is not moved."""
+
+    def __init__(self, world: Any, model: Any) -> None:
+        from flexbt.motion.collision import CollisionChecker
+
+        self.world, self.model = world, model
+        self.checker = CollisionChecker(model)
+        self._data = mujoco.MjData(world.model)
+        m = world.model
+        arm = [m.joint(world.robot.mj_name(j)).id for j in world.robot.spec.arm.joints]
+        self._qpos = [int(m.jnt_qposadr[j]) for j in arm]
+        moved = {int(m.jnt_bodyid[j]) for j in arm}
+        for b in range(m.nbody):  # bodies are numbered parents first
+            if int(m.body_parentid[b]) in moved:
+                moved.add(b)
+        self._geoms = {g for g in world.robot.geoms() if int(m.geom_bodyid[g]) in moved}
+
+    def __call__(self, q_arm: np.ndarray) -> bool:
+        if not self.checker.is_valid(self.model.configuration(q_arm)):
+            return False
+        m, d = self.world.model, self._data
+        d.qpos[:] = self.world.data.qpos
+        d.qpos[self._qpos] = q_arm
+        mujoco.mj_forward(m, d)
+        return not any(int(c.geom1) in self._geoms or int(c.geom2) in self._geoms
+                       for c in d.contact[:d.ncon])
+
+
+def _tracking(world: Any, model: Any, opts: CheckOptions) -> tuple[float, list[str]]:
+    """Each joint in turn driven 0.3 rad (or m) from where it is toward the middle of its range,
+    where that leaves the arm free of self-collision (the servos are not planned: one joint at a
+    time, so no link swings into another on the way): the largest error left after settling,
+    and the joint it was on."""
     spec = world.robot.spec
     lower, upper = np.array(spec.arm.lower), np.array(spec.arm.upper)
-    target = np.where(np.isfinite(lower) & np.isfinite(upper), (lower + upper) / 2,
-                      np.clip(0.0, lower, upper))
-    world.robot.set_arm_target(target)
-    world.step_for(opts.settle_s)
-    err = float(np.max(np.abs(world.robot.state().q_arm - target)))
-    problems = [] if err <= opts.tracking_tolerance else [
-        f"actuation: after {opts.settle_s:g} s the arm is {err:.3f} rad from its target: raise "
-        f"the servo gains (servo: in the config) or the actuators' force limits"]
-    return err, problems
+    mid = np.where(np.isfinite(lower) & np.isfinite(upper), (lower + upper) / 2,
+                   np.clip(0.0, lower, upper))
+    clear = Clearance(world, model)
+    target = world.robot.state().q_arm.copy()
+    worst, joint, moved = 0.0, "", 0
+    for k, name in enumerate(spec.arm.joints):
+        step = target.copy()
+        step[k] = np.clip(target[k] + np.clip(mid[k] - target[k], -_STEP, _STEP), lower[k],
+                          upper[k])
+        if not clear(step):
+            continue
+        target, moved = step, moved + 1
+        world.robot.set_arm_target(target)
+        world.step_for(opts.settle_s)
+        err = float(np.max(np.abs(world.robot.state().q_arm - target)))
+        if err > worst:
+            worst, joint = err, name
+    problems = [] if worst <= opts.tracking_tolerance else [
+        f"actuation: after {opts.settle_s:g} s the arm is {worst:.3f} rad from its target "
+        f"(moving {joint}): raise the servo gains (servo: in the config) or the actuators' "
+        "force limits"]
+    if not moved:
+        problems.append("actuation: not tested: no joint could move 0.3 rad from the start pose "
+                        "without self-collision; give the robot a 'home' pose clear of itself")
+        return math.nan, problems
+    return worst, problems
+
+
+def _poses(spec: Any, model: Any) -> list[str]:
+    """Named poses the planner finds in self-collision (a plan from or to one fails)."""
+    from flexbt.motion.collision import CollisionChecker
+
+    checker, out = CollisionChecker(model), []
+    for name, q in spec.named_poses.items():
+        pairs = checker.colliding_pairs(model.configuration(np.array(q)))
+        if pairs:
+            a, b = pairs[0]
+            out.append(f"named pose '{name}' is in self-collision ({a} against {b}): change it "
+                       "in named_poses")
+    return out
 
 
 def check_robot(config: str | Path, opts: CheckOptions | None = None) -> dict[str, Any]:
@@ -204,7 +273,8 @@ def check_robot(config: str | Path, opts: CheckOptions | None = None) -> dict[st
         objs = model.collision_model.geometryObjects
         kept = len(self_collision_pairs(model))
         total = len(objs) * (len(objs) - 1) // 2
-        tracking, more = _tracking(world, opts)
+        problems += _poses(spec, model)
+        tracking, more = _tracking(world, model, opts)
         problems += more
     finally:
         world.close()

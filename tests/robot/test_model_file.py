@@ -104,8 +104,11 @@ def test_a_link_without_inertia_is_a_clear_error_with_a_way_through(tmp_path):
             'iyz="0"/></inertial>')  # as published for fingers
     no_inertia = URDF.replace(f'<link name="l1">{INERTIA}', f'<link name="l1">{zero}')
     (tmp_path / "arm.urdf").write_text(no_inertia)
-    with pytest.raises(ModelError, match="'inertia: from_geometry'"):
+    with pytest.raises(ModelError, match="'inertia: repaired'.*'inertia: from_geometry'"):
         compile_spec(load_mjspec(tmp_path / "arm.urdf"), "arm.urdf")
-    model = compile_spec(load_mjspec(tmp_path / "arm.urdf", inertia_from_geometry=True),
+    model = compile_spec(load_mjspec(tmp_path / "arm.urdf", inertia="from_geometry"),
                          "arm.urdf")
     assert model.body_mass[model.body("l1").id] > 0
+    repaired = compile_spec(load_mjspec(tmp_path / "arm.urdf", inertia="repaired"), "arm.urdf")
+    assert repaired.body_mass[repaired.body("l1").id] > 0
+    assert repaired.body_mass[repaired.body("base").id] == pytest.approx(1.0)  # as written
