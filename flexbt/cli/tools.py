@@ -10,7 +10,7 @@ from typing import Any
 
 from rich.table import Table
 
-from flexbt.cli.arguments import finite_float, non_negative_float, positive_int
+from flexbt.cli.arguments import finite_float, non_negative_float, non_negative_int, positive_int
 from flexbt.cli.common import EXIT_FAILED, EXIT_OK, add_world_args, console, print_json
 from flexbt.errors import FlexbtError
 
@@ -102,7 +102,7 @@ def _refused_inertia(model: Path) -> str:
 def cmd_robots_check(args: argparse.Namespace) -> int:
     from flexbt.testing.robot_check import CheckOptions, check_robot
 
-    out = check_robot(args.config, CheckOptions(samples=args.samples))
+    out = check_robot(args.config, CheckOptions(samples=args.samples, plans=args.plans))
     if args.json:
         print_json(out)
     else:
@@ -112,6 +112,11 @@ def cmd_robots_check(args: argparse.Namespace) -> int:
               f"self-collision pairs: {out['self_pairs_kept']} checked, "
               f"{out['self_pairs_dropped']} left out; servo error after settling "
               f"{out['tracking_err_max_rad']:.1e} rad")
+        if "plans" in out:
+            print(f"  random plans: {out['plans_planned']} of {out['plans']} planned, "
+                  f"{out['plans_executed']} ran to their goal, {out['plans_in_collision']} "
+                  f"touched anything; tracking error at most "
+                  f"{out['plan_tracking_err_max_rad']:.3f} rad")
         for problem in out["problems"]:
             print(f"  problem: {problem}")
     return EXIT_FAILED if out["problems"] else EXIT_OK
@@ -246,6 +251,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     check.add_argument("config", metavar="ROBOT", help="a robot's name or its config YAML")
     check.add_argument("--samples", type=positive_int, default=200,
                        help="random configurations for the frames (default: 200)")
+    check.add_argument("--plans", type=non_negative_int, default=0,
+                       help="random plans of the arm run in MuJoCo (default: 0)")
     check.add_argument("--json", action="store_true", help="print JSON")
     check.set_defaults(func=cmd_robots_check)
     init = robots.add_parser("init", help="write a robot config from a URDF (and its SRDF) for "

@@ -60,14 +60,31 @@ class CollisionChecker:
                 pin.GeometryObject(f"obstacle/{obs.name}", 0, 0, obs.placement(), obs.geometry()))
         for i, j in self.self_pairs:
             self.geom_model.addCollisionPair(pin.CollisionPair(i, j))
+        moved = self._moved_geoms()
         for j in range(self.n_robot_geoms, len(self.geom_model.geometryObjects)):
-            for i in range(self.n_robot_geoms):
-                if self.geom_model.geometryObjects[i].parentJoint != 0:
-                    self.geom_model.addCollisionPair(pin.CollisionPair(i, j))
+            for i in moved:
+                self.geom_model.addCollisionPair(pin.CollisionPair(i, j))
         self.attached: dict[str, int] = {}
         for name, (shape, frame, placement, touching) in self._held.items():
             self._attach(name, shape, frame, placement, touching)
         self._rebuild_data()
+
+    def _moved_geoms(self) -> list[int]:
+        """The robot's shapes some joint of its config moves (arm, base, head, gripper): the
+        others (its root, wheels or a hand the config leaves alone) stand where they stand, and
+        touch the floor or not whatever is planned."""
+        robot, model = self.robot, self.model
+        named_q = set(np.concatenate([robot.arm_idx, robot.base_idx, robot.head_idx,
+                                      robot.grip_idx]).astype(int).tolist())
+        named = {j for j in range(1, model.njoints) if model.idx_qs[j] in named_q}
+        out = []
+        for i, obj in enumerate(self.robot.collision_model.geometryObjects):
+            j = obj.parentJoint
+            while j != 0 and j not in named:
+                j = model.parents[j]
+            if j != 0:
+                out.append(i)
+        return out
 
     # --- obstacles that come and go (a tool set in its stand) ---------------------------------
     def add_obstacle(self, obstacle: Obstacle) -> None:

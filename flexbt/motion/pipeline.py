@@ -64,7 +64,7 @@ class MotionPipeline:
         # in a fleet: the other robots' bodies where they are now, for the arm's queries
         self.others: Callable[[], list[Obstacle]] | None = None
         self._among_others = False
-        obstacles = fixed_obstacles(world.model)
+        obstacles = fixed_obstacles(world.model, own=frozenset(self.robot.geoms()))
         self.checker = CollisionChecker(self.model, obstacles)
         self.ik = IKSolver(self.model, self.checker, self.config.ik)
         self.limits = Limits(np.array(spec.arm.velocity_limits),

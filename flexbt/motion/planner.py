@@ -30,6 +30,9 @@ PLANNERS: dict[str, Callable] = {
 _ASYMPTOTIC = {"RRTstar", "PRMstar", "BITstar", "InformedRRTstar"}
 
 
+START_TOLERANCE = 1e-3  # rad a start may lie beyond a limit (then planned from the limit)
+
+
 @dataclass(frozen=True)
 class PlannerOptions:
     """OMPL planning: the planner, its time limit, seed and motion-checking resolution."""
@@ -118,6 +121,9 @@ class ArmPlanner:
     def plan(self, start: np.ndarray, goal: np.ndarray) -> Plan:
         start, goal = np.asarray(start, float), np.asarray(goal, float)
         opts = self.options
+        if start.shape == self.lower.shape:  # a servo holds a joint at its limit within this
+            near = (start >= self.lower - START_TOLERANCE) & (start <= self.upper + START_TOLERANCE)
+            start = np.where(near, np.clip(start, self.lower, self.upper), start)
         for q, what in ((start, "start"), (goal, "goal")):
             reason = self._check_endpoint(q, what)
             if reason:

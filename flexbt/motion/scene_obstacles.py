@@ -15,13 +15,17 @@ _FLOOR_THICKNESS = 0.1
 _G = mujoco.mjtGeom
 
 
-def fixed_obstacles(model: mujoco.MjModel, floor: bool = True) -> list[Obstacle]:
+def fixed_obstacles(model: mujoco.MjModel, floor: bool = True,
+                    own: frozenset[int] = frozenset()) -> list[Obstacle]:
+    """The geoms fixed in the world as obstacles; ``own``: a robot's own geoms, left out
+    (a fixed-base arm's links welded to the world are its model's, not fixtures)."""
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     out = []
     for g in range(model.ngeom):
         body = model.geom_bodyid[g]
-        if model.body_weldid[body] != 0 or not (model.geom_contype[g] or model.geom_conaffinity[g]):
+        if model.body_weldid[body] != 0 or g in own or \
+                not (model.geom_contype[g] or model.geom_conaffinity[g]):
             continue
         name = model.geom(g).name or f"{model.body(body).name or 'world'}_geom{g}"
         pos = data.geom_xpos[g].copy()

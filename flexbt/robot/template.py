@@ -28,7 +28,6 @@ class Joint:
     lower: float | None = None
     upper: float | None = None
     velocity: float | None = None
-    friction: float = 0.0   # the URDF's <dynamics friction>: what a servo must overcome
 
 
 @dataclass
@@ -135,11 +134,9 @@ def _joint(element: ET.Element) -> Joint:
     def number(key: str) -> float | None:
         return None if limit is None or limit.get(key) is None else float(limit.get(key))
 
-    dynamics = element.find("dynamics")
-    friction = float(dynamics.get("friction", 0.0)) if dynamics is not None else 0.0
     return Joint(element.get("name", ""), element.get("type", "fixed"),
                  element.find("parent").get("link", ""), element.find("child").get("link", ""),
-                 number("lower"), number("upper"), number("velocity"), friction)
+                 number("lower"), number("upper"), number("velocity"))
 
 
 def _longest_chain(base: str, joints: list[Joint]) -> list[Joint]:
@@ -229,16 +226,16 @@ def _mid(joint: Joint) -> float:
     return 0.0 if joint.lower <= 0.0 <= joint.upper else (joint.lower + joint.upper) / 2
 
 
-SERVO_OMEGA = 40.0      # rad/s: the servos' bandwidth at each joint's least inertia
-SERVO_RESIDUAL = 0.005  # rad a joint's friction may hold it off its target
+SERVO_OMEGA = 150.0     # rad/s: the servos' bandwidth at each joint's least inertia
 _PHYSICS_DT = 0.002     # s: the scenes' timestep (a stiffer servo there integrates unstably)
 
 
 def servo_gains(path: Path, arm: list[Joint], samples: int = 64, seed: int = 0
                 ) -> tuple[list[float], list[float]]:
     """Per-joint PD gains for the servos added to a URDF arm: critically damped at
-    ``SERVO_OMEGA`` on the joint's least reflected inertia over seeded configurations, stiff
-    enough to beat its friction, never so stiff that MuJoCo's explicit spring goes unstable."""
+    ``SERVO_OMEGA`` on the joint's least reflected inertia over seeded configurations, never
+    so stiff that MuJoCo's explicit spring goes unstable (the world compensates the joints'
+    gravity, friction and damping, as the arm's own firmware would)."""
     import numpy as np
     import pinocchio as pin
 
@@ -257,7 +254,6 @@ def servo_gains(path: Path, arm: list[Joint], samples: int = 64, seed: int = 0
         q[qi] = rng.uniform(lo[qi], hi[qi])
         least = np.minimum(least, np.diag(pin.crba(model, data, q))[vi])
     least = np.maximum(least, 1e-6)
-    kp = np.maximum(least * SERVO_OMEGA ** 2, [j.friction / SERVO_RESIDUAL for j in arm])
-    kp = np.minimum(kp, 0.1 * least / _PHYSICS_DT ** 2)
+    kp = np.minimum(least * SERVO_OMEGA ** 2, least / _PHYSICS_DT ** 2)  # omega dt <= 1
     kv = 2.0 * np.sqrt(kp * least)
     return [float(v) for v in kp], [float(v) for v in kv]

@@ -100,11 +100,16 @@ def unchecked_link_pairs(spec: RobotSpec) -> tuple[tuple[str, str], ...]:
 
 def _add_missing_servos(robot: mujoco.MjSpec, spec: RobotSpec) -> None:
     """A model without arm actuators (a URDF) gets PD position servos from the config gains,
-    with gravity compensated as a torque-controlled arm's firmware does."""
+    with gravity, joint friction and viscous damping compensated as a torque-controlled arm's
+    firmware does (a URDF's <dynamics> figures are a simulator's guess, often far above what
+    its light wrist joints' servos could overcome)."""
     if spec.arm.actuators is not None:
         return
     for body in robot.bodies:
         body.gravcomp = 1.0
+    for joint in spec.arm.joints:
+        j = robot.joint(joint)
+        j.damping, j.frictionloss = np.zeros_like(j.damping), 0.0
     for k, joint in enumerate(spec.arm.joints):
         act = robot.add_actuator(name=joint, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         kp, kv = spec.servo.gains(k)

@@ -28,6 +28,7 @@ class CheckOptions:
     shape_tolerance: float = 1e-3       # m: a planner shape may be this much smaller
     tracking_tolerance: float = 0.05    # rad
     settle_s: float = 3.0
+    plans: int = 0                      # random plans run in MuJoCo (0: none)
 
     def __post_init__(self) -> None:
         if self.samples < 1:
@@ -201,8 +202,12 @@ class Clearance:
         d.qpos[:] = self.world.data.qpos
         d.qpos[self._qpos] = q_arm
         mujoco.mj_forward(m, d)
-        return not any(int(c.geom1) in self._geoms or int(c.geom2) in self._geoms
-                       for c in d.contact[:d.ncon])
+        return not self.touching(d)
+
+    def touching(self, data: mujoco.MjData) -> bool:
+        """Does a link the arm moves touch anything in ``data`` (a state of this world)?"""
+        return any(int(c.geom1) in self._geoms or int(c.geom2) in self._geoms
+                   for c in data.contact[:data.ncon])
 
 
 def _tracking(world: Any, model: Any, opts: CheckOptions) -> tuple[float, list[str]]:
@@ -276,9 +281,29 @@ def check_robot(config: str | Path, opts: CheckOptions | None = None) -> dict[st
         problems += _poses(spec, model)
         tracking, more = _tracking(world, model, opts)
         problems += more
+        motions = _motions(world, model, opts, problems)
     finally:
         world.close()
     return {"robot": spec.name, "config": str(spec.config_path), "frames_max_err_m": frames_err,
             "collision_agree": agree, "self_pairs_kept": kept,
             "self_pairs_dropped": total - kept, "tracking_err_max_rad": tracking,
-            "spheres_conservative": None, "problems": problems}
+            "spheres_conservative": None, **motions, "problems": problems}
+
+
+def _motions(world: Any, model: Any, opts: CheckOptions, problems: list[str]
+             ) -> dict[str, Any]:
+    """``opts.plans`` random plans run in MuJoCo; a path that touched anything, or one that
+    failed in execution, is a problem."""
+    if not opts.plans:
+        return {}
+    from flexbt.testing.robot_motions import random_plans
+
+    out = random_plans(world, model, opts.plans, opts.seed)
+    if out["plans_in_collision"]:
+        problems.append(f"motion: {out['plans_in_collision']} of {out['plans_planned']} planned "
+                        "paths touched something in MuJoCo: the planner's shapes or its "
+                        "self-collision pairs miss what MuJoCo collides")
+    if out["plans_executed"] < out["plans_planned"]:
+        problems.append(f"motion: {out['plans_planned'] - out['plans_executed']} planned paths "
+                        f"failed in execution ({'; '.join(out['plan_failures'][:2])})")
+    return out

@@ -112,3 +112,42 @@ def test_a_link_without_inertia_is_a_clear_error_with_a_way_through(tmp_path):
     repaired = compile_spec(load_mjspec(tmp_path / "arm.urdf", inertia="repaired"), "arm.urdf")
     assert repaired.body_mass[repaired.body("l1").id] > 0
     assert repaired.body_mass[repaired.body("base").id] == pytest.approx(1.0)  # as written
+
+
+def test_a_continuous_joint_is_bounded_to_a_turn_either_way_and_keeps_its_own_bounds():
+    from flexbt.robot.model_file import bounded_continuous
+
+    text = ('<joint name="a" type="continuous"><limit effort="1" velocity="2"/></joint>'
+            '<joint name="b" type="continuous"><limit lower="-1" upper="1"/></joint>'
+            '<joint name="c" type="continuous"></joint>')
+    out = bounded_continuous(text)
+    assert out.count('type="revolute"') == 3
+    assert out.count('lower="-6.283185" upper="6.283185"') == 2
+    assert 'lower="-1" upper="1"' in out
+
+
+def test_package_paths_are_found_above_the_urdf(tmp_path):
+    from flexbt.robot.model_file import find_package_dirs
+
+    urdf = tmp_path / "share" / "my-robots" / "arm_description" / "urdf" / "arm.urdf"
+    urdf.parent.mkdir(parents=True)
+    urdf.write_text('<robot><mesh filename="package://my-robots/arm_description/m.stl"/>'
+                    '<mesh filename="package://arm_pkg/m.stl"/></robot>')
+    (urdf.parent.parent / "package.xml").write_text("<package><name>arm_pkg</name></package>")
+    found = find_package_dirs(urdf)
+    assert tmp_path / "share" in found and urdf.parent.parent in found
+
+
+def test_a_collada_mesh_is_converted_for_mujoco(tmp_path, monkeypatch):
+    import trimesh
+
+    from flexbt.robot.mesh_convert import for_mujoco
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    box = tmp_path / "box.dae"
+    trimesh.creation.box((0.1, 0.2, 0.3)).export(str(box))
+    out = for_mujoco(f'<mesh filename="{box}"/><mesh filename="{tmp_path}/keep.stl"/>')
+    stl = out.split('"')[1]
+    assert stl.endswith(".stl") and f"{tmp_path}/keep.stl" in out
+    bounds = trimesh.load(stl).bounds
+    assert np.allclose(bounds[1] - bounds[0], (0.1, 0.2, 0.3))

@@ -2,6 +2,9 @@
 gripper and the SRDF's poses, and passes flexbt robots check."""
 
 import json
+import math
+
+import pytest
 
 from flexbt.cli import main
 
@@ -54,3 +57,23 @@ def test_init_refuses_what_is_not_a_urdf(tmp_path, capsys):
     (tmp_path / "x.xml").write_text("<mujoco/>")
     assert main(["robots", "init", str(tmp_path / "x.xml")]) == 2
     assert "robots init reads a URDF" in capsys.readouterr().err
+
+
+def test_a_pose_a_turn_out_of_range_is_brought_in_and_one_that_cannot_be_is_left_out():
+    from flexbt.robot.template import Joint, _fit_poses
+
+    arm = [Joint("a", "revolute", "l0", "l1", 0.3, 5.9), Joint("b", "revolute", "l1", "l2", -1, 1)]
+    kept, notes = _fit_poses({"up": [-1.571, 0.5], "bad": [0.5, 3.0]}, arm)
+    assert kept["up"][0] == pytest.approx(-1.571 + 2 * math.pi) and "bad" not in kept
+    assert "brought into range" in notes["up"] and "b = 3 outside" in notes["bad"]
+
+
+def test_servo_gains_are_critically_damped_on_each_joints_least_inertia(tmp_path):
+    from flexbt.robot.template import SERVO_OMEGA, RobotTemplate, servo_gains
+
+    (tmp_path / "tiny.urdf").write_text(URDF)
+    arm = RobotTemplate.from_urdf(tmp_path / "tiny.urdf").arm
+    kp, kv = servo_gains(tmp_path / "tiny.urdf", arm)
+    inertia = [p / SERVO_OMEGA ** 2 for p in kp]
+    assert min(kp) > 0 and len(kp) == len(arm) == 3
+    assert kv == pytest.approx([2 * math.sqrt(p * i) for p, i in zip(kp, inertia, strict=True)])
