@@ -6,8 +6,9 @@ speed and the speed its motion plans next, and the protective separation distanc
 (:mod:`flexbt.safety.separation`) at full speed, at ISO 10218-1's reduced speed (every point of
 the robot at most 250 mm/s) and at the speed now. It sets the robot's speed override
 (:mod:`flexbt.sim.speed_override`): full speed where there is room to stop from full speed, the
-reduced speed where there is room to stop from that, else a protective stop (category 2: the
-motion decelerates along its path within the joint limits and holds, powered). It resumes once
+reduced speed where there is room to stop from that, slower still where that is what fits, else a
+protective stop (category 2: the motion decelerates along its path within the joint limits and
+holds, powered). It resumes once
 the room has been there for ``resume_delay``. A stop that lasts ``max_stop`` while a motion waits
 fails that motion with the reason. Stopping times and distances are the override's own profile
 (the same one the robot then follows), times the planned top speed of any point of the robot.
