@@ -41,3 +41,12 @@ def resolve_config(kind: str, name_or_path: str, folder: Path) -> Path:
     if name_or_path not in found:
         raise UnknownNameError(kind, name_or_path, found)
     return found[name_or_path]
+
+
+def state_path(name: str) -> Path:
+    """A file under flexbt's state directory (``$XDG_STATE_HOME/flexbt``: the shell's history,
+    the order queue)."""
+    import os
+
+    base = Path(os.environ.get("XDG_STATE_HOME") or Path.home() / ".local" / "state")
+    return base / "flexbt" / name

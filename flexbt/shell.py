@@ -18,19 +18,20 @@ from flexbt.errors import FlexbtError
 from flexbt.language.mission import save_mission
 from flexbt.language.parse import Parse
 from flexbt.language.session import CommandSession
+from flexbt.paths import state_path
 from flexbt.running import LiveView, run_mission
 from flexbt.trees.view import LEGEND, tree_text
 
 META = {":help": "this help", ":tree": "the last command's tree", ":objects": "the world model",
         ":locations": "the scene's locations", ":robots": "a fleet's robots and their state",
+        ":orders [ID]": "the work orders in the cell's queue (flexbt serve's)",
         ":save FILE.tree": "the commands since the last reset, as a mission",
         ":reset [seed]": "a fresh world", ":record on|off": "record each command (MCAP)",
         ":listen FILE.wav": "a spoken command (English)", ":quit": "leave (or Ctrl-D)"}
 
 
 def history_path() -> Path:
-    state = Path(os.environ.get("XDG_STATE_HOME") or Path.home() / ".local" / "state")
-    return state / "flexbt" / "history"
+    return state_path("history")
 
 
 class Shell:
@@ -100,6 +101,8 @@ class Shell:
                 self.console.print(f"one robot: {s.robot_name} (a fleet: flexbt shell --robots N)")
             else:
                 self.robots()
+        elif word == ":orders":
+            self.orders(rest)
         elif word == ":locations":
             for name, loc in s.world.scene.locations.items():
                 zh = "、".join(s.lexicon.chinese("location", name)[:3])
@@ -188,6 +191,29 @@ class Shell:
         self.session = self.fleet.robots[name]
         self.console.print(f"-> {name}", highlight=False)
         return text
+
+    def orders(self, oid: str) -> None:
+        """``:orders [ID]``: the orders of the queue that ``flexbt serve`` keeps (read only)."""
+        from flexbt.orders.queue import OrderQueue
+        from flexbt.orders.report import order_line
+
+        path = Path(os.environ.get("FLEXBT_ORDERS_DB") or state_path("orders.db"))
+        if not path.is_file():
+            self.console.print(f"no order queue at {path}: flexbt serve keeps one there (or "
+                               "set FLEXBT_ORDERS_DB to another's --db)", highlight=False)
+            return
+        queue = OrderQueue(path)
+        try:
+            orders = [queue.order(oid)] if oid else queue.orders()
+        finally:
+            queue.close()
+        if oid and orders[0] is None:
+            self.console.print(f"[red]no order '{oid}' in {path}[/]", highlight=False)
+            return
+        if not orders:
+            self.console.print(f"no orders in {path}", highlight=False)
+        for order in orders:
+            self.console.print(f"  {order_line(order)}", highlight=False, markup=False)
 
     def robots(self) -> None:
         """``:robots``: each robot's place, load, tool, state, resources and last command."""

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import os
 from pathlib import Path
 
 from rich.table import Table
@@ -11,6 +10,8 @@ from rich.table import Table
 from flexbt.cli.arguments import non_negative_int, positive_float, positive_int, seed
 from flexbt.cli.common import EXIT_FAILED, EXIT_OK, add_live_arg, console, err_console, print_json
 from flexbt.errors import FlexbtError
+from flexbt.orders.report import order_line
+from flexbt.paths import state_path
 
 
 def cmd_orders_run(args: argparse.Namespace) -> int:
@@ -142,18 +143,8 @@ def cmd_orders_status(args: argparse.Namespace) -> int:
         print_json(out)
         return EXIT_OK
     for o in [out] if args.id else out:
-        steps = ", ".join(f"{s['seq']} {s['type']} {s['state']}" + (f" ({s['robot']})"
-                                                                 if s["robot"] else "")
-                          for s in o["steps"])
-        console.print(f"{o['id']} (priority {o['priority']}): {o['state']}  [{steps}]"
-                      + (f"  {o['reason']}" if o["reason"] else ""), highlight=False)
+        console.print(order_line(o), highlight=False)
     return EXIT_OK
-
-
-def state_path(name: str) -> Path:
-    """A file under flexbt's state directory (``$XDG_STATE_HOME/flexbt``)."""
-    base = Path(os.environ.get("XDG_STATE_HOME") or Path.home() / ".local" / "state")
-    return base / "flexbt" / name
 
 
 def cmd_serve(args: argparse.Namespace) -> int:

@@ -7,6 +7,14 @@ from typing import Any
 from flexbt.orders.queue import OrderQueue
 
 
+def order_line(order: dict[str, Any]) -> str:
+    """One order as a line: its id, priority, state, each step's state and robot, the reason."""
+    steps = ", ".join(f"{s['seq']} {s['type']} {s['state']}" +
+                      (f" ({s['robot']})" if s["robot"] else "") for s in order["steps"])
+    reason = f"  {order['reason']}" if order.get("reason") else ""
+    return f"{order['id']} (priority {order['priority']}): {order['state']}  [{steps}]{reason}"
+
+
 def dependency_violations(queue: OrderQueue) -> int:
     """Steps that ran before what they wait for had completed: an earlier step of their order,
     or an order they depend on."""

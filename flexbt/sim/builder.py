@@ -82,8 +82,8 @@ def unchecked_link_pairs(spec: RobotSpec) -> tuple[tuple[str, str], ...]:
     other (adjacent, disabled by the SRDF, touching by design, never near), for MuJoCo to leave
     out too: a URDF's links that touch by design (a telescoping torso, wheels in their wells)
     would otherwise jam the robot; a pair the planner checks is always collided."""
-    from flexbt.motion.collision import self_collision_pairs
     from flexbt.robot.model import RobotModel
+    from flexbt.robot.self_pairs import self_collision_pairs
 
     key = (str(spec.config_path), str(spec.model_path))
     if key in _UNCHECKED:

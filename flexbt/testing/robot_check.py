@@ -261,8 +261,8 @@ def _poses(spec: Any, model: Any) -> list[str]:
 
 def check_robot(config: str | Path, opts: CheckOptions | None = None) -> dict[str, Any]:
     """The figures and the problems of one robot config (a name or a YAML path)."""
-    from flexbt.motion.collision import self_collision_pairs
     from flexbt.robot.model import RobotModel
+    from flexbt.robot.self_pairs import self_collision_pairs
     from flexbt.robot.spec import load_robot_spec
     from flexbt.sim import World
 

@@ -131,3 +131,22 @@ def test_save_leaves_out_a_command_that_was_interrupted(tmp_path):
     session.close()
     assert "# left out (interrupted): go to station b" in text
     assert "station_b" not in text.split("tree:")[1] and "tray" in text.split("tree:")[1]
+
+
+def test_shell_orders_lists_the_queue_that_serve_keeps(capsys, monkeypatch, tmp_path):
+    from flexbt.orders.order import OrderChecker
+    from flexbt.orders.queue import OrderQueue
+    from flexbt.orders.task import load_tasks
+    from flexbt.scene.spec import load_scene_spec
+
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
+    _, before = _shell([":orders"], capsys, monkeypatch, tmp_path)
+    assert "no order queue at" in before
+    check = OrderChecker(load_scene_spec("fleet_cell"), load_tasks())
+    queue = OrderQueue(tmp_path / "state" / "flexbt" / "orders.db")
+    queue.submit(check.check({"id": "WO-7", "priority": 9, "steps": [
+        {"seq": 1, "type": "quality_inspection", "object": "red_cup"}]}), 0.0)
+    queue.close()
+    _, out = _shell([":orders", ":orders WO-7", ":orders WO-8"], capsys, monkeypatch, tmp_path)
+    assert out.count("WO-7 (priority 9): stored  [1 quality_inspection stored]") == 2
+    assert "no order 'WO-8'" in out

@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 from flexbt.errors import FlexbtError
-from flexbt.motion.collision import CollisionChecker, self_collision_pairs
+from flexbt.motion.collision import CollisionChecker
 from flexbt.motion.obstacle import Obstacle
+from flexbt.robot.self_pairs import self_collision_pairs
 
 
 @pytest.fixture(scope="module")
@@ -161,8 +162,8 @@ def test_a_pair_always_near_but_only_sometimes_touching_is_kept():
     # flexmm's wrist and its last link are within the 3 cm margin in nearly every sampled
     # configuration but in real contact in only some: they can collide, so they are checked
     # (counted from margin hits, the pair was dropped as "touching by design")
-    from flexbt.motion.collision import PairFilterOptions, _compute_pairs
     from flexbt.robot.model import RobotModel
+    from flexbt.robot.self_pairs import PairFilterOptions, _compute_pairs
     from flexbt.robot.spec import load_robot_spec
 
     robot = RobotModel(load_robot_spec("flexmm"))
