@@ -50,3 +50,11 @@ spawn:
   green_box: station_a
   blue_cup: station_b
   red_box: station_b
+
+# Safety laser scanners of the cell (besides each robot's own, on its base): one at each corner of
+# the floor, looking in, so that nobody stands unseen behind a table or another robot.
+scanners:
+  - {at: [3.7, 3.7], yaw: -2.356, fov: 100}
+  - {at: [-3.7, 3.7], yaw: -0.785, fov: 100}
+  - {at: [-3.7, -3.7], yaw: 0.785, fov: 100}
+  - {at: [3.7, -3.7], yaw: 2.356, fov: 100}
