@@ -75,15 +75,30 @@ def _job(args: tuple[int, str, Any]) -> dict[str, Any]:
     return row
 
 
-def _map(jobs: list[tuple[int, str, Any]], workers: int) -> list[dict[str, Any]]:
+Sink = Callable[[dict[str, Any]], None]
+
+
+def _map(jobs: list[tuple[int, str, Any]], workers: int, sink: Sink | None = None
+         ) -> list[dict[str, Any]]:
+    """Every job's row, in order; each also to ``sink`` as it ends (a long run's rows are not
+    lost with it)."""
+    sink = sink or (lambda _: None)
     if workers <= 1:
-        return [_job(j) for j in jobs]
+        rows = []
+        for j in jobs:
+            rows.append(_job(j))
+            sink(rows[-1])
+        return rows
     from flexbt.testing.campaign import warm_up
 
     warm_up()
     # fresh workers now and then: a run leaves a few MB behind in the C libraries
     with multiprocessing.get_context("fork").Pool(workers, maxtasksperchild=40) as pool:
-        return pool.map(_job, jobs, chunksize=4)
+        rows = []
+        for row in pool.imap(_job, jobs, chunksize=2):
+            rows.append(row)
+            sink(row)
+        return rows
 
 
 # --- stopping distance ----------------------------------------------------------------------------
@@ -150,8 +165,8 @@ def _attacker(params: np.ndarray) -> PersonSpec:
                       start=float(np.clip(start, 0.0, 20.0)), walks_in=True)
 
 
-def adversarial_search(budget: int, seed: int, crowd: Crowd, workers: int
-                       ) -> list[dict[str, Any]]:
+def adversarial_search(budget: int, seed: int, crowd: Crowd, workers: int,
+                       sink: Sink | None = None) -> list[dict[str, Any]]:
     """Random search then local perturbation of the worst (smallest true margin) found."""
     rng = np.random.default_rng(seed + 7919)
     lo = np.array([-3.8, -3.8, -1.0, -1.6, 0.0, 0.0])
@@ -171,7 +186,7 @@ def adversarial_search(budget: int, seed: int, crowd: Crowd, workers: int
     results: list[dict[str, Any]] = []
     first = max(1, budget // 2)
     people = [sample(None) for _ in range(first)]
-    results += _map([(seed, "ssm", (p,)) for p in people], workers)
+    results += _map([(seed, "ssm", (p,)) for p in people], workers, sink)
     while len(results) < budget:
         margins = [r["audit"].get("min_true_margin_m") for r in results]
         order = np.argsort([m if m is not None else math.inf for m in margins])
@@ -184,29 +199,46 @@ def adversarial_search(budget: int, seed: int, crowd: Crowd, workers: int
             center = np.array([*w0.xy, *w1.xy, b.start, w1.dwell])
             batch.append(sample(center))
         people += batch
-        results += _map([(seed, "ssm", (p,)) for p in batch], workers)
+        results += _map([(seed, "ssm", (p,)) for p in batch], workers, sink)
     return results
 
 
 # --- the bench ---------------------------------------------------------------------------------
 def bench_safety(seeds: list[int], compare: int = 50, adversarial: int = 40, workers: int = 1,
-                 progress: Callable[[str], None] | None = None) -> dict[str, Any]:
-    """Every figure of the issue's ``--json`` line (see the module's docstring)."""
+                 progress: Callable[[str], None] | None = None, sink: Sink | None = None
+                 ) -> dict[str, Any]:
+    """Every figure of the issue's ``--json`` line (see the module's docstring); ``sink``
+    gets each trial's row as it ends, tagged with its stage."""
     crowd = _crowd(load_mission(CYCLE).scene)
     people = {s: crowd.people(s, kind=crowd_kind(s)) for s in seeds}
     say = progress or (lambda _: None)
+
+    def stage(name: str) -> Sink:
+        return lambda row: sink({"stage": name, **_brief(row)}) if sink else None
+
     say(f"{len(seeds)} randomized trials")
-    trials = _map([(s, "ssm", people[s]) for s in seeds], workers)
+    trials = _map([(s, "ssm", people[s]) for s in seeds], workers, stage("trial"))
     cmp_seeds = seeds[:compare]
     say(f"{len(cmp_seeds)} trials with nobody and with stop-only, for the cycle times")
-    none = _map([(s, "ssm", ()) for s in cmp_seeds], workers)
-    stop_only = _map([(s, "stop_only", people[s]) for s in cmp_seeds], workers)
+    none = _map([(s, "ssm", ()) for s in cmp_seeds], workers, stage("no_person"))
+    stop_only = _map([(s, "stop_only", people[s]) for s in cmp_seeds], workers,
+                     stage("stop_only"))
     say(f"adversarial search, budget {adversarial}")
-    attacks = adversarial_search(adversarial, seeds[0] if seeds else 0, crowd, workers) \
-        if adversarial else []
+    attacks = adversarial_search(adversarial, seeds[0] if seeds else 0, crowd, workers,
+                                 stage("adversarial")) if adversarial else []
     say("stopping distances")
     stops = measure_stops()
     return summarize(trials, none, stop_only, attacks, stops)
+
+
+def _brief(row: dict[str, Any]) -> dict[str, Any]:
+    """A trial's row for a log line: its figures, not its whole audit."""
+    audit = row["audit"]
+    return {"seed": row["seed"], "crowd": row.get("crowd"), "mode": row["mode"],
+            "ok": row["ok"], "sim_time_s": round(row["sim_time_s"], 2),
+            "violations": row["violations"], "min_true_margin_m": audit.get("min_true_margin_m"),
+            "max_contact_force_n": audit.get("max_contact_force_n"),
+            "reason": row["reason"][:200]}
 
 
 def _mean_times(rows: list[tuple[dict[str, Any], ...]]) -> tuple[float, float, float]:

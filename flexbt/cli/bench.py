@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import json
 import sys
 from pathlib import Path
+from typing import Any
 
 from rich.table import Table
 
@@ -131,7 +134,15 @@ def cmd_bench_safety(args: argparse.Namespace) -> int:
 
     seeds = parse_seeds(args.seeds)
     say = None if args.json else (lambda text: console.print(f"[dim]{text}[/dim]"))
-    r = bench_safety(seeds, args.compare, args.adversarial, args.jobs, say)
+    with contextlib.ExitStack() as stack:
+        rows = stack.enter_context(open(args.rows, "a", encoding="utf-8")) if args.rows else None
+
+        def sink(row: dict[str, Any]) -> None:
+            rows.write(json.dumps(row) + "\n")  # type: ignore[union-attr]
+            rows.flush()  # type: ignore[union-attr]
+
+        r = bench_safety(seeds, args.compare, args.adversarial, args.jobs, say,
+                         sink if rows else None)
     if args.json:
         print_json(r)
         return EXIT_OK
@@ -306,6 +317,8 @@ def _register_fleet_benches(bench_sub: argparse._SubParsersAction) -> None:
     p.add_argument("--adversarial", type=int, default=40,
                    help="adversarial search budget, in trials (default: 40; 0: none)")
     p.add_argument("-j", "--jobs", type=positive_int, default=1, help="worker processes")
+    p.add_argument("--rows", metavar="FILE.jsonl",
+                   help="append each trial's row to FILE as it ends (a long run's progress)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_safety)
 

@@ -36,3 +36,16 @@ def test_the_summary_gives_each_kind_of_crowd_its_own_ratios():
     assert r["by_crowd"]["visitor"]["cycle_time_ratio_vs_no_person"] == 1.5
     assert r["by_crowd"]["coworker"]["cycle_time_ratio_vs_stop_only"] == 0.5
     assert r["by_crowd"]["coworker"]["compared_trials"] == 1
+
+
+def test_each_trial_row_reaches_the_sink_as_it_ends(monkeypatch):
+    from flexbt.bench import safety
+
+    monkeypatch.setattr(safety, "_job", lambda job: {**_row(job[0], 20.0 + job[0]),
+                                                     "mode": job[1]})
+    monkeypatch.setattr(safety, "measure_stops", lambda: {"stop_distance_max_mm": 1.0})
+    rows = []
+    r = safety.bench_safety([0, 1, 2], compare=1, adversarial=0, sink=rows.append)
+    assert [(row["stage"], row["seed"]) for row in rows] == [
+        ("trial", 0), ("trial", 1), ("trial", 2), ("no_person", 0), ("stop_only", 0)]
+    assert r["trials"] == 3 and "audit" not in rows[0]
