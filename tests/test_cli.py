@@ -183,17 +183,24 @@ def test_user_skills_folder(tmp_path, capsys):
     assert "beep" in {s["name"] for s in json.loads(capsys.readouterr().out)}
 
 
-def test_ctrl_c_halts_the_mission_and_exits_130():
+def test_ctrl_c_halts_the_mission_and_exits_130(tmp_path):
     import signal
     import time
     from pathlib import Path
 
     tree = Path(__file__).resolve().parents[1] / "trees" / "sort_by_colour.tree"
+    rec = tmp_path / "run.mcap"
     # paced to the wall clock: still running when the signal comes, however fast the machine
     proc = subprocess.Popen([sys.executable, "-m", "flexbt", "run", str(tree), "--json",
-                             "--realtime"],
+                             "--realtime", "--record", str(rec)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(6.0)
+    # the signal once the mission ticks (its recording grows past its first ticks), however
+    # slow the start: a fixed sleep came, on a loaded machine, before the run had begun, or while
+    # numba compiled (whose callbacks swallow a KeyboardInterrupt)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None and \
+            (not rec.exists() or rec.stat().st_size < 100_000):
+        time.sleep(0.2)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
