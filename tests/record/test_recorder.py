@@ -126,7 +126,7 @@ def test_people_and_the_safety_layer_are_recorded(tmp_path):
     recorder.finish(executive.run())
     rec = Recording.open(tmp_path / "r.mcap")
     zones = [m.data["zone"] for m in rec.topic("/flexbt/safety") if m.data["kind"] == "zone"]
-    assert "stop" in zones and zones[-1] in ("full", "clear")
+    assert "stop" in zones and zones[-1] in ("full", "scaled", "clear")  # moving again
     scan = rec.first("/safety/scan")
     assert len(scan["ranges"]) == 360 and scan["start_angle"] < 0 < scan["end_angle"]
     entities = {e["id"] for e in rec.first("/scene")["entities"]}
