@@ -50,3 +50,12 @@ def state_path(name: str) -> Path:
 
     base = Path(os.environ.get("XDG_STATE_HOME") or Path.home() / ".local" / "state")
     return base / "flexbt" / name
+
+
+def cache_path(name: str) -> Path:
+    """A file or folder under flexbt's cache directory (``$XDG_CACHE_HOME/flexbt``: the
+    self-collision pairs, converted meshes): safe to delete, made again when needed."""
+    import os
+
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return base / "flexbt" / name

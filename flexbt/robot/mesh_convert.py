@@ -10,13 +10,9 @@ import re
 from pathlib import Path
 
 from flexbt.errors import ModelError
+from flexbt.paths import cache_path
 
 CONVERTED = (".dae",)  # what MuJoCo has no decoder for
-
-
-def cache_dir() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "flexbt" / "meshes"
 
 
 def converted(path: Path) -> Path:
@@ -25,7 +21,7 @@ def converted(path: Path) -> Path:
         data = path.read_bytes()
     except OSError as exc:
         raise ModelError(f"{path}: cannot read the mesh: {exc.strerror}") from None
-    out = cache_dir() / f"{path.stem}-{hashlib.sha256(data).hexdigest()[:16]}.stl"
+    out = cache_path("meshes") / f"{path.stem}-{hashlib.sha256(data).hexdigest()[:16]}.stl"
     if out.is_file():
         return out
     try:

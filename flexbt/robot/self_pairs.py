@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
+from flexbt.paths import cache_path
 from flexbt.robot.model import RobotModel
 
 _FILTER_VERSION = 5  # 3: "always" from real contacts, not margin hits; 4: convex meshes;
@@ -40,7 +40,7 @@ def self_collision_pairs(robot: RobotModel, options: PairFilterOptions = PairFil
     key = _cache_key(robot, options)
     if key in _memory_cache:
         return _memory_cache[key]
-    path = _cache_dir() / f"pairs-{key}.json"
+    path = cache_path(f"pairs-{key}.json")
     pairs = None
     try:
         pairs = [tuple(p) for p in json.loads(path.read_text())["pairs"]]
@@ -53,11 +53,6 @@ def self_collision_pairs(robot: RobotModel, options: PairFilterOptions = PairFil
             pass  # a read-only home: filtering again next time is only slower
     _memory_cache[key] = pairs  # type: ignore[assignment]
     return pairs  # type: ignore[return-value]
-
-
-def _cache_dir() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "flexbt"
 
 
 def _cache_key(robot: RobotModel, options: PairFilterOptions) -> str:
