@@ -70,6 +70,7 @@ class ArmMotionEvent(Event):
     robot: str
     model: Any          # robot.model.RobotModel
     state: Any          # sim.state.RobotState where it starts
+    scene: tuple = ()   # motion.obstacle.Obstacle: what it avoids besides the fixtures
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,13 @@
-"""Conditions: holding, at, visible. They answer at once: SUCCESS or FAILURE with the reason."""
+"""Conditions: holding, at, visible, blocked. They answer at once: SUCCESS or FAILURE with the
+reason."""
 
 from __future__ import annotations
 
+import numpy as np
+
 from flexbt.skill import Param, Skill, Status
+
+from .manipulation import clear_grasps, grasp_height
 
 
 class Holding(Skill):
@@ -64,4 +69,41 @@ class Visible(Skill):
         return Status.SUCCESS
 
 
-SKILLS = [Holding, At, Visible]
+class Blocked(Skill):
+    """The ``blocked`` skill: is a perceived neighbour in the way of grasping an object? Writes
+    the one to move (the nearest whose removal frees a grasp) to the blackboard."""
+
+    NAME = "blocked"
+    DOC = "is a perceived neighbour in the way of grasping an object? writes the one to move"
+    PARAMS = (Param("object", str, doc="the object to grasp (perceive it first)", names="object"),
+              Param("as", str, "blocker", "blackboard key to write the neighbour's name to"))
+    WRITES = ("as",)
+
+    def step(self) -> Status:
+        ctx, name = self.ctx, self.params["object"]
+        wm = ctx.perception.world_model if ctx.perception else None
+        scene = ctx.motion.scene
+        if wm is None or scene is None or name not in wm.objects:
+            return self.fail(f"'{name}' has not been perceived")
+        est, db = wm.objects[name], ctx.scene.objects
+        spec = db.get(name)
+        z = grasp_height(spec, est)
+        if clear_grasps(ctx, spec, est, z):
+            return self.fail(f"nothing perceived is in the way of grasping {name}")
+        near = sorted((o for o in wm.objects.values() if o.name != name and o.name in db.objects
+                       and o.name != ctx.held),
+                      key=lambda o: float(np.linalg.norm(o.position[:2] - est.position[:2])))
+        if not near:
+            return self.fail(f"every grasp of {name} is blocked, by nothing perceived")
+        blocker = near[0]  # one of several in the way together: the nearest first
+        for other in near:
+            with scene.allowing(other.name):
+                if clear_grasps(ctx, spec, est, z):
+                    blocker = other
+                    break
+        self.write(self.params["as"], blocker.name)
+        self.feedback_message = f"{blocker.name} is in the way of grasping {name}"
+        return Status.SUCCESS
+
+
+SKILLS = [Holding, At, Visible, Blocked]

@@ -5,20 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from flexbt.motion.frames import DOWN
 from flexbt.motion.obstacle import Obstacle
 from flexbt.motion.pipeline import ArmMotion
 from flexbt.skill import Param, Steps, StepsSkill
 
-from .manipulation import jaw_geometries
+from .manipulation import CLEARANCE, GRIP_BELOW_TOP, clear_grasps, grasp_height, jaw_geometries
 
 APPROACH = 0.10      # m above the grasp for the approach and the lift
-GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
-CLEARANCE = 0.012    # m of jaw opening beyond the object on each side
 SUPPORT_GAP = 0.002  # m: a held object's model ends this far above the surface it stood on
 SUPPORT_REACH = 0.03  # m: a surface this far above an object's modelled bottom is under it
 MOVED = 0.015        # m: seen this far from where it was perceived, it has moved
-NEIGHBOURS = 0.25    # m: perceived objects this near the one grasped may be in the hand's way
 
 
 class Grasp(StepsSkill):
@@ -57,32 +53,26 @@ class Grasp(StepsSkill):
             self.reason = (f"'{name}' is {width_mm:.0f} mm wide: too wide for the gripper "
                            f"(it opens {ctx.robot.spec.gripper.open_width * 1000:.0f} mm)")
             return
-        top = est.position[2] + self.spec.height / 2
-        self.grasp_z = top - GRIP_BELOW_TOP
-        rot = DOWN
-        self.jaw_width, self.quarter = width, False
-        if self.spec.shape == "box" and est.yaw is not None:
-            yaw = est.yaw + (0.0 if self.spec.size[1] <= self.spec.size[0] else np.pi / 2)
-            rot = _turned(yaw)  # the jaws close across the narrow side
-            wide = float(max(self.spec.size[0], self.spec.size[1]))
-            # where the hand would meet a neighbour, across the wide side if that fits the jaws
-            if wide <= ctx.robot.spec.gripper.open_width - 0.004 and \
-                    self._meets_neighbour(name, [rot, _turned(yaw + np.pi / 2)]) == [True, False]:
-                rot, self.jaw_width, self.quarter = _turned(yaw + np.pi / 2), wide, True
-        width = self.jaw_width
+        self.grasp_z = grasp_height(self.spec, est)
         self.free_axis = self.spec.shape != "box"
+        grasps = clear_grasps(ctx, self.spec, est, self.grasp_z)
+        if not grasps:
+            self.reason = (f"every way of closing the jaws on '{name}' meets a perceived "
+                           f"neighbour")
+            return
+        _, self.jaw_width, self.quarter = grasps[0]
+        width = self.jaw_width
         at = np.array([*est.position[:2], self.grasp_z + APPROACH])
-        self.pre = pin.SE3(rot, at)
         # parallel jaws: a box held turned half a turn about the tool axis is the same grasp,
         # and may be the one the wrist reaches
-        self.alternatives = [] if self.free_axis else [
-            pin.SE3(pin.rpy.rpyToMatrix(0, 0, np.pi) @ rot, at)]
+        self.pre, *self.alternatives = [pin.SE3(rot, at) for rot, w, _ in grasps if w == width]
         s = Steps(ctx, [])
         open_width = min(ctx.robot.spec.gripper.open_width, width + 2 * CLEARANCE)
         s.steps = [
             ("open", s.gripper(open_width)),
             ("approach", s.move(self._plan_approach)),
             ("verify", self._verify),
+            ("allow contact", self._allow_target),
             ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
                                                                  [0, 0, -1], APPROACH))),
             ("close", s.gripper(0.0, self.params["force"])),
@@ -94,28 +84,15 @@ class Grasp(StepsSkill):
         self.steps = s
         self.feedback_message = f"grasping {name}"
 
-    def _meets_neighbour(self, name: str, rotations: list[np.ndarray]) -> list[bool]:
-        """For each way of turning the jaws: would the hand, closing on ``name``, meet a
-        perceived object beside it? (IK at the grasp, with the neighbours as obstacles for the
-        moment.) Stops at the first that is clear."""
-        ctx = self.ctx
-        wm = ctx.perception.world_model
-        target = wm.objects[name].position
-        near = [_obstacle(ctx, o) for o in wm.objects.values() if o.name != name and
-                np.linalg.norm(o.position[:2] - target[:2]) < NEIGHBOURS]
-        near = [o for o in near if o is not None]
-        if not near:
-            return [False]
-        out = []
-        q = ctx.motion.configuration(ctx.robot.state())
-        with ctx.motion.checker.with_obstacles(near):
-            for rot in rotations:
-                pose = pin.SE3(rot, np.array([target[0], target[1], self.grasp_z]))
-                result = ctx.motion.ik.solve(pose, q)
-                out.append(not result.success and "only in collision" in result.reason)
-                if not out[-1]:
-                    break
-        return out
+    def _allow_target(self) -> None:
+        """From the descent on, the hand closes around the object: it may touch it."""
+        if self.ctx.motion.scene is not None:
+            self.ctx.motion.scene.allow(self.params["object"])
+
+    def terminate(self, new_status) -> None:
+        if self.context is not None and self.ctx.motion.scene is not None:
+            self.ctx.motion.scene.forbid(getattr(self, "params", {}).get("object", ""))
+        super().terminate(new_status)
 
     def _plan_approach(self) -> ArmMotion:
         """To above the object; the first of the equivalent grasps that plans."""
@@ -197,23 +174,6 @@ class Grasp(StepsSkill):
 
     def done(self) -> str:
         return f"holding {self.params['object']}"
-
-
-def _turned(yaw: float) -> np.ndarray:
-    return pin.rpy.rpyToMatrix(0, 0, yaw) @ DOWN
-
-
-def _obstacle(ctx, est) -> Obstacle | None:
-    """A perceived object as an obstacle: its database shape at the estimated pose."""
-    if est.name not in ctx.scene.objects.objects:
-        return None
-    spec = ctx.scene.objects.get(est.name)
-    yaw = est.yaw or 0.0
-    quat = (float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2)))
-    pos = tuple(float(v) for v in est.position)
-    if spec.shape == "box":
-        return Obstacle(f"neighbour/{est.name}", "box", tuple(spec.size), pos, quat)
-    return Obstacle(f"neighbour/{est.name}", "cylinder", (spec.size[0] / 2, spec.size[1]), pos)
 
 
 SKILLS = [Grasp]

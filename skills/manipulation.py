@@ -1,8 +1,22 @@
-"""What the gripper skills (grasp, place, change_tool) share: the hand's collision geometries."""
+"""What the gripper skills (grasp, place, change_tool) share: the hand's collision geometries, and
+the ways of closing the jaws on an object among its perceived neighbours."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
+import numpy as np
+import pinocchio as pin
+
+from flexbt.motion.frames import DOWN
+from flexbt.scene.objects import ObjectSpec
 from flexbt.skill import SkillContext
+
+GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
+CLEARANCE = 0.012      # m of jaw opening beyond the object on each side
+JAW_SPARE = 0.004      # m the jaws must open beyond an object at least
+
+Grip = tuple[np.ndarray, float, bool]  # tool rotation, jaw width, turned a quarter
 
 
 def jaw_geometries(ctx: SkillContext) -> tuple[str, ...]:
@@ -13,3 +27,51 @@ def jaw_geometries(ctx: SkillContext) -> tuple[str, ...]:
     links, pads = set(gripper.links), set(gripper.pads)
     return tuple(o.name for o in model.collision_model.geometryObjects
                  if model.model.frames[o.parentFrame].name in links or o.name in pads)
+
+
+def grasp_height(spec: ObjectSpec, est) -> float:
+    """The TCP's height at the grasp of an object estimated at ``est``."""
+    return float(est.position[2]) + spec.height / 2 - GRIP_BELOW_TOP
+
+
+def turned(yaw: float) -> np.ndarray:
+    """The tool pointing down, turned ``yaw`` about the vertical."""
+    return pin.rpy.rpyToMatrix(0, 0, yaw) @ DOWN
+
+
+def clear_grasps(ctx: SkillContext, spec: ObjectSpec, est, grasp_z: float) -> list[Grip]:
+    """The ways of closing the jaws on the object whose open hand, at the grasp, meets none of
+    the perceived neighbours in the planning scene: across the narrow side (either way round)
+    first, then across the wide side if the jaws open that far. Empty: every way is blocked."""
+    width = spec.grasp.width
+    if spec.shape != "box" or est.yaw is None:
+        groups = [[(DOWN, width, False)]]
+    else:
+        yaw = est.yaw + (0.0 if spec.size[1] <= spec.size[0] else np.pi / 2)
+        wide = float(max(spec.size[0], spec.size[1]))
+        groups = [[(turned(yaw), width, False), (turned(yaw + np.pi), width, False)]]
+        if wide <= ctx.robot.spec.gripper.open_width - JAW_SPARE:
+            groups.append([(turned(yaw + np.pi / 2), wide, True),
+                           (turned(yaw - np.pi / 2), wide, True)])
+    free_axis = spec.shape != "box"
+    for group in groups:
+        clear = [g for g in group
+                 if not meets_neighbour(ctx, est, grasp_z, g[0], g[1], free_axis)]
+        if clear:
+            return clear
+    return []
+
+
+def meets_neighbour(ctx: SkillContext, est, grasp_z: float, rot: np.ndarray, jaw_width: float,
+                    free_axis: bool) -> bool:
+    """Would the hand, open around the object at the grasp, meet a perceived object beside it?
+    (IK at the grasp in the planning scene, the object itself allowed.)"""
+    scene = ctx.motion.scene
+    if scene is None:
+        return False
+    opened = min(ctx.robot.spec.gripper.open_width, jaw_width + 2 * CLEARANCE)
+    state = replace(ctx.robot.state(), gripper_width=opened)
+    pose = pin.SE3(rot, np.array([est.position[0], est.position[1], grasp_z]))
+    with scene.allowing(est.name):
+        result = ctx.motion.solve_ik(state, pose, free_axis)
+    return not result.success and "only in collision" in result.reason

@@ -17,6 +17,7 @@ TOUCH_SPEED = 0.1   # of the arm's configured speed, for the guarded descent
 GAP = 0.012       # m kept between the object and the others the robot knows of
 EDGE = 0.06       # m kept from the edges (walls) of the place
 MAX_SPOTS = 12    # free spots tried for reach
+HAND_ROOM = 0.08  # m more kept from the object named in clear_of (room for the hand around it)
 
 
 class Place(StepsSkill):
@@ -25,7 +26,9 @@ class Place(StepsSkill):
 
     NAME = "place"
     DOC = "put the held object on or in a location (tray, bin_a, station_b, ...), then let go"
-    PARAMS = (Param("on", str, doc="a surface or container location", names="place"),)
+    PARAMS = (Param("on", str, doc="a surface or container location", names="place"),
+              Param("clear_of", str, "", "an object to leave room around (for the hand to grasp "
+                    "it later)", names="object"))
     TIME_LIMIT = 40.0
 
     def start(self) -> None:
@@ -88,7 +91,9 @@ class Place(StepsSkill):
         wm = self.ctx.perception.world_model if self.ctx.perception else None
         db = self.ctx.scene.objects
         mine = db.get(self.ctx.held).footprint_radius
-        others = [(o.position[:2], db.get(o.name).footprint_radius + mine + GAP)
+        keep = self.params["clear_of"]
+        others = [(o.position[:2], db.get(o.name).footprint_radius + mine + GAP
+                   + (HAND_ROOM if o.name == keep else 0.0))
                   for o in (wm.objects.values() if wm else []) if o.name != self.ctx.held]
         cx, cy = loc.center[:2]
         hx, hy = (np.array(loc.half_extents) - EDGE).clip(0.0)

@@ -42,6 +42,15 @@ def cmd_bench_plan(args: argparse.Namespace) -> int:
 
         result = bench_cell(args.seed, args.robot, args.scene)
         title = f"Cell queries ({args.robot} in {args.scene}): IK + planning from stow"
+    elif args.suite == "cache":
+        from flexbt.bench.plan_cache import bench_cache
+
+        result = bench_cache(args.repeats, args.seed, args.perturb, args.robot, args.scene)
+        if not args.json:
+            _print_cache(result)
+            return EXIT_OK
+        print_json(result)
+        return EXIT_OK
     else:
         from flexbt.bench.plan import bench_mbm
 
@@ -67,6 +76,17 @@ def cmd_bench_plan(args: argparse.Namespace) -> int:
     for failure in result["failures"]:  # type: ignore[union-attr]
         console.print(f"  failed: {failure}", highlight=False)
     return EXIT_OK
+
+
+def _print_cache(r: dict[str, Any]) -> None:
+    console.print(f"plan cache over the cell suite, {r['repeats']} repeats after the cold round "
+                  f"(starts perturbed by up to {r['perturb_rad']:g} rad, objects moved): "
+                  f"{r['queries']} queries", highlight=False)
+    console.print(f"  hit rate {r['hit_rate']:.1%} of {r['solved_repeats']} repeated queries; "
+                  f"p95 {r['p95_ms_cold']:.1f} ms cold, {r['p95_ms_warm']:.2f} ms warm "
+                  f"({r['p95_ms_repeats']:.1f} ms over all repeated queries); "
+                  f"{r['cached_in_collision']} reused paths in collision, {r['rejected']} "
+                  f"stored paths rejected as blocked", highlight=False)
 
 
 def cmd_bench_mission(args: argparse.Namespace) -> int:
@@ -236,9 +256,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_bench_sim)
 
     p = bench_sub.add_parser("plan", help="arm planning: solved, times, path length")
-    p.add_argument("--suite", choices=["cell", "mbm"], default="cell",
+    p.add_argument("--suite", choices=["cell", "mbm", "cache"], default="cell",
                    help="cell: fixed queries in the built-in cell (default); mbm: the 700 "
-                   "MotionBenchMaker Panda problems")
+                   "MotionBenchMaker Panda problems; cache: the cell suite repeated with the "
+                   "plan cache (starts perturbed, objects moved between repeats)")
+    p.add_argument("--repeats", type=positive_int, default=4,
+                   help="cache: rounds after the cold one (default: 4)")
+    p.add_argument("--perturb", type=positive_float, default=0.05,
+                   help="cache: rad each start joint is perturbed by, at most (default: 0.05)")
     add_world_args(p)
     p.add_argument("--mbm-dir", type=Path, default=None,
                    help="folder holding panda/ (default: ../shared/benchmarks/motionbenchmaker)")

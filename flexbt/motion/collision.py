@@ -3,6 +3,7 @@ the self-collision pairs :mod:`flexbt.robot.self_pairs` keeps."""
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -13,6 +14,8 @@ from flexbt.errors import FlexbtError, UnknownNameError
 from flexbt.motion.obstacle import Obstacle
 from flexbt.robot.model import RobotModel
 from flexbt.robot.self_pairs import PairFilterOptions, self_collision_pairs
+
+_BUILT_KEPT = 4  # obstacle sets whose models are kept for reuse
 
 
 class CollisionChecker:
@@ -28,10 +31,19 @@ class CollisionChecker:
         self.data = self.model.createData()
         self.padding = padding  # distance kept from obstacles (not between the robot's links)
         self._held: dict[str, tuple[Obstacle, str, pin.SE3, tuple[str, ...]]] = {}
+        # the last few obstacle sets built (a query's perceived objects come and go): building
+        # one costs milliseconds, and the next query most often asks for the same again
+        self._built: OrderedDict[tuple[Obstacle, ...], tuple] = OrderedDict()
         self._build(tuple(obstacles))
         self.checks = 0
 
     def _build(self, obstacles: tuple[Obstacle, ...]) -> None:
+        built = self._built.get(obstacles)
+        if built is not None:
+            self._built.move_to_end(obstacles)
+            self.geom_model, self.geom_data, self._broadphase, attached = built
+            self.obstacles, self.attached = obstacles, dict(attached)
+            return
         self.geom_model = self.robot.collision_model.copy()
         self.obstacles = obstacles
         for obs in self.obstacles:
@@ -47,6 +59,12 @@ class CollisionChecker:
         for name, (shape, frame, placement, touching) in self._held.items():
             self._attach(name, shape, frame, placement, touching)
         self._rebuild_data()
+
+    def _remember(self) -> None:
+        self._built[self.obstacles] = (self.geom_model, self.geom_data, self._broadphase,
+                                       dict(self.attached))
+        while len(self._built) > _BUILT_KEPT:
+            self._built.popitem(last=False)
 
     def _moved_geoms(self) -> list[int]:
         """The robot's shapes some joint of its config moves (arm, base, head, gripper): the
@@ -99,6 +117,7 @@ class CollisionChecker:
             raise FlexbtError(f"'{name}' is already attached; attached: {', '.join(self.attached)}")
         self._attach(name, shape, frame, placement, touching)
         self._held[name] = (shape, frame, placement, touching)
+        self._built.clear()  # every model built before holds the hand empty
         self._rebuild_data()
 
     def _attach(self, name: str, shape: Obstacle, frame: str, placement: pin.SE3,
@@ -132,6 +151,7 @@ class CollisionChecker:
         self.geom_model.removeGeometryObject(f"attached/{name}")
         # indices above the removed one shift down by one
         self.attached = {k: (v - 1 if v > gid else v) for k, v in self.attached.items()}
+        self._built.clear()
         self._rebuild_data()
 
     def _rebuild_data(self) -> None:
@@ -145,6 +165,7 @@ class CollisionChecker:
         # same answers, without the narrow phase for pairs whose boxes are apart
         self._broadphase = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
             self.model, self.geom_model, self.geom_data)
+        self._remember()
 
     def in_collision(self, q: np.ndarray) -> bool:
         self.checks += 1

@@ -18,6 +18,7 @@ from flexbt.motion.executor import ExecutionOptions
 from flexbt.motion.ik import IKOptions
 from flexbt.motion.navigation import NavigationOptions
 from flexbt.motion.placement import PlacementOptions
+from flexbt.motion.plan_cache import PlanCacheOptions
 from flexbt.motion.planner import PlannerOptions
 from flexbt.motion.trajectory import TrajectoryOptions
 
@@ -25,7 +26,7 @@ from flexbt.motion.trajectory import TrajectoryOptions
 @dataclass(frozen=True)
 class MotionConfig:
     """A robot's motion options, one per layer (IK, planner, trajectory, execution, navigation,
-    placement)."""
+    placement, the plan cache)."""
 
     planner: PlannerOptions = field(default_factory=PlannerOptions)
     ik: IKOptions = field(default_factory=IKOptions)
@@ -33,12 +34,14 @@ class MotionConfig:
     execution: ExecutionOptions = field(default_factory=ExecutionOptions)
     navigation: NavigationOptions = field(default_factory=NavigationOptions)
     placement: PlacementOptions = field(default_factory=PlacementOptions)
+    plan_cache: PlanCacheOptions = field(default_factory=PlanCacheOptions)
     source: str = ""
 
 
 _SECTIONS: dict[str, type] = {
     "planner": PlannerOptions, "ik": IKOptions, "trajectory": TrajectoryOptions,
     "execution": ExecutionOptions, "navigation": NavigationOptions, "placement": PlacementOptions,
+    "plan_cache": PlanCacheOptions,
 }
 
 

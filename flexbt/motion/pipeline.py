@@ -19,11 +19,13 @@ from flexbt.events import ArmMotionEvent, BasePathEvent, EventBus
 from flexbt.motion.collision import CollisionChecker
 from flexbt.motion.config import MotionConfig, load_motion_config
 from flexbt.motion.executor import TrajectoryExecutor
-from flexbt.motion.ik import IKSolver
+from flexbt.motion.ik import IKResult, IKSolver
 from flexbt.motion.navigation import BaseFollower, BasePlan, BasePlanner, FloorCheck
 from flexbt.motion.obstacle import Obstacle
 from flexbt.motion.placement import BasePlacement, Placement
+from flexbt.motion.plan_cache import PlanCache
 from flexbt.motion.planner import ArmPlanner, Plan
+from flexbt.motion.planning_scene import PREFIX, PlanningScene
 from flexbt.motion.scene_obstacles import fixed_obstacles
 from flexbt.motion.spheres import SphereChecker
 from flexbt.motion.trajectory import JointTrajectory, Limits, time_parameterize
@@ -63,9 +65,12 @@ class MotionPipeline:
         self.model = RobotModel(spec)
         # in a fleet: the other robots' bodies where they are now, for the arm's queries
         self.others: Callable[[], list[Obstacle]] | None = None
+        # the objects perception found, for the arm's queries (set with the robot's perception)
+        self.scene: PlanningScene | None = None
         self._among_others = False
         obstacles = fixed_obstacles(world.model, own=frozenset(self.robot.geoms()))
         self.checker = CollisionChecker(self.model, obstacles)
+        self.cache = PlanCache(self.config.plan_cache) if self.config.plan_cache.enabled else None
         self.ik = IKSolver(self.model, self.checker, self.config.ik)
         self.limits = Limits(np.array(spec.arm.velocity_limits),
                              np.array(spec.arm.acceleration_limits), np.array(spec.arm.jerk_limits),
@@ -123,21 +128,48 @@ class MotionPipeline:
 
     # --- arm queries --------------------------------------------------------------------------
     @contextmanager
-    def _with_others(self) -> Iterator[None]:
-        """The other robots of a fleet in the arm's collision scene, for one query."""
-        if self.others is None or self._among_others:
+    def _with_others(self, state: RobotState | None = None) -> Iterator[None]:
+        """The other robots of a fleet and the perceived objects in the arm's collision scene,
+        for one query. A perceived object the robot already touches where it stands (``state``)
+        is left out: the query is how to move away from it."""
+        if self._among_others:
+            yield
+            return
+        others = self.others() if self.others is not None else []
+        perceived = self.scene.obstacles() if self.scene is not None else []
+        if not others and not perceived:
             yield
             return
         self._among_others = True
         try:
-            with self.checker.with_obstacles(self.others()):
+            if perceived and state is not None:
+                touched = self._touched(state, perceived)
+                perceived = [o for o in perceived if o.name not in touched]
+            with self.checker.with_obstacles([*others, *perceived]):
                 yield
         finally:
             self._among_others = False
 
+    def scene_obstacles(self) -> list[Obstacle]:
+        """What the arm's queries avoid now besides the fixtures: the other robots of a fleet
+        and the perceived objects (padded), less what is held or allowed."""
+        others = self.others() if self.others is not None else []
+        return [*others, *(self.scene.obstacles() if self.scene is not None else [])]
+
+    def _touched(self, state: RobotState, perceived: list[Obstacle]) -> set[str]:
+        """The perceived objects the robot's shapes meet at ``state``."""
+        q = self.configuration(state)
+        with self.checker.with_obstacles(perceived):
+            if not self.checker.in_collision(q):  # the broad phase: most often all is clear
+                return set()
+            pairs = self.checker.colliding_pairs(q)
+        cut = len("obstacle/")
+        return {name[cut:] for pair in pairs for name in pair
+                if name.startswith("obstacle/" + PREFIX)}
+
     def plan_to_joints(self, state: RobotState, goal: np.ndarray, seed: int | None = None
                        ) -> ArmMotion:
-        with self._with_others():
+        with self._with_others(state):
             return self._plan_to_joints(state, goal, seed)
 
     def _plan_to_joints(self, state: RobotState, goal: np.ndarray, seed: int | None
@@ -152,7 +184,8 @@ class MotionPipeline:
                                  options, fast.motion_valid)
         else:
             planner = ArmPlanner(valid, np.array(spec.lower), np.array(spec.upper), options)
-        plan = planner.plan(state.q_arm, np.asarray(goal, float))
+        plan = planner.plan(state.q_arm, np.asarray(goal, float), self.cache,
+                            self.cache_context(state))
         if not plan.success:
             return ArmMotion(False, plan.reason, plan, goal=np.asarray(goal, float))
         if fast is not None:  # clear of the spheres is clear of what they contain: exact only
@@ -164,6 +197,14 @@ class MotionPipeline:
         traj = time_parameterize(plan.waypoints, self.limits, self.config.trajectory, valid,
                                  self.link_speed(q_full))
         return ArmMotion(True, "", plan, traj, np.asarray(goal, float))
+
+    def cache_context(self, state: RobotState) -> tuple:
+        """What a stored arm path is filed under: where the base stands (to 5 cm and 0.05 rad:
+        the fixtures are fixed relative to the arm there) and what the hand holds. Anything
+        else that moves is caught when a stored path is checked again."""
+        x, y, yaw = state.base_pose
+        return (round(x / 0.05), round(y / 0.05), round(yaw / 0.05),
+                tuple(sorted(self.checker.attached)))
 
     def _sphere_checker(self, q_full: np.ndarray) -> SphereChecker | None:
         """The compiled checker, where the robot's geometry is primitives and nothing is held."""
@@ -180,7 +221,7 @@ class MotionPipeline:
         """A straight TCP line (approach, retreat), each small IK step checked, then timed
         (``speed``: a fraction of the configured speeds, for a slow, guarded move)."""
         q_full = self.configuration(state)
-        with self._with_others():
+        with self._with_others(state):
             path, reason = self.ik.cartesian_path(q_full, np.asarray(direction, float), distance)
         if path is None:
             return ArmMotion(False, reason)
@@ -195,11 +236,17 @@ class MotionPipeline:
 
     def plan_to_pose(self, state: RobotState, target: pin.SE3, free_axis: bool = False
                      ) -> ArmMotion:
-        with self._with_others():
-            result = self.ik.solve(target, self.configuration(state), free_axis=free_axis)
+        with self._with_others(state):
+            result = self.solve_ik(state, target, free_axis)
             if not result.success:
                 return ArmMotion(False, f"IK: {result.reason}")
             return self.plan_to_joints(state, result.q_arm)
+
+    def solve_ik(self, state: RobotState, target: pin.SE3, free_axis: bool = False) -> IKResult:
+        """IK for ``target`` from where the robot is, clear of all the arm's plans avoid (the
+        fixtures, the other robots, the perceived objects)."""
+        with self._with_others(state):
+            return self.ik.solve(target, self.configuration(state), free_axis=free_axis)
 
     # --- base and whole body ------------------------------------------------------------------
     def _mobile(self) -> tuple[BasePlanner, BasePlacement]:
@@ -231,7 +278,8 @@ class MotionPipeline:
     def executor(self, motion: ArmMotion) -> TrajectoryExecutor:
         if not motion.success or motion.trajectory is None:
             raise FlexbtError(f"cannot execute a failed motion: {motion.reason}")
-        self.events.emit(ArmMotionEvent(motion, self.robot.instance, self.model,
-                                               self.robot.state()))
+        if self.events.active:
+            self.events.emit(ArmMotionEvent(motion, self.robot.instance, self.model,
+                                            self.robot.state(), tuple(self.scene_obstacles())))
         return TrajectoryExecutor(self._world, self.robot, motion.trajectory, self.limits,
                                   self.config.execution)

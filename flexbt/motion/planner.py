@@ -7,7 +7,7 @@ timings, length) to inspect before anything moves; a failure carries its reason.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -16,6 +16,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from flexbt.errors import FlexbtError
+from flexbt.motion.plan_cache import PlanCache
 
 PLANNERS: dict[str, Callable] = {
     "RRTConnect": og.RRTConnect,
@@ -69,6 +70,7 @@ class Plan:
     simplify_ms: float = 0.0
     validate_ms: float = 0.0
     checks: int = 0
+    cached: bool = False  # a stored path reused (see PlanCache), re-validated now
 
     @property
     def total_ms(self) -> float:
@@ -118,7 +120,10 @@ class ArmPlanner:
                 return k
         return None
 
-    def plan(self, start: np.ndarray, goal: np.ndarray) -> Plan:
+    def plan(self, start: np.ndarray, goal: np.ndarray, cache: PlanCache | None = None,
+             context: Hashable = None) -> Plan:
+        """A path from ``start`` to ``goal``; with a ``cache``, a stored path near the query
+        (filed under ``context``) that is clear now, else OMPL's, then stored."""
         start, goal = np.asarray(start, float), np.asarray(goal, float)
         opts = self.options
         if start.shape == self.lower.shape:  # a servo holds a joint at its limit within this
@@ -128,6 +133,30 @@ class ArmPlanner:
             reason = self._check_endpoint(q, what)
             if reason:
                 return Plan(False, reason, planner=opts.planner)
+        if cache is not None:
+            reused = self._reuse(cache, context, start, goal)
+            if reused is not None:
+                return reused
+        plan = self._search(start, goal)
+        if cache is not None and plan.success:
+            cache.store(context, plan.waypoints)
+        return plan
+
+    def _reuse(self, cache: PlanCache, context: Hashable, start: np.ndarray, goal: np.ndarray
+               ) -> Plan | None:
+        """The first stored path near the query that is clear, checked as densely as the
+        planner's own; those that are not are dropped from the cache."""
+        t0 = time.perf_counter()
+        for key, path in cache.candidates(context, start, goal):
+            if self._first_invalid(path) is None:
+                cache.accept(context, key)
+                return Plan(True, "", path, self.options.planner,
+                            validate_ms=(time.perf_counter() - t0) * 1000, cached=True)
+            cache.reject(context, key)
+        return None
+
+    def _search(self, start: np.ndarray, goal: np.ndarray) -> Plan:
+        opts = self.options
         # Motions are checked at `resolution` while planning; a collision thinner than that step
         # can slip through, so the result is checked densely and planned again, finer, if needed.
         resolution, spent = opts.resolution, 0.0

@@ -39,7 +39,7 @@ from flexbt.events import (
     WorldModelEvent,
 )
 from flexbt.record.live import LiveStream
-from flexbt.record.scene_geometry import moving_bodies, scene_update
+from flexbt.record.scene_geometry import moving_bodies, planning_scene_update, scene_update
 from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA, schema
 
 _JSON = json.JSONEncoder(separators=(",", ":"), check_circular=False)
@@ -441,6 +441,9 @@ class Recorder:
                                     state.gripper_width)
             points.append(_vec(model.frame_pose(q, model.spec.tcp).translation, 4))
         self._line(f"{robot}/arm_path", points, (0.1, 0.6, 1.0), t)
+        # what the planner believed: a replay shows the perceived objects it kept clear of
+        self.write("/planning_scene", planning_scene_update(f"{robot}/planning_scene", e.scene,
+                                                            stamp(t)), t)
 
     def _on_base_path(self, e: BasePathEvent) -> None:
         plan, robot = e.plan, e.robot

@@ -100,6 +100,30 @@ def _entity(entity_id: str, frame: str, stamp: dict[str, int], locked: bool) -> 
             "triangles": [], "texts": [], "models": []}
 
 
+PLANNED = {"r": 1.0, "g": 0.5, "b": 0.1, "a": 0.35}  # what the planner avoids: translucent orange
+
+
+def planning_scene_update(entity_id: str, obstacles: tuple | list, stamp: dict[str, int]
+                          ) -> dict[str, Any]:
+    """What an arm's planner avoided besides the fixtures (motion ``Obstacle`` values: the
+    perceived objects as padded, the other robots), in the world frame: one entity per robot,
+    replaced by the next."""
+    entity = _entity(entity_id, "world", stamp, False)
+    for o in obstacles:
+        pose = _pose(np.array(o.position), np.array(o.quaternion))
+        if o.shape == "box":
+            entity["cubes"].append({"pose": pose, "size": _vec(o.size), "color": PLANNED})
+        elif o.shape == "sphere":
+            entity["spheres"].append({"pose": pose, "size": _vec([2 * o.size[0]] * 3),
+                                      "color": PLANNED})
+        else:  # a cylinder, or a capsule drawn as its cylinder
+            r, h = o.size
+            entity["cylinders"].append({"pose": pose, "size": _vec([2 * r, 2 * r, h]),
+                                        "bottom_scale": 1.0, "top_scale": 1.0,
+                                        "color": PLANNED})
+    return {"deletions": [], "entities": [entity]}
+
+
 def scene_update(model: mujoco.MjModel, data: mujoco.MjData, prefix: str,
                  stamp: dict[str, int]) -> dict[str, Any]:
     """The whole scene, once: fixtures posed in the world, the rest in their own frames."""

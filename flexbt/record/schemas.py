@@ -106,6 +106,7 @@ CHANNELS: dict[str, str] = {
     "/tf": "foxglove.FrameTransforms",
     "/markers": "foxglove.SceneUpdate",
     "/scene": "foxglove.SceneUpdate",
+    "/planning_scene": "foxglove.SceneUpdate",
     "/log": "foxglove.Log",
     "/flexbt/safety": "flexbt.Safety",
     "/safety/scan": "foxglove.LaserScan",

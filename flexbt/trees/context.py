@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from flexbt.events import EventBus
 from flexbt.motion.pipeline import MotionPipeline
+from flexbt.motion.planning_scene import PlanningScene
 from flexbt.perception.session import PerceptionSession
 from flexbt.robot.model import RobotModel
 from flexbt.sim.cameras import RobotCameras
@@ -40,5 +41,10 @@ def skill_context(world: World, robot: RobotHandle | None = None,
     tools = world.scene.tools
     for name in (tools.slots if tools else ()):
         motion.checker.add_obstacle(docked_tool(world.scene, name))
-    return SkillContext(robot, world.scene, events, lambda: world.time, motion, perception,
-                        tool=tools.mounted if tools else None)
+    ctx = SkillContext(robot, world.scene, events, lambda: world.time, motion, perception,
+                       tool=tools.mounted if tools else None)
+    if perception is not None and world.scene.objects is not None:
+        motion.scene = PlanningScene(lambda: perception.world_model.objects.values(),
+                                     world.scene.objects.objects)
+        motion.scene.held = lambda: ctx.held
+    return ctx

@@ -59,3 +59,32 @@ def test_an_object_too_wide_for_the_jaws_is_refused_before_any_step(pick):
     assert result.status == "failure"
     assert "too wide for the gripper" in result.failures[-1]["reason"]
     assert grasp.steps is None
+
+
+def test_a_box_hemmed_in_by_its_neighbours_is_freed_by_moving_one_aside():
+    # restock_shelf, seed 30: the yellow box stands 10-11 cm from the red cup and the orange
+    # cylinder, both taller than it; every way of closing the jaws puts the palm into one of
+    # them (the descent used to push into it). Now the grasp refuses before moving, `blocked`
+    # names the neighbour in the way, and it is set aside on the station first.
+    from flexbt.events import SkillEvent
+
+    executive = Executive(load_mission(TREES / "restock_shelf.tree"), seed=30)
+    events = []
+    executive.world.events.subscribe(
+        lambda e: events.append(e) if isinstance(e, SkillEvent) else None)
+    result = executive.run()
+    assert result.ok, result.failures
+    refused = [e for e in events if e.skill == "grasp" and e.event == "failure"]
+    assert refused and "meets a perceived neighbour" in refused[0].reason
+    moved = [e for e in events if e.skill == "blocked" and e.event == "success"]
+    assert moved and moved[0].reason.endswith("is in the way of grasping yellow_box")
+
+
+def test_blocked_fails_where_nothing_is_in_the_way(tmp_path):
+    path = tmp_path / "blocked.tree"
+    path.write_text("mission: {seed: 1, time_limit: 60}\ntree:\n  sequence:\n"
+                    "    - navigate: {to: station_a}\n    - perceive: {object: red_cup}\n"
+                    "    - blocked: {object: red_cup}\n")
+    result = Executive(load_mission(path)).run()
+    assert result.status == "failure"
+    assert "nothing perceived is in the way of grasping red_cup" in result.failures[-1]["reason"]
