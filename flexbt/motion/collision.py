@@ -178,11 +178,11 @@ class CollisionChecker:
         """Names of every pair in collision at ``q`` (for failure messages)."""
         pin.computeCollisions(self.model, self.data, self.geom_model, self.geom_data, q, False)
         objs = self.geom_model.geometryObjects
-        out = []
-        for k, pair in enumerate(self.geom_model.collisionPairs):
-            if self.geom_data.collisionResults[k].isCollision():
-                out.append((objs[pair.first].name, objs[pair.second].name))
-        return out
+        # each attribute read fetches the whole vector: once, not once per pair
+        results = self.geom_data.collisionResults
+        return [(objs[pair.first].name, objs[pair.second].name)
+                for pair, result in zip(self.geom_model.collisionPairs, results, strict=True)
+                if result.isCollision()]
 
     def describe_collision(self, q: np.ndarray) -> str:
         pairs = self.colliding_pairs(q)

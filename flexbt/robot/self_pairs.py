@@ -105,7 +105,8 @@ def _compute_pairs(robot: RobotModel, options: PairFilterOptions) -> list[tuple[
         q[still] = neutral[still]
         pin.computeCollisions(model, data, gm, near_data, q, False)
         pin.computeCollisions(model, data, gm, touch_data, q, False)
-        near += [near_data.collisionResults[k].isCollision() for k in range(len(candidates))]
-        touch += [touch_data.collisionResults[k].isCollision() for k in range(len(candidates))]
+        # the results fetched once per sample: indexing the attribute fetches the whole vector
+        near += [r.isCollision() for r in near_data.collisionResults]
+        touch += [r.isCollision() for r in touch_data.collisionResults]
     keep = (near > 0) & (touch < options.always_fraction * options.samples)
     return [pair for pair, k in zip(candidates, keep, strict=True) if k]
