@@ -66,7 +66,9 @@ def test_sampling_many_times_equals_ruckigs_segments(waypoints, stretch):
         assert not many[1].any() and not many[2].any()
         return
     starts = np.concatenate([[0.0], np.cumsum([seg.duration for seg in traj.segments])])
-    for i, t in enumerate(times):
+    # every 7th sample and the last, read back one by one (all of them made the test 30 s)
+    for i in [*range(0, len(times), 7), len(times) - 1]:
+        t = times[i]
         u = min(t / stretch, starts[-1])
         k = min(int(np.searchsorted(starts, u, side="right")) - 1, len(traj.segments) - 1)
         q, dq, ddq = (np.array(v) for v in traj.segments[k].at_time(u - starts[k]))
