@@ -23,7 +23,7 @@ from flexbt.skill.context import SkillContext
 from flexbt.trees.context import skill_context
 from flexbt.trees.expect import evaluate
 from flexbt.trees.faults import FaultInjector
-from flexbt.trees.loader import Mission
+from flexbt.trees.loader import Mission, mission_scene
 from flexbt.trees.safety_audit import install_audited
 
 Status = py_trees.common.Status
@@ -94,7 +94,7 @@ class Executive:
         else:  # a fresh run: nothing on the blackboard from an earlier one
             py_trees.blackboard.Blackboard.clear()
             run_seed = mission.seed if seed is None else seed
-            self.world = world or World(mission.robot, mission.scene,
+            self.world = world or World(mission.robot, mission_scene(mission),
                                         people=mission_people(mission, run_seed))
             self.world.reset(run_seed)
         self.rate = rate

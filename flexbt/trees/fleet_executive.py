@@ -30,7 +30,7 @@ from flexbt.trees.context import skill_context
 from flexbt.trees.executive import Observer, RunResult, mission_people
 from flexbt.trees.expect import evaluate
 from flexbt.trees.faults import FaultInjector
-from flexbt.trees.loader import Mission
+from flexbt.trees.loader import Mission, mission_scene
 from flexbt.trees.safety_audit import install_audited
 
 Status = py_trees.common.Status
@@ -62,7 +62,7 @@ class FleetExecutive:
         placements = [RobotPlacement(m.instance, load_robot_spec(m.robot), m.start)
                       for m in mission.fleet.values()]
         run_seed = mission.seed if seed is None else seed
-        self.world = World(scene=mission.scene, fleet=placements,
+        self.world = World(scene=mission_scene(mission), fleet=placements,
                            people=mission_people(mission, run_seed))
         self.world.reset(run_seed)
         self.rate, self.realtime = rate, realtime

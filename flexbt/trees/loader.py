@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import difflib
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +19,7 @@ from flexbt.errors import ConfigError, FlexbtError, UnknownNameError
 from flexbt.robot.spec import DEFAULT_ROBOT, load_robot_spec
 from flexbt.safety.options import SafetyOptions, read_safety
 from flexbt.scene.people import PersonSpec, RandomPerson, read_people
-from flexbt.scene.spec import DEFAULT_SCENE, load_scene_spec
+from flexbt.scene.spec import DEFAULT_SCENE, SceneSpec, load_scene_spec
 from flexbt.seeds import read_seeds
 from flexbt.trees.decorators import SimTimeout
 from flexbt.trees.expect import Expectation, read_expectations
@@ -31,7 +31,8 @@ from flexbt.trees.registry import SkillRegistry
 COMPOSITES = ("sequence", "selector", "fallback", "parallel")
 INCLUDE = "include"
 DECORATORS = ("retry", "timeout", "repeat", "inverter", "force_success", "force_failure")
-_TOP_KEYS = ("mission", "tree", "expect", "faults", "seeds", "robots", "people", "safety")
+_TOP_KEYS = ("mission", "tree", "expect", "faults", "seeds", "robots", "people", "safety",
+             "spawn")
 _META_KEYS = ("name", "robot", "scene", "seed", "time_limit")
 
 
@@ -53,6 +54,7 @@ class Mission:
     fleet: dict[str, FleetMember] | None = None  # a fleet mission's robots (root: all trees)
     people: tuple[PersonSpec | RandomPerson, ...] = ()  # besides the scene's own
     safety: SafetyOptions | None = None  # as written (None: monitoring wherever people walk)
+    spawn: dict[str, str] = field(default_factory=dict)  # object -> spawn region, over the scene's
 
     @property
     def robots(self) -> list[str]:
@@ -105,8 +107,33 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None,
                            random=True) if "people" in data else ())
     if "safety" in data:
         mission.safety = read_safety(data["safety"], yamlio.where(data, "safety") or str(path))
+    if "spawn" in data:
+        mission.spawn = _spawn(data["spawn"], yamlio.where(data, "spawn") or str(path),
+                               _scene(meta, path))
     _check_names(mission, meta, builder.skills, path)
     return mission
+
+
+def _spawn(data: Any, where: str, scene: SceneSpec) -> dict[str, str]:
+    """``spawn:``: where objects of the scene appear instead (object: one of its spawn
+    regions)."""
+    sec = Section(data, "spawn", where)
+    out = {}
+    for name in sec.data:
+        region = sec.str(name)
+        if name not in scene.spawn:
+            raise sec.error(name, str(UnknownNameError("spawned object", name, scene.spawn)))
+        if region not in scene.spawn_regions:
+            raise sec.error(name, str(UnknownNameError("spawn region", region,
+                                                       scene.spawn_regions)))
+        out[str(name)] = region
+    return out
+
+
+def mission_scene(mission: Mission) -> SceneSpec:
+    """The mission's scene, its objects spawned where the mission says."""
+    scene = load_scene_spec(mission.scene)
+    return replace(scene, spawn={**scene.spawn, **mission.spawn}) if mission.spawn else scene
 
 
 def _scene(meta: Any, path: Path) -> Any:

@@ -7,7 +7,7 @@ FIELDS = {"queries", "hit_rate", "p95_ms_cold", "p95_ms_warm", "cached_in_collis
 
 def test_repeats_reuse_stored_paths_and_none_collides():
     result = bench_cache(repeats=1, limit=12)
-    assert FIELDS <= set(result)
+    assert set(result) >= FIELDS
     assert result["queries"] == 24
     assert result["cached_in_collision"] == 0
     assert result["hit_rate"] > 0.5

@@ -78,3 +78,26 @@ def test_sim_timeout_counts_simulated_time():
     timeout.tick_once()
     assert timeout.status == py_trees.common.Status.FAILURE
     assert "timed out after 2 s" in timeout.feedback_message
+
+
+def test_spawn_puts_objects_in_another_region_of_the_scene(tmp_path):
+    from flexbt.trees.loader import mission_scene
+
+    mission = load_mission(_write(tmp_path, """
+spawn: {red_cup: station_a_crowded}
+tree: {wait: {seconds: 0.1}}
+"""))
+    assert mission.spawn == {"red_cup": "station_a_crowded"}
+    scene = mission_scene(mission)
+    assert scene.spawn["red_cup"] == "station_a_crowded" and scene.spawn["blue_cup"] == "station_b"
+
+
+@pytest.mark.parametrize(("spawn", "message", "choice"), [
+    ("{red_cup: nowhere}", "unknown spawn region 'nowhere'", "station_a_crowded"),
+    ("{teapot: station_a}", "unknown spawned object 'teapot'", "red_cup"),
+])
+def test_a_wrong_spawn_names_its_line_and_the_choices(tmp_path, spawn, message, choice):
+    path = _write(tmp_path, f"tree: {{wait: {{seconds: 0.1}}}}\nspawn: {spawn}\n")
+    with pytest.raises(ConfigError, match=message) as err:
+        load_mission(path)
+    assert str(err.value).startswith(f"{path}:2:") and choice in str(err.value)

@@ -58,6 +58,8 @@ tools:
 spawn_regions:
   station_a: {location: station_a, half_extents: [0.12, 0.3], center_offset: [-0.15, 0.0]}
   station_b: {location: station_b, half_extents: [0.12, 0.15], center_offset: [-0.15, 0.22]}
+  # a crowded corner of station A: four parts there stand 8-12 cm apart (a mission's `spawn:`)
+  station_a_crowded: {location: station_a, half_extents: [0.11, 0.16], center_offset: [-0.15, 0.1]}
 
 spawn:
   red_cup: station_a
