@@ -70,7 +70,7 @@ class Grasp(StepsSkill):
         open_width = min(ctx.robot.spec.gripper.open_width, width + 2 * CLEARANCE)
         s.steps = [
             ("open", s.gripper(open_width)),
-            ("approach", s.move(self._plan_approach)),
+            ("approach", s.move(self._plan_approach, watch=self._watch)),
             ("verify", self._verify),
             ("allow contact", self._allow_target),
             ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
@@ -104,6 +104,24 @@ class Grasp(StepsSkill):
                 return motion
             first = first or motion
         return first
+
+    def _watch(self) -> str | None:
+        """While the hand approaches, the head camera (which sees the station; the wrist
+        camera mostly does not until the hand is above the object) looks: a perceived object
+        seen away from where the approach was planned around stops the arm before it meets it."""
+        ctx = self.ctx
+        cameras = ctx.robot.spec.cameras
+        camera = "head" if "head" in cameras else "wrist" if "wrist" in cameras else None
+        if camera is None or ctx.perception is None:
+            return None
+        before = {n: o.position.copy() for n, o in ctx.perception.world_model.objects.items()}
+        for d in ctx.perception.look(camera).detections:
+            if d.name in before:
+                moved = float(np.linalg.norm(d.position[:2] - before[d.name][:2]))
+                if moved > MOVED:
+                    return (f"{d.name} has moved {moved * 1000:.0f} mm since it was perceived "
+                            f"(seen by the {camera} camera while approaching)")
+        return None
 
     def _verify(self) -> str | None:
         """Above the object, before going down to it: if the wrist camera sees it somewhere else

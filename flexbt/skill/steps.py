@@ -21,6 +21,7 @@ Step = Callable[[], "MotionStatus | str | None"]
 GRIP_SETTLE = 0.05                 # s the fingers must stay still to count as closed
 GRIP_STILL = 2e-4                  # m: "still" (contact jitter is smaller than this)
 GRIP_MAX_WAIT = 1.5                # s: then the hold check decides
+WATCH_PERIOD = 0.3                 # s between a watched motion's checks (each renders a camera)
 
 
 def arm_to(ctx: SkillContext, pose: str, tolerance: float = -1.0
@@ -72,12 +73,16 @@ class Steps:
         return MotionStatus.SUCCEEDED
 
     # --- building blocks ----------------------------------------------------------------------
-    def move(self, plan: Callable[[], ArmMotion], guard: float | None = None) -> Step:
+    def move(self, plan: Callable[[], ArmMotion], guard: float | None = None,
+             watch: Callable[[], str | None] | None = None) -> Step:
         """Plan when first reached (from the state then), then wait for the execution. With
         ``guard`` (N) and a wrist force/torque sensor, a push at the wrist beyond it (from its
         reading when the motion starts) stops the arm and ends the step: a guarded move, done
-        on contact or at its end."""
+        on contact or at its end. ``watch``, called every ``WATCH_PERIOD`` s while the arm
+        moves, returns why to stop (something seen to have changed): the arm halts within its
+        limits and the step fails with that reason."""
         started = [False]
+        watched = [0.0]
 
         def step() -> MotionStatus | str | None:
             if not started[0]:
@@ -89,7 +94,13 @@ class Steps:
                     self.executor.guard(guard)
                 self.executor.start()
                 started[0] = True
+                watched[0] = self.ctx.time
             if self.executor.status == MotionStatus.RUNNING:
+                if watch is not None and self.ctx.time - watched[0] >= WATCH_PERIOD:
+                    watched[0] = self.ctx.time
+                    problem = watch()
+                    if problem:
+                        self.executor.halt(problem)
                 return MotionStatus.RUNNING
             if self.executor.status == MotionStatus.HALTED and self.executor.touched:
                 self.executor = None

@@ -70,8 +70,19 @@ def test_object_moved_during_the_approach_is_recovered():
     result = Executive(load_mission(TREES / "moved_during_approach.tree")).run()
     assert result.ok, (result.failures, result.expectations)
     assert result.faults and "move red_cup" in result.faults[0]["fault"]
-    # it did go wrong, and the wrist camera saw it before the fingers closed on nothing
+    # it did go wrong, and a camera saw it before the fingers closed on nothing
     assert any("red_cup has moved" in f["reason"] for f in result.failures)
+
+
+def test_a_cup_moved_into_the_approach_is_seen_and_the_arm_stops_before_it():
+    # seed 9: the fault sets the cup down where the approach, planned around its old place,
+    # sweeps; the wrist camera saw it only once it was tipping. The head camera, watching
+    # while the hand approaches, sees it moved: the arm stops short, and the cup is picked up
+    # where it now stands.
+    result = Executive(load_mission(TREES / "moved_during_approach.tree"), seed=9).run()
+    assert result.ok, (result.failures, result.expectations)
+    assert any("seen by the head camera while approaching" in f["reason"]
+               for f in result.failures)
 
 
 def test_gripper_forced_open_drops_the_part_and_says_so(tmp_path):
