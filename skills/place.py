@@ -51,20 +51,18 @@ class Place(StepsSkill):
         if not spots:
             self.reason = f"no free spot on {target}"
             return
-        q = ctx.motion.configuration(ctx.robot.state())
+        state = ctx.robot.state()
         self.pre = None
         for spot in spots[:MAX_SPOTS]:  # the first free spot that the arm reaches
-            pre = pin.SE3(DOWN, np.array([spot[0], spot[1], z + APPROACH]))
-            if ctx.motion.ik.solve(pre, q, free_axis=True).success:
-                self.pre = pre
+            self.pre = self._reachable(state, spot, z)
+            if self.pre is not None:
                 break
         if self.pre is None:
             self.reason = f"no free spot on {target} within the arm's reach from here"
             return
         s = Steps(ctx, [])
         s.steps = [
-            ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre,
-                                                                 True))),
+            ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre))),
             ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
                                                                  [0, 0, -1], APPROACH - TOUCH))),
             # the last part slowly, stopping where the part touches down (a force-guarded
@@ -79,6 +77,21 @@ class Place(StepsSkill):
         ]
         self.steps = s
         self.feedback_message = f"placing {ctx.held} on {target}"
+
+    def _reachable(self, state, spot: np.ndarray, z: float) -> pin.SE3 | None:
+        """The pose above ``spot`` (the tool turned as IK finds it there) from which the hand,
+        going straight down to ``z``, sets the part down clear of the perceived objects."""
+        motion = self.ctx.motion
+        pre = motion.solve_ik(state, pin.SE3(DOWN, np.array([spot[0], spot[1], z + APPROACH])),
+                              True)
+        if not pre.success:
+            return None
+        q = motion.configuration(state)
+        q[motion.model.arm_idx] = pre.q_arm
+        rot = motion.model.frame_pose(q, motion.model.spec.tcp).rotation
+        if not motion.solve_ik(state, pin.SE3(rot, np.array([spot[0], spot[1], z]))).success:
+            return None
+        return pin.SE3(rot, np.array([spot[0], spot[1], z + APPROACH]))
 
     def _release_width(self) -> float:
         """Open just enough to let go: a full opening can push a finger into a wall."""

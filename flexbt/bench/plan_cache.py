@@ -83,10 +83,10 @@ def bench_cache(repeats: int = 4, seed: int = 0, perturb: float = 0.05,
     pipeline.scene = PlanningScene(lambda: objects, world.scene.objects.objects)
     queries = cell_queries(world)[:limit]
     rng = np.random.default_rng(seed)
-    cache, pipeline.cache = pipeline.cache or PlanCache(), None  # the first round: no reuse
+    cache = pipeline.cache = pipeline.cache or PlanCache()
     cold, warm_hit, warm_all, in_collision, hits = [], [], [], 0, 0
     for r in range(repeats + 1):
-        pipeline.cache = cache if r > 0 else None
+        cache.recall = r > 0  # the cold round stores its paths and reuses none
         for k, query in enumerate(queries):
             state = _start(world, query, seed + r, rng, perturb)
             objects[:] = _truly_there(truth)
@@ -98,7 +98,6 @@ def bench_cache(repeats: int = 4, seed: int = 0, perturb: float = 0.05,
                 continue
             if r == 0:
                 cold.append(plan.total_ms)
-                cache.store(pipeline.cache_context(state), plan.waypoints)
                 continue
             warm_all.append(plan.total_ms)
             if plan.cached:

@@ -181,11 +181,13 @@ class MotionPipeline:
         fast = self._sphere_checker(q_full)
         if fast is not None:  # spheres that contain the primitives: as safe, far faster
             planner = ArmPlanner(fast.is_valid, np.array(spec.lower), np.array(spec.upper),
-                                 options, fast.motion_valid)
+                                 options, fast.motion_valid,
+                                 lambda new: getattr(fast.against(new), "motion_valid", None))
         else:
             planner = ArmPlanner(valid, np.array(spec.lower), np.array(spec.upper), options)
+        fixed = np.delete(q_full, self.model.arm_idx).tobytes()  # base, head, gripper: as now
         plan = planner.plan(state.q_arm, np.asarray(goal, float), self.cache,
-                            self.cache_context(state))
+                            self.cache_context(state), frozenset(self.checker.obstacles), fixed)
         if not plan.success:
             return ArmMotion(False, plan.reason, plan, goal=np.asarray(goal, float))
         if fast is not None:  # clear of the spheres is clear of what they contain: exact only

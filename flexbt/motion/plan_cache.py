@@ -3,10 +3,13 @@ Lightning keeps one), each re-validated against the scene as it is now before it
 
 Paths are filed under a context key (where the base stands, what the hand holds): joint-space
 paths mean the same only where the arm's surroundings are fixed relative to it. A query whose
-start and goal each lie within a radius of a stored path's ends is offered that path with its
-ends replaced by the query's; the planner checks the whole of it densely, as it checks its own
-paths, and uses it only if it is clear. MoveIt's trajectory cache leaves that check to the
-caller; here a reused path is never one that collides with what is there now.
+start and goal each lie within a radius of a stored path's ends is offered that path, joined to
+the query's start and goal by short connecting segments (as Lightning repairs a recalled path).
+The planner checks it as densely as its own paths before using it: the connections against
+everything; the stored part, already checked whole against the obstacles it was planned among
+with the robot's other joints as they were, against the obstacles that have appeared or moved
+since (all of it again where those joints differ). MoveIt's trajectory cache leaves the check to
+the caller; here a reused path is never one that collides with what is there now.
 """
 
 from __future__ import annotations
@@ -36,37 +39,63 @@ class PlanCacheOptions:
             raise FlexbtError("plan cache: radius must be positive, capacity and tries at least 1")
 
 
+@dataclass(frozen=True)
+class Stored:
+    """A path as the planner checked it: among ``scene`` (its obstacles), with the robot's
+    other joints at ``fixed`` (their values, as bytes)."""
+
+    path: np.ndarray
+    scene: frozenset
+    fixed: bytes
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A stored path offered for a query: ``path`` runs from the query's start through the stored
+    waypoints to its goal; ``new``: the obstacles its stored part has not been checked against
+    (None: check all of it, the robot's other joints differ)."""
+
+    key: int
+    path: np.ndarray
+    new: tuple | None
+    first: int  # path[first:last + 1] is the stored part
+    last: int
+
+
 class PlanCache:
     """Stored paths by context; ``candidates`` offers them for a query, ``store`` files one."""
 
     def __init__(self, options: PlanCacheOptions = PlanCacheOptions()) -> None:
         self.options = options
-        self._paths: dict[Hashable, OrderedDict[int, np.ndarray]] = {}
+        self._paths: dict[Hashable, OrderedDict[int, Stored]] = {}
         self._next = 0
         self.offered = self.used = self.rejected = 0
+        self.recall = True  # False: paths are stored, none offered (a benchmark's cold round)
 
     def __len__(self) -> int:
         return sum(len(p) for p in self._paths.values())
 
-    def candidates(self, context: Hashable, start: np.ndarray, goal: np.ndarray
-                   ) -> list[tuple[int, np.ndarray]]:
-        """(id, path from ``start`` to ``goal``) for the stored paths whose ends lie near the
-        query's, nearest first: each a stored path with its first and last waypoints replaced."""
+    def candidates(self, context: Hashable, start: np.ndarray, goal: np.ndarray,
+                   scene: frozenset = frozenset(), fixed: bytes = b"") -> list[Candidate]:
+        """The stored paths whose ends lie near the query's, nearest first, joined to its start
+        and goal; ``scene`` and ``fixed`` as now (see :class:`Stored`)."""
         stored = self._paths.get(context)
-        if not stored:
+        if not stored or not self.recall:
             return []
         r = self.options.radius
         near = []
-        for key, path in stored.items():
-            ds = float(np.max(np.abs(path[0] - start)))
-            dg = float(np.max(np.abs(path[-1] - goal)))
+        for key, entry in stored.items():
+            ds = float(np.max(np.abs(entry.path[0] - start)))
+            dg = float(np.max(np.abs(entry.path[-1] - goal)))
             if ds <= r and dg <= r:
                 near.append((ds + dg, key))
         near.sort()
         out = []
         for _, key in near[:self.options.tries]:
-            path = stored[key]
-            out.append((key, np.vstack([start, path[1:-1], goal])))
+            entry = stored[key]
+            new = tuple(scene - entry.scene) if entry.fixed == fixed else None
+            path, first, last = _joined(start, entry.path, goal)
+            out.append(Candidate(key, path, new, first, last))
         self.offered += len(out)
         return out
 
@@ -80,15 +109,29 @@ class PlanCache:
         self._paths[context].pop(key, None)
         self.rejected += 1
 
-    def store(self, context: Hashable, waypoints: np.ndarray) -> None:
-        """File a path the planner found."""
+    def store(self, context: Hashable, waypoints: np.ndarray, scene: frozenset = frozenset(),
+              fixed: bytes = b"") -> None:
+        """File a path the planner found (and checked among ``scene``, with ``fixed``)."""
         if len(waypoints) < 2:
             return
         stored = self._paths.setdefault(context, OrderedDict())
-        stored[self._next] = np.array(waypoints, float)
+        stored[self._next] = Stored(np.array(waypoints, float), scene, fixed)
         self._next += 1
         while len(stored) > self.options.capacity:
             stored.popitem(last=False)
 
     def clear(self) -> None:
         self._paths.clear()
+
+
+def _joined(start: np.ndarray, path: np.ndarray, goal: np.ndarray
+            ) -> tuple[np.ndarray, int, int]:
+    """``path`` with ``start`` before it and ``goal`` after it where they differ from its ends,
+    and where the stored part begins and ends in it."""
+    rows = [start] if np.any(start != path[0]) else []
+    first = len(rows)
+    rows += list(path)
+    last = len(rows) - 1
+    if np.any(goal != path[-1]):
+        rows.append(goal)
+    return np.array(rows, float), first, last

@@ -16,7 +16,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from flexbt.errors import FlexbtError
-from flexbt.motion.plan_cache import PlanCache
+from flexbt.motion.plan_cache import Candidate, PlanCache
 
 PLANNERS: dict[str, Callable] = {
     "RRTConnect": og.RRTConnect,
@@ -88,11 +88,14 @@ class ArmPlanner:
 
     def __init__(self, is_valid: Callable[[np.ndarray], bool], lower: np.ndarray,
                  upper: np.ndarray, options: PlannerOptions = PlannerOptions(),
-                 motion_valid: Callable[[np.ndarray, np.ndarray, float], bool] | None = None
-                 ) -> None:
+                 motion_valid: Callable[[np.ndarray, np.ndarray, float], bool] | None = None,
+                 motion_valid_against: Callable[[tuple], Callable] | None = None) -> None:
         self.is_valid = is_valid
         # motion_valid(a, b, step): a whole straight edge in one call (a compiled checker)
         self.motion_valid = motion_valid
+        # motion_valid_against(obstacles): a motion_valid against those obstacles alone (for a
+        # stored path, already checked against the rest), or None where none can be met
+        self.motion_valid_against = motion_valid_against
         self.lower = np.asarray(lower, float)
         self.upper = np.asarray(upper, float)
         if self.lower.shape != self.upper.shape or np.any(self.lower >= self.upper):
@@ -121,9 +124,11 @@ class ArmPlanner:
         return None
 
     def plan(self, start: np.ndarray, goal: np.ndarray, cache: PlanCache | None = None,
-             context: Hashable = None) -> Plan:
+             context: Hashable = None, scene: frozenset = frozenset(), fixed: bytes = b""
+             ) -> Plan:
         """A path from ``start`` to ``goal``; with a ``cache``, a stored path near the query
-        (filed under ``context``) that is clear now, else OMPL's, then stored."""
+        (filed under ``context``) that is clear now, else OMPL's, then stored. ``scene``: the
+        obstacles now; ``fixed``: the robot's other joints now (see :class:`PlanCache`)."""
         start, goal = np.asarray(start, float), np.asarray(goal, float)
         opts = self.options
         if start.shape == self.lower.shape:  # a servo holds a joint at its limit within this
@@ -134,26 +139,41 @@ class ArmPlanner:
             if reason:
                 return Plan(False, reason, planner=opts.planner)
         if cache is not None:
-            reused = self._reuse(cache, context, start, goal)
+            reused = self._reuse(cache, context, start, goal, scene, fixed)
             if reused is not None:
                 return reused
         plan = self._search(start, goal)
         if cache is not None and plan.success:
-            cache.store(context, plan.waypoints)
+            cache.store(context, plan.waypoints, scene, fixed)
         return plan
 
-    def _reuse(self, cache: PlanCache, context: Hashable, start: np.ndarray, goal: np.ndarray
-               ) -> Plan | None:
+    def _reuse(self, cache: PlanCache, context: Hashable, start: np.ndarray, goal: np.ndarray,
+               scene: frozenset, fixed: bytes) -> Plan | None:
         """The first stored path near the query that is clear, checked as densely as the
         planner's own; those that are not are dropped from the cache."""
         t0 = time.perf_counter()
-        for key, path in cache.candidates(context, start, goal):
-            if self._first_invalid(path) is None:
-                cache.accept(context, key)
-                return Plan(True, "", path, self.options.planner,
+        for c in cache.candidates(context, start, goal, scene, fixed):
+            if self._clear(c):
+                cache.accept(context, c.key)
+                return Plan(True, "", c.path, self.options.planner,
                             validate_ms=(time.perf_counter() - t0) * 1000, cached=True)
-            cache.reject(context, key)
+            cache.reject(context, c.key)
         return None
+
+    def _clear(self, c: Candidate) -> bool:
+        """Is a candidate clear now: its connections against everything, its stored part
+        against what is new since it was checked (all of it where that is not known)?"""
+        if c.new is None or self.motion_valid is None or self.motion_valid_against is None:
+            return self._first_invalid(c.path) is None
+        step, p = self.options.validation_step, c.path
+        inside = range(c.first, c.last)
+        for k in range(len(p) - 1):
+            if k not in inside and not self.motion_valid(p[k], p[k + 1], step):
+                return False
+        if not c.new:
+            return True
+        against = self.motion_valid_against(c.new)
+        return against is None or all(against(p[k], p[k + 1], step) for k in inside)
 
     def _search(self, start: np.ndarray, goal: np.ndarray) -> Plan:
         opts = self.options

@@ -9,6 +9,7 @@ once per state.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import coal
@@ -102,6 +103,48 @@ class SphereChecker:
         self._build_self_pairs(joint_pairs)
         self._build_obstacles(obstacles, spherized or robot.collision_model, joint_pairs)
         self._packed = self._args()
+        self._reach = self._reach_ball()
+
+    def against(self, obstacles: list[Obstacle] | tuple[Obstacle, ...]) -> SphereChecker | None:
+        """The same arm, its other joints where they are, against these obstacles only: no
+        self-collision and no static parts of the robot (for what has changed since a path was
+        checked whole, against everything). None where none of them is within the arm's reach
+        in any configuration."""
+        near = [o for o in obstacles if self._within_reach(o)]
+        if not near:
+            return None
+        other = copy.copy(self)
+        other.self_pairs = np.zeros((0, 2), np.int64)
+        other._build_obstacles(near, None, set())
+        other._packed = other._args()
+        return other
+
+    def _within_reach(self, obstacle: Obstacle) -> bool:
+        """Could any configuration put a sphere into ``obstacle``'s bounding sphere?"""
+        if self._reach is None:
+            return True
+        centre, radius = self._reach
+        distance = float(np.linalg.norm(np.array(obstacle.position) - centre))
+        return distance < radius + _bounding_radius(obstacle)
+
+    def _reach_ball(self) -> tuple[np.ndarray, float] | None:
+        """A ball around the first moving joint that holds every sphere in every
+        configuration (revolute joints only: a prismatic one has no such simple bound)."""
+        c = self.chain
+        planned_prismatic = (c.kind != 0) & (c.column >= 0)
+        if len(c.parent) == 0 or np.any(planned_prismatic) or np.sum(c.parent < 0) != 1:
+            return None
+        root = int(np.flatnonzero(c.parent < 0)[0])
+        centre = c.root_rot[root] @ c.trans[root] + c.root_trans[root]
+        depth = np.zeros(len(c.parent))  # distance bound from the root joint to each joint
+        for k in range(len(c.parent)):  # parents come first
+            if c.parent[k] >= 0:
+                # a prismatic joint held still (a finger) shifts its child by its value
+                offset = c.trans[k] if c.kind[k] == 0 else c.trans[k] + c.axis[k] * c.value[k]
+                depth[k] = depth[c.parent[k]] + float(np.linalg.norm(offset))
+        spheres = depth[self.sphere_link] + np.linalg.norm(self.sphere_center, axis=1) \
+            + self.sphere_radius
+        return centre, float(spheres.max()) if spheres.size else 0.0
 
     # --- construction -------------------------------------------------------------------------
     def _build_chain(self) -> None:
@@ -183,10 +226,10 @@ class SphereChecker:
         self.self_pairs = np.array(sorted(links), np.int64).reshape(-1, 2)
 
     def _build_obstacles(self, obstacles: list[Obstacle] | tuple[Obstacle, ...],
-                         static_source: pin.GeometryModel,
+                         static_source: pin.GeometryModel | None,
                          joint_pairs: set[tuple[int, int]]) -> None:
         """World obstacles (against every sphere) and the robot's static parts (masked to the
-        spheres of the links they are paired with)."""
+        spheres of the links they are paired with; none without ``static_source``)."""
         codes, rots, poss, dims, masks = [], [], [], [], []
         n = len(self.sphere_radius)
         for obs in obstacles:
@@ -198,9 +241,11 @@ class SphereChecker:
             dims.append(dim)
             masks.append(np.ones(n, bool))
         m = self.robot.model
-        data, gdata = m.createData(), pin.GeometryData(static_source)
-        pin.updateGeometryPlacements(m, data, static_source, gdata, self.base_q)
-        for gi, obj in enumerate(static_source.geometryObjects):
+        statics = static_source.geometryObjects if static_source is not None else []
+        if static_source is not None:
+            data, gdata = m.createData(), pin.GeometryData(static_source)
+            pin.updateGeometryPlacements(m, data, static_source, gdata, self.base_q)
+        for gi, obj in enumerate(statics):
             if obj.parentJoint in self._chain_index:
                 continue
             partners = {b if a == obj.parentJoint else a for a, b in joint_pairs
@@ -253,6 +298,17 @@ class SphereChecker:
     @property
     def n_spheres(self) -> int:
         return len(self.sphere_radius)
+
+
+def _bounding_radius(obstacle: Obstacle) -> float:
+    """A sphere about the obstacle's centre that holds it."""
+    s = obstacle.size
+    if obstacle.shape == "box":
+        return 0.5 * float(np.linalg.norm(s))
+    if obstacle.shape == "sphere":
+        return s[0]
+    extra = s[0] if obstacle.shape == "capsule" else 0.0  # its round ends
+    return float(np.hypot(s[0], s[1] / 2)) + extra
 
 
 # --- compiled kernels -----------------------------------------------------------------------

@@ -70,3 +70,35 @@ def test_planner_with_edge_checker_gives_exactly_valid_paths(checkers, flexmm_mo
     assert plan.success, plan.reason
     # the spheres contain the primitives, so the path is free for the exact checker too
     assert first_invalid_segment(plan.waypoints, valid, 0.005) is None
+
+
+def test_no_configuration_puts_a_sphere_outside_the_reach_ball(checkers, flexmm_model):
+    import pinocchio as pin
+
+    _, spheres, base = checkers
+    centre, radius = spheres._reach
+    model, data = flexmm_model.model, flexmm_model.model.createData()
+    rng = np.random.default_rng(3)
+    spec = flexmm_model.spec.arm
+    for _ in range(300):
+        q = base.copy()
+        q[flexmm_model.arm_idx] = rng.uniform(spec.lower, spec.upper)
+        pin.forwardKinematics(model, data, q)
+        for joint, c, r in zip(spheres.sphere_joint, spheres.sphere_center,
+                               spheres.sphere_radius, strict=True):
+            assert np.linalg.norm(data.oMi[int(joint)].act(c) - centre) + r <= radius
+
+
+def test_against_some_obstacles_checks_those_alone_and_none_out_of_reach(checkers,
+                                                                        flexmm_model):
+    _, spheres, _ = checkers
+    far = Obstacle("far", "box", (0.2, 0.2, 0.2), (5.0, 0.0, 0.5))
+    assert spheres.against([far]) is None
+    ball = OBSTACLES[2]  # in the way of some configurations
+    only = spheres.against([ball])
+    rng = np.random.default_rng(4)
+    spec = flexmm_model.spec.arm
+    alone = SphereChecker(flexmm_model, [ball], spheres.base_q, [])
+    for _ in range(300):
+        q_arm = rng.uniform(spec.lower, spec.upper)
+        assert only.is_valid(q_arm) == alone.is_valid(q_arm)
