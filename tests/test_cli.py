@@ -130,8 +130,10 @@ def test_bench_perceive_json_fields(capsys):
     assert main(["bench", "perceive", "--scenes", "2", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert {"recall", "precision", "pos_err_median_mm", "pos_err_p95_mm", "yaw_err_median_deg",
-            "detect_ms_median", "render_ms_median"} <= set(data)
+            "detect_ms_median", "render_ms_median", "wrist_tag_read_rate",
+            "wrist_pos_err_median_mm", "wrist_rot_err_median_deg"} <= set(data)
     assert data["recall"] > 0.9
+    assert data["wrist_looks"] > 0 and 0 <= data["wrist_tag_read_rate"] <= 1
 
 
 def test_run_json_and_exit_codes(tmp_path, capsys):

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from flexbt.bench.wrist_tags import wrist_at_pregrasp
 from flexbt.perception.session import Look, PerceptionSession
 from flexbt.robot.spec import DEFAULT_ROBOT
 from flexbt.scene.spec import DEFAULT_SCENE
@@ -154,6 +155,8 @@ def bench_perceive(scenes: int = 50, seed: int = 0, camera: str = "head",
         detect_ms.append(look.detect_ms)
         render_ms.append(look.render_ms)
     world.model.light_diffuse[:] = base_light
+    wrist = wrist_at_pregrasp(world, session, scenes, seed) \
+        if "wrist" in world.robot.spec.cameras else {}
     world.close()
     known = sum(len(v) for v in [pos_err]) + false_pos
     return {
@@ -173,4 +176,5 @@ def bench_perceive(scenes: int = 50, seed: int = 0, camera: str = "head",
         "unknown_detections": unknown,
         "distance_m": [float(np.min(distance)), float(np.max(distance))] if distance else None,
         "misses": misses[:20],
+        **wrist,
     }

@@ -241,6 +241,12 @@ def cmd_bench_perceive(args: argparse.Namespace) -> int:
               f"{result['yaw_err_median_deg']:.2f} deg, detection {result['detect_ms_median']:.1f}"
               f" ms, render {result['render_ms_median']:.0f} ms ({result['scenes']} scenes, "
               f"{result['objects_in_view']} objects in view)")
+        if "wrist_tag_read_rate" in result:
+            pos, rot = result["wrist_pos_err_median_mm"], result["wrist_rot_err_median_deg"]
+            print(f"wrist camera at the pre-grasp pose: tag read rate "
+                  f"{result['wrist_tag_read_rate']:.3f} of {result['wrist_looks']} looks, "
+                  f"position error median {pos if pos is None else round(pos, 1)} mm, rotation "
+                  f"error median {rot if rot is None else round(rot, 2)} deg")
     return EXIT_OK
 
 
