@@ -15,6 +15,7 @@ APPROACH = 0.10      # m above the grasp for the approach and the lift
 SUPPORT_GAP = 0.002  # m: a held object's model ends this far above the surface it stood on
 SUPPORT_REACH = 0.03  # m: a surface this far above an object's modelled bottom is under it
 MOVED = 0.015        # m: seen this far from where it was perceived, it has moved
+NEIGHBOURS = 0.25    # m: objects this near the one grasped, moved less than this, are watched
 
 
 class Grasp(StepsSkill):
@@ -107,20 +108,26 @@ class Grasp(StepsSkill):
 
     def _watch(self) -> str | None:
         """While the hand approaches, the head camera (which sees the station; the wrist
-        camera mostly does not until the hand is above the object) looks: a perceived object
-        seen away from where the approach was planned around stops the arm before it meets it."""
+        camera mostly does not until the hand is above the object) glances: the object, or a
+        neighbour of it, seen moved nearby since the approach was planned around them stops
+        the arm before it meets it. A glance is compared with the beliefs, not folded into
+        them: with the arm in view, a partly hidden object can pass for another."""
         ctx = self.ctx
         cameras = ctx.robot.spec.cameras
         camera = "head" if "head" in cameras else "wrist" if "wrist" in cameras else None
         if camera is None or ctx.perception is None:
             return None
-        before = {n: o.position.copy() for n, o in ctx.perception.world_model.objects.items()}
-        for d in ctx.perception.look(camera).detections:
-            if d.name in before:
-                moved = float(np.linalg.norm(d.position[:2] - before[d.name][:2]))
-                if moved > MOVED:
-                    return (f"{d.name} has moved {moved * 1000:.0f} mm since it was perceived "
-                            f"(seen by the {camera} camera while approaching)")
+        objects = ctx.perception.world_model.objects
+        target = objects[self.params["object"]].position[:2]
+        for d in ctx.perception.look(camera, fold=False).detections:
+            if d.name not in objects:
+                continue
+            believed = objects[d.name].position[:2]
+            moved = float(np.linalg.norm(d.position[:2] - believed))
+            near = float(np.linalg.norm(believed - target)) < NEIGHBOURS
+            if MOVED < moved < NEIGHBOURS and near:
+                return (f"{d.name} has moved {moved * 1000:.0f} mm since it was perceived "
+                        f"(seen by the {camera} camera while approaching)")
         return None
 
     def _verify(self) -> str | None:

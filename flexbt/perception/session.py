@@ -74,15 +74,18 @@ class PerceptionSession:
                                               self.cameras.prefix)
         return self._cameras[role]
 
-    def look(self, role: str = "head", width: int | None = None, height: int | None = None
-             ) -> Look:
+    def look(self, role: str = "head", width: int | None = None, height: int | None = None,
+             fold: bool = True) -> Look:
+        """One image from the camera ``role`` and its detections, folded into the world model
+        (``fold=False``: only compared with it, as a glance while the arm is in view, whose
+        partly hidden objects are no evidence to believe)."""
         state = self.robot.state()
         q = self.model.state_configuration(state)
         t0 = time.perf_counter()
         image = self.cameras.render(role, width, height, depth=True)
         render_ms = (time.perf_counter() - t0) * 1000
         detections = self.perceiver.detect(image, self.camera(role).pose(q))
-        changed = self.world_model.update(detections)
+        changed = self.world_model.update(detections) if fold else []
         look = Look(role, image, detections, render_ms, self.perceiver.last_timing_ms)
         self.events.emit(LookEvent(look, changed, self.world_model))
         return look
