@@ -14,7 +14,7 @@ TREES = Path(__file__).resolve().parents[2] / "trees"
 
 def test_the_text_tree_shows_arguments_and_a_legend():
     text = tree_text(load_mission(TREES / "pick_and_place.tree").root)
-    assert "--> navigate  to=station_a" in text and "--> place  on=tray" in text
+    assert "--> navigate  to=station_a" in text and "--> place2  on=tray" in text
     assert "[o] pick red_cup" in text and "-^- retry" in text
     assert text.endswith(LEGEND) and "[-] sequence: its children in order" in LEGEND
 
