@@ -13,6 +13,17 @@ PANDA_CONFIG = ROOT / "examples" / "byo_panda" / "panda.yaml"
 MBM_PANDA = SHARED / "benchmarks" / "motionbenchmaker" / "panda"
 
 
+@pytest.fixture(autouse=True, scope="session")
+def _consoles_as_in_a_pipe():
+    """pytest-xdist's workers run with COLUMNS=80, and the CLI's consoles honour COLUMNS:
+    they would wrap long lines that the tests read whole, as a CI log (a pipe) has them."""
+    from flexbt.cli import common
+
+    for made in (common.console, common.err_console):
+        if not made.is_terminal:
+            made.width, made.soft_wrap = common.WIDE, True
+
+
 @pytest.fixture(autouse=True)
 def _recordings_in_tmp(tmp_path, monkeypatch):
     """Runs record by default: keep the tests' recordings out of the checkout."""

@@ -84,7 +84,28 @@ def test_submissions_are_created_repeated_or_refused_with_their_field(server):
                                                           "steps": [{"seq": 1, "type": "weld"}]})
     assert code == 422 and {d["field"] for d in out["detail"]} == {"priority", "steps[0].type"}
     assert server.request("POST", "/api/v1/orders", raw=b"{not json")[0] == 422
-    assert server.request("POST", "/api/v1/orders", raw=b"x" * ((1 << 20) + 1))[0] == 413
+    assert _oversized(server) in (413, "closed")
+
+
+def _oversized(server) -> int | str:
+    """POST a body over 1 MiB: the server answers 413, and may close the connection while
+    the client is still sending (on a busy machine the client then sees a broken pipe)."""
+    import contextlib
+    import http.client
+    from urllib.parse import urlparse
+
+    url = urlparse(server.base)
+    conn = http.client.HTTPConnection(url.hostname, url.port, timeout=30)
+    headers = {"Content-Type": "application/json", "Authorization": f"Bearer {TOKEN}"}
+    # refused before the whole body is sent, its answer may still be there to read
+    with contextlib.suppress(BrokenPipeError, ConnectionResetError):
+        conn.request("POST", "/api/v1/orders", body=b"x" * ((1 << 20) + 1), headers=headers)
+    try:
+        return conn.getresponse().status
+    except (ConnectionError, http.client.HTTPException):
+        return "closed"
+    finally:
+        conn.close()
 
 
 def test_a_dependency_cycle_is_refused(server):
