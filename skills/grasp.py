@@ -16,6 +16,7 @@ SUPPORT_GAP = 0.002  # m: a held object's model ends this far above the surface 
 SUPPORT_REACH = 0.03  # m: a surface this far above an object's modelled bottom is under it
 MOVED = 0.015        # m: seen this far from where it was perceived, it has moved
 NEIGHBOURS = 0.25    # m: objects this near the one grasped, moved less than this, are watched
+GLANCE_MOVED = 0.03  # m: a glance with the arm in view misplaces a partly hidden object by ~2 cm
 
 
 class Grasp(StepsSkill):
@@ -125,7 +126,7 @@ class Grasp(StepsSkill):
             believed = objects[d.name].position[:2]
             moved = float(np.linalg.norm(d.position[:2] - believed))
             near = float(np.linalg.norm(believed - target)) < NEIGHBOURS
-            if MOVED < moved < NEIGHBOURS and near:
+            if GLANCE_MOVED < moved < NEIGHBOURS and near:
                 return (f"{d.name} has moved {moved * 1000:.0f} mm since it was perceived "
                         f"(seen by the {camera} camera while approaching)")
         return None
