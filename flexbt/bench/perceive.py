@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from flexbt.bench.wrist_tags import wrist_at_pregrasp
+from flexbt.bench.wrist_tags import rotation_error, wrist_at_pregrasp
 from flexbt.perception.session import Look, PerceptionSession
 from flexbt.robot.spec import DEFAULT_ROBOT
 from flexbt.scene.spec import DEFAULT_SCENE
@@ -77,10 +77,7 @@ def score(world: World, session: PerceptionSession, look, camera: str) -> Scored
                                                     d.tag is not None)
         correct[d.name] = (err, yaw)
         if d.rotation is not None:
-            true = np.empty(9)
-            mujoco.mju_quat2Mat(true, pose.quaternion)
-            cos = (np.trace(d.rotation.T @ true.reshape(3, 3)) - 1) / 2
-            rotation_errors.append(float(np.arccos(np.clip(cos, -1.0, 1.0))))
+            rotation_errors.append(rotation_error(d.rotation, pose.quaternion))
     return Scored(in_view, correct, false_pos, sum(not d.known for d in look.detections),
                   rotation_errors)
 

@@ -23,7 +23,8 @@ from flexbt.sim.truth import GroundTruth
 _STATIONS = ("station_a", "station_b")
 
 
-def _rotation_error(rotation: np.ndarray, quaternion: np.ndarray) -> float:
+def rotation_error(rotation: np.ndarray, quaternion: np.ndarray) -> float:
+    """The angle (rad) between a measured rotation and a true one (w, x, y, z)."""
     true = np.empty(9)
     mujoco.mju_quat2Mat(true, quaternion)
     cos = (np.trace(rotation.T @ true.reshape(3, 3)) - 1) / 2
@@ -60,7 +61,7 @@ def wrist_at_pregrasp(world: World, session: PerceptionSession, scenes: int, see
             reads += 1
             pos_err.append(float(np.linalg.norm(seen[0].position - pose.position)))
             if seen[0].rotation is not None:
-                rot_err.append(_rotation_error(seen[0].rotation, pose.quaternion))
+                rot_err.append(rotation_error(seen[0].rotation, pose.quaternion))
     return {
         "wrist_tag_read_rate": reads / tries if tries else 0.0,
         "wrist_pos_err_median_mm": float(np.median(pos_err) * 1000) if pos_err else None,

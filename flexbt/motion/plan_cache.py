@@ -69,7 +69,7 @@ class PlanCache:
         self.options = options
         self._paths: dict[Hashable, OrderedDict[int, Stored]] = {}
         self._next = 0
-        self.offered = self.used = self.rejected = 0
+        self.rejected = 0  # stored paths found blocked and dropped
         self.recall = True  # False: paths are stored, none offered (a benchmark's cold round)
 
     def __len__(self) -> int:
@@ -96,13 +96,11 @@ class PlanCache:
             new = tuple(scene - entry.scene) if entry.fixed == fixed else None
             path, first, last = _joined(start, entry.path, goal)
             out.append(Candidate(key, path, new, first, last))
-        self.offered += len(out)
         return out
 
     def accept(self, context: Hashable, key: int) -> None:
         """A candidate was clear and used: it is recent again."""
         self._paths[context].move_to_end(key)
-        self.used += 1
 
     def reject(self, context: Hashable, key: int) -> None:
         """A candidate collides with the scene now: dropped (the new path replaces it)."""
@@ -119,9 +117,6 @@ class PlanCache:
         self._next += 1
         while len(stored) > self.options.capacity:
             stored.popitem(last=False)
-
-    def clear(self) -> None:
-        self._paths.clear()
 
 
 def _joined(start: np.ndarray, path: np.ndarray, goal: np.ndarray

@@ -2,11 +2,8 @@
 motion, so that a replay shows what it believed."""
 
 from flexbt.motion.obstacle import Obstacle
-from flexbt.record.recorder import Recorder
 from flexbt.record.recording import Recording
 from flexbt.record.scene_geometry import planning_scene_update
-from flexbt.trees.executive import Executive
-from flexbt.trees.loader import load_mission
 
 PICK = """
 mission: {name: pick, seed: 0, time_limit: 60}
@@ -30,14 +27,10 @@ def test_each_obstacle_is_drawn_as_its_shape_in_the_world_frame():
     assert entity["spheres"][0]["pose"]["position"] == {"x": 2.0, "y": 0.0, "z": 0.3}
 
 
-def test_a_grasp_records_the_perceived_neighbours_its_plans_kept_clear_of(tmp_path):
+def test_a_grasp_records_the_perceived_neighbours_its_plans_kept_clear_of(tmp_path, recording):
     mission = tmp_path / "pick.tree"
     mission.write_text(PICK)
-    executive = Executive(load_mission(mission))
-    recorder = Recorder(tmp_path / "pick.mcap", command_line=["test"])
-    recorder.start(executive)
-    result = executive.run()
-    recorder.finish(result)
+    executive, result = recording(mission, tmp_path / "pick.mcap")
     assert result.ok, result.failures
     rec = Recording.open(tmp_path / "pick.mcap")
     assert rec.schemas["/planning_scene"] == "foxglove.SceneUpdate"
