@@ -11,7 +11,7 @@ from typing import Any
 
 from rich.table import Table
 
-from flexbt.cli.arguments import Parser, positive_float, positive_int, seed
+from flexbt.cli.arguments import Parser, image_size, positive_float, positive_int, seed
 from flexbt.cli.common import EXIT_BAD_INPUT, EXIT_OK, add_world_args, console, print_json
 from flexbt.errors import FlexbtError
 from flexbt.scene.spec import DEFAULT_SCENE
@@ -128,6 +128,24 @@ def cmd_bench_record(args: argparse.Namespace) -> int:
               f"% ({result['wall_s_live']:.2f} s); "
               f"{result['bytes_per_sim_minute'] / 1e6:.2f} MB per simulated minute "
               f"({result['bytes_per_sim_minute_no_images'] / 1e6:.2f} MB without images)")
+    return EXIT_OK
+
+
+def cmd_bench_video(args: argparse.Namespace) -> int:
+    from flexbt.bench.mission import DEMO
+    from flexbt.bench.video import bench_video
+    from flexbt.record.video import VideoOptions
+
+    width, height = args.size
+    options = VideoOptions(args.camera, args.fps, width, height, workers=args.workers)
+    result = bench_video(Path(args.mission) if args.mission else DEMO, args.seed, options)
+    if args.json:
+        print_json(result)
+    else:
+        print(f"{result['mission']}: the video ({result['frames']} frames at {args.fps:g} fps, "
+              f"{width}x{height}, {result['render_workers']} render workers) took "
+              f"{result['video_wall_s']:.1f} s, {result['ratio']:.2f}x the mission's own "
+              f"{result['mission_wall_s']:.1f} s")
     return EXIT_OK
 
 
@@ -303,13 +321,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_latency)
 
-    p = bench_sub.add_parser("record", help="the demo mission with and without recording")
-    p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
-    p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
-    p.add_argument("--repeats", type=positive_int, default=3, help="runs of each (default: 3)")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(func=cmd_bench_record)
-
+    _register_seeing_benches(bench_sub)
     _register_fleet_benches(bench_sub)
 
     p = bench_sub.add_parser("perceive", help="perception on seeded, randomized scenes")
@@ -332,6 +344,29 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _usage(parser: argparse.ArgumentParser) -> int:
     parser.print_help(sys.stderr)
     return EXIT_BAD_INPUT
+
+
+def _register_seeing_benches(bench_sub: argparse._SubParsersAction) -> None:
+    """The benchmarks of recording and filming a run."""
+    p = bench_sub.add_parser("record", help="the demo mission with and without recording")
+    p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
+    p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
+    p.add_argument("--repeats", type=positive_int, default=3, help="runs of each (default: 3)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_record)
+
+    p = bench_sub.add_parser("video", help="the demo mission recorded, then filmed from its "
+                             "recording: the video's wall time against the mission's")
+    p.add_argument("--mission", help="a .tree file (default: trees/pick_and_place.tree)")
+    p.add_argument("--seed", type=seed, default=0, help="seed (default: 0)")
+    p.add_argument("--camera", default="overview", help="camera (default: overview)")
+    p.add_argument("--fps", type=float, default=30.0, help="frame rate (default: 30)")
+    p.add_argument("--size", type=image_size, default=(640, 480), metavar="WxH",
+                   help="frame size (default: 640x480)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="render processes (default: one per core; 0: render in line)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_video)
 
 
 def _register_fleet_benches(bench_sub: argparse._SubParsersAction) -> None:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import time
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -16,9 +17,12 @@ import numpy as np
 import py_trees
 
 from flexbt.errors import FlexbtError, InvalidValueError
+from flexbt.record.encoder import Encoder
+from flexbt.record.frame_pool import FrameJob, FramePool, default_workers, frame_renderer
 from flexbt.record.recording import Recording
 
 Status = py_trees.common.Status
+POOL_FROM_FRAMES = 150  # a video this long renders in worker processes by default
 
 
 @dataclass(frozen=True)
@@ -31,6 +35,7 @@ class VideoOptions:
     height: int = 480
     start: float | None = None   # s of simulated time (the recording's start by default)
     end: float | None = None
+    workers: int | None = None   # render processes (None: by the cores; 0: in line)
 
     def __post_init__(self) -> None:
         if not 0 < self.fps <= 120:
@@ -41,6 +46,8 @@ class VideoOptions:
         if self.start is not None and self.end is not None and self.end <= self.start:
             raise InvalidValueError(f"--from {self.start:g} --to {self.end:g}: the end comes "
                                     f"before the start")
+        if self.workers is not None and self.workers < 0:
+            raise InvalidValueError(f"{self.workers} render workers: give 0 (in line) or more")
 
 
 def overlay(image: np.ndarray, lines: list[str]) -> np.ndarray:
@@ -63,11 +70,14 @@ def running_path(root: py_trees.behaviour.Behaviour) -> tuple[list[str], str]:
 
 
 class _Filmer:
-    """An executive observer that renders and encodes a frame each time the video's clock
-    passes, and checks each tick's state against the recording's."""
+    """An executive observer that films a frame each time the video's clock passes (in line,
+    or handed to a ``FramePool``), and checks each tick's state against the recording's."""
 
-    def __init__(self, rec: Recording, options: VideoOptions, writer: Any) -> None:
-        self.options, self.writer = options, writer
+    def __init__(self, rec: Recording, options: VideoOptions, writer: Any,
+                 render: Callable[[Any], np.ndarray] | None = None,
+                 pool: FramePool | None = None) -> None:
+        """``render``: a posed state's picture (in line); else frames go to ``pool``."""
+        self.options, self.writer, self.render, self.pool = options, writer, render, pool
         self.hashes = {t["tick"]: t.get("state_hash") for t in rec.ticks}
         self.next_frame = options.start
         self.frames = self.diverged = 0
@@ -84,26 +94,46 @@ class _Filmer:
             self.next_frame = world.time
         if world.time + 1e-9 < self.next_frame or (o.end is not None and world.time > o.end):
             return
-        t0 = time.perf_counter()
-        image = world.render(o.camera, o.width, o.height, depth=False, preview=True)
-        self.render_s += time.perf_counter() - t0
         path, feedback = running_path(ex.tree.root)
         lines = [f"t = {world.time:6.2f} s   {ex.mission.name}",
                  " > ".join(path[-3:]) or str(ex.tree.root.status.name).lower()]
         if feedback:
             lines.append(feedback[:90])
-        frame = overlay(image.rgb, lines).tobytes()
+        repeats = 0
         while self.next_frame <= world.time + 1e-9:  # a frame for each period passed
-            self.writer.send(frame)
-            self.frames += 1
+            repeats += 1
             self.next_frame += 1.0 / o.fps
+        self.frames += repeats
+        if self.pool is not None:
+            self.pool.submit(frame_job(d, lines, repeats))
+            return
+        t0 = time.perf_counter()
+        image = self.render(d)
+        self.render_s += time.perf_counter() - t0
+        frame = overlay(image, lines).tobytes()
+        for _ in range(repeats):
+            self.writer.send(frame)
+
+
+def frame_job(data: Any, lines: list[str], repeats: int) -> FrameJob:
+    """What a picture of ``data``'s state needs, copied."""
+    return FrameJob(data.qpos.copy(), data.mocap_pos.copy(), data.mocap_quat.copy(),
+                    tuple(lines), repeats)
+
+
+def _workers(rec: Recording, options: VideoOptions) -> int:
+    """Render processes: as asked; by default one per core beyond two, for videos long enough
+    to pay for starting them (a few seconds each), else none."""
+    if options.workers is not None:
+        return options.workers
+    start = options.start if options.start is not None else rec.ticks[0]["time"]
+    end = options.end if options.end is not None else rec.ticks[-1]["time"]
+    return default_workers() if (end - start) * options.fps >= POOL_FROM_FRAMES else 0
 
 
 def render_video(rec: Recording, out: str | Path, options: VideoOptions | None = None,
                  skills: tuple[Path, ...] = ()) -> dict[str, Any]:
     """Film a recording into ``out`` (.mp4, H.264); what was made and how long it took."""
-    import imageio_ffmpeg
-
     from flexbt.record.replay import executive_as_recorded
 
     out = Path(out)
@@ -114,16 +144,25 @@ def render_video(rec: Recording, out: str | Path, options: VideoOptions | None =
     executive = executive_as_recorded(rec, skills)
     executive.world._camera_id(options.camera)  # an unknown camera says so before encoding
     out.parent.mkdir(parents=True, exist_ok=True)
-    writer = imageio_ffmpeg.write_frames(str(out), (options.width, options.height),
-                                         fps=options.fps, codec="libx264",
-                                         pix_fmt_out="yuv420p", quality=None,
-                                         ffmpeg_log_level="error", macro_block_size=2,
-                                         output_params=["-preset", "veryfast", "-crf", "23"])
-    writer.send(None)  # start the encoder
-    filmer = _Filmer(rec, options, writer)
+    writer = Encoder(out, options.width, options.height, options.fps)
+    workers = _workers(rec, options)
+    world, pool, render = executive.world, None, None
+    camera = world._camera_id(options.camera)
+    if workers:
+        pool = FramePool(world.model, camera, options.width, options.height, writer.send,
+                         workers)
+    else:
+        render = frame_renderer(world.model, camera, options.width, options.height)
+    filmer = _Filmer(rec, options, writer, render, pool)
     executive.observers.append(filmer)
     try:
         executive.run(max_ticks=len(rec.ticks))
+        if pool is not None:
+            pool.close()
+    except BaseException:
+        if pool is not None:
+            pool.abort()
+        raise
     finally:
         writer.close()
         executive.world.close()
@@ -134,4 +173,5 @@ def render_video(rec: Recording, out: str | Path, options: VideoOptions | None =
     return {"video": str(out), "frames": filmer.frames, "fps": options.fps,
             "width": options.width, "height": options.height, "camera": options.camera,
             "seconds": filmer.frames / options.fps, "wall_s": time.perf_counter() - start_wall,
-            "render_s": filmer.render_s, "ticks_diverged": filmer.diverged}
+            "render_s": filmer.render_s, "ticks_diverged": filmer.diverged,
+            "render_workers": workers}

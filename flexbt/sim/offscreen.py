@@ -49,36 +49,46 @@ def _shared_context(width: int, height: int) -> object | None:
     return ctx
 
 
+# a preview's rounded shapes: fewer facets (numslices, numstacks, numquads; MuJoCo's defaults
+# are 28, 16, 4), a fifth less per frame; the pictures differ by 0.3 levels of 255 on average
+_PREVIEW_QUALITY = {"numslices": 16, "numstacks": 8, "numquads": 1}
+
+
 class OffscreenRenderer:
     """Headless RGB and depth rendering of one image size."""
     def __init__(self, model: mujoco.MjModel, width: int, height: int,
-                 max_geom: int = 10000, preview: bool = False) -> None:
-        """``preview``: for people, not perception: no shadows, reflections or multisampling
-        (a fifth of the cost under a software rasteriser)."""
+                 max_geom: int = 10000, preview: bool = False,
+                 option: mujoco.MjvOption | None = None, skybox: bool = True) -> None:
+        """``preview``: for people, not perception: no shadows, reflections or multisampling,
+        coarser round shapes (a fifth of the cost under a software rasteriser). ``option``:
+        what is drawn (MuJoCo's default: geom groups 0-2); ``skybox``: the background."""
         if width <= 0 or height <= 0:
             raise FlexbtError(f"image size must be positive, got {width}x{height}")
         self.model, self.width, self.height = model, width, height
         self._context = _shared_context(width, height)
-        vis = model.vis.global_
-        saved = vis.offwidth, vis.offheight, model.vis.quality.offsamples
+        vis, quality = model.vis.global_, model.vis.quality
+        settings = {"offsamples": 0, **_PREVIEW_QUALITY} if preview else {}
+        saved = vis.offwidth, vis.offheight, {k: getattr(quality, k) for k in settings}
         vis.offwidth, vis.offheight = width, height  # the buffer this renderer needs, no larger
-        if preview:
-            model.vis.quality.offsamples = 0
+        for key, value in settings.items():
+            setattr(quality, key, value)
+        self._one_pass_depth = preview  # no multisampling's resolve to shift the depth
         try:
             self._mjr = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
         finally:
-            vis.offwidth, vis.offheight, model.vis.quality.offsamples = saved
+            vis.offwidth, vis.offheight = saved[0], saved[1]
+            for key, value in saved[2].items():
+                setattr(quality, key, value)
         self._scene = mujoco.MjvScene(model, maxgeom=max_geom)
         if preview:
             self._scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
             self._scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
-        self._option = mujoco.MjvOption()
+        self._scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = skybox
+        self._option = option or mujoco.MjvOption()
         self._rect = mujoco.MjrRect(0, 0, width, height)
         self._mjr.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
 
-    def render(self, data: mujoco.MjData, camera: int, depth: bool = False
-               ) -> tuple[np.ndarray, np.ndarray | None]:
-        """RGB (H, W, 3) uint8 and, if asked, metric depth (H, W) float32 along the optical axis."""
+    def _draw(self, data: mujoco.MjData, camera: int) -> None:
         if self._mjr is None:
             raise FlexbtError("render after close")
         if self._context is not None:
@@ -89,6 +99,25 @@ class OffscreenRenderer:
                                mujoco.mjtCatBit.mjCAT_ALL.value, self._scene)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._mjr)
         mujoco.mjr_render(self._rect, self._scene, self._mjr)
+
+    def buffers(self, data: mujoco.MjData, camera: int) -> tuple[np.ndarray, np.ndarray]:
+        """A preview's colour and depth buffers as GL has them: bottom row first, depth from 1
+        (near) to 0 (far), not metric."""
+        if not self._one_pass_depth:
+            raise FlexbtError("raw buffers come from a preview renderer (no multisampling)")
+        self._draw(data, camera)
+        rgb = np.empty((self.height, self.width, 3), np.uint8)
+        z = np.empty((self.height, self.width), np.float32)
+        mujoco.mjr_readPixels(rgb, z, self._rect, self._mjr)
+        return rgb, z
+
+    def render(self, data: mujoco.MjData, camera: int, depth: bool = False
+               ) -> tuple[np.ndarray, np.ndarray | None]:
+        """RGB (H, W, 3) uint8 and, if asked, metric depth (H, W) float32 along the optical axis."""
+        if depth and self._one_pass_depth:
+            rgb, z = self.buffers(data, camera)
+            return np.flipud(rgb).copy(), self._metric(np.flipud(z))
+        self._draw(data, camera)
         rgb = np.empty((self.height, self.width, 3), np.uint8)
         mujoco.mjr_readPixels(rgb, None, self._rect, self._mjr)
         if not depth:

@@ -33,11 +33,22 @@ def test_the_video_decodes_with_the_frames_and_size_asked(recorded, tmp_path):
     assert size == (120, 160) and codec in (b"avc1", b"h264", b"H264")
 
 
+def test_a_video_rendered_by_worker_processes_has_every_frame(recorded, tmp_path):
+    path, _ = recorded
+    out = render_video(Recording.open(path), tmp_path / "w.mp4",
+                       VideoOptions(fps=10, width=160, height=120, start=1.0, end=2.0, workers=2))
+    assert out["render_workers"] == 2 and out["ticks_diverged"] == 0
+    assert out["frames"] == 10  # 1.0 .. 1.9 s
+    assert _frames(tmp_path / "w.mp4")[:2] == (10, (120, 160))
+
+
 def test_bad_video_options_are_refused():
     with pytest.raises(InvalidValueError, match="even numbers"):
         VideoOptions(width=161)
     with pytest.raises(InvalidValueError, match="the end comes before the start"):
         VideoOptions(start=3.0, end=1.0)
+    with pytest.raises(InvalidValueError, match="render workers"):
+        VideoOptions(workers=-1)
 
 
 def test_a_snapshot_draws_the_moment_with_its_beliefs(recorded, tmp_path, capsys):
