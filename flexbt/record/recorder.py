@@ -43,9 +43,13 @@ from flexbt.record.scene_geometry import moving_bodies, planning_scene_update, s
 from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA, schema
 
 _JSON = json.JSONEncoder(separators=(",", ":"), check_circular=False)
+_TICK = ('{"tick":%d,"time":%r,"status":"%s","statuses":"%s","active":[%s],"feedback":%s,'
+         '"state_hash":%d}')
 START_STATE = mujoco.mjtState.mjSTATE_INTEGRATION  # all that the next step depends on
 LINK_EVERY = 5  # ticks between the robot links' transforms (10 Hz: Foxglove interpolates)
 STATUS_LETTER = {"SUCCESS": "S", "FAILURE": "F", "RUNNING": "R", "INVALID": "-"}
+_LETTER = {py_trees.common.Status[name]: letter for name, letter in STATUS_LETTER.items()}
+_RUNNING, _INVALID = py_trees.common.Status.RUNNING, py_trees.common.Status.INVALID
 PROFILE = "flexbt"
 
 
@@ -180,6 +184,8 @@ class Recorder:
         self._executive: Any = None
         self._nodes: list[py_trees.behaviour.Behaviour] = []
         self._world_time = 0.0
+        self._feedback: dict[str, str] | None = None
+        self._feedback_json = "{}"
         self.finished = False
         self.messages = 0
         self.tick = 0
@@ -317,27 +323,27 @@ class Recorder:
         world = executive.world
         t = self._world_time = world.time
         self.tick = executive.ticks
-        letters, active, feedback = [], [], {}
-        for i, node in enumerate(self._nodes):
-            status = node.status.name
-            letters.append(STATUS_LETTER[status])
-            if status == "RUNNING":
-                active.append(i)
-            if node.feedback_message and status != "INVALID":
-                feedback[str(i)] = node.feedback_message
+        nodes = self._nodes
+        letters = "".join([_LETTER[node.status] for node in nodes])
+        active = [i for i, node in enumerate(nodes) if node.status is _RUNNING]
+        feedback = {str(i): node.feedback_message for i, node in enumerate(nodes)
+                    if node.feedback_message and node.status is not _INVALID}
         d = world.data
         state_hash = zlib.crc32(d.qpos.tobytes() + d.qvel.tobytes())
-        self.write("/flexbt/tick", {"tick": self.tick, "time": round(t, 6),
-                                    "status": executive.tree.root.status.name,
-                                    "statuses": "".join(letters), "active": active,
-                                    "feedback": feedback, "state_hash": state_hash})
-        # the two per-tick streams are formatted from templates: json.dumps costs 3x more
         ns = round(t * 1e9)
+        # the per-tick streams are formatted from templates: json.dumps costs 3x more
+        if feedback != self._feedback:
+            self._feedback, self._feedback_json = feedback, _JSON.encode(feedback)
+        self.write_raw("/flexbt/tick", _TICK % (
+            self.tick, round(float(t), 6), executive.tree.root.status.name, letters,
+            ",".join(map(str, active)), self._feedback_json, state_hash), ns)
         sec, nsec = divmod(ns, 1_000_000_000)
         joint_values = np.empty(2 * len(self._qadr))
         joint_values[0::2] = d.qpos[self._qadr]
         joint_values[1::2] = d.qvel[self._dadr]
-        self.write_raw("/joint_states", self._joint_fmt % (sec, nsec, *joint_values), ns)
+        # Python floats: %-formatting numpy's costs twice as much
+        self.write_raw("/joint_states", self._joint_fmt % (sec, nsec, *joint_values.tolist()),
+                       ns)
         self.write_raw("/tf", self._frames(world, sec, nsec), ns)
         if time.perf_counter() - self._last_flush >= self.options.flush_interval:
             self._flush()
@@ -345,12 +351,13 @@ class Recorder:
     def _frames(self, world: Any, sec: int, nsec: int) -> str:
         """The base and TCP every tick; an object's true pose when it moved (or first)."""
         robot = world.robot
-        x, y, yaw = robot.base_pose()
+        x, y, yaw = robot.base_pose().tolist()
         pos, rot = robot.tcp_pose()
         tcp_q = np.empty(4)
         mujoco.mju_mat2Quat(tcp_q, np.ascontiguousarray(rot).reshape(-1))
-        text = self._tf_fmt % (sec, nsec, x, y, np.sin(yaw / 2), np.cos(yaw / 2),
-                               sec, nsec, *pos, *tcp_q[1:], tcp_q[0])
+        w, qx, qy, qz = tcp_q.tolist()
+        text = self._tf_fmt % (sec, nsec, x, y, math.sin(yaw / 2), math.cos(yaw / 2),
+                               sec, nsec, *pos.tolist(), qx, qy, qz, w)
         d = world.data
         now = np.concatenate([d.xpos[self._body_ids], d.xquat[self._body_ids]], axis=1)
         changed = np.max(np.abs(now - self._body_last), axis=1) > 1e-4
@@ -360,8 +367,9 @@ class Recorder:
         if len(moved):
             self._body_last[moved] = now[moved]
             fmt = self._body_fmt
-            text += "".join(fmt[k] % (sec, nsec, *now[k, :3], *now[k, 4:], now[k, 3])
-                            for k in moved.tolist())
+            text += "".join(fmt[k] % (sec, nsec, *pose[:3], *pose[4:], pose[3])
+                            for k, pose in zip(moved.tolist(), now[moved].tolist(),
+                                               strict=True))
         return '{"transforms":[' + text + "]}"
 
     # --- events ----------------------------------------------------------------------------------
