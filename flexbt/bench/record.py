@@ -15,8 +15,9 @@ from flexbt.trees.executive import Executive
 from flexbt.trees.loader import load_mission
 
 
-def _run(mission_path: Path, seed: int, path: Path | None, images: bool = True,
-         live: LiveStream | None = None) -> tuple[float, float, int]:
+def timed_run(mission_path: Path, seed: int, path: Path | None, images: bool = True,
+              live: LiveStream | None = None) -> tuple[float, float, int]:
+    """The mission run (recorded to ``path`` unless None): (wall s, simulated s, file bytes)."""
     executive = Executive(load_mission(mission_path), seed=seed)
     recorder = None
     if path is not None:
@@ -38,7 +39,7 @@ def _run_live(mission_path: Path, seed: int, path: Path) -> float:
                               stdout=subprocess.PIPE, text=True)
     try:
         client.stdout.readline()  # "connected": it subscribes as the channels are advertised
-        wall, _, _ = _run(mission_path, seed, path, live=live)
+        wall, _, _ = timed_run(mission_path, seed, path, live=live)
     finally:
         live.close()
         client.communicate(timeout=30)
@@ -48,17 +49,17 @@ def _run_live(mission_path: Path, seed: int, path: Path) -> float:
 def bench_record(mission_path: Path = DEMO, seed: int = 0, repeats: int = 3) -> dict[str, object]:
     """Each way ``repeats`` times, alternating; the fastest of each kept (a shared machine's slow
     runs measure its neighbours, as ``timeit`` says)."""
-    _run(mission_path, seed, None)  # warm-up: GL context, compiled checker cache
+    timed_run(mission_path, seed, None)  # warm-up: GL context, compiled checker cache
     plain, recorded, streamed, sizes, sims = [], [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(repeats):
-            plain.append(_run(mission_path, seed, None)[0])
-            wall, sim, size = _run(mission_path, seed, Path(tmp) / f"r{k}.mcap")
+            plain.append(timed_run(mission_path, seed, None)[0])
+            wall, sim, size = timed_run(mission_path, seed, Path(tmp) / f"r{k}.mcap")
             recorded.append(wall)
             sizes.append(size)
             sims.append(sim)
             streamed.append(_run_live(mission_path, seed, Path(tmp) / f"l{k}.mcap"))
-        _, sim_ni, size_ni = _run(mission_path, seed, Path(tmp) / "noimg.mcap", images=False)
+        _, sim_ni, size_ni = timed_run(mission_path, seed, Path(tmp) / "noimg.mcap", images=False)
     per_minute = sum(sizes) / sum(sims) * 60.0
     return {"overhead_ratio": min(recorded) / min(plain) - 1.0,
             "overhead_ratio_live": min(streamed) / min(plain) - 1.0,

@@ -56,8 +56,13 @@ _worker: dict[str, Any] = {}
 
 
 def _start_worker(model: mujoco.MjModel, camera: int, width: int, height: int) -> None:
-    _worker.update(model=model, data=mujoco.MjData(model),
-                   render=frame_renderer(model, camera, width, height))
+    # a failing initializer makes the pool start another worker without end: the failure is
+    # kept and raised by the first frame instead
+    try:
+        _worker.update(model=model, data=mujoco.MjData(model),
+                       render=frame_renderer(model, camera, width, height))
+    except Exception as error:
+        _worker["error"] = error
 
 
 def _pose(model: mujoco.MjModel, data: mujoco.MjData, job: FrameJob) -> None:
@@ -68,6 +73,8 @@ def _pose(model: mujoco.MjModel, data: mujoco.MjData, job: FrameJob) -> None:
 def _render(job: FrameJob) -> tuple[bytes, int]:
     from flexbt.record.video import overlay
 
+    if "error" in _worker:
+        raise FlexbtError(f"a render worker could not start: {_worker['error']}")
     _pose(_worker["model"], _worker["data"], job)
     return overlay(_worker["render"](_worker["data"]), list(job.lines)).tobytes(), job.repeats
 
@@ -115,15 +122,8 @@ class FramePool:
                 for _ in range(repeats):
                     self._write(frame)
                 self._slots.release()
-        except BaseException as error:  # given to the re-simulation's thread
+        except BaseException as error:  # raised in the re-simulation's thread by submit()
             self._error = error
-            while True:  # no submit waits for a slot that will never come back
-                self._slots.release()
-                try:
-                    if self._jobs.get_nowait() is _DONE:
-                        return
-                except queue.Empty:
-                    return
 
     def _raise(self) -> None:
         if self._error is not None:

@@ -142,12 +142,12 @@ def render_video(rec: Recording, out: str | Path, options: VideoOptions | None =
     options = options or VideoOptions()
     start_wall = time.perf_counter()
     executive = executive_as_recorded(rec, skills)
-    executive.world._camera_id(options.camera)  # an unknown camera says so before encoding
+    world = executive.world
+    camera = world._camera_id(options.camera)  # an unknown camera says so before encoding
     out.parent.mkdir(parents=True, exist_ok=True)
     writer = Encoder(out, options.width, options.height, options.fps)
     workers = _workers(rec, options)
-    world, pool, render = executive.world, None, None
-    camera = world._camera_id(options.camera)
+    pool, render = None, None
     if workers:
         pool = FramePool(world.model, camera, options.width, options.height, writer.send,
                          workers)
@@ -165,7 +165,7 @@ def render_video(rec: Recording, out: str | Path, options: VideoOptions | None =
         raise
     finally:
         writer.close()
-        executive.world.close()
+        world.close()
     if filmer.frames == 0:
         out.unlink(missing_ok=True)
         raise FlexbtError(f"{rec.path}: no frame between --from and --to (the run lasted until "

@@ -64,20 +64,20 @@ class OffscreenRenderer:
         what is drawn (MuJoCo's default: geom groups 0-2); ``skybox``: the background."""
         if width <= 0 or height <= 0:
             raise FlexbtError(f"image size must be positive, got {width}x{height}")
-        self.model, self.width, self.height = model, width, height
+        self.model, self.width, self.height, self.preview = model, width, height, preview
         self._context = _shared_context(width, height)
         vis, quality = model.vis.global_, model.vis.quality
         settings = {"offsamples": 0, **_PREVIEW_QUALITY} if preview else {}
-        saved = vis.offwidth, vis.offheight, {k: getattr(quality, k) for k in settings}
+        saved_size = vis.offwidth, vis.offheight
+        saved_quality = {k: getattr(quality, k) for k in settings}
         vis.offwidth, vis.offheight = width, height  # the buffer this renderer needs, no larger
         for key, value in settings.items():
             setattr(quality, key, value)
-        self._one_pass_depth = preview  # no multisampling's resolve to shift the depth
         try:
             self._mjr = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
         finally:
-            vis.offwidth, vis.offheight = saved[0], saved[1]
-            for key, value in saved[2].items():
+            vis.offwidth, vis.offheight = saved_size
+            for key, value in saved_quality.items():
                 setattr(quality, key, value)
         self._scene = mujoco.MjvScene(model, maxgeom=max_geom)
         if preview:
@@ -103,7 +103,7 @@ class OffscreenRenderer:
     def buffers(self, data: mujoco.MjData, camera: int) -> tuple[np.ndarray, np.ndarray]:
         """A preview's colour and depth buffers as GL has them: bottom row first, depth from 1
         (near) to 0 (far), not metric."""
-        if not self._one_pass_depth:
+        if not self.preview:  # multisampling's resolve would shift the depth
             raise FlexbtError("raw buffers come from a preview renderer (no multisampling)")
         self._draw(data, camera)
         rgb = np.empty((self.height, self.width, 3), np.uint8)
@@ -114,7 +114,7 @@ class OffscreenRenderer:
     def render(self, data: mujoco.MjData, camera: int, depth: bool = False
                ) -> tuple[np.ndarray, np.ndarray | None]:
         """RGB (H, W, 3) uint8 and, if asked, metric depth (H, W) float32 along the optical axis."""
-        if depth and self._one_pass_depth:
+        if depth and self.preview:
             rgb, z = self.buffers(data, camera)
             return np.flipud(rgb).copy(), self._metric(np.flipud(z))
         self._draw(data, camera)

@@ -7,23 +7,6 @@ from flexbt.errors import FlexbtError
 from flexbt.record.frame_pool import FrameJob, FramePool, frame_renderer
 from flexbt.record.video import overlay
 
-XML = """
-<mujoco>
-  <worldbody>
-    <light pos="0 0 3"/>
-    <geom type="plane" size="2 2 0.1" rgba="0.5 0.5 0.5 1"/>
-    <body name="arm" pos="0 0 0.1">
-      <joint type="hinge" axis="0 0 1"/>
-      <geom type="capsule" fromto="0 0 0 0.4 0 0.3" size="0.04" rgba="1 0 0 1"/>
-    </body>
-    <body name="person" mocap="true" pos="-0.5 0.2 0.4">
-      <geom type="capsule" size="0.1 0.3" rgba="0.9 0.6 0.4 1"/>
-    </body>
-    <camera name="fixed" pos="0 -1.5 1.2" xyaxes="1 0 0 0 0.6 0.8"/>
-  </worldbody>
-</mujoco>
-"""
-
 
 def _jobs(model):
     data = mujoco.MjData(model)
@@ -34,18 +17,19 @@ def _jobs(model):
                        (f"frame {k}",), repeats=1 + (k == 2))
 
 
-def test_frames_from_workers_are_the_in_line_pictures_in_order():
-    model = mujoco.MjModel.from_xml_string(XML)
+def test_frames_from_workers_are_the_in_line_pictures_in_order(moving_world):
+    model, _ = moving_world
+    camera = model.camera("fixed").id
     jobs = list(_jobs(model))
     data = mujoco.MjData(model)
-    render = frame_renderer(model, 0, 96, 64)
+    render = frame_renderer(model, camera, 96, 64)
     want = []
     for job in jobs:
         data.qpos[:], data.mocap_pos[:] = job.qpos, job.mocap_pos
         mujoco.mj_fwdPosition(model, data)
         want += [overlay(render(data), list(job.lines)).tobytes()] * job.repeats
     got = []
-    pool = FramePool(model, 0, 96, 64, got.append, workers=2, ahead=2)
+    pool = FramePool(model, camera, 96, 64, got.append, workers=2, ahead=2)
     for job in jobs:
         pool.submit(job)
     pool.close()
@@ -53,7 +37,17 @@ def test_frames_from_workers_are_the_in_line_pictures_in_order():
     assert len({frame for frame in got}) == 5  # each state its own picture
 
 
-def test_a_pool_needs_a_worker():
-    model = mujoco.MjModel.from_xml_string(XML)
+def test_a_worker_that_cannot_start_fails_the_video_with_the_reason(moving_world):
+    model, _ = moving_world
+    pool = FramePool(model, model.ncam + 3, 96, 64, lambda frame: None, workers=1)
+    with pytest.raises(FlexbtError, match="a render worker could not start"):
+        for job in _jobs(model):
+            pool.submit(job)
+        pool.close()
+    pool.abort()
+
+
+def test_a_pool_needs_a_worker(moving_world):
+    model, _ = moving_world
     with pytest.raises(FlexbtError, match="at least one worker"):
         FramePool(model, 0, 96, 64, lambda frame: None, workers=0)

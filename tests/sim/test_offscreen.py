@@ -4,6 +4,7 @@ import pytest
 
 from flexbt.errors import FlexbtError
 from flexbt.sim.offscreen import OffscreenRenderer
+from tests.conftest import posed
 
 XML = """
 <mujoco>
@@ -21,10 +22,7 @@ XML = """
 
 @pytest.fixture(scope="module")
 def scene():
-    model = mujoco.MjModel.from_xml_string(XML)
-    data = mujoco.MjData(model)
-    mujoco.mj_forward(model, data)
-    return model, data
+    return posed(XML)
 
 
 def test_images_equal_mujocos_renderer(scene):
