@@ -36,7 +36,6 @@ class NavigationOptions:
     planner: str = "RRTConnect"
     time_limit: float = 2.0          # s
     simplify_rounds: int = 8         # shortcutting rounds (a count: repeatable)
-    simplify_time: float = 0.25      # s, a safety cap on those rounds
     resolution: float = 0.02         # m (and rad) between checked poses
     padding: float = 0.05            # m kept from fixtures
     bounds: tuple[float, float, float, float] = (-4.0, 4.0, -4.0, 4.0)  # x_min x_max y_min y_max
@@ -172,20 +171,18 @@ def _solve_se2(planner: BasePlanner, opts: NavigationOptions, q_full: np.ndarray
     if si.checkMotion(s, g) and first_invalid_segment(
             straight, lambda p: planner.pose_valid(q_full, p, free), opts.resolution / 2) is None:
         return straight
-    simplify_time = opts.simplify_time
     if free is None:
         setup.solve(opts.time_limit)
     else:  # a way around other robots: a budget of checks, not of time, so that runs repeat
-        budget, cap = _CHECK_BUDGET * opts.time_limit, time.perf_counter() + 10 * opts.time_limit
+        budget = _CHECK_BUDGET * opts.time_limit
+        cap = time.perf_counter() + max(_RUNAWAY_S, 10 * opts.time_limit)
         setup.solve(ob.PlannerTerminationCondition(
             lambda: checks[0] > budget or time.perf_counter() > cap))
-        simplify_time = 10 * opts.simplify_time
     if not setup.haveExactSolutionPath():
         return None
     path = setup.getSolutionPath()
-    if path.getStateCount() > 2 and simplify_time > 0:
-        _simplify(setup.getPathSimplifier(), path, time.perf_counter() + simplify_time,
-                  opts.simplify_rounds)
+    if path.getStateCount() > 2:
+        _simplify(setup.getPathSimplifier(), path, opts.simplify_rounds)
     out = np.array([[path.getState(k).getX(), path.getState(k).getY(), path.getState(k).getYaw()]
                     for k in range(path.getStateCount())])
     out[:, 2] = np.unwrap(out[:, 2])
@@ -193,6 +190,7 @@ def _solve_se2(planner: BasePlanner, opts: NavigationOptions, q_full: np.ndarray
 
 
 _CHECK_BUDGET = 20000  # validity checks per second of time limit, for repeatable detours
+_RUNAWAY_S = 60.0  # s: a guard only (a loaded machine checks 1,500 poses/s); the budget ends it
 _PERIOD = 0.01  # s: a base controller at 100 Hz; the base's own servo loop ramps between
 _NO_ACTUATORS = np.zeros(0, int)  # it commands the base's ramp, not the servos
 

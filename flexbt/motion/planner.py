@@ -42,7 +42,6 @@ class PlannerOptions:
     range: float = 0.5              # max extension step (rad); 0: OMPL's default
     time_limit: float = 1.0         # s, planning
     simplify_rounds: int = 8        # shortcutting rounds after planning (a count: repeatable)
-    simplify_time: float = 0.25     # s, a safety cap on those rounds
     resolution: float = 0.05        # rad, motion checking step while planning
     validation_step: float = 0.01   # rad (largest joint step), dense check of the final path
     seed: int = 0
@@ -54,8 +53,8 @@ class PlannerOptions:
         for name in ("time_limit", "resolution", "validation_step"):
             if getattr(self, name) <= 0:
                 raise FlexbtError(f"planner option {name} must be positive")
-        if self.range < 0 or self.simplify_time < 0:
-            raise FlexbtError("planner options range and simplify_time must not be negative")
+        if self.range < 0 or self.simplify_rounds < 0:
+            raise FlexbtError("planner options range and simplify_rounds must not be negative")
 
 
 @dataclass(frozen=True)
@@ -277,26 +276,28 @@ def _solve(planner: ArmPlanner, start: np.ndarray, goal: np.ndarray, resolution:
                     f"({opts.planner})", planner=opts.planner, plan_ms=plan_ms, checks=checks)
     path = setup.getSolutionPath()
     t0 = time.perf_counter()
-    if opts.simplify_time > 0 and path.getStateCount() > 2:
-        _simplify(setup.getPathSimplifier(), path, t0 + opts.simplify_time, opts.simplify_rounds)
+    if path.getStateCount() > 2:
+        _simplify(setup.getPathSimplifier(), path, opts.simplify_rounds)
     simplify_ms = (time.perf_counter() - t0) * 1000
     waypoints = np.array([[path.getState(k)[i] for i in range(n)]
                           for k in range(path.getStateCount())])
     return Plan(True, "", waypoints, opts.planner, plan_ms, simplify_ms, checks=checks)
 
 
-def _simplify(simplifier: og.PathSimplifier, path: og.PathGeometric, deadline: float,
-              rounds: int) -> None:
-    """Shortcut for a number of rounds (so that a seeded run repeats exactly), with a wall-clock
-    cap for safety: OMPL's own ``simplify`` runs a full pass whatever its budget."""
+def _simplify(simplifier: og.PathSimplifier, path: og.PathGeometric, rounds: int) -> None:
+    """Shortcut for a number of rounds, each a bounded number of tries, and no clock: a seeded run
+    repeats exactly on a loaded machine too (a wall-clock cap cut a fleet detour's last pass in CI).
+    OMPL's own ``simplify`` runs a full pass whatever its budget."""
+    if rounds == 0:
+        return
     simplifier.reduceVertices(path, max(4, path.getStateCount()))
     for _ in range(rounds):
-        if time.perf_counter() >= deadline or path.getStateCount() <= 2:
+        if path.getStateCount() <= 2:
             break
         before = path.length()
         simplifier.partialShortcutPath(path, 8, 8)
         simplifier.reduceVertices(path, 4, 4)
         if before - path.length() < 1e-3 * before:
             break
-    if path.getStateCount() > 2 and time.perf_counter() < deadline:
+    if path.getStateCount() > 2:
         simplifier.collapseCloseVertices(path, 4, 4)

@@ -3,8 +3,7 @@ planner:
   planner: RRTConnect      # RRTConnect, RRTstar, PRMstar, BITstar, RRT, KPIECE1, BKPIECE1, InformedRRTstar
   range: 0.5               # rad, extension step (0: OMPL's default)
   time_limit: 1.0          # s per query
-  simplify_rounds: 8       # shortcutting rounds (a count, so that seeded runs repeat)
-  simplify_time: 0.25      # s, a safety cap on those rounds
+  simplify_rounds: 8       # shortcutting rounds (a count, no clock: seeded runs repeat; 0: none)
   resolution: 0.05         # rad between checked states while planning (paths are re-checked densely)
   validation_step: 0.01    # rad, dense check of the final path
 ik:

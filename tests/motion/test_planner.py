@@ -65,6 +65,30 @@ def test_same_seed_same_plan(setup):
     np.testing.assert_array_equal(a.waypoints, b.waypoints)
 
 
+class _SlowClock:
+    """A machine so loaded that every clock read finds 0.2 s more gone."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def perf_counter(self) -> float:
+        self.now += 0.2
+        return self.now
+
+
+def test_a_loaded_machine_plans_the_same_path(setup, monkeypatch):
+    import flexbt.motion.planner as planner_module
+
+    valid, lo, hi = setup
+    # a short range: a long raw path, so that the rounds matter; the search is not what is timed
+    opts = PlannerOptions(seed=2, range=0.2, time_limit=30.0)
+    idle = ArmPlanner(valid, lo, hi, opts).plan(START, GOAL)
+    monkeypatch.setattr(planner_module, "time", _SlowClock())
+    loaded = ArmPlanner(valid, lo, hi, opts).plan(START, GOAL)
+    assert len(idle.waypoints) > 2  # it was shortcut, not a straight line
+    np.testing.assert_array_equal(idle.waypoints, loaded.waypoints)
+
+
 def test_free_straight_line_is_returned_directly(setup):
     valid, lo, hi = setup
     goal = START + np.array([0.2, 0, 0, 0, 0, 0, 0])
