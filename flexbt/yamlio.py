@@ -55,7 +55,11 @@ class YamlList(list):
         return f"{self.source}:{line}:{col}"
 
 
-class _Loader(yaml.SafeLoader):
+# libyaml's parser where PyYAML's wheel has it (the pure-Python one took 60 ms a scene file)
+_SafeLoader = yaml.CSafeLoader if getattr(yaml, "__with_libyaml__", False) else yaml.SafeLoader
+
+
+class _Loader(_SafeLoader):  # type: ignore[misc, valid-type]
     """SafeLoader whose containers remember positions, with YAML 1.2 booleans: only true and
     false are booleans, so that ``on: tray`` means the word 'on'."""
 
