@@ -90,8 +90,9 @@ def test_workers_run_a_mission_as_this_process_does():
     """Workers (forked, or spawned where this process has rendered) give the same outcome."""
     from flexbt.paths import robots_dir
 
-    demo = str(robots_dir().parent / "trees" / "pick_and_place.tree")
-    trials = [Trial(demo, s) for s in (3, 4)]
+    # driving and seeing through rendered images: what a worker must do as this process does
+    survey = str(robots_dir().parent / "trees" / "survey.tree")
+    trials = [Trial(survey, s) for s in (3, 4)]
     here = run_campaign(trials[:1], CampaignOptions(workers=1)) + \
         run_campaign(trials[1:], CampaignOptions(workers=1))
     forked = run_campaign(trials, CampaignOptions(workers=2))

@@ -45,11 +45,26 @@ def test_a_bad_fleet_is_refused_with_the_fix(tmp_path, text, message):
         mission(tmp_path, text)
 
 
+# r2 breaks down on its way to station B; r1 drives round it, looks, and goes on to the tray
+# (fleet_breakdown.tree without grasps: the fleet's planning, recording and repeat are the point)
+BREAKDOWN = HEAD + """robots:
+  r1: {start: park_1, tree: {sequence: [{navigate: {to: station_a}},
+                                        {perceive: {object: red_cup}}, {navigate: {to: tray}}]}}
+  r2: {start: park_2, tree: {navigate: {to: station_b}}}
+faults:
+  - {at: 5.0, breakdown: {robot: r2}}
+expect:
+  - {robot: r1, status: success}
+  - {robot: r2, status: broken}
+"""
+
+
 def _run(tmp_path, name):
     out = tmp_path / f"{name}.mcap"
-    mission = str(TREES / "fleet_breakdown.tree")
-    proc = subprocess.run([sys.executable, "-m", "flexbt", "run", mission, "--record", str(out),
-                           "--json"], capture_output=True, text=True, timeout=300)
+    mission = tmp_path / "breakdown.tree"
+    mission.write_text(BREAKDOWN)
+    proc = subprocess.run([sys.executable, "-m", "flexbt", "run", str(mission), "--record",
+                           str(out), "--json"], capture_output=True, text=True, timeout=300)
     return proc, out
 
 
@@ -74,8 +89,13 @@ def test_a_fleet_run_is_recorded_per_robot_and_repeats_bitwise(tmp_path):
 
 
 def test_replay_narrows_to_one_robot_and_asks_for_one_where_it_must(tmp_path):
-    proc, rec = _run(tmp_path, "a")
-    assert proc.returncode == 0
+    mission = tmp_path / "two.tree"  # a short fleet run: what is asked of replay is the point
+    mission.write_text(HEAD + "robots:\n  r1: {tree: {wait: {seconds: 4}}}\n"
+                              "  r2: {start: park_3, tree: {wait: {seconds: 4}}}\n")
+    rec = tmp_path / "two.mcap"
+    proc = subprocess.run([sys.executable, "-m", "flexbt", "run", str(mission), "--record",
+                           str(rec), "--json"], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
     one = subprocess.run([sys.executable, "-m", "flexbt", "replay", str(rec), "--robot", "r1",
                           "--json"], capture_output=True, text=True, timeout=120)
     assert json.loads(one.stdout)["status"] == "success"

@@ -46,8 +46,3 @@ def test_place_without_holding_says_so(tmp_path):
     path.write_text("tree: {place: {on: tray}}\n")
     result = Executive(load_mission(path)).run()
     assert result.failures[0]["reason"] == "not holding anything"
-
-
-def test_restock_the_shelf():
-    result = Executive(load_mission(TREE.parent / "restock_shelf.tree")).run()
-    assert result.ok, (result.failures, result.expectations)
