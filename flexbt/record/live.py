@@ -3,7 +3,9 @@ WebSocket protocol (the official ``foxglove-sdk`` server), so that Foxglove conn
 ``ws://127.0.0.1:PORT`` shows the robot, the tree and the cameras while the run goes on.
 
 It binds 127.0.0.1 unless told otherwise. The recorder hands it each message it writes (the same
-JSON, with the same schemas): a live view costs no second encoding.
+JSON, with the same schemas): a live view costs no second encoding. The per-tick channels
+(``/flexbt/tick``, ``/joint_states``, ``/tf``) are streamed at most ``tick_rate`` times a second of
+wall time, and at every tick where a node's status changed; the recording keeps every tick.
 """
 
 from __future__ import annotations
@@ -15,12 +17,18 @@ from flexbt.errors import FlexbtError
 from flexbt.record.schemas import schema
 
 DEFAULT_PORT = 8765
+DEFAULT_TICK_RATE = 30.0  # per second of wall time: a screen's rate; Foxglove draws no faster
 
 
 class LiveStream:
     """A Foxglove WebSocket server with a channel for each topic the recorder writes."""
 
-    def __init__(self, port: int = DEFAULT_PORT, host: str = "127.0.0.1") -> None:
+    def __init__(self, port: int = DEFAULT_PORT, host: str = "127.0.0.1",
+                 tick_rate: float = DEFAULT_TICK_RATE) -> None:
+        """``tick_rate``: the per-tick channels' most messages a second of wall time (ticks where
+        a node's status changed are streamed whatever the rate)."""
+        if not tick_rate > 0:
+            raise FlexbtError(f"live tick_rate must be > 0 per second, got {tick_rate}")
         import foxglove
 
         self._foxglove = foxglove
@@ -33,6 +41,7 @@ class LiveStream:
                               f"({exc}); choose another port (--live PORT, 0 picks a free "
                               f"one)") from None
         self.host = host
+        self.period = 1.0 / tick_rate
         self._channels: dict[str, Any] = {}
 
     @property

@@ -47,6 +47,7 @@ _TICK = ('{"tick":%d,"time":%r,"status":"%s","statuses":"%s","active":[%s],"feed
          '"state_hash":%d}')
 START_STATE = mujoco.mjtState.mjSTATE_INTEGRATION  # all that the next step depends on
 LINK_EVERY = 5  # ticks between the robot links' transforms (10 Hz: Foxglove interpolates)
+LIVE_REFRESH_S = 1.0  # s of wall time between live frames of everything (late clients)
 STATUS_LETTER = {"SUCCESS": "S", "FAILURE": "F", "RUNNING": "R", "INVALID": "-"}
 _LETTER = {py_trees.common.Status[name]: letter for name, letter in STATUS_LETTER.items()}
 _RUNNING, _INVALID = py_trees.common.Status.RUNNING, py_trees.common.Status.INVALID
@@ -186,6 +187,8 @@ class Recorder:
         self._world_time = 0.0
         self._feedback: dict[str, str] | None = None
         self._feedback_json = "{}"
+        self._live_letters = ""  # the statuses last streamed, and when the next tick is due
+        self._live_due = self._live_refresh = 0.0
         self.finished = False
         self.messages = 0
         self.tick = 0
@@ -223,10 +226,10 @@ class Recorder:
             self.live.log(self.namespace + topic, schema_name or CHANNELS[topic], data, ns)
         self.messages += 1
 
-    def write_raw(self, topic: str, text: str, ns: int) -> None:
+    def write_raw(self, topic: str, text: str, ns: int, live: bool = True) -> None:
         data = text.encode()
         self._writer.add_message(self._channel(topic), log_time=ns, publish_time=ns, data=data)
-        if self.live is not None:
+        if live and self.live is not None:
             self.live.log(self.namespace + topic, CHANNELS[topic], data, ns)
         self.messages += 1
 
@@ -277,8 +280,9 @@ class Recorder:
                           '"y":%.5f,"z":%.5f},"rotation":{"x":%.6f,"y":%.6f,"z":%.6f,'
                           '"w":%.6f}}' for f in frames]
         self._body_last = np.full((len(ids), 7), np.inf)
-        # links every other tick (25 Hz at the default rate: smooth in the 3D panel, half the
-        # cost); objects every tick (their true poses are what a replay shows of them)
+        self._live_last = self._body_last.copy()
+        # links every LINK_EVERY ticks (Foxglove interpolates); objects every tick (their true
+        # poses are what a replay shows of them)
         self._is_link = np.array([f.startswith("links/") for f in frames], bool)
         ns = round(world.time * 1e9)
         sec, nsec = divmod(ns, 1_000_000_000)
@@ -334,22 +338,41 @@ class Recorder:
         # the per-tick streams are formatted from templates: json.dumps costs 3x more
         if feedback != self._feedback:
             self._feedback, self._feedback_json = feedback, _JSON.encode(feedback)
+        live = self.live is not None and self._live_tick(letters)
         self.write_raw("/flexbt/tick", _TICK % (
             self.tick, round(float(t), 6), executive.tree.root.status.name, letters,
-            ",".join(map(str, active)), self._feedback_json, state_hash), ns)
+            ",".join(map(str, active)), self._feedback_json, state_hash), ns, live)
         sec, nsec = divmod(ns, 1_000_000_000)
         joint_values = np.empty(2 * len(self._qadr))
         joint_values[0::2] = d.qpos[self._qadr]
         joint_values[1::2] = d.qvel[self._dadr]
         # Python floats: %-formatting numpy's costs twice as much
         self.write_raw("/joint_states", self._joint_fmt % (sec, nsec, *joint_values.tolist()),
-                       ns)
-        self.write_raw("/tf", self._frames(world, sec, nsec), ns)
+                       ns, live)
+        links = self.tick % LINK_EVERY == 0
+        self.write_raw("/tf", self._frames(world, sec, nsec, self._body_last, links), ns, False)
+        if live:  # what moved since the last streamed tick
+            self.live.log(self.namespace + "/tf", CHANNELS["/tf"],  # type: ignore[union-attr]
+                          self._frames(world, sec, nsec, self._live_last, True).encode(), ns)
         if time.perf_counter() - self._last_flush >= self.options.flush_interval:
             self._flush()
 
-    def _frames(self, world: Any, sec: int, nsec: int) -> str:
-        """The base and TCP every tick; an object's true pose when it moved (or first)."""
+    def _live_tick(self, letters: str) -> bool:
+        """Is this tick streamed? Each whose statuses changed, the others at the stream's rate
+        of wall time (a screen's: the recording keeps them all); and every ``LIVE_REFRESH_S``
+        every frame again, for a client that connected late."""
+        now = time.perf_counter()
+        if letters == self._live_letters and now < self._live_due:
+            return False
+        self._live_letters, self._live_due = letters, now + self.live.period  # type: ignore[union-attr]
+        if now >= self._live_refresh:
+            self._live_last[:] = np.inf
+            self._live_refresh = now + LIVE_REFRESH_S
+        return True
+
+    def _frames(self, world: Any, sec: int, nsec: int, last: np.ndarray, links: bool) -> str:
+        """The base and TCP; a body's true pose where it moved since ``last`` (updated), the
+        robot's links only where ``links``."""
         robot = world.robot
         x, y, yaw = robot.base_pose().tolist()
         pos, rot = robot.tcp_pose()
@@ -360,12 +383,12 @@ class Recorder:
                                sec, nsec, *pos.tolist(), qx, qy, qz, w)
         d = world.data
         now = np.concatenate([d.xpos[self._body_ids], d.xquat[self._body_ids]], axis=1)
-        changed = np.max(np.abs(now - self._body_last), axis=1) > 1e-4
-        if self.tick % LINK_EVERY:
+        changed = np.max(np.abs(now - last), axis=1) > 1e-4
+        if not links:
             changed &= ~self._is_link
         moved = np.flatnonzero(changed)
         if len(moved):
-            self._body_last[moved] = now[moved]
+            last[moved] = now[moved]
             fmt = self._body_fmt
             text += "".join(fmt[k] % (sec, nsec, *pose[:3], *pose[4:], pose[3])
                             for k, pose in zip(moved.tolist(), now[moved].tolist(),

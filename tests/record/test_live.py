@@ -97,3 +97,41 @@ def test_a_fleet_run_streams_each_robot_under_its_name(tmp_path):
     finally:
         out, _ = proc.communicate(timeout=60)
     assert proc.returncode == 0 and json.loads(out)["status"] == "success"
+
+
+class _Stream:
+    """What the recorder hands a live stream, kept (a stream whose rate never comes due)."""
+
+    period = 1e9
+
+    def __init__(self) -> None:
+        self.messages: list[tuple[str, bytes]] = []
+
+    def channel(self, topic, schema_name):
+        return topic
+
+    def log(self, topic, schema_name, data, ns):
+        self.messages.append((topic, data))
+
+
+def test_the_stream_keeps_every_change_of_status_and_thins_the_rest(tmp_path):
+    from flexbt.record.recorder import Recorder
+    from flexbt.record.recording import Recording
+    from flexbt.trees.executive import Executive
+    from flexbt.trees.loader import load_mission
+
+    mission = tmp_path / "m.tree"
+    mission.write_text("tree:\n  sequence:\n    - move_arm: {pose: ready}\n"
+                       "    - wait: {seconds: 1}\n    - move_arm: {pose: stow}\n")
+    executive, stream = Executive(load_mission(mission)), _Stream()
+    recorder = Recorder(tmp_path / "m.mcap", command_line=["test"], live=stream)
+    recorder.start(executive)
+    recorder.finish(executive.run())
+    ticks = Recording.open(tmp_path / "m.mcap").ticks
+    streamed = [json.loads(d) for t, d in stream.messages if t == "/flexbt/tick"]
+    changes = [t["statuses"] for k, t in enumerate(ticks)
+               if k == 0 or t["statuses"] != ticks[k - 1]["statuses"]]
+    assert [t["statuses"] for t in streamed] == changes and len(streamed) < len(ticks) / 10
+    frames = [json.loads(d)["transforms"] for t, d in stream.messages if t == "/tf"]
+    assert len(frames) == len(streamed)
+    assert any(f["child_frame_id"].startswith("links/") for f in frames[-1])  # the arm moved
