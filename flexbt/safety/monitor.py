@@ -107,6 +107,7 @@ class SafetyMonitor:
         self._next = world.time
         self._last_status = -math.inf
         self._room_since: float | None = None
+        self._last_seen: tuple[float, float] | None = None  # (time, separation) last measured
         self._enabled = False
         self.override.set_target(0.0, world.time)  # held until the first reading
         self.override.settle(world.time)
@@ -242,6 +243,8 @@ class SafetyMonitor:
         if len(points):
             gap = np.linalg.norm(points[:, None, :] - centres[None, :, :2], axis=2)
             sep = float(np.min(gap - self._rbound[None, :]))
+        measured = sep
+        sep, seen = self._held(sep, len(points) > 0, now)
         self.separation = sep
         motion = self.robot.motion
         window = self.params.reaction_time + self.override.stop(1.0)[0]
@@ -255,22 +258,35 @@ class SafetyMonitor:
         if reading is None:  # nothing measured yet: held, as a safety controller starts
             want, zone = 0.0, "stop"
         else:
-            want, zone = self._decide(sep, len(points) > 0, s_now, arm1, base, s_red)
+            want, zone = self._decide(sep, seen, s_now, arm1, base, s_red)
             if ZONES.index(zone) < ZONES.index(self.zone) and self._enabled:
                 # toward less restriction only with the margin to spare: no flapping
-                want, zone = self._decide(sep - self.options.resume_margin, len(points) > 0,
+                want, zone = self._decide(sep - self.options.resume_margin, seen,
                                           s_now, arm1, base, s_red)
             if not self._enabled:  # the first reading enables motion at once
                 self._enabled, self._room_since = True, -math.inf
         self._apply(want, zone, now, s_red)
         moving = self.speed > 0.01
         if moving and len(points):
-            self.stats.min_margin_m = min(self.stats.min_margin_m, sep - self.protective)
+            self.stats.min_margin_m = min(self.stats.min_margin_m, measured - self.protective)
         self.stats.max_speed_mps = max(self.stats.max_speed_mps, self.speed)
         if self.zone == "reduced" and self.in_force(now):
             self.stats.max_reduced_speed_mps = max(self.stats.max_reduced_speed_mps, self.speed)
         if now - self._last_status >= self.options.status_period - 1e-9:
             self._emit("status", now)
+
+    def _held(self, sep: float, seen: bool, now: float) -> tuple[float, bool]:
+        """The nearest intrusion to decide on: the one measured, or for ``intrusion_hold`` after
+        the last reading that saw one, that one come nearer at the human speed since (a person
+        seen at 3 m and missed by the next scans is not gone: one missed scan must not clear
+        the zone and let the robot speed up into them)."""
+        if seen:
+            self._last_seen = (now, sep)
+            return sep, True
+        if self._last_seen is not None and now - self._last_seen[0] <= self.options.intrusion_hold:
+            t_seen, s_seen = self._last_seen
+            return max(0.0, s_seen - self.params.human_speed * (now - t_seen)), True
+        return sep, False
 
     def _decide(self, sep: float, seen: bool, s_now: float, arm1: float,
                 base: tuple[float, float, float], s_red: float) -> tuple[float, str]:

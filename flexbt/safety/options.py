@@ -22,6 +22,7 @@ class SafetyOptions:
     robot_uncertainty: float = 0.02  # Z_r, m
     resume_margin: float = 0.1     # m more than S_p before speeding up again
     resume_delay: float = 0.5      # s the room must last before speeding up again
+    intrusion_hold: float = 1.0    # s a person no longer seen is kept, nearing at 1.6 m/s
     max_stop: float = 60.0         # s a motion may wait in a protective stop, then it fails
     status_period: float = 0.2     # s between status records
     scanner: ScannerOptions = field(default_factory=ScannerOptions)
@@ -29,7 +30,8 @@ class SafetyOptions:
     def __post_init__(self) -> None:
         if self.mode not in MODES:
             raise UnknownNameError("safety mode", self.mode, MODES)
-        for name in ("reduced_speed", "resume_delay", "max_stop", "status_period"):
+        for name in ("reduced_speed", "resume_delay", "intrusion_hold", "max_stop",
+                     "status_period"):
             if getattr(self, name) <= 0:
                 raise FlexbtError(f"safety option {name} must be positive, got "
                                   f"{getattr(self, name)}")

@@ -35,3 +35,13 @@ def test_the_override_inferred_from_a_speed_moves_the_robot_at_that_speed(monito
             if s < 1.0:
                 assert monitor._stopping(s, *plan)[0] == pytest.approx(speed, rel=1e-4)
     monitor._plan = (0.6, (0.0, 0.0, 0.0))
+
+
+def test_a_person_missed_by_the_next_scans_is_kept_nearing_until_the_hold_ends(monitor):
+    hold, v_h = monitor.options.intrusion_hold, monitor.params.human_speed
+    monitor._last_seen = None
+    assert monitor._held(3.0, True, 10.0) == (3.0, True)
+    sep, seen = monitor._held(float("inf"), False, 10.2)  # one scan sees nobody
+    assert seen and sep == pytest.approx(3.0 - v_h * 0.2)
+    assert monitor._held(float("inf"), False, 10.0 + hold + 0.01) == (float("inf"), False)
+    monitor._last_seen = None
