@@ -21,7 +21,8 @@ def fleet(n=3):
 
 def test_every_work_place_is_a_resource_and_parking_is_not():
     _, coord = fleet()
-    assert set(coord.resources.capacities) == {"station_a", "station_b", "tray", "tool_stand"}
+    assert set(coord.resources.capacities) == {"station_a", "station_b", "tray", "tool_stand",
+                                               "bin_a"}
 
 
 def test_a_cycle_of_waiting_robots_is_a_deadlock_and_one_is_asked_aside():

@@ -1,4 +1,7 @@
-"""OrderCell: a robot that breaks down gives its step back to another robot."""
+"""OrderCell: a robot that breaks down gives its step back to another robot; a packaging step
+puts the part into the bin."""
+
+import numpy as np
 
 from flexbt.orders.cell import OrderCell
 from flexbt.orders.order import OrderChecker
@@ -28,3 +31,18 @@ def test_a_broken_robots_step_is_done_by_another():
     assert order["state"] == "completed" and broken
     assert step["robot"] != broken[0] and step["attempts"] == 2
     assert step["reasons"] == [f"{broken[0]}: broke down"]
+
+
+def test_a_packaging_step_puts_the_part_into_the_bin():
+    queue = OrderQueue()
+    check = OrderChecker(load_scene_spec("fleet_cell"), load_tasks())
+    cell = OrderCell(queue, robots=1, time_limit=300)
+    cell.submit_at(0.0, check.check({"id": "P", "steps": [
+        {"seq": 1, "type": "packaging", "object": "red_cup"}]}))
+    cell.run()
+    assert queue.order("P")["state"] == "completed"
+    bin_a = cell.ex.world.scene.locations["bin_a"]
+    cup = cell.ex.world.data.body("red_cup").xpos
+    # inside the bin's walls, standing on its floor (the simulator's truth)
+    assert np.all(np.abs(cup[:2] - np.array(bin_a.center[:2])) < np.array(bin_a.half_extents))
+    assert bin_a.center[2] < cup[2] < bin_a.center[2] + 0.1

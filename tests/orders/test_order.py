@@ -50,14 +50,13 @@ def test_every_wrong_field_is_listed_at_once():
 
 
 def test_a_default_must_name_something_in_the_cell():
-    # packaging goes into bin_a by default, and the fleet cell has no bin_a
-    with pytest.raises(OrderError, match=r"steps\[0\].into: unknown place 'bin_a'"):
-        CHECK.check({"id": "P-1", "steps": [{"seq": 1, "type": "packaging",
-                                             "object": "red_box"}]})
-    in_cell = OrderChecker(load_scene_spec("cell"), load_tasks())
-    order = in_cell.check({"id": "P-1", "steps": [{"seq": 1, "type": "packaging",
-                                                   "object": "red_box"}]})
+    # packaging goes into bin_a by default: the fleet cell has one, the empty scene none
+    packaging = {"id": "P-1", "steps": [{"seq": 1, "type": "packaging", "object": "red_box"}]}
+    order = CHECK.check(packaging)
     assert order.steps[0].values["into"] == "bin_a" and order.priority == 5
+    bare = OrderChecker(load_scene_spec("empty"), load_tasks())
+    with pytest.raises(OrderError, match=r"steps\[0\].into: unknown place 'bin_a'"):
+        bare.check(packaging)
 
 
 def test_a_dependency_cycle_is_found():

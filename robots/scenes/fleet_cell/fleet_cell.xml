@@ -1,7 +1,7 @@
 <!--
   The fleet cell: the factory cell laid out for three robots. Two work stations on the east side,
-  the tray table and the tool stand on the west, a 2.3 m wide floor between them and a parking
-  spot per robot at the north and south ends.
+  the tray table (a bin at its north end) and the tool stand on the west, a 2.3 m wide floor between them
+  and a parking spot per robot at the north and south ends.
   Fixtures only: the robots are attached at the frame named in fleet_cell.yaml, and the graspable objects
   are added from objects.yaml (each with its AprilTag) when the world is built.
 -->
@@ -80,6 +80,23 @@
       <geom name="tray_wall_nx" class="fixture" size="0.005 0.2 0.02" pos="-0.155 0 0.03" material="tray"/>
       <geom name="tray_wall_py" class="fixture" size="0.16 0.005 0.02" pos="0 0.195 0.03" material="tray"/>
       <geom name="tray_wall_ny" class="fixture" size="0.16 0.005 0.02" pos="0 -0.195 0.03" material="tray"/>
+    </body>
+
+    <!-- a bin on a small table at the tray table's north end (packaging); the way in from the
+         west between it and the tool stand stays 1.3 m wide -->
+    <body name="bin_table" pos="-1.9 -0.55 0">
+      <geom name="bin_table_top" class="fixture" size="0.2 0.15 0.02" pos="0 0 0.73" material="table_top"/>
+      <geom class="leg" pos="0.15 0.1 0.3625"/>
+      <geom class="leg" pos="0.15 -0.1 0.3625"/>
+      <geom class="leg" pos="-0.15 0.1 0.3625"/>
+      <geom class="leg" pos="-0.15 -0.1 0.3625"/>
+    </body>
+    <body name="bin_a" pos="-1.85 -0.555 0.75">
+      <geom name="bin_a_floor" class="fixture" size="0.14 0.14 0.005" pos="0 0 0.005" material="bin_a"/>
+      <geom name="bin_a_wall_px" class="fixture" size="0.005 0.14 0.04" pos="0.135 0 0.05" material="bin_a"/>
+      <geom name="bin_a_wall_nx" class="fixture" size="0.005 0.14 0.04" pos="-0.135 0 0.05" material="bin_a"/>
+      <geom name="bin_a_wall_py" class="fixture" size="0.14 0.005 0.04" pos="0 0.135 0.05" material="bin_a"/>
+      <geom name="bin_a_wall_ny" class="fixture" size="0.14 0.005 0.04" pos="0 -0.135 0.05" material="bin_a"/>
     </body>
 
     <!-- the tool stand and its suction tool (a free body, taken by its handle) -->

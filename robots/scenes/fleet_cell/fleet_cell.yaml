@@ -4,7 +4,7 @@
 # (default 1). `parking` gives each robot of a fleet its own spot, out of the floor's way: where it
 # starts, and where it waits for a resource held by another.
 name: fleet_cell
-description: two work stations, a tray table and a tool stand around a floor for three robots
+description: two work stations, a tray table with a bin and a tool stand around a floor for three robots
 model: fleet_cell.xml
 objects: ../cell/objects.yaml
 robot_mount: robot_mount
@@ -30,6 +30,10 @@ locations:
     kind: container
     surface: {center: [-1.85, -1.2, 0.76], half_extents: [0.15, 0.19]}
     base_pose: [-1.15, -1.2, 3.1416]
+  bin_a:
+    kind: container
+    surface: {center: [-1.85, -0.555, 0.76], half_extents: [0.13, 0.13]}
+    base_pose: [-1.15, -0.555, 3.1416]
   tool_stand:
     kind: surface
     surface: {center: [-1.9, 1.2, 0.75], half_extents: [0.2, 0.3]}
