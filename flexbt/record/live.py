@@ -5,12 +5,15 @@ WebSocket protocol (the official ``foxglove-sdk`` server), so that Foxglove conn
 It binds 127.0.0.1 unless told otherwise. The recorder hands it each message it writes (the same
 JSON, with the same schemas): a live view costs no second encoding. The per-tick channels
 (``/flexbt/tick``, ``/joint_states``, ``/tf``) are streamed at most ``tick_rate`` times a second of
-wall time, and at every tick where a node's status changed; the recording keeps every tick.
+wall time, and at every tick where a node's status changed; the recording keeps every tick. The
+scene, the tree and the planning scene are latched: a client that subscribes late gets their last
+message again.
 """
 
 from __future__ import annotations
 
 import json
+from collections import deque
 from typing import Any
 
 from flexbt.errors import FlexbtError
@@ -18,6 +21,9 @@ from flexbt.record.schemas import schema
 
 DEFAULT_PORT = 8765
 DEFAULT_TICK_RATE = 30.0  # per second of wall time: a screen's rate; Foxglove draws no faster
+# channels whose last message stands until the next (a late client needs it): sent again to
+# whoever subscribes
+LATCHED = ("/scene", "/flexbt/tree", "/planning_scene")
 
 
 class LiveStream:
@@ -33,9 +39,12 @@ class LiveStream:
 
         self._foxglove = foxglove
         self.context = foxglove.Context()   # its own channels, apart from any other server's
+        self._latched: dict[str, tuple[str, bytes, int]] = {}
+        self.subscribed: deque[str] = deque()  # topics subscribed to since the last resend
         try:
             self.server = foxglove.start_server(name="flexbt", host=host, port=port,
-                                                context=self.context)
+                                                context=self.context,
+                                                server_listener=_listener(self.subscribed))
         except Exception as exc:  # the SDK's own error type: the port is taken, say
             raise FlexbtError(f"live view on {host}:{port}: could not start the server "
                               f"({exc}); choose another port (--live PORT, 0 picks a free "
@@ -65,7 +74,30 @@ class LiveStream:
 
     def log(self, topic: str, schema_name: str, data: bytes, ns: int) -> None:
         """One message, as the recording holds it (JSON bytes), at ``ns`` of simulated time."""
+        if topic.endswith(LATCHED):
+            self._latched[topic] = (schema_name, data, ns)
         self.channel(topic, schema_name).log(data, log_time=ns)
+
+    def resend(self) -> None:
+        """The latched channels' last messages again, for the clients that subscribed to them
+        since the last call (from the thread that logs: the server's calls only queue)."""
+        while self.subscribed:
+            topic = self.subscribed.popleft()
+            last = self._latched.get(topic)
+            if last is not None:
+                schema_name, data, ns = last
+                self.channel(topic, schema_name).log(data, log_time=ns)
 
     def close(self) -> None:
         self.server.stop()
+
+
+def _listener(subscribed: deque[str]) -> Any:
+    """A server listener that queues the topic of each subscription (on the server's thread)."""
+    from foxglove.websocket import ServerListener
+
+    class Listener(ServerListener):
+        def on_subscribe(self, client: Any, channel: Any) -> None:
+            subscribed.append(channel.topic)
+
+    return Listener()

@@ -339,6 +339,8 @@ class Recorder:
         if feedback != self._feedback:
             self._feedback, self._feedback_json = feedback, _JSON.encode(feedback)
         live = self.live is not None and self._live_tick(letters)
+        if live and self.live.subscribed:  # type: ignore[union-attr]
+            self.live.resend()  # type: ignore[union-attr]
         self.write_raw("/flexbt/tick", _TICK % (
             self.tick, round(float(t), 6), executive.tree.root.status.name, letters,
             ",".join(map(str, active)), self._feedback_json, state_hash), ns, live)

@@ -54,6 +54,41 @@ def test_a_foxglove_client_sees_the_channels_and_their_messages(tmp_path):
     assert proc.returncode == 0 and json.loads(out)["status"] == "success"
 
 
+def _subscribe(ws, channels, topic, sid):
+    ws.send(json.dumps({"op": "subscribe", "subscriptions": [
+        {"id": sid, "channelId": channels[topic]["id"]}]}))
+
+
+def _next_message(ws, sid, end):
+    """The payload of the next message data frame for subscription ``sid``."""
+    while time.monotonic() < end:
+        message = ws.recv(timeout=5)
+        if isinstance(message, bytes) and message[0] == 1 and \
+                int.from_bytes(message[1:5], "little") == sid:
+            return json.loads(message[13:])
+    return None
+
+
+def test_a_client_subscribing_late_still_gets_the_scene(tmp_path):
+    proc, url = _start(tmp_path)
+    try:
+        with websockets.connect(url, subprotocols=["foxglove.sdk.v1"], open_timeout=10) as ws:
+            channels, end = {}, time.monotonic() + 20
+            while not {"/flexbt/tick", "/scene"} <= set(channels) and time.monotonic() < end:
+                message = ws.recv(timeout=5)
+                if isinstance(message, str) and json.loads(message).get("op") == "advertise":
+                    channels.update({c["topic"]: c for c in json.loads(message)["channels"]})
+            _subscribe(ws, channels, "/flexbt/tick", 1)
+            tick = _next_message(ws, 1, end)
+            while tick is not None and tick["tick"] < 20:  # the scene was sent long ago
+                tick = _next_message(ws, 1, end)
+            _subscribe(ws, channels, "/scene", 2)
+            scene = _next_message(ws, 2, end)
+            assert scene is not None and scene["entities"]
+    finally:
+        proc.communicate(timeout=60)
+
+
 def test_a_client_offering_only_the_old_subprotocol_is_refused(tmp_path):
     proc, url = _start(tmp_path)
     try:
@@ -103,6 +138,7 @@ class _Stream:
     """What the recorder hands a live stream, kept (a stream whose rate never comes due)."""
 
     period = 1e9
+    subscribed = ()
 
     def __init__(self) -> None:
         self.messages: list[tuple[str, bytes]] = []
