@@ -11,7 +11,14 @@ from typing import Any
 
 from rich.table import Table
 
-from flexbt.cli.arguments import Parser, image_size, positive_float, positive_int, seed
+from flexbt.cli.arguments import (
+    Parser,
+    image_size,
+    non_negative_int,
+    positive_float,
+    positive_int,
+    seed,
+)
 from flexbt.cli.common import EXIT_BAD_INPUT, EXIT_OK, add_world_args, console, print_json
 from flexbt.errors import FlexbtError
 from flexbt.scene.spec import DEFAULT_SCENE
@@ -378,9 +385,10 @@ def _register_fleet_benches(bench_sub: argparse._SubParsersAction) -> None:
 
     p = bench_sub.add_parser("safety", help="speed and separation monitoring against people")
     p.add_argument("--seeds", default="0..99", help="randomized trials' seeds (default: 0..99)")
-    p.add_argument("--compare", type=positive_int, default=50,
-                   help="of those, trials run with nobody and stop-only too (default: 50)")
-    p.add_argument("--adversarial", type=int, default=40,
+    p.add_argument("--compare", type=non_negative_int, default=50,
+                   help="of those, trials run with nobody and stop-only too (default: 50; "
+                   "0: none, and no cycle-time ratios)")
+    p.add_argument("--adversarial", type=non_negative_int, default=40,
                    help="adversarial search budget, in trials (default: 40; 0: none)")
     p.add_argument("-j", "--jobs", type=positive_int, default=1, help="worker processes")
     p.add_argument("--rows", metavar="FILE.jsonl",

@@ -49,3 +49,11 @@ def test_each_trial_row_reaches_the_sink_as_it_ends(monkeypatch):
     assert [(row["stage"], row["seed"]) for row in rows] == [
         ("trial", 0), ("trial", 1), ("trial", 2), ("no_person", 0), ("stop_only", 0)]
     assert r["trials"] == 3 and "audit" not in rows[0]
+
+
+def test_with_no_trials_compared_the_cycle_times_are_none_and_the_line_is_json():
+    import json
+
+    r = summarize([_row(0, 30.0)], [], [], [], {"stop_distance_max_mm": 17.0})
+    assert r["cycle_time_ratio_vs_no_person"] is None and r["cycle_time_s"]["ssm"] is None
+    json.dumps(r, allow_nan=False)  # no NaN in what --json prints
