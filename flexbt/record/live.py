@@ -97,6 +97,8 @@ def _listener(subscribed: deque[str]) -> Any:
     from foxglove.websocket import ServerListener
 
     class Listener(ServerListener):
+        """The server's callbacks: only a subscription matters here."""
+
         def on_subscribe(self, client: Any, channel: Any) -> None:
             subscribed.append(channel.topic)
 
