@@ -107,7 +107,7 @@ class SafetyMonitor:
         self._next = world.time
         self._last_status = -math.inf
         self._room_since: float | None = None
-        self._last_seen: tuple[float, float] | None = None  # (time, separation) last measured
+        self._last_seen: tuple[float, np.ndarray] | None = None  # (time, intrusions) last seen
         self._enabled = False
         self.override.set_target(0.0, world.time)  # held until the first reading
         self.override.settle(world.time)
@@ -239,12 +239,8 @@ class SafetyMonitor:
         centres, speeds = self._shapes()
         points = self._intrusions(reading, now)
         self.speed = float(speeds.max())
-        sep = math.inf
-        if len(points):
-            gap = np.linalg.norm(points[:, None, :] - centres[None, :, :2], axis=2)
-            sep = float(np.min(gap - self._rbound[None, :]))
-        measured = sep
-        sep, seen = self._held(sep, len(points) > 0, now)
+        measured = self._nearest(points, centres)
+        sep, seen = self._held(points, centres, now)
         self.separation = sep
         motion = self.robot.motion
         window = self.params.reaction_time + self.override.stop(1.0)[0]
@@ -275,18 +271,27 @@ class SafetyMonitor:
         if now - self._last_status >= self.options.status_period - 1e-9:
             self._emit("status", now)
 
-    def _held(self, sep: float, seen: bool, now: float) -> tuple[float, bool]:
-        """The nearest intrusion to decide on: the one measured, or for ``intrusion_hold`` after
-        the last reading that saw one, that one come nearer at the human speed since (a person
-        seen at 3 m and missed by the next scans is not gone: one missed scan must not clear
-        the zone and let the robot speed up into them)."""
-        if seen:
-            self._last_seen = (now, sep)
-            return sep, True
+    def _nearest(self, points: np.ndarray, centres: np.ndarray) -> float:
+        """The horizontal distance from intrusion ``points`` to the robot's nearest shape."""
+        if not len(points):
+            return math.inf
+        gap = np.linalg.norm(points[:, None, :] - centres[None, :, :2], axis=2)
+        return float(np.min(gap - self._rbound[None, :]))
+
+    def _held(self, points: np.ndarray, centres: np.ndarray, now: float) -> tuple[float, bool]:
+        """The separation to decide on, and whether anyone is there: the newest intrusions', or
+        for ``intrusion_hold`` after the last reading that saw any, those points from the robot
+        as it stands now, less the human speed times the time since (a person seen at 3 m and
+        missed by the next scans is not gone: one missed scan must not clear the zone and let
+        the robot speed up into them)."""
+        if len(points):
+            self._last_seen = (now, points)
+            return self._nearest(points, centres), True
         if self._last_seen is not None and now - self._last_seen[0] <= self.options.intrusion_hold:
-            t_seen, s_seen = self._last_seen
-            return max(0.0, s_seen - self.params.human_speed * (now - t_seen)), True
-        return sep, False
+            t_seen, last = self._last_seen
+            near = self._nearest(last, centres) - self.params.human_speed * (now - t_seen)
+            return max(0.0, near), True
+        return math.inf, False
 
     def _decide(self, sep: float, seen: bool, s_now: float, arm1: float,
                 base: tuple[float, float, float], s_red: float) -> tuple[float, str]:
