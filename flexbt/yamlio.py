@@ -56,10 +56,10 @@ class YamlList(list):
 
 
 # libyaml's parser where PyYAML's wheel has it (the pure-Python one took 60 ms a scene file)
-_SafeLoader = yaml.CSafeLoader if getattr(yaml, "__with_libyaml__", False) else yaml.SafeLoader
+SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
-class _Loader(_SafeLoader):  # type: ignore[misc, valid-type]
+class _Loader(SafeLoader):  # type: ignore[misc, valid-type]
     """SafeLoader whose containers remember positions, with YAML 1.2 booleans: only true and
     false are booleans, so that ``on: tray`` means the word 'on'."""
 

@@ -16,9 +16,9 @@ from flexbt.errors import ConfigError
 from flexbt.motion.obstacle import Obstacle
 from flexbt.paths import robots_dir
 from flexbt.robot.spec import ArmSpec, RobotSpec
+from flexbt.yamlio import SafeLoader
 
 PANDA_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
-_Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 @dataclass(frozen=True)
@@ -123,8 +123,8 @@ def load_problems(mbm_dir: Path, scenes: list[str] | None = None, limit: int | N
         requests = sorted(folder.glob("request*.yaml"))[:limit]
         for req_path in requests:
             index = int(req_path.stem.removeprefix("request"))
-            scene = yaml.load((folder / f"scene{index:04d}.yaml").read_text(), Loader=_Loader)
-            req = yaml.load(req_path.read_text(), Loader=_Loader)
+            scene = yaml.load((folder / f"scene{index:04d}.yaml").read_text(), Loader=SafeLoader)
+            req = yaml.load(req_path.read_text(), Loader=SafeLoader)
             js = req["start_state"]["joint_state"]
             start = dict(zip(js["name"], js["position"], strict=True))
             goal = {c["joint_name"]: c["position"]

@@ -338,9 +338,10 @@ class Recorder:
         # the per-tick streams are formatted from templates: json.dumps costs 3x more
         if feedback != self._feedback:
             self._feedback, self._feedback_json = feedback, _JSON.encode(feedback)
-        live = self.live is not None and self._live_tick(letters)
-        if live and self.live.subscribed:  # type: ignore[union-attr]
-            self.live.resend()  # type: ignore[union-attr]
+        stream = self.live
+        live = stream is not None and self._live_tick(letters, stream.period)
+        if live and stream.subscribed:
+            stream.resend()
         self.write_raw("/flexbt/tick", _TICK % (
             self.tick, round(float(t), 6), executive.tree.root.status.name, letters,
             ",".join(map(str, active)), self._feedback_json, state_hash), ns, live)
@@ -354,19 +355,19 @@ class Recorder:
         links = self.tick % LINK_EVERY == 0
         self.write_raw("/tf", self._frames(world, sec, nsec, self._body_last, links), ns, False)
         if live:  # what moved since the last streamed tick
-            self.live.log(self.namespace + "/tf", CHANNELS["/tf"],  # type: ignore[union-attr]
-                          self._frames(world, sec, nsec, self._live_last, True).encode(), ns)
+            stream.log(self.namespace + "/tf", CHANNELS["/tf"],
+                       self._frames(world, sec, nsec, self._live_last, True).encode(), ns)
         if time.perf_counter() - self._last_flush >= self.options.flush_interval:
             self._flush()
 
-    def _live_tick(self, letters: str) -> bool:
+    def _live_tick(self, letters: str, period: float) -> bool:
         """Is this tick streamed? Each whose statuses changed, the others at the stream's rate
         of wall time (a screen's: the recording keeps them all); and every ``LIVE_REFRESH_S``
         every frame again, for a client that connected late."""
         now = time.perf_counter()
         if letters == self._live_letters and now < self._live_due:
             return False
-        self._live_letters, self._live_due = letters, now + self.live.period  # type: ignore[union-attr]
+        self._live_letters, self._live_due = letters, now + period
         if now >= self._live_refresh:
             self._live_last[:] = np.inf
             self._live_refresh = now + LIVE_REFRESH_S

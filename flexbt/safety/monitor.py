@@ -240,7 +240,7 @@ class SafetyMonitor:
         points = self._intrusions(reading, now)
         self.speed = float(speeds.max())
         measured = self._nearest(points, centres)
-        sep, seen = self._held(points, centres, now)
+        sep, seen = self._held(measured, points, centres, now)
         self.separation = sep
         motion = self.robot.motion
         window = self.params.reaction_time + self.override.stop(1.0)[0]
@@ -278,15 +278,17 @@ class SafetyMonitor:
         gap = np.linalg.norm(points[:, None, :] - centres[None, :, :2], axis=2)
         return float(np.min(gap - self._rbound[None, :]))
 
-    def _held(self, points: np.ndarray, centres: np.ndarray, now: float) -> tuple[float, bool]:
-        """The separation to decide on, and whether anyone is there: the newest intrusions', or
+    def _held(self, measured: float, points: np.ndarray, centres: np.ndarray, now: float
+              ) -> tuple[float, bool]:
+        """The separation to decide on, and whether anyone is there: the newest intrusions'
+        (``measured``, from ``points``), or
         for ``intrusion_hold`` after the last reading that saw any, those points from the robot
         as it stands now, less the human speed times the time since (a person seen at 3 m and
         missed by the next scans is not gone: one missed scan must not clear the zone and let
         the robot speed up into them)."""
         if len(points):
             self._last_seen = (now, points)
-            return self._nearest(points, centres), True
+            return measured, True
         if self._last_seen is not None and now - self._last_seen[0] <= self.options.intrusion_hold:
             t_seen, last = self._last_seen
             near = self._nearest(last, centres) - self.params.human_speed * (now - t_seen)

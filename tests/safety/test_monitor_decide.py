@@ -38,6 +38,8 @@ def test_the_override_inferred_from_a_speed_moves_the_robot_at_that_speed(monito
 
 
 def test_a_person_missed_by_the_next_scans_is_kept_nearing_until_the_hold_ends(monitor):
+    import math
+
     import numpy as np
 
     hold, v_h = monitor.options.intrusion_hold, monitor.params.human_speed
@@ -45,13 +47,13 @@ def test_a_person_missed_by_the_next_scans_is_kept_nearing_until_the_hold_ends(m
     person = np.array([[3.0, 0.0]])  # on the floor, 3 m out along x
     nobody = np.zeros((0, 2))
     monitor._last_seen = None
-    seen_at = monitor._held(person, centres, 10.0)[0]
-    assert seen_at == pytest.approx(monitor._nearest(person, centres)) and seen_at > 1.0
-    sep, seen = monitor._held(nobody, centres, 10.2)  # one scan sees nobody
+    seen_at = monitor._nearest(person, centres)
+    assert monitor._held(seen_at, person, centres, 10.0) == (seen_at, True) and seen_at > 1.0
+    sep, seen = monitor._held(math.inf, nobody, centres, 10.2)  # one scan sees nobody
     assert seen and sep == pytest.approx(seen_at - v_h * 0.2)
     closer = centres.copy()
     closer[:, 0] += 0.5  # the robot has moved 0.5 m toward where they were
-    assert monitor._held(nobody, closer, 10.2)[0] == pytest.approx(seen_at - 0.5 - v_h * 0.2,
-                                                                   abs=0.01)
-    assert monitor._held(nobody, centres, 10.0 + hold + 0.01) == (float("inf"), False)
+    moved = monitor._held(math.inf, nobody, closer, 10.2)[0]
+    assert moved == pytest.approx(seen_at - 0.5 - v_h * 0.2, abs=0.01)
+    assert monitor._held(math.inf, nobody, centres, 10.0 + hold + 0.01) == (float("inf"), False)
     monitor._last_seen = None
