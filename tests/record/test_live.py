@@ -3,6 +3,7 @@
 
 import json
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -12,10 +13,10 @@ import pytest
 websockets = pytest.importorskip("websockets.sync.client")
 
 
-def _start(tmp_path):
+def _start(tmp_path, seconds=4):
     mission = tmp_path / "wait.tree"
     mission.write_text("tree:\n  sequence:\n    - move_arm: {pose: ready}\n"
-                       "    - wait: {seconds: 4}\n")
+                       f"    - wait: {{seconds: {seconds}}}\n")
     proc = subprocess.Popen([sys.executable, "-m", "flexbt", "run", str(mission), "--no-record",
                              "--live", "0", "--json"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
@@ -70,7 +71,9 @@ def _next_message(ws, sid, end):
 
 
 def test_a_client_subscribing_late_still_gets_the_scene(tmp_path):
-    proc, url = _start(tmp_path)
+    # a run longer than the test, interrupted at the end: on a loaded machine the client may
+    # connect seconds after the server starts, and a short run would be over by then
+    proc, url = _start(tmp_path, seconds=120)
     try:
         with websockets.connect(url, subprotocols=["foxglove.sdk.v1"], open_timeout=10) as ws:
             channels, end = {}, time.monotonic() + 20
@@ -86,6 +89,7 @@ def test_a_client_subscribing_late_still_gets_the_scene(tmp_path):
             scene = _next_message(ws, 2, end)
             assert scene is not None and scene["entities"]
     finally:
+        proc.send_signal(signal.SIGINT)
         proc.communicate(timeout=60)
 
 
