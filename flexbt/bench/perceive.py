@@ -152,6 +152,7 @@ def bench_perceive(scenes: int = 50, seed: int = 0, camera: str = "head",
         detect_ms.append(look.detect_ms)
         render_ms.append(look.render_ms)
     world.model.light_diffuse[:] = base_light
+    world.model.vis.headlight.ambient[:] = base_ambient
     wrist = wrist_at_pregrasp(world, session, scenes, seed) \
         if "wrist" in world.robot.spec.cameras else {}
     world.close()

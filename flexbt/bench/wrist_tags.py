@@ -38,9 +38,11 @@ def wrist_at_pregrasp(world: World, session: PerceptionSession, scenes: int, see
     truth, db = GroundTruth(world), world.scene.objects
     tries = reads = 0
     pos_err, rot_err, unreached = [], [], 0
+    misses: list[str] = []
     for k in range(scenes):
         station = world.scene.location(_STATIONS[k % 2])
-        for name, pose in truth.object_poses().items():
+        world.reset(seed + k, base_pose=station.base_pose, arm_pose="stow")
+        for name, pose in truth.object_poses().items():  # this scene's, before the arm moves
             spec = db.get(name)
             if spec.tag is None or not station.contains_xy(pose.position[:2]):
                 continue
@@ -57,6 +59,7 @@ def wrist_at_pregrasp(world: World, session: PerceptionSession, scenes: int, see
             tries += 1
             seen = [d for d in look.detections if d.name == name and d.tag == spec.tag]
             if not seen:
+                misses.append(f"seed {seed + k}: {name}")
                 continue
             reads += 1
             pos_err.append(float(np.linalg.norm(seen[0].position - pose.position)))
@@ -71,4 +74,5 @@ def wrist_at_pregrasp(world: World, session: PerceptionSession, scenes: int, see
         if rot_err else None,
         "wrist_looks": tries,
         "wrist_unreached": unreached,
+        "wrist_misses": misses[:20],
     }

@@ -24,6 +24,7 @@ from flexbt.sim.state import CameraImage
 TOP_BAND = 0.006        # m: points this close to the highest one form the top face
 MAX_EXTENT = 0.16       # m: larger blobs are fixtures (bins, the robot), not objects
 MIN_SIZE = 0.012        # m: smaller blobs are slivers of a partly hidden object
+LOW_POINTS = 20         # stray points left out below a blob (its edges' mixed depth)
 SIDE_BAND = 0.03        # m: an object lying down shows its side this far below its top
 ROUND, RECT = np.pi / 4, 1.0
 TAG_YAW_OFFSET = 0.0  # the marker's first edge runs along the object's x axis (builder layout)
@@ -35,6 +36,7 @@ class Perceiver:
         self.objects = objects
         self.segmenter = ColourSegmenter(objects.colours)
         self.tags = TagDetector()
+        self._tagged_colours = {o.colour for o in objects.objects.values() if o.tag is not None}
         self.last_timing_ms = 0.0
 
     def detect(self, image: CameraImage, camera_pose: pin.SE3) -> list[Detection]:
@@ -46,6 +48,10 @@ class Perceiver:
         blobs = self.segmenter.segment(image.rgb, image.depth, image.intrinsics, rot, pos)
         gray = cv2.cvtColor(image.rgb, cv2.COLOR_RGB2GRAY)
         tags = self.tags.detect(gray)
+        for blob in blobs:  # a tagged object's colour and no tag read on it: look closer
+            if blob.colour in self._tagged_colours and self._tag_in(blob, tags) is None:
+                known = {t.tag for t in tags}
+                tags += [t for t in self.tags.detect_in(gray, blob.bbox) if t.tag not in known]
         detections = []
         for blob in blobs:
             det = self._fuse(blob, tags, image, rot, pos)
@@ -66,9 +72,12 @@ class Perceiver:
         top = pts[pts[:, 2] > top_z - TOP_BAND][:, :2]
         if len(top) < 5:
             return None
-        height = top_z - float(np.percentile(pts[:, 2], 1))
-        if height < MIN_SIZE:
-            return None  # flat: a painted surface (the robot's own base), not an object
+        height = top_z - _low(pts[:, 2])
+        tag = self._tag_in(blob, tags)
+        if height < MIN_SIZE and tag is None:
+            # flat: a painted surface (the robot's own base), not an object; a tagged top seen
+            # from straight above shows no side, and its tag says what it is
+            return None
         hull = cv2.convexHull(top.astype(np.float32))
         (cx, cy), (w, h), angle = cv2.minAreaRect(hull)
         if min(w, h) < MIN_SIZE:  # no flat top: an object on its side (a cup's handle up)?
@@ -76,7 +85,6 @@ class Perceiver:
         if max(w, h) > MAX_EXTENT:
             return None
         fill = cv2.contourArea(hull) / max(w * h, 1e-9)
-        tag = self._tag_in(blob, tags)
         entry, fit = self._match(blob.colour, tag, (w, h), height, fill)
         tag_xy = _lift(tag.corners, image, cam_rot, cam_pos) if tag is not None else None
         if tag_xy is not None and entry is not None:  # the tag sits at the top face's centre
@@ -201,6 +209,14 @@ class Perceiver:
         if entry.size[0] < entry.size[1]:
             yaw += np.pi / 2
         return _wrap(yaw)
+
+
+def _low(z: np.ndarray) -> float:
+    """The blob's lowest height, but for a few stray points: the 1st percentile, and no more
+    than the 20th point from the bottom (seen from straight above, an object's sides are under 1%
+    of its points: the percentile alone would find only its top and call it flat)."""
+    k = min(max(len(z) // 100, 0), LOW_POINTS, len(z) - 1)
+    return float(np.partition(z, k)[k])
 
 
 def _lift(pixels: np.ndarray, image: CameraImage, cam_rot: np.ndarray, cam_pos: np.ndarray,
