@@ -133,14 +133,21 @@ class Grasp(StepsSkill):
 
     def _verify(self) -> str | None:
         """Above the object, before going down to it: if the wrist camera sees it somewhere else
-        than it was perceived, it has moved. (Not seeing it proves nothing this close: the
-        descent and the hold check go on.)"""
+        than it was perceived, it has moved; if it sees nothing of its colour, it is gone (from
+        here the wrist reads every tag of the bench's scenes, ``flexbt bench perceive``: not
+        seeing it is news, and going down would close the jaws on nothing)."""
         ctx, name = self.ctx, self.params["object"]
         if "wrist" not in ctx.robot.spec.cameras or ctx.perception is None:
             return None
         before = ctx.perception.world_model.objects[name].position.copy()
-        seen = [d for d in ctx.perception.look("wrist").detections if d.name == name]
-        moved = float(np.linalg.norm(seen[0].position[:2] - before[:2])) if seen else 0.0
+        looked = ctx.perception.look("wrist").detections
+        seen = [d for d in looked if d.name == name]
+        if not seen:
+            if any(d.colour == self.spec.colour for d in looked):
+                return None  # something of its colour, not told apart: the descent will tell
+            return (f"{name} is gone: the wrist camera above where it was perceived sees "
+                    f"no {self.spec.colour} object")
+        moved = float(np.linalg.norm(seen[0].position[:2] - before[:2]))
         if moved > MOVED:
             return f"{name} has moved {moved * 1000:.0f} mm since it was perceived"
         return None

@@ -129,3 +129,15 @@ def test_an_object_knocked_over_is_reported_as_unidentified(tmp_path):
     reason = result.failures[-1]["reason"]
     assert reason.startswith("no red_cup in view of the head camera; an unidentified red "
                              "object is at (1.2"), reason
+
+
+def test_an_object_gone_before_the_descent_fails_the_grasp_above_it(tmp_path):
+    # moved 0.3 m while the arm reaches for it: out of the wrist camera's view over its old place,
+    # so the grasp says so there instead of closing the jaws on nothing below
+    path = _write(tmp_path, "mission: {seed: 0}\ntree:\n  sequence:\n"
+                  "    - navigate: {to: station_a}\n    - perceive: {object: red_cup}\n"
+                  "    - grasp: {object: red_cup}\n"
+                  "faults:\n  - move: {object: red_cup, by: [0.0, 0.3]}\n    when: grasp\n")
+    result = Executive(load_mission(path)).run()
+    assert result.status == "failure" and result.faults
+    assert "red_cup is gone: the wrist camera above" in result.failures[-1]["reason"]
