@@ -10,7 +10,13 @@ from typing import Any
 
 from rich.table import Table
 
-from flexbt.cli.arguments import finite_float, non_negative_float, non_negative_int, positive_int
+from flexbt.cli.arguments import (
+    finite_float,
+    non_negative_float,
+    non_negative_int,
+    positive_float,
+    positive_int,
+)
 from flexbt.cli.common import EXIT_FAILED, EXIT_OK, add_world_args, console, print_json
 from flexbt.errors import FlexbtError
 
@@ -120,6 +126,29 @@ def cmd_robots_check(args: argparse.Namespace) -> int:
         for problem in out["problems"]:
             print(f"  problem: {problem}")
     return EXIT_FAILED if out["problems"] else EXIT_OK
+
+
+def cmd_robots_coverage(args: argparse.Namespace) -> int:
+    from flexbt.safety.coverage import CoverageOptions, scanner_coverage, write_png
+    from flexbt.scene.spec import load_scene_spec
+
+    scene = load_scene_spec(args.scene)
+    options = CoverageOptions(step=args.step, near=args.near)
+    coverage = scanner_coverage(scene, options)
+    if args.out:
+        write_png(coverage, Path(args.out), scene.scanners)
+    out = {"scene": scene.name, "scanners": len(scene.scanners), **coverage.summary(args.near)}
+    if args.json:
+        print_json(out)
+        return EXIT_OK
+    print(f"{scene.name}: {len(scene.scanners)} cell scanners see {out['covered_fraction']:.1%} "
+          f"of the {out['standable_m2']} m2 a person can stand on; {out['shadow_m2']} m2 unseen")
+    for name, place in out["places"].items():  # type: ignore[union-attr]
+        d = place["nearest_shadow_m"]
+        print(f"  {name}: " + ("no shadow" if d is None else
+                               f"nearest shadow {d:.2f} m, {place['shadow_m2_within_near']} m2 "
+                               f"within {args.near:g} m"))
+    return EXIT_OK
 
 
 def cmd_robots(args: argparse.Namespace) -> int:
@@ -263,6 +292,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     init.add_argument("--out", metavar="ROBOT.yaml", help="write the config here (default: "
                       "print it)")
     init.set_defaults(func=cmd_robots_init)
+    cover = robots.add_parser("coverage", help="where a person could stand unseen by the cell's "
+                              "safety scanners (their shadows), round each work place")
+    cover.add_argument("--scene", default="cell", help="a scene's name or YAML (default: cell)")
+    cover.add_argument("--step", type=positive_float, default=0.1,
+                       help="grid spacing, m (default: 0.1)")
+    cover.add_argument("--near", type=positive_float, default=2.5,
+                       help="shadows this near a work place are counted with it, m "
+                            "(default: 2.5)")
+    cover.add_argument("--out", metavar="PNG", help="also draw the map (shadows red)")
+    cover.add_argument("--json", action="store_true", help="print JSON")
+    cover.set_defaults(func=cmd_robots_coverage)
 
     p = sub.add_parser("snapshot", help="render a picture of a scene to a PNG")
     add_world_args(p, camera=True)
