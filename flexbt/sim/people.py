@@ -71,10 +71,11 @@ _BODY_RADIUS = 0.2  # m: a person's half width, kept clear of fixtures along the
 
 
 def _fixture_on(model: mujoco.MjModel, data: mujoco.MjData, a: tuple[float, float],
-               b: tuple[float, float]) -> tuple[str, float, float] | None:
-    """The first fixture (static, not the floor) a person walking from ``a`` to ``b`` would
-    walk through, with where: rays down from above their head every 5 cm, on a ring of a
-    person's half width."""
+               b: tuple[float, float], parked: bool = False) -> tuple[str, float, float] | None:
+    """The first fixture (static, not the floor; with ``parked``, a free-standing body too,
+    such as a cart where the scene file parks it: a model of the scene alone, with no robot in
+    it) a person walking from ``a`` to ``b`` would walk through, with where: rays down from
+    above their head every 5 cm, on a ring of a person's half width."""
     geom = np.zeros(1, np.int32)
     ring = [(0.0, 0.0)] + [(_BODY_RADIUS * np.cos(t), _BODY_RADIUS * np.sin(t))
                            for t in np.linspace(0, 2 * np.pi, 8, endpoint=False)]
@@ -88,21 +89,21 @@ def _fixture_on(model: mujoco.MjModel, data: mujoco.MjData, a: tuple[float, floa
                 continue
             g = int(geom[0])
             body = int(model.geom_bodyid[g])
-            if model.geom_type[g] != _GEOM.mjGEOM_PLANE and int(model.body_weldid[body]) == 0 \
-                    and int(model.body_mocapid[body]) < 0:
+            if model.geom_type[g] != _GEOM.mjGEOM_PLANE and int(model.body_mocapid[body]) < 0 \
+                    and (parked or int(model.body_weldid[body]) == 0):
                 return model.geom(g).name or model.body(body).name, float(x), float(y)
     return None
 
 
 def check_paths(scene: mujoco.MjModel, people: tuple[PersonSpec, ...]) -> None:
-    """People walk round fixtures, not through them (they would appear from inside a table,
-    where no scanner sees them): each path must keep a person's half width from the scene's
-    fixtures."""
+    """People walk round fixtures, not through them (they would appear from inside a table or
+    a parked cart, where no scanner sees them): each path must keep a person's half width from
+    the scene's fixtures and parked bodies (``scene``: the scene file's model, no robots)."""
     data = mujoco.MjData(scene)
     mujoco.mj_forward(scene, data)
     for person in people:
         for i, (a, b) in enumerate(zip(person.path, person.path[1:] or person.path, strict=False)):
-            hit = _fixture_on(scene, data, a.xy, b.xy)
+            hit = _fixture_on(scene, data, a.xy, b.xy, parked=True)
             if hit is not None:
                 name, x, y = hit
                 raise ConfigError(

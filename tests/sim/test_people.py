@@ -55,6 +55,13 @@ def test_a_path_through_a_table_is_refused():
         _world([(0.5, 0.55), (2.0, 0.55)])
 
 
+def test_a_path_through_the_parked_cart_is_refused():
+    # the cart is a free body (it can be pushed), not a fixture; standing inside it, a person
+    # was hidden from every scanner
+    with pytest.raises(ConfigError, match=r"person 'ann'.*runs through 'cart_body'"):
+        _world([(-3.5, -2.6), (-1.8, -2.6)])
+
+
 def test_no_people_no_mocap():
     assert World().model.nmocap == 0 and mujoco.mjtObj  # the plain cell is as it was
 
