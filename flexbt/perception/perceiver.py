@@ -24,7 +24,6 @@ from flexbt.sim.state import CameraImage
 TOP_BAND = 0.006        # m: points this close to the highest one form the top face
 MAX_EXTENT = 0.16       # m: larger blobs are fixtures (bins, the robot), not objects
 MIN_SIZE = 0.012        # m: smaller blobs are slivers of a partly hidden object
-LOW_POINTS = 20         # stray points left out below a blob (its edges' mixed depth)
 SIDE_BAND = 0.03        # m: an object lying down shows its side this far below its top
 ROUND, RECT = np.pi / 4, 1.0
 TAG_YAW_OFFSET = 0.0  # the marker's first edge runs along the object's x axis (builder layout)
@@ -72,7 +71,7 @@ class Perceiver:
         top = pts[pts[:, 2] > top_z - TOP_BAND][:, :2]
         if len(top) < 5:
             return None
-        height = top_z - _low(pts[:, 2])
+        height = top_z - float(np.percentile(pts[:, 2], 1))
         tag = self._tag_in(blob, tags)
         if height < MIN_SIZE and tag is None:
             # flat: a painted surface (the robot's own base), not an object; a tagged top seen
@@ -209,14 +208,6 @@ class Perceiver:
         if entry.size[0] < entry.size[1]:
             yaw += np.pi / 2
         return _wrap(yaw)
-
-
-def _low(z: np.ndarray) -> float:
-    """The blob's lowest height, but for a few stray points: the 1st percentile, and no more
-    than the 20th point from the bottom (seen from straight above, an object's sides are under 1%
-    of its points: the percentile alone would find only its top and call it flat)."""
-    k = min(max(len(z) // 100, 0), LOW_POINTS, len(z) - 1)
-    return float(np.partition(z, k)[k])
 
 
 def _lift(pixels: np.ndarray, image: CameraImage, cam_rot: np.ndarray, cam_pos: np.ndarray,
