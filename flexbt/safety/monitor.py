@@ -337,6 +337,8 @@ class SafetyMonitor:
             if now - self._room_since < opts.resume_delay or \
                     self.separation < self.protective + opts.resume_margin:
                 want, zone = ov.target, self.zone
+                if zone == "reduced":  # held there, its promise holds: a new motion that is
+                    want = min(want, s_red)  # faster at this override is slowed to it
         else:
             self._room_since = None
         if want <= 0 < ov.target and self._enabled:

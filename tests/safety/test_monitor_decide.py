@@ -57,3 +57,19 @@ def test_a_person_missed_by_the_next_scans_is_kept_nearing_until_the_hold_ends(m
     assert moved == pytest.approx(seen_at - 0.5 - v_h * 0.2, abs=0.01)
     assert monitor._held(math.inf, nobody, centres, 10.0 + hold + 0.01) == (float("inf"), False)
     monitor._last_seen = None
+
+
+def test_held_in_the_reduced_zone_a_faster_new_motion_is_slowed_to_the_reduced_speed(monitor):
+    # seed 46: the override was held at the last motion's reduced-speed value while the person
+    # walked off (the resume delay), and the next motion, three times as fast, ran above 0.25 m/s
+    ov = monitor.override
+    saved = (monitor.zone, monitor._room_since, ov.target, monitor.separation, monitor.protective)
+    monitor.zone, monitor._room_since = "reduced", 5.0
+    ov.set_target(0.74, 5.0)
+    monitor.separation, monitor.protective = 3.0, 1.0
+    s_red = 0.25 / 0.63
+    monitor._apply(1.0, "full", 5.01, s_red)  # room for full speed, but not for long enough yet
+    assert monitor.zone == "reduced" and ov.target == pytest.approx(s_red)
+    monitor.zone, monitor._room_since = saved[0], saved[1]
+    ov.set_target(saved[2], 5.02)
+    monitor.separation, monitor.protective = saved[3], saved[4]
