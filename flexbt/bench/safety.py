@@ -158,10 +158,13 @@ def measure_stops(n: int = 20, seed: int = 0) -> dict[str, float]:
 
 # --- adversarial search ------------------------------------------------------------------------
 def _attacker(params: np.ndarray) -> PersonSpec:
-    """A person at 1.6 m/s from an entry point, to a goal on the robot's way, at a time."""
+    """A person at 1.6 m/s from an entry point (on the floor's edge nearest the one given,
+    walking up to it from outside), to a goal on the robot's way, at a time, and out again."""
     ex, ey, gx, gy, start, dwell = params.tolist()
-    return PersonSpec("attacker", (Waypoint((ex, ey)), Waypoint((gx, gy), max(dwell, 0.0)),
-                                   Waypoint((ex, ey))), speed=HUMAN_SPEED,
+    entry = Crowd.nearest_edge((ex, ey))
+    away = Waypoint(Crowd.outside(entry))
+    return PersonSpec("attacker", (away, Waypoint(entry), Waypoint((gx, gy), max(dwell, 0.0)),
+                                   Waypoint(entry), away), speed=HUMAN_SPEED,
                       start=float(np.clip(start, 0.0, 20.0)), walks_in=True)
 
 
@@ -195,7 +198,7 @@ def adversarial_search(budget: int, seed: int, crowd: Crowd, workers: int,
         for b in best:
             if len(results) + len(batch) >= budget:
                 break
-            w0, w1 = b.path[0], b.path[1]
+            w0, w1 = b.path[1], b.path[2]  # the entry, the goal
             center = np.array([*w0.xy, *w1.xy, b.start, w1.dwell])
             batch.append(sample(center))
         people += batch

@@ -9,7 +9,8 @@ Two kinds of people (``KINDS``), as a cell without fences meets them:
   ``WORK_OFF`` from where any robot stands to work), works there 10-40 s reaching to their
   bench; half of them then cross the cell to a second such place; they leave by the nearest edge.
 
-Both are outside the cell before they come in and after they leave (``walks_in``). Routes through
+Both are outside the cell before they come in and after they leave (``walks_in``), and walk
+``WALKWAY`` outside the floor's edge on their way in and out. Routes through
 a fixture are drawn again. The same seed gives the same people.
 """
 
@@ -27,6 +28,8 @@ from flexbt.scene.spec import SceneSpec
 from flexbt.sim.people import check_paths
 
 EDGE = 3.8        # m from the centre: where people come in and leave (the floor's edge)
+WALKWAY = 2.0     # m walked outside the floor's edge before coming in and after leaving: they
+                  # come from somewhere, seen on the way as a real approach is (not from nowhere)
 ALONG = 3.0       # m either way along an edge
 FLOOR = 2.2       # m: places to go to lie within this of the centre
 KEEP_OFF = 1.0    # m: people stand no nearer than this to where a robot works
@@ -60,6 +63,14 @@ class Crowd:
         return [(-EDGE, along), (EDGE, along), (along, -EDGE), (along, EDGE)][side]
 
     @staticmethod
+    def outside(edge: tuple[float, float]) -> tuple[float, float]:
+        """The point ``WALKWAY`` out from an edge point, straight away from the floor."""
+        x, y = edge
+        if abs(x) >= abs(y):
+            return math.copysign(EDGE + WALKWAY, x), y
+        return x, math.copysign(EDGE + WALKWAY, y)
+
+    @staticmethod
     def nearest_edge(xy: tuple[float, float]) -> tuple[float, float]:
         x, y = xy
         return (math.copysign(EDGE, x), y) if abs(x) >= abs(y) else (x, math.copysign(EDGE, y))
@@ -82,6 +93,10 @@ class Crowd:
         raise ConfigError(f"scene '{self.scene.name}': no route round its fixtures found for a "
                           f"random {kind}")
 
+    def _walk(self, path: list[Waypoint]) -> tuple[Waypoint, ...]:
+        """The path with the walk to its first edge point and from its last."""
+        return (Waypoint(self.outside(path[0].xy)), *path, Waypoint(self.outside(path[-1].xy)))
+
     def _visitor(self, rng: np.random.Generator, name: str) -> PersonSpec:
         path = [Waypoint(self.edge_point(rng))]
         for _ in range(int(rng.integers(1, 3))):
@@ -93,7 +108,7 @@ class Crowd:
                 reach = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
             path.append(Waypoint(xy, dwell, reach))
         path.append(Waypoint(self.edge_point(rng)))
-        return PersonSpec(name, tuple(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
+        return PersonSpec(name, self._walk(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
                           start=float(rng.uniform(0.0, 20.0)), walks_in=True)
 
     def _coworker(self, rng: np.random.Generator, name: str) -> PersonSpec:
@@ -105,7 +120,7 @@ class Crowd:
             bench = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
             path.append(Waypoint(xy, float(rng.uniform(10.0, 40.0)), bench))
         path.append(Waypoint(self.nearest_edge(places[-1])))
-        return PersonSpec(name, tuple(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
+        return PersonSpec(name, self._walk(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
                           start=float(rng.uniform(0.0, 10.0)), walks_in=True)
 
     def people(self, seed: int, names: list[str] | None = None, kind: str = "visitor"

@@ -6,7 +6,7 @@ import pytest
 from flexbt.errors import ConfigError, FlexbtError
 from flexbt.scene.people import RandomPerson, read_people
 from flexbt.scene.spec import load_scene_spec
-from flexbt.sim.crowd import KEEP_OFF, WORK_OFF, Crowd, resolve_people
+from flexbt.sim.crowd import EDGE, KEEP_OFF, WALKWAY, WORK_OFF, Crowd, resolve_people
 from flexbt.sim.people import check_paths
 
 
@@ -25,7 +25,7 @@ def test_routes_go_round_fixtures_and_keep_off_the_work_places(crowd):
         people = crowd.people(seed)
         check_paths(crowd.model, people)  # raises on a route through a fixture
         for person in people:
-            for wp in person.path[1:-1]:
+            for wp in person.path[2:-2]:
                 assert np.min(np.hypot(*(crowd.stands - np.array(wp.xy)).T)) >= KEEP_OFF
 
 
@@ -48,10 +48,20 @@ def test_coworkers_work_away_from_the_robots_and_leave_the_cell(crowd):
         for person in crowd.people(seed, kind="coworker"):
             check_paths(crowd.model, (person,))
             assert person.walks_in
-            for wp in person.path[1:-1]:
+            for wp in person.path[2:-2]:  # between the walkways in and out
                 assert np.min(np.hypot(*(crowd.stands - np.array(wp.xy)).T)) >= WORK_OFF
                 assert wp.dwell >= 10.0
-            assert max(abs(v) for v in person.path[-1].xy) == pytest.approx(3.8)
+            assert max(abs(v) for v in person.path[-2].xy) == pytest.approx(EDGE)
+            assert max(abs(v) for v in person.path[-1].xy) == pytest.approx(EDGE + WALKWAY)
+
+
+def test_people_walk_up_to_the_floor_from_outside_it(crowd):
+    # they do not appear at the floor's edge: a walk in from WALKWAY further out, seen on the way
+    for person in crowd.people(3) + crowd.people(4, kind="coworker"):
+        first, edge = np.array(person.path[0].xy), np.array(person.path[1].xy)
+        assert max(abs(edge)) == pytest.approx(EDGE)
+        assert np.linalg.norm(first - edge) == pytest.approx(WALKWAY)
+        assert max(abs(first)) == pytest.approx(EDGE + WALKWAY)
 
 
 def test_an_unknown_kind_of_person_lists_the_kinds(crowd):
