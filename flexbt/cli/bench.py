@@ -19,7 +19,14 @@ from flexbt.cli.arguments import (
     positive_int,
     seed,
 )
-from flexbt.cli.common import EXIT_BAD_INPUT, EXIT_OK, add_world_args, console, print_json
+from flexbt.cli.common import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_OK,
+    add_world_args,
+    console,
+    print_json,
+)
 from flexbt.errors import FlexbtError
 from flexbt.scene.spec import DEFAULT_SCENE
 
@@ -220,6 +227,21 @@ def cmd_bench_orders(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_bench_crash(args: argparse.Namespace) -> int:
+    from flexbt.bench.crash import SHIFT, CrashOptions, bench_crash
+
+    out = bench_crash(CrashOptions(kills=args.kills, seed=args.seed, speed=args.speed),
+                      Path(args.shift) if args.shift else SHIFT)
+    if args.json:
+        print_json(out)
+    else:
+        print(f"{out['kills']} SIGKILLs during a shift of {out['orders']} orders "
+              f"({out['accepted']} accepted): {out['lost']} lost, {out['duplicated']} steps "
+              f"completed twice; {out['completed']} completed, {out['failed']} failed; "
+              f"{out['recovered_steps']} in-flight steps run again; {out['wall_s']} s")
+    return EXIT_OK if out["lost"] == 0 and out["duplicated"] == 0 else EXIT_FAILED
+
+
 def cmd_bench_latency(args: argparse.Namespace) -> int:
     from flexbt.bench.latency import bench_latency
 
@@ -382,6 +404,17 @@ def _register_fleet_benches(bench_sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed, default=0, help="first instance's seed (default: 0)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_bench_orders)
+
+    p = bench_sub.add_parser("crash", help="SIGKILLs at random moments of a served shift: "
+                             "orders lost or run twice")
+    p.add_argument("--kills", type=non_negative_int, default=20, help="SIGKILLs (default: 20)")
+    p.add_argument("--shift", metavar="FILE.yaml", help="the shift (default: "
+                   "examples/shift_30.yaml)")
+    p.add_argument("--speed", type=positive_float, default=20.0,
+                   help="simulated seconds per second (default: 20)")
+    p.add_argument("--seed", type=seed, default=0, help="the kills' moments (default: 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_bench_crash)
 
     p = bench_sub.add_parser("safety", help="speed and separation monitoring against people")
     p.add_argument("--seeds", default="0..99", help="randomized trials' seeds (default: 0..99)")
