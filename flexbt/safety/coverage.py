@@ -173,12 +173,12 @@ def write_png(coverage: CoverageMap, path: Path, scanners: tuple = ()) -> None:
         return (int((x - coverage.xs[0]) / coverage.step + 0.5),
                 int((y - coverage.ys[0]) / coverage.step + 0.5))
 
-    for x, y in coverage.places.values():
-        image[pixel(x, y)[1], pixel(x, y)[0]] = (40, 80, 220)
-    for sx, sy, *_ in scanners:
-        c, r = pixel(sx, sy)
-        if 0 <= r < image.shape[0] and 0 <= c < image.shape[1]:
-            image[r, c] = (0, 0, 0)
+    marks = [((x, y), (40, 80, 220)) for x, y in coverage.places.values()]
+    marks += [((sx, sy), (0, 0, 0)) for sx, sy, *_ in scanners]
+    for (x, y), colour in marks:
+        c, r = pixel(x, y)
+        if 0 <= r < image.shape[0] and 0 <= c < image.shape[1]:  # off the floor: not drawn
+            image[r, c] = colour
     scale = max(1, round(0.02 / coverage.step * 40))  # about 2 cm a pixel
     big = cv2.resize(np.flipud(image), None, fx=scale, fy=scale,
                      interpolation=cv2.INTER_NEAREST)
