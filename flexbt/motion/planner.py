@@ -31,7 +31,9 @@ PLANNERS: dict[str, Callable] = {
 _ASYMPTOTIC = {"RRTstar", "PRMstar", "BITstar", "InformedRRTstar"}
 
 
-START_TOLERANCE = 1e-3  # rad a start may lie beyond a limit (then planned from the limit)
+# rad a start may lie beyond a limit, then planned from the limit: a servo held at a limit
+# settles up to ~2 mrad past it (MoveIt's start_state_max_bounds_error allows 0.05)
+START_TOLERANCE = 0.01
 
 
 @dataclass(frozen=True)

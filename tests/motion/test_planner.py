@@ -110,6 +110,18 @@ def test_goal_outside_limits_is_a_reason(setup):
     assert not plan.success and "goal is outside the joint limits (joint 3" in plan.reason
 
 
+def test_a_start_a_servo_left_just_past_a_limit_is_planned_from_the_limit(setup):
+    # a joint sent to its limit settles ~2 mrad past it; every later plan was refused from there
+    valid, lo, hi = setup
+    start = START.copy()
+    start[3] = lo[3] - 0.003
+    plan = ArmPlanner(valid, lo, hi).plan(start, GOAL)
+    assert plan.success and plan.waypoints[0][3] == pytest.approx(lo[3])
+    start[3] = lo[3] - 0.05
+    plan = ArmPlanner(valid, lo, hi).plan(start, GOAL)
+    assert not plan.success and "start is outside the joint limits (joint 3" in plan.reason
+
+
 def test_unreachable_goal_fails_within_the_time_limit(setup):
     valid, lo, hi = setup
 
