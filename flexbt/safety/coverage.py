@@ -20,10 +20,9 @@ import mujoco
 import numpy as np
 
 from flexbt.errors import FlexbtError
-from flexbt.robot.model_file import compile_spec, load_mjspec
 from flexbt.scene.spec import SceneSpec
+from flexbt.sim.scanner import CELL_SCANNER_RANGE, COLLISION_GEOMS, ScannerOptions, map_model
 
-_COLLISION_GEOMS = np.array([1, 0, 0, 0, 0, 0], np.uint8)  # group 0: what has a body
 _ABOVE = 2.5  # m: rays down start here, above every fixture
 
 
@@ -32,8 +31,8 @@ class CoverageOptions:
     """The grid, the scan plane and the scanners' reach."""
 
     step: float = 0.1        # m between grid points
-    height: float = 0.2      # m, the scan plane above the floor (a shin)
-    range: float = 8.0       # m, a cell scanner's reach (the monitor's CELL_SCANNER_RANGE)
+    height: float = ScannerOptions.height  # m, the scan plane above the floor (a shin)
+    range: float = CELL_SCANNER_RANGE  # m, a cell scanner's reach
     near: float = 2.5        # m: a shadow this close to a work place is reported with it
 
     def __post_init__(self) -> None:
@@ -74,26 +73,21 @@ class CoverageMap:
 
     def summary(self, near: float) -> dict[str, object]:
         """What ``flexbt robots coverage --json`` prints."""
+        shadows, cell = self.shadows, self.step ** 2
         places = {}
         for name, (x, y) in self.places.items():
-            d = self.nearest_shadow(x, y)
-            shadows = self.shadows
-            within = int((np.linalg.norm(shadows - (x, y), axis=1) < near).sum()) \
-                if len(shadows) else 0
-            places[name] = {"nearest_shadow_m": None if d is None else round(d, 3),
-                            "shadow_m2_within_near": round(within * self.step ** 2, 3)}
+            gaps = np.linalg.norm(shadows - (x, y), axis=1)
+            places[name] = {"nearest_shadow_m": round(float(gaps.min()), 3) if len(gaps) else None,
+                            "shadow_m2_within_near": round(int((gaps < near).sum()) * cell, 3)}
         return {"covered_fraction": round(self.covered_fraction, 4),
-                "standable_m2": round(float(self.standable.sum()) * self.step ** 2, 2),
-                "shadow_m2": round(len(self.shadows) * self.step ** 2, 2),
-                "near_m": near, "places": places}
+                "standable_m2": round(float(self.standable.sum()) * cell, 2),
+                "shadow_m2": round(len(shadows) * cell, 2), "near_m": near, "places": places}
 
 
 def scanner_coverage(scene: SceneSpec, options: CoverageOptions = CoverageOptions()
                      ) -> CoverageMap:
     """The coverage of ``scene``'s cell scanners (``scanners:``) over its floor."""
-    model = compile_spec(load_mjspec(scene.model_path), scene.model_path)
-    data = mujoco.MjData(model)
-    mujoco.mj_forward(model, data)
+    model, data = map_model(scene.model_path)  # the model the scanners' contours are taught on
     floor = _floor(model)
     (x0, x1), (y0, y1) = _extent(model, floor)
     xs = np.arange(x0 + options.step / 2, x1, options.step)
@@ -104,7 +98,7 @@ def scanner_coverage(scene: SceneSpec, options: CoverageOptions = CoverageOption
     down = np.array([0.0, 0.0, -1.0])
     for r, y in enumerate(ys):
         for c, x in enumerate(xs):
-            mujoco.mj_ray(model, data, np.array([x, y, _ABOVE]), down, _COLLISION_GEOMS, 1, -1,
+            mujoco.mj_ray(model, data, np.array([x, y, _ABOVE]), down, COLLISION_GEOMS, 1, -1,
                           geom)
             standable[r, c] = int(geom[0]) == floor
     for sx, sy, yaw, fov in scene.scanners:
@@ -150,7 +144,7 @@ def _seen(model: mujoco.MjModel, data: mujoco.MjData, scanner: tuple[float, floa
     hit = np.zeros(n)
     ids = np.zeros(n, np.int32)
     mujoco.mj_multiRay(model, data, np.array([sx, sy, options.height]), vec.ravel(),
-                       _COLLISION_GEOMS, 1, -1, ids, hit, None, n, options.range)
+                       COLLISION_GEOMS, 1, -1, ids, hit, None, n, options.range)
     clear = (hit < 0) | (hit >= dist[rows, cols] - 1e-6)
     out[rows[clear], cols[clear]] = 1
     return out

@@ -32,7 +32,7 @@ from flexbt.motion.config import load_motion_config
 from flexbt.safety.options import SafetyOptions
 from flexbt.safety.separation import SeparationParams, intrusion_distance
 from flexbt.sim.robot_handle import RobotHandle
-from flexbt.sim.scanner import LaserScanner, Scan
+from flexbt.sim.scanner import CELL_SCANNER_RANGE, LaserScanner, Scan
 from flexbt.sim.speed_override import SpeedOverride, rate_limits
 from flexbt.sim.world import World
 
@@ -40,7 +40,6 @@ ZONES = ("clear", "full", "scaled", "reduced", "stop")
 _REDUCED_BAND = 0.3  # m of separation held at the reduced speed before scaling up
 _CREEP = 0.05       # the slowest override worth moving at, rather than stopping
 _NO_ACTUATORS = np.zeros(0, int)
-CELL_SCANNER_RANGE = 8.0  # m: a cell scanner sees across the cell (at half the beam spacing)
 BASE_REACH = 1.0   # m: the radius the base's top speed is reckoned at (its turn times this)
 
 

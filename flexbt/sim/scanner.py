@@ -24,7 +24,8 @@ from flexbt.errors import FlexbtError
 from flexbt.robot.model_file import compile_spec, load_mjspec
 from flexbt.sim.robot_handle import RobotHandle
 
-_COLLISION_GEOMS = np.array([1, 0, 0, 0, 0, 0], np.uint8)  # group 0: what has a body
+COLLISION_GEOMS = np.array([1, 0, 0, 0, 0, 0], np.uint8)  # group 0: what has a body
+CELL_SCANNER_RANGE = 8.0  # m: a cell scanner sees across the cell (at half the beam spacing)
 
 
 @dataclass(frozen=True)
@@ -87,7 +88,7 @@ class LaserScanner:
         n = round(options.fov_deg / options.resolution_deg)
         self.angles = -np.radians(options.fov_deg) / 2 + np.arange(n) * np.radians(
             options.resolution_deg)
-        self._map_m, self._map_d = _map_model(map_model_path)
+        self._map_m, self._map_d = map_model(map_model_path)
         self._rng = np.random.default_rng(seed)
         self._pending: deque[Scan] = deque()
         self.latest: Scan | None = None
@@ -98,7 +99,7 @@ class LaserScanner:
     def _cast(self, model: mujoco.MjModel, data: mujoco.MjData, origin: np.ndarray,
               vec: np.ndarray, exclude: int) -> np.ndarray:
         n = len(self.angles)
-        mujoco.mj_multiRay(model, data, origin, vec, _COLLISION_GEOMS, 1, exclude, self._geom,
+        mujoco.mj_multiRay(model, data, origin, vec, COLLISION_GEOMS, 1, exclude, self._geom,
                            self._dist, None, n, self.options.range)
         out = self._dist.copy()
         out[out < 0] = self.options.range + 1.0
@@ -130,7 +131,7 @@ class LaserScanner:
         return self.latest
 
 
-def _map_model(path: object) -> tuple[mujoco.MjModel, mujoco.MjData]:
+def map_model(path: object) -> tuple[mujoco.MjModel, mujoco.MjData]:
     """The scene as its file lays it out: the cell the contour is taught on."""
     model = compile_spec(load_mjspec(path), path)
     data = mujoco.MjData(model)
