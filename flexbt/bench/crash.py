@@ -15,7 +15,6 @@ end. Counted from the database and the API, never from the server's own word:
 
 from __future__ import annotations
 
-import json
 import re
 import signal
 import subprocess
@@ -23,7 +22,6 @@ import sys
 import tempfile
 import time
 import urllib.error
-import urllib.request
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,6 +31,7 @@ import numpy as np
 
 from flexbt import yamlio
 from flexbt.errors import FlexbtError
+from flexbt.orders.client import api_request
 from flexbt.paths import robots_dir
 
 SHIFT = robots_dir().parent / "examples" / "shift_30.yaml"
@@ -74,14 +73,7 @@ class _Served:
         self.base = f"http://127.0.0.1:{found.group(1)}"
 
     def request(self, method: str, path: str, body: Any = None) -> tuple[int, Any]:
-        data = None if body is None else json.dumps(body).encode()
-        req = urllib.request.Request(self.base + path, data=data, method=method, headers={
-            "Content-Type": "application/json", "Authorization": f"Bearer {_TOKEN}"})
-        try:
-            with urllib.request.urlopen(req, timeout=30) as resp:
-                return resp.status, json.loads(resp.read() or b"null")
-        except urllib.error.HTTPError as exc:
-            return exc.code, json.loads(exc.read() or b"null")
+        return api_request(self.base, _TOKEN, method, path, body)
 
     def healthy(self, timeout: float = 60.0) -> dict[str, Any]:
         end = time.monotonic() + timeout

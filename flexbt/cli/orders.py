@@ -100,28 +100,22 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _client(args: argparse.Namespace, method: str, path: str, body: object = None) -> object:
     """One request to a ``flexbt serve`` API; its JSON, or a one-line error."""
-    import json
     import urllib.error
-    import urllib.request
 
+    from flexbt.orders.client import api_request
     from flexbt.orders.server import read_token
 
-    token = read_token(args.token_file)
-    data = None if body is None else json.dumps(body).encode()
-    req = urllib.request.Request(args.url.rstrip("/") + path, data=data, method=method,
-                                 headers={"Authorization": f"Bearer {token}",
-                                          "Content-Type": "application/json"})
     try:
-        with urllib.request.urlopen(req, timeout=30) as resp:
-            return json.loads(resp.read())
-    except urllib.error.HTTPError as exc:
-        detail = json.loads(exc.read() or b"{}").get("detail", "")
-        if isinstance(detail, list):
-            detail = "; ".join(f"{d['field']}: {d['message']}" for d in detail)
-        raise FlexbtError(f"{args.url}{path}: HTTP {exc.code}: {detail}") from None
+        status, out = api_request(args.url, read_token(args.token_file), method, path, body)
     except urllib.error.URLError as exc:
         raise FlexbtError(f"{args.url}: cannot reach the server ({exc.reason}); is flexbt "
                           "serve running there?") from None
+    if status >= 400:
+        detail = (out or {}).get("detail", "") if isinstance(out, dict) else ""
+        if isinstance(detail, list):
+            detail = "; ".join(f"{d['field']}: {d['message']}" for d in detail)
+        raise FlexbtError(f"{args.url}{path}: HTTP {status}: {detail}")
+    return out
 
 
 def cmd_orders_submit(args: argparse.Namespace) -> int:
