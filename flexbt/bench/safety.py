@@ -161,10 +161,9 @@ def _attacker(params: np.ndarray) -> PersonSpec:
     """A person at 1.6 m/s from an entry point (on the floor's edge nearest the one given,
     walking up to it from outside), to a goal on the robot's way, at a time, and out again."""
     ex, ey, gx, gy, start, dwell = params.tolist()
-    entry = Crowd.nearest_edge((ex, ey))
-    away = Waypoint(Crowd.outside(entry))
-    return PersonSpec("attacker", (away, Waypoint(entry), Waypoint((gx, gy), max(dwell, 0.0)),
-                                   Waypoint(entry), away), speed=HUMAN_SPEED,
+    entry = Waypoint(Crowd.nearest_edge((ex, ey)))
+    path = Crowd.walkway([entry, Waypoint((gx, gy), max(dwell, 0.0)), entry])
+    return PersonSpec("attacker", path, speed=HUMAN_SPEED,
                       start=float(np.clip(start, 0.0, 20.0)), walks_in=True)
 
 

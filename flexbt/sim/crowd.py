@@ -93,9 +93,12 @@ class Crowd:
         raise ConfigError(f"scene '{self.scene.name}': no route round its fixtures found for a "
                           f"random {kind}")
 
-    def _walk(self, path: list[Waypoint]) -> tuple[Waypoint, ...]:
-        """The path with the walk to its first edge point and from its last."""
-        return (Waypoint(self.outside(path[0].xy)), *path, Waypoint(self.outside(path[-1].xy)))
+    @staticmethod
+    def walkway(path: list[Waypoint]) -> tuple[Waypoint, ...]:
+        """The path (from an edge point to an edge point) with the walk up to it from outside
+        the floor and away from it again."""
+        return (Waypoint(Crowd.outside(path[0].xy)), *path,
+                Waypoint(Crowd.outside(path[-1].xy)))
 
     def _visitor(self, rng: np.random.Generator, name: str) -> PersonSpec:
         path = [Waypoint(self.edge_point(rng))]
@@ -108,7 +111,7 @@ class Crowd:
                 reach = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
             path.append(Waypoint(xy, dwell, reach))
         path.append(Waypoint(self.edge_point(rng)))
-        return PersonSpec(name, self._walk(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
+        return PersonSpec(name, self.walkway(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
                           start=float(rng.uniform(0.0, 20.0)), walks_in=True)
 
     def _coworker(self, rng: np.random.Generator, name: str) -> PersonSpec:
@@ -120,7 +123,7 @@ class Crowd:
             bench = (xy[0] + 0.55 * math.cos(ang), xy[1] + 0.55 * math.sin(ang), 0.9)
             path.append(Waypoint(xy, float(rng.uniform(10.0, 40.0)), bench))
         path.append(Waypoint(self.nearest_edge(places[-1])))
-        return PersonSpec(name, self._walk(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
+        return PersonSpec(name, self.walkway(path), speed=float(rng.uniform(0.8, HUMAN_SPEED)),
                           start=float(rng.uniform(0.0, 10.0)), walks_in=True)
 
     def people(self, seed: int, names: list[str] | None = None, kind: str = "visitor"
