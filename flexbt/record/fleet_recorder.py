@@ -84,7 +84,7 @@ class FleetRecorder:
               prelude: Any = None) -> None:
         main, world, mission = self.main, executive.world, executive.mission
         main._executive, main._world_time = executive, world.time
-        main._writer.add_metadata("flexbt", {
+        main._file.metadata("flexbt", {
             "version": __version__, "mission": mission.name, "mission_path": str(mission.source),
             "mission_hash": hashlib.sha256(mission.text.encode()).hexdigest()[:16],
             "robots": json.dumps({n: h.spec.name for n, h in world.robots.items()}),

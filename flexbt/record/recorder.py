@@ -18,12 +18,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import IO, Any, ClassVar
+from typing import Any, ClassVar
 
 import mujoco
 import numpy as np
 import py_trees
-from mcap.writer import CompressionType, Writer
 
 from flexbt import __version__
 from flexbt.errors import InvalidValueError
@@ -39,8 +38,10 @@ from flexbt.events import (
     WorldModelEvent,
 )
 from flexbt.record.live import LiveStream
-from flexbt.record.scene_geometry import moving_bodies, planning_scene_update, scene_update
-from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA, schema
+from flexbt.record.mcap_file import McapFile, NoFile
+from flexbt.record.robot_transforms import RobotTransforms, run_view
+from flexbt.record.scene_geometry import planning_scene_update, scene_update
+from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA
 
 _JSON = json.JSONEncoder(separators=(",", ":"), check_circular=False)
 _TICK = ('{"tick":%d,"time":%r,"status":"%s","statuses":"%s","active":[%s],"feedback":%s,'
@@ -70,24 +71,6 @@ class RecorderOptions:
             raise InvalidValueError(f"jpeg_quality must be in 1..100, got {self.jpeg_quality}")
 
 
-class _NoFile:
-    """The MCAP writer's calls, for a recorder with no file (a live stream only)."""
-
-    def __init__(self) -> None:
-        self._ids = 0
-
-    def _next(self, **_: Any) -> int:
-        self._ids += 1
-        return self._ids
-
-    register_schema = register_channel = _next
-
-    def add_message(self, *args: Any, **kwargs: Any) -> None:
-        pass
-
-    add_metadata = add_attachment = flush = finish = add_message
-
-
 def world_state(world: Any) -> bytes:
     """The world's full physics state (MuJoCo's integration state: time, positions,
     velocities, controls, applied forces, warm start), as bytes."""
@@ -109,15 +92,6 @@ def stamp(t: float) -> dict[str, int]:
 def _vec(p: Any, digits: int = 5) -> dict[str, float]:
     x, y, z = np.round(np.asarray(p, float)[:3], digits).tolist()
     return {"x": x, "y": y, "z": z}
-
-
-def _frame_fmt(child: str, xyz: str, xyzw: str) -> str:
-    """A FrameTransform template: %d sec, %d nsec, then the numbers in ``xyz`` and ``xyzw``."""
-    t = dict(zip("xyz", xyz.split(","), strict=True))
-    r = dict(zip("xyzw", xyzw.split(","), strict=True))
-    return ('{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":"world","child_frame_id":'
-            + json.dumps(child) + ',"translation":{' + ",".join(f'"{k}":{v}' for k, v in t.items())
-            + '},"rotation":{' + ",".join(f'"{k}":{v}' for k, v in r.items()) + "}}")
 
 
 def file_hash(*paths: Path) -> str:
@@ -171,20 +145,18 @@ class Recorder:
         self.options = options or RecorderOptions()
         self.command_line = list(sys.argv if command_line is None else command_line)
         self.live = live
-        self._file: IO[bytes] | None = None
-        self._writer: Any = _NoFile()
+        self._file: NoFile = NoFile()
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            self._file = open(self.path, "wb")  # noqa: SIM115 (closed in finish)
-            self._writer = Writer(self._file, chunk_size=self.options.chunk_size,
-                                  compression=CompressionType.ZSTD)
-            self._writer.start(profile=PROFILE, library=f"flexbt {__version__}")
-        self._channels: dict[str, int] = {}
-        self._schemas: dict[str, int] = {}
+            self._file = McapFile(self.path, PROFILE, self.options.chunk_size)
+        self._channels: dict[str, Any] = {}
         self._last_flush = time.perf_counter()
         self._executive: Any = None
         self._nodes: list[py_trees.behaviour.Behaviour] = []
         self._world_time = 0.0
+        self._statuses: list[Any] = []  # the nodes' last statuses and feedback, and from them:
+        self._messages: list[str] = []
+        self._letters = self._active = ""
         self._feedback: dict[str, str] | None = None
         self._feedback_json = "{}"
         self._live_letters = ""  # the statuses last streamed, and when the next tick is due
@@ -199,36 +171,31 @@ class Recorder:
         """A recorder writing into this one's file under ``namespace`` (a fleet's robot): its
         own channels, the file still this one's to finish."""
         part = Recorder(None, self.options, self.command_line, self.live)
-        part._writer, part._channels, part._schemas = self._writer, self._channels, self._schemas
-        part._file, part._owner, part.namespace = None, False, namespace
+        part._file, part._channels = self._file, self._channels
+        part._owner, part.namespace = False, namespace
         return part
 
     # --- channels --------------------------------------------------------------------------------
-    def _channel(self, topic: str, schema_name: str | None = None) -> int:
+    def _channel(self, topic: str, schema_name: str | None = None) -> Any:
         key = self.namespace + topic
-        if key not in self._channels:
-            name = schema_name or CHANNELS[topic]
-            if name not in self._schemas:
-                self._schemas[name] = self._writer.register_schema(
-                    name=name, encoding="jsonschema", data=json.dumps(schema(name)).encode())
-            self._channels[key] = self._writer.register_channel(
-                topic=key, message_encoding="json", schema_id=self._schemas[name])
-        return self._channels[key]
+        channel = self._channels.get(key)
+        if channel is None:
+            channel = self._channels[key] = self._file.channel(key, schema_name or CHANNELS[topic])
+        return channel
 
     def write(self, topic: str, message: dict[str, Any], t: float | None = None,
               schema_name: str | None = None) -> None:
         t = self._world_time if t is None else t
         ns = round(t * 1e9)
         data = _JSON.encode(message).encode()
-        self._writer.add_message(self._channel(topic, schema_name), log_time=ns, publish_time=ns,
-                                 data=data)
+        self._channel(topic, schema_name).log(data, log_time=ns)
         if self.live is not None:
             self.live.log(self.namespace + topic, schema_name or CHANNELS[topic], data, ns)
         self.messages += 1
 
     def write_raw(self, topic: str, text: str, ns: int, live: bool = True) -> None:
         data = text.encode()
-        self._writer.add_message(self._channel(topic), log_time=ns, publish_time=ns, data=data)
+        self._channel(topic).log(data, log_time=ns)
         if live and self.live is not None:
             self.live.log(self.namespace + topic, CHANNELS[topic], data, ns)
         self.messages += 1
@@ -267,23 +234,13 @@ class Recorder:
         self._joint_fmt = ('{"timestamp":{"sec":%d,"nsec":%d},"joints":[' + ",".join(
             '{"name":' + json.dumps(n) + ',"position":%.6f,"velocity":%.5f}'
             for n in self._joint_names) + "]}")
-        self._tf_fmt = (_frame_fmt(f"{robot.prefix}base", "%.5f,%.5f,0.0", "0.0,0.0,%.6f,%.6f")
-                        + "," + _frame_fmt(f"{robot.prefix}tcp", "%.5f,%.5f,%.5f",
-                                           "%.6f,%.6f,%.6f,%.6f"))
         self._qadr = np.array([world.model.jnt_qposadr[j] for j in self._joints], int)
         self._dadr = np.array([world.model.jnt_dofadr[j] for j in self._joints], int)
-        # what moves, posed when it moves: objects and tools (truth/...), the robot's links
-        ids, frames = moving_bodies(world.model, robot.prefix)
-        self._body_ids = np.array(ids, int)
-        self._body_fmt = [',{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":"world",'
-                          '"child_frame_id":' + json.dumps(f) + ',"translation":{"x":%.5f,'
-                          '"y":%.5f,"z":%.5f},"rotation":{"x":%.6f,"y":%.6f,"z":%.6f,'
-                          '"w":%.6f}}' for f in frames]
-        self._body_last = np.full((len(ids), 7), np.inf)
-        self._live_last = self._body_last.copy()
-        # links every LINK_EVERY ticks (Foxglove interpolates); objects every tick (their true
-        # poses are what a replay shows of them)
-        self._is_link = np.array([f.startswith("links/") for f in frames], bool)
+        self._qpos, self._qvel = run_view(world.data.qpos, self._qadr), run_view(
+            world.data.qvel, self._dadr)
+        self._joint_values = np.empty(2 * len(self._qadr))
+        self._transforms = RobotTransforms(world, robot)
+        self._last, self._live_last = self._transforms.fresh(), self._transforms.fresh()
         ns = round(world.time * 1e9)
         sec, nsec = divmod(ns, 1_000_000_000)
         self.write("/scene", scene_update(world.model, world.data, robot.prefix,
@@ -301,7 +258,7 @@ class Recorder:
     def _metadata(self, executive: Any) -> None:
         world, mission = executive.world, executive.mission
         spec = world.robot.spec
-        self._writer.add_metadata("flexbt", {
+        self._file.metadata("flexbt", {
             "version": __version__, "mission": mission.name, "mission_path": str(mission.source),
             "mission_hash": hashlib.sha256(mission.text.encode()).hexdigest()[:16],
             "robot": spec.name, "robot_hash": file_hash(spec.model_path, spec.config_path,
@@ -317,48 +274,56 @@ class Recorder:
 
     def _attach(self, label: str, path: Path) -> None:
         if path.is_file():
-            now = time.time_ns()
             media = "application/xml" if path.suffix in (".xml", ".urdf") else "application/yaml"
-            self._writer.add_attachment(create_time=now, log_time=0, name=f"{label}: {path.name}",
-                                        media_type=media, data=path.read_bytes())
+            self._file.attach(f"{label}: {path.name}", media, path.read_bytes())
 
     def observe(self, executive: Any) -> None:
         """Per tick: statuses, active path, feedback; joint states; frames."""
         world = executive.world
         t = self._world_time = world.time
         self.tick = executive.ticks
-        nodes = self._nodes
-        letters = "".join([_LETTER[node.status] for node in nodes])
-        active = [i for i, node in enumerate(nodes) if node.status is _RUNNING]
-        feedback = {str(i): node.feedback_message for i, node in enumerate(nodes)
-                    if node.feedback_message and node.status is not _INVALID}
         d = world.data
         state_hash = zlib.crc32(d.qpos.tobytes() + d.qvel.tobytes())
         ns = round(t * 1e9)
-        # the per-tick streams are formatted from templates: json.dumps costs 3x more
-        if feedback != self._feedback:
-            self._feedback, self._feedback_json = feedback, _JSON.encode(feedback)
+        self._statuses_of(self._nodes)
         stream = self.live
-        live = stream is not None and self._live_tick(letters, stream.period)
+        live = stream is not None and self._live_tick(self._letters, stream.period)
         if live and stream.subscribed:
             stream.resend()
+        # the per-tick streams are formatted from templates: json.dumps costs 3x more
         self.write_raw("/flexbt/tick", _TICK % (
-            self.tick, round(float(t), 6), executive.tree.root.status.name, letters,
-            ",".join(map(str, active)), self._feedback_json, state_hash), ns, live)
+            self.tick, round(float(t), 6), executive.tree.root.status.name, self._letters,
+            self._active, self._feedback_json, state_hash), ns, live)
         sec, nsec = divmod(ns, 1_000_000_000)
-        joint_values = np.empty(2 * len(self._qadr))
-        joint_values[0::2] = d.qpos[self._qadr]
-        joint_values[1::2] = d.qvel[self._dadr]
+        joint_values = self._joint_values
+        joint_values[0::2] = self._qpos if self._qpos is not None else d.qpos[self._qadr]
+        joint_values[1::2] = self._qvel if self._qvel is not None else d.qvel[self._dadr]
         # Python floats: %-formatting numpy's costs twice as much
         self.write_raw("/joint_states", self._joint_fmt % (sec, nsec, *joint_values.tolist()),
                        ns, live)
         links = self.tick % LINK_EVERY == 0
-        self.write_raw("/tf", self._frames(world, sec, nsec, self._body_last, links), ns, False)
+        self.write_raw("/tf", self._transforms.text(sec, nsec, self._last, links), ns, False)
         if live:  # what moved since the last streamed tick
             stream.log(self.namespace + "/tf", CHANNELS["/tf"],
-                       self._frames(world, sec, nsec, self._live_last, True).encode(), ns)
+                       self._transforms.text(sec, nsec, self._live_last, True).encode(), ns)
         if time.perf_counter() - self._last_flush >= self.options.flush_interval:
             self._flush()
+
+    def _statuses_of(self, nodes: list[py_trees.behaviour.Behaviour]) -> None:
+        """The tick's status letters, active nodes and feedback, rebuilt only where a node's
+        status or message changed (most ticks change neither)."""
+        statuses = [node.status for node in nodes]
+        messages = [node.feedback_message for node in nodes]
+        if statuses == self._statuses and messages == self._messages:
+            return
+        if statuses != self._statuses:
+            self._letters = "".join([_LETTER[s] for s in statuses])
+            self._active = ",".join([str(i) for i, s in enumerate(statuses) if s is _RUNNING])
+        self._statuses, self._messages = statuses, messages
+        feedback = {str(i): m for i, (m, s) in enumerate(zip(messages, statuses, strict=True))
+                    if m and s is not _INVALID}
+        if feedback != self._feedback:
+            self._feedback, self._feedback_json = feedback, _JSON.encode(feedback)
 
     def _live_tick(self, letters: str, period: float) -> bool:
         """Is this tick streamed? Each whose statuses changed, the others at the stream's rate
@@ -369,34 +334,9 @@ class Recorder:
             return False
         self._live_letters, self._live_due = letters, now + period
         if now >= self._live_refresh:
-            self._live_last[:] = np.inf
+            self._live_last = self._transforms.fresh()
             self._live_refresh = now + LIVE_REFRESH_S
         return True
-
-    def _frames(self, world: Any, sec: int, nsec: int, last: np.ndarray, links: bool) -> str:
-        """The base and TCP; a body's true pose where it moved since ``last`` (updated), the
-        robot's links only where ``links``."""
-        robot = world.robot
-        x, y, yaw = robot.base_pose().tolist()
-        pos, rot = robot.tcp_pose()
-        tcp_q = np.empty(4)
-        mujoco.mju_mat2Quat(tcp_q, np.ascontiguousarray(rot).reshape(-1))
-        w, qx, qy, qz = tcp_q.tolist()
-        text = self._tf_fmt % (sec, nsec, x, y, math.sin(yaw / 2), math.cos(yaw / 2),
-                               sec, nsec, *pos.tolist(), qx, qy, qz, w)
-        d = world.data
-        now = np.concatenate([d.xpos[self._body_ids], d.xquat[self._body_ids]], axis=1)
-        changed = np.max(np.abs(now - last), axis=1) > 1e-4
-        if not links:
-            changed &= ~self._is_link
-        moved = np.flatnonzero(changed)
-        if len(moved):
-            last[moved] = now[moved]
-            fmt = self._body_fmt
-            text += "".join(fmt[k] % (sec, nsec, *pose[:3], *pose[4:], pose[3])
-                            for k, pose in zip(moved.tolist(), now[moved].tolist(),
-                                               strict=True))
-        return '{"transforms":[' + text + "]}"
 
     # --- events ----------------------------------------------------------------------------------
     def on_event(self, event: Event) -> None:
@@ -557,9 +497,7 @@ class Recorder:
 
     # --- end -------------------------------------------------------------------------------------
     def _flush(self) -> None:
-        self._writer.flush()
-        if self._file is not None:
-            self._file.flush()
+        self._file.flush()
         self._last_flush = time.perf_counter()
 
     def finish(self, result: Any = None, error: str = "") -> None:
@@ -580,6 +518,4 @@ class Recorder:
         self.log(f"mission ended: {ended}", "info" if outcome["status"] == "success" else "error")
         if not self._owner:
             return
-        self._writer.finish()
-        if self._file is not None:
-            self._file.close()
+        self._file.close()

@@ -238,6 +238,13 @@ class RobotHandle:
             return 0.0
         return float(np.sum(self._d.qpos[self.grip_qadr]))
 
+    def tcp_views(self) -> tuple[np.ndarray, np.ndarray]:
+        """The TCP's position (3) and rotation matrix (9, row-major) as views into the
+        simulation's arrays: current after every step, for a per-tick reader (no copies)."""
+        if self._tcp_site >= 0:
+            return self._d.site_xpos[self._tcp_site], self._d.site_xmat[self._tcp_site]
+        return self._d.xpos[self._tcp_body], self._d.xmat[self._tcp_body]
+
     def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
         if self._tcp_site >= 0:
             return (self._d.site_xpos[self._tcp_site].copy(),

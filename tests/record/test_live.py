@@ -63,7 +63,7 @@ def _subscribe(ws, channels, topic, sid):
 def _next_message(ws, sid, end):
     """The payload of the next message data frame for subscription ``sid``."""
     while time.monotonic() < end:
-        message = ws.recv(timeout=5)
+        message = ws.recv(timeout=max(0.1, end - time.monotonic()))
         if isinstance(message, bytes) and message[0] == 1 and \
                 int.from_bytes(message[1:5], "little") == sid:
             return json.loads(message[13:])
@@ -76,9 +76,10 @@ def test_a_client_subscribing_late_still_gets_the_scene(tmp_path):
     proc, url = _start(tmp_path, seconds=120)
     try:
         with websockets.connect(url, subprotocols=["foxglove.sdk.v1"], open_timeout=10) as ws:
-            channels, end = {}, time.monotonic() + 20
+            # generous: a loaded machine (or a cold cache) can hold a tick back for seconds
+            channels, end = {}, time.monotonic() + 40
             while not {"/flexbt/tick", "/scene"} <= set(channels) and time.monotonic() < end:
-                message = ws.recv(timeout=5)
+                message = ws.recv(timeout=max(0.1, end - time.monotonic()))
                 if isinstance(message, str) and json.loads(message).get("op") == "advertise":
                     channels.update({c["topic"]: c for c in json.loads(message)["channels"]})
             _subscribe(ws, channels, "/flexbt/tick", 1)

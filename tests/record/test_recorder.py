@@ -24,8 +24,7 @@ def test_what_is_written_reads_back_equal(tmp_path_factory, messages):
     recorder = Recorder(path, command_line=["test"])
     for topic, t, data in messages:
         recorder.write(topic, data, t)
-    recorder._writer.finish()  # no outcome message: exactly what was written
-    recorder._file.close()
+    recorder._file.close()  # no outcome message: exactly what was written
     rec = Recording.open(path)
     assert rec.complete
     got = sorted((e.topic, e.time, json.dumps(e.data, sort_keys=True)) for e in rec.entries)
@@ -69,6 +68,25 @@ def test_a_run_records_tree_ticks_joints_frames_and_metadata(recorded):
     assert events == [("navigate", "start"), ("navigate", "success"), ("perceive", "start"),
                       ("perceive", "success")]
     assert rec.outcome["status"] == "success"
+
+
+def test_each_tick_records_the_statuses_and_feedback_of_that_tick(tmp_path, short_mission):
+    from flexbt.record.recorder import STATUS_LETTER
+    from flexbt.trees.executive import Executive
+    from flexbt.trees.loader import load_mission
+
+    executive = Executive(load_mission(short_mission))
+    recorder = Recorder(tmp_path / "t.mcap", command_line=["test"])
+    recorder.start(executive)
+    seen = []  # what the nodes held after each tick, read as the recorder's observer is
+    executive.observers.append(lambda ex: seen.append((
+        "".join(STATUS_LETTER[n.status.name] for n in recorder._nodes),
+        {str(i): n.feedback_message for i, n in enumerate(recorder._nodes)
+         if n.feedback_message and n.status.name != "INVALID"})))
+    recorder.finish(executive.run())
+    ticks = Recording.open(tmp_path / "t.mcap").ticks
+    assert [(t["statuses"], t["feedback"]) for t in ticks] == seen
+    assert len({json.dumps(t["feedback"]) for t in ticks}) > 3  # the feedback did change
 
 
 def test_every_kind_of_event_has_a_handler():

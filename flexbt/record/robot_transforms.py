@@ -1,0 +1,97 @@
+"""RobotTransforms: one tick's ``/tf`` message for a robot in its world: the base and the TCP
+every tick, objects, tools and people where they moved (their true poses are what a replay
+shows of them), the robot's links where asked (every few ticks: Foxglove interpolates).
+
+Formatted from templates and read in place from the simulation's arrays: this runs every tick
+of every recorded run, and json.dumps or per-tick copies cost several times more."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from flexbt.record.frame_tracker import FrameTracker
+from flexbt.record.scene_geometry import moving_bodies
+
+Last = tuple[list[list[float]], list[list[float]]]  # a consumer's last poses: objects, links
+
+
+def frame_template(child: str, xyz: str, xyzw: str) -> str:
+    """A FrameTransform template: %d sec, %d nsec, then the numbers in ``xyz`` and ``xyzw``."""
+    t = dict(zip("xyz", xyz.split(","), strict=True))
+    r = dict(zip("xyzw", xyzw.split(","), strict=True))
+    return ('{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":"world","child_frame_id":'
+            + json.dumps(child) + ',"translation":{' + ",".join(f'"{k}":{v}' for k, v in t.items())
+            + '},"rotation":{' + ",".join(f'"{k}":{v}' for k, v in r.items()) + "}}")
+
+
+def run_view(array: np.ndarray, index: np.ndarray) -> np.ndarray | None:
+    """``array[index]`` as a view where ``index`` is a run of consecutive entries (read in place
+    each tick, no copy), else None."""
+    if len(index) and index.tolist() == list(range(index[0], index[0] + len(index))):
+        return array[index[0]:index[0] + len(index)]
+    return None
+
+
+def _rows(pos: np.ndarray, quat: np.ndarray, rows: np.ndarray) -> list[float]:
+    """Rows ``rows`` of a position and a quaternion array, flat: seven numbers a row."""
+    return np.concatenate((pos[rows], quat[rows]), axis=1).ravel().tolist()
+
+
+class RobotTransforms:
+    """The ``/tf`` text of ``robot`` (a RobotHandle) in ``world`` at each call of ``text``."""
+
+    def __init__(self, world: Any, robot: Any) -> None:
+        self._robot = robot
+        self._fmt = (frame_template(f"{robot.prefix}base", "%.5f,%.5f,0.0", "0.0,0.0,%.6f,%.6f")
+                     + "," + frame_template(f"{robot.prefix}tcp", "%.5f,%.5f,%.5f",
+                                            "%.6f,%.6f,%.6f,%.6f"))
+        m, d = world.model, world.data
+        ids, frames = moving_bodies(m, robot.prefix)
+        # objects and tools are free bodies (their pose is their joint's qpos, the state
+        # itself), people are mocap bodies; links are posed by the kinematics (xpos, xquat)
+        free = [(b, f) for b, f in zip(ids, frames, strict=True)
+                if not f.startswith("links/") and m.body_mocapid[b] < 0]
+        mocap = [(b, f) for b, f in zip(ids, frames, strict=True) if m.body_mocapid[b] >= 0]
+        links = [(b, f) for b, f in zip(ids, frames, strict=True) if f.startswith("links/")]
+        self._free_q = np.array([m.jnt_qposadr[m.body_jntadr[b]] + k for b, _ in free
+                                 for k in range(7)], int)
+        self._mocap = np.array([m.body_mocapid[b] for b, _ in mocap], int)
+        self._link_ids = np.array([b for b, _ in links], int)
+        self._objects = FrameTracker([f for _, f in free + mocap])
+        self._links = FrameTracker([f for _, f in links])
+        # the base's (x, y, yaw) in place where its joints lie in a row (a fixed base: zeros),
+        # else copied from the robot each tick
+        self._base = (np.zeros(3) if robot.spec.base is None
+                      else run_view(world.data.qpos, robot.base_qadr))
+        self._tcp, self._tcp_q = robot.tcp_views(), np.empty(4)
+        # views made once: each attribute read of MjData makes a new one
+        self._qpos, self._xpose, self._mocap_pose = d.qpos, (d.xpos, d.xquat), (d.mocap_pos,
+                                                                                  d.mocap_quat)
+
+    def fresh(self) -> Last:
+        """A consumer's ``last``: everything is written at its first call."""
+        return self._objects.fresh(), self._links.fresh()
+
+    def text(self, sec: int, nsec: int, last: Last, links: bool) -> str:
+        """The FrameTransforms message: base and TCP; each body that moved since ``last``
+        (updated), the robot's links only where ``links``."""
+        base = self._base if self._base is not None else self._robot.base_pose()
+        x, y, yaw = base.tolist()
+        pos, rot = self._tcp
+        q = self._tcp_q
+        mujoco.mju_mat2Quat(q, rot)
+        w, qx, qy, qz = q.tolist()
+        text = self._fmt % (sec, nsec, x, y, math.sin(yaw / 2), math.cos(yaw / 2),
+                            sec, nsec, *pos.tolist(), qx, qy, qz, w)
+        poses = self._qpos[self._free_q].tolist()
+        if len(self._mocap):
+            poses += _rows(*self._mocap_pose, self._mocap)
+        text += self._objects.moved(poses, last[0], sec, nsec)
+        if links:
+            text += self._links.moved(_rows(*self._xpose, self._link_ids), last[1], sec, nsec)
+        return '{"transforms":[' + text + "]}"
