@@ -16,8 +16,9 @@ from flexbt.trees.loader import load_mission
 
 
 def timed_run(mission_path: Path, seed: int, path: Path | None, images: bool = True,
-              live: LiveStream | None = None) -> tuple[float, float, int]:
-    """The mission run (recorded to ``path`` unless None): (wall s, simulated s, file bytes)."""
+              live: LiveStream | None = None) -> tuple[float, float, int, float, int]:
+    """The mission run (recorded to ``path`` unless None): (wall s, simulated s, file bytes,
+    the recorder's own wall s, ticks)."""
     executive = Executive(load_mission(mission_path), seed=seed)
     recorder = None
     if path is not None:
@@ -27,8 +28,9 @@ def timed_run(mission_path: Path, seed: int, path: Path | None, images: bool = T
     result = executive.run()
     if recorder is not None:
         recorder.finish(result)
-        return result.wall_time_s, result.sim_time_s, path.stat().st_size
-    return result.wall_time_s, result.sim_time_s, 0
+        return (result.wall_time_s, result.sim_time_s, path.stat().st_size, recorder.busy_s,
+                result.ticks)
+    return result.wall_time_s, result.sim_time_s, 0, 0.0, result.ticks
 
 
 def _run_live(mission_path: Path, seed: int, path: Path) -> float:
@@ -39,7 +41,7 @@ def _run_live(mission_path: Path, seed: int, path: Path) -> float:
                               stdout=subprocess.PIPE, text=True)
     try:
         client.stdout.readline()  # "connected": it subscribes as the channels are advertised
-        wall, _, _ = timed_run(mission_path, seed, path, live=live)
+        wall = timed_run(mission_path, seed, path, live=live)[0]
     finally:
         live.close()
         client.communicate(timeout=30)
@@ -50,16 +52,19 @@ def bench_record(mission_path: Path = DEMO, seed: int = 0, repeats: int = 3) -> 
     """Each way ``repeats`` times, alternating; the fastest of each kept (a shared machine's slow
     runs measure its neighbours, as ``timeit`` says)."""
     timed_run(mission_path, seed, None)  # warm-up: GL context, compiled checker cache
-    plain, recorded, streamed, sizes, sims = [], [], [], [], []
+    plain, recorded, streamed, sizes, sims, busy = [], [], [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(repeats):
             plain.append(timed_run(mission_path, seed, None)[0])
-            wall, sim, size = timed_run(mission_path, seed, Path(tmp) / f"r{k}.mcap")
+            wall, sim, size, spent, ticks = timed_run(mission_path, seed,
+                                                      Path(tmp) / f"r{k}.mcap")
             recorded.append(wall)
+            busy.append(spent)
             sizes.append(size)
             sims.append(sim)
             streamed.append(_run_live(mission_path, seed, Path(tmp) / f"l{k}.mcap"))
-        _, sim_ni, size_ni = timed_run(mission_path, seed, Path(tmp) / "noimg.mcap", images=False)
+        _, sim_ni, size_ni, _, _ = timed_run(mission_path, seed, Path(tmp) / "noimg.mcap",
+                                             images=False)
     per_minute = sum(sizes) / sum(sims) * 60.0
     return {"overhead_ratio": min(recorded) / min(plain) - 1.0,
             "overhead_ratio_live": min(streamed) / min(plain) - 1.0,
@@ -67,4 +72,7 @@ def bench_record(mission_path: Path = DEMO, seed: int = 0, repeats: int = 3) -> 
             "bytes_per_sim_minute_no_images": size_ni / sim_ni * 60.0,
             "wall_s_without": min(plain), "wall_s_with": min(recorded),
             "wall_s_live": min(streamed),
+            # the recorder's own time (its per-tick and event writing), timed inside the run:
+            # steadier than a difference of two runs' wall times on a shared machine
+            "recorder_s": min(busy), "recorder_us_per_tick": min(busy) / ticks * 1e6,
             "sim_time_s": sims[0], "repeats": repeats, "mission": str(mission_path.stem)}

@@ -20,7 +20,7 @@ def bench_video(mission_path: Path = DEMO, seed: int = 0,
     Executive(load_mission(mission_path), seed=seed).run(max_ticks=5)  # warm-up: GL, caches
     with tempfile.TemporaryDirectory() as tmp:
         recording = Path(tmp) / "run.mcap"
-        wall, sim, _ = timed_run(mission_path, seed, recording)
+        wall, sim = timed_run(mission_path, seed, recording)[:2]
         film = render_video(Recording.open(recording), Path(tmp) / "run.mp4", options)
     return {"mission_wall_s": wall, "video_wall_s": film["wall_s"],
             "ratio": film["wall_s"] / wall, "sim_time_s": sim,

@@ -26,20 +26,23 @@ class FrameTracker:
                      '"y":%.5f,"z":%.5f},"rotation":{"x":%.6f,"y":%.6f,"z":%.6f,'
                      '"w":%.6f}}' for n in self.names]
 
-    def fresh(self) -> list[list[float]]:
-        """A ``last`` for a new consumer: every body is written at its first call."""
-        return [[math.inf] * 7 for _ in self.names]
+    def fresh(self) -> list[float]:
+        """A ``last`` for a new consumer (flat, as ``poses``): every body is written at its
+        first call."""
+        return [math.inf] * (7 * len(self.names))
 
-    def moved(self, poses: list[float], last: list[list[float]], sec: int, nsec: int) -> str:
+    def moved(self, poses: list[float], last: list[float], sec: int, nsec: int) -> str:
         """The transforms (each led by a comma) of the bodies whose pose in ``poses`` moved by
         more than ``MOVED`` from ``last``, which is updated; "" where none did."""
-        if len(poses) != 7 * len(self.names):
-            raise ValueError(f"{len(poses)} numbers for {len(self.names)} poses of 7")
+        if len(poses) != len(last):
+            raise ValueError(f"{len(poses)} numbers for {len(last) // 7} poses of 7")
+        if not poses or max(map(abs, map(sub, poses, last))) <= MOVED:
+            return ""  # most ticks: one pass over every number, no body looked at alone
         out = []
-        for k, was in enumerate(last):
+        for k, fmt in enumerate(self._fmt):
             pose = poses[7 * k:7 * k + 7]
-            if max(map(abs, map(sub, pose, was))) > MOVED:
-                last[k] = pose
+            if max(map(abs, map(sub, pose, last[7 * k:7 * k + 7]))) > MOVED:
+                last[7 * k:7 * k + 7] = pose
                 x, y, z, w, qx, qy, qz = pose
-                out.append(self._fmt[k] % (sec, nsec, x, y, z, qx, qy, qz, w))
+                out.append(fmt % (sec, nsec, x, y, z, qx, qy, qz, w))
         return "".join(out)

@@ -163,6 +163,7 @@ class Recorder:
         self._live_due = self._live_refresh = 0.0
         self.finished = False
         self.messages = 0
+        self.busy_s = 0.0        # wall time spent in the per-tick and event writing
         self.tick = 0
         self.namespace = ""      # a fleet robot's topics: /r1/joint_states, ...
         self._owner = True       # the file is this recorder's (a fleet's robots share one)
@@ -279,6 +280,7 @@ class Recorder:
 
     def observe(self, executive: Any) -> None:
         """Per tick: statuses, active path, feedback; joint states; frames."""
+        began = time.perf_counter()
         world = executive.world
         t = self._world_time = world.time
         self.tick = executive.ticks
@@ -308,6 +310,7 @@ class Recorder:
                        self._transforms.text(sec, nsec, self._live_last, True).encode(), ns)
         if time.perf_counter() - self._last_flush >= self.options.flush_interval:
             self._flush()
+        self.busy_s += time.perf_counter() - began
 
     def _statuses_of(self, nodes: list[py_trees.behaviour.Behaviour]) -> None:
         """The tick's status letters, active nodes and feedback, rebuilt only where a node's
@@ -341,11 +344,13 @@ class Recorder:
     # --- events ----------------------------------------------------------------------------------
     def on_event(self, event: Event) -> None:
         """An event of the run, written by its type's handler (``HANDLERS``)."""
+        began = time.perf_counter()
         for kind in type(event).__mro__:  # a subclass is written as its recorded base
             handler = self.HANDLERS.get(kind)
             if handler is not None:
                 handler(self, event)
-                return
+                break
+        self.busy_s += time.perf_counter() - began
 
     def _on_skill(self, e: SkillEvent) -> None:
         node, skill, event, reason, params = e.node, e.skill, e.event, e.reason, e.params

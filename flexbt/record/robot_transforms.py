@@ -17,7 +17,7 @@ import numpy as np
 from flexbt.record.frame_tracker import FrameTracker
 from flexbt.record.scene_geometry import moving_bodies
 
-Last = tuple[list[list[float]], list[list[float]]]  # a consumer's last poses: objects, links
+Last = tuple[list[float], list[float]]  # a consumer's last poses: objects, links (flat)
 
 
 def frame_template(child: str, xyz: str, xyzw: str) -> str:
@@ -82,10 +82,11 @@ class RobotTransforms:
         (updated), the robot's links only where ``links``."""
         base = self._base if self._base is not None else self._robot.base_pose()
         x, y, yaw = base.tolist()
-        pos, rot = self._tcp
-        q = self._tcp_q
-        mujoco.mju_mat2Quat(q, rot)
-        w, qx, qy, qz = q.tolist()
+        pos, rot, quat = self._tcp
+        if quat is None:
+            quat = self._tcp_q
+            mujoco.mju_mat2Quat(quat, rot)
+        w, qx, qy, qz = quat.tolist()
         text = self._fmt % (sec, nsec, x, y, math.sin(yaw / 2), math.cos(yaw / 2),
                             sec, nsec, *pos.tolist(), qx, qy, qz, w)
         poses = self._qpos[self._free_q].tolist()

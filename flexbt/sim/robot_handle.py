@@ -238,12 +238,17 @@ class RobotHandle:
             return 0.0
         return float(np.sum(self._d.qpos[self.grip_qadr]))
 
-    def tcp_views(self) -> tuple[np.ndarray, np.ndarray]:
-        """The TCP's position (3) and rotation matrix (9, row-major) as views into the
+    def tcp_views(self) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """The TCP's position (3), rotation matrix (9, row-major) and, where MuJoCo holds it,
+        quaternion (w x y z; a site turned on its body has none) as views into the
         simulation's arrays: current after every step, for a per-tick reader (no copies)."""
+        m, d = self._m, self._d
         if self._tcp_site >= 0:
-            return self._d.site_xpos[self._tcp_site], self._d.site_xmat[self._tcp_site]
-        return self._d.xpos[self._tcp_body], self._d.xmat[self._tcp_body]
+            s = self._tcp_site
+            turned = not np.array_equal(m.site_quat[s], [1.0, 0.0, 0.0, 0.0])
+            return (d.site_xpos[s], d.site_xmat[s],
+                    None if turned else d.xquat[m.site_bodyid[s]])
+        return d.xpos[self._tcp_body], d.xmat[self._tcp_body], d.xquat[self._tcp_body]
 
     def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
         if self._tcp_site >= 0:

@@ -45,7 +45,7 @@ def test_a_slow_drift_is_written_once_it_adds_up(steps):
     for step in steps:
         x += step
         tracker.moved([x, *A[1:]], last, 0, 0)
-        assert abs(last[0][0] - x) <= MOVED
+        assert abs(last[0] - x) <= MOVED
 
 
 def test_each_consumer_keeps_its_own_last_poses():
@@ -64,4 +64,4 @@ def test_the_quaternion_is_written_x_y_z_w():
 
 def test_poses_must_be_seven_numbers_a_body():
     with pytest.raises(ValueError, match="8 numbers for 1 poses of 7"):
-        FrameTracker(["truth/a"]).moved([*A, 0.0], [[math.inf] * 7], 0, 0)
+        FrameTracker(["truth/a"]).moved([*A, 0.0], [math.inf] * 7, 0, 0)

@@ -111,6 +111,8 @@ def test_bench_record_measures_the_live_stream_with_a_client(short_mission):
     out = bench_record(short_mission, seed=2, repeats=1)
     assert {"overhead_ratio", "overhead_ratio_live", "wall_s_live"} <= set(out)
     assert math.isfinite(out["overhead_ratio_live"]) and out["wall_s_live"] > 0
+    # the recorder's own time is part of the recorded run's
+    assert 0 < out["recorder_s"] < out["wall_s_with"] and out["recorder_us_per_tick"] > 0
 
 
 def test_a_fleet_run_streams_each_robot_under_its_name(tmp_path):
