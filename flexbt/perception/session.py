@@ -8,16 +8,19 @@ are comes from the images alone.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 
 import mujoco
+import numpy as np
 
 from flexbt.errors import ConfigError
 from flexbt.events import EventBus, LookEvent
 from flexbt.perception.camera import CameraModel
 from flexbt.perception.detection import Detection
 from flexbt.perception.perceiver import Perceiver
+from flexbt.perception.view_check import ViewCheck
 from flexbt.perception.world_model import WorldModel, describe
 from flexbt.robot.model import RobotModel
 from flexbt.scene.spec import SceneSpec
@@ -65,6 +68,7 @@ class PerceptionSession:
         self.events = events or EventBus()
         self.perceiver = Perceiver(scene.objects)
         self.world_model = WorldModel()
+        self.held: Callable[[], str | None] = lambda: None  # the object in the hand: kept
         self._cameras: dict[str, CameraModel] = {}
 
     def camera(self, role: str) -> CameraModel:
@@ -84,8 +88,14 @@ class PerceptionSession:
         t0 = time.perf_counter()
         image = self.cameras.render(role, width, height, depth=True)
         render_ms = (time.perf_counter() - t0) * 1000
-        detections = self.perceiver.detect(image, self.camera(role).pose(q))
-        changed = self.world_model.update(detections) if fold else []
+        pose = self.camera(role).pose(q)
+        detections = self.perceiver.detect(image, pose)
+        changed, self.world_model.forgotten = [], []
+        if fold:
+            view = ViewCheck(image, pose)
+            changed = self.world_model.update(
+                detections, lambda o: view.in_view(o.position, 0.5 * float(np.linalg.norm(
+                    o.size))), self.held())
         look = Look(role, image, detections, render_ms, self.perceiver.last_timing_ms)
         self.events.emit(LookEvent(look, changed, self.world_model))
         return look

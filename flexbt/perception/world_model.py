@@ -2,11 +2,14 @@
 
 Estimates are in the world frame and time-stamped; seeing an object again updates it, and one
 found more than ``moved_threshold`` from where it was believed to be is marked as moved, so that
-skills can plan again.
+skills can plan again. One that a look should have shown and did not (``in_view``) is no longer
+there: it is forgotten (and so leaves the planning scene), unless it is the held one or something
+of its colour that the perceiver could not name was seen near where it was.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -37,9 +40,14 @@ class WorldModel:
         self.moved_threshold = moved_threshold
         self.objects: dict[str, ObjectEstimate] = {}
         self.unknown: list[Detection] = []
+        self.forgotten: list[str] = []  # by the last update: believed, in view, not seen
 
-    def update(self, detections: list[Detection]) -> list[str]:
-        """Fold in one image's detections; returns the names whose estimate changed."""
+    def update(self, detections: list[Detection],
+               in_view: Callable[[ObjectEstimate], bool] | None = None,
+               keep: str | None = None) -> list[str]:
+        """Fold in one image's detections; returns the names whose estimate changed. With
+        ``in_view`` (would this image have shown it?), a believed object it should have shown
+        and did not is forgotten, except ``keep`` (the held one)."""
         changed = []
         self.unknown = [d for d in detections if not d.known]
         best: dict[str, Detection] = {}
@@ -54,7 +62,21 @@ class WorldModel:
                 name, d.cls, d.colour, d.position.copy(), d.yaw, d.size.copy(), d.confidence,
                 d.camera, d.time, moved, (old.seen + 1) if old else 1)
             changed.append(name)
+        self.forgotten = []
+        if in_view is not None:
+            self.forgotten = [o.name for o in self.objects.values()
+                              if o.name not in best and o.name != keep and in_view(o)
+                              and not self._unnamed_near(o)]
+            for name in self.forgotten:
+                del self.objects[name]
         return changed
+
+    def _unnamed_near(self, o: ObjectEstimate) -> bool:
+        """Something of its colour that fits no database entry was seen near where it was (a
+        cup lying on its side, say): it may be there still, not told apart."""
+        return any(d.colour == o.colour and float(np.linalg.norm(
+            d.position[:2] - o.position[:2])) < self.moved_threshold + float(max(o.size))
+            for d in self.unknown)
 
     def put(self, name: str, position: np.ndarray, time: float) -> None:
         """The robot itself put an object here (placed it): believe so until seen again."""

@@ -47,4 +47,6 @@ def skill_context(world: World, robot: RobotHandle | None = None,
         motion.scene = PlanningScene(lambda: perception.world_model.objects.values(),
                                      world.scene.objects.objects)
         motion.scene.held = lambda: ctx.held
+    if perception is not None:
+        perception.held = lambda: ctx.held
     return ctx

@@ -117,6 +117,11 @@ class FleetExecutive:
                 new = event.world_model.objects.get(obj)
                 if new is not None and (obj not in known or known[obj].time <= new.time):
                     known[obj] = new
+            if isinstance(event, LookEvent):  # what it looked for and found gone, too
+                for obj in event.world_model.forgotten:
+                    if obj != robot.context.held and obj in known and \
+                            known[obj].time <= event.look.image.time:
+                        del known[obj]
 
     def _geom_owners(self) -> np.ndarray:
         """Each geom's robot (its index in the fleet's order), -1 for the rest."""

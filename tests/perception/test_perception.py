@@ -153,3 +153,40 @@ def test_fixed_scene_camera_pose_is_its_mounting(cell_world):
     cam = CameraModel(cell_world.model, "overview")
     cid = cell_world.model.camera("overview").id
     np.testing.assert_allclose(cam.pose().translation, cell_world.data.cam_xpos[cid], atol=1e-9)
+
+
+def _take_away(world, name):
+    """The object lifted off to the floor behind the robot (a test writes the state)."""
+    adr = world.model.jnt_qposadr[world.model.joint(name).id]
+    world.data.qpos[adr:adr + 3] = [-3.0, -3.0, 0.1]
+    mujoco.mj_forward(world.model, world.data)
+
+
+def test_an_object_gone_from_where_the_camera_sees_is_forgotten(cell_world):
+    session, _ = _look(cell_world)
+    assert "red_cup" in session.world_model.objects
+    _take_away(cell_world, "red_cup")
+    session.look("head")
+    assert "red_cup" not in session.world_model.objects
+    assert session.world_model.forgotten == ["red_cup"]
+    assert "green_box" in session.world_model.objects  # still there, still believed
+
+
+def test_the_held_object_and_what_the_camera_does_not_see_are_kept(cell_world):
+    session, _ = _look(cell_world)
+    session.held = lambda: "red_cup"
+    _take_away(cell_world, "red_cup")
+    session.look("head")
+    assert "red_cup" in session.world_model.objects
+    believed = set(session.world_model.objects)
+    cell_world.robot.set_head(0.0, -0.3)  # up, over the station
+    cell_world.step_for(1.0)
+    session.look("head")
+    assert set(session.world_model.objects) == believed
+
+
+def test_a_glance_forgets_nothing(cell_world):
+    session, _ = _look(cell_world)
+    _take_away(cell_world, "red_cup")
+    session.look("head", fold=False)
+    assert "red_cup" in session.world_model.objects and session.world_model.forgotten == []
