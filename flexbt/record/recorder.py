@@ -469,12 +469,14 @@ class Recorder:
                                               "detections": dets,
                                               "render_ms": round(look.render_ms, 2),
                                               "detect_ms": round(look.detect_ms, 2)}, t)
-        self._world_model(e.world_model, e.changed)
+        self._world_model(e.world_model, e.changed, e.world_model.forgotten)
 
     def _on_world_model(self, e: WorldModelEvent) -> None:
-        self._world_model(e.world_model, e.changed)
+        self._world_model(e.world_model, e.changed, [])
 
-    def _world_model(self, world_model: Any, changed: list[str]) -> None:
+    def _world_model(self, world_model: Any, changed: list[str], forgotten: list[str]) -> None:
+        """The beliefs after a change: every object believed, those that changed, and those a
+        look forgot (it should have shown them and did not)."""
         t = self._executive.world.time
         ts = stamp(t)
         objects = [{"name": e.name, "class": e.cls, "colour": e.colour,
@@ -483,7 +485,7 @@ class Recorder:
                     "time": round(e.time, 3), "moved": e.moved, "seen": e.seen,
                     "source": e.camera} for e in world_model.objects.values()]
         self.write("/flexbt/world_model", {"time": round(t, 6), "changed": changed,
-                                           "objects": objects}, t)
+                                           "forgotten": list(forgotten), "objects": objects}, t)
         transforms = []
         for e in world_model.objects.values():
             yaw = e.yaw or 0.0

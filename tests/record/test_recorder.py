@@ -153,3 +153,22 @@ def test_people_and_the_safety_layer_are_recorded(tmp_path):
 
     safety = summary(rec)["safety"]
     assert safety["stops"] >= 1 and safety["violations"] == [] and safety["min_separation_m"] < 2
+
+
+def test_the_world_model_channel_says_what_a_look_forgot(tmp_path):
+    from types import SimpleNamespace
+
+    from flexbt.events import LookEvent
+    from flexbt.perception.world_model import WorldModel
+
+    recorder = Recorder(tmp_path / "w.mcap", command_line=["test"])
+    recorder._executive = SimpleNamespace(world=SimpleNamespace(time=2.0))
+    wm = WorldModel()
+    wm.forgotten = ["red_cup"]
+    look = SimpleNamespace(camera="head", detections=[], render_ms=1.0, detect_ms=1.0,
+                           image=SimpleNamespace(time=2.0))
+    recorder.options = RecorderOptions(images=False)
+    recorder.on_event(LookEvent(look, [], wm))
+    recorder._file.close()
+    message = Recording.open(tmp_path / "w.mcap").first("/flexbt/world_model")
+    assert message["forgotten"] == ["red_cup"] and message["objects"] == []
