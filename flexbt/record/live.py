@@ -12,12 +12,11 @@ message again.
 
 from __future__ import annotations
 
-import json
 from collections import deque
 from typing import Any
 
 from flexbt.errors import FlexbtError
-from flexbt.record.schemas import schema
+from flexbt.record.schemas import json_channel
 
 DEFAULT_PORT = 8765
 DEFAULT_TICK_RATE = 30.0  # per second of wall time: a screen's rate; Foxglove draws no faster
@@ -37,7 +36,6 @@ class LiveStream:
             raise FlexbtError(f"live tick_rate must be > 0 per second, got {tick_rate}")
         import foxglove
 
-        self._foxglove = foxglove
         self.context = foxglove.Context()   # its own channels, apart from any other server's
         self._latched: dict[str, tuple[str, bytes, int]] = {}
         self.subscribed: deque[str] = deque()  # topics subscribed to since the last resend
@@ -65,11 +63,7 @@ class LiveStream:
         """The topic's channel (advertised to clients when it is made)."""
         channel = self._channels.get(topic)
         if channel is None:
-            channel = self._foxglove.Channel(
-                topic, message_encoding="json", context=self.context,
-                schema=self._foxglove.Schema(name=schema_name, encoding="jsonschema",
-                                             data=json.dumps(schema(schema_name)).encode()))
-            self._channels[topic] = channel
+            channel = self._channels[topic] = json_channel(self.context, topic, schema_name)
         return channel
 
     def log(self, topic: str, schema_name: str, data: bytes, ns: int) -> None:

@@ -7,12 +7,11 @@ at its own rate. ``NoFile`` takes the same calls and writes nothing (a live stre
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import Any
 
-from flexbt.record.schemas import schema
+from flexbt.record.schemas import json_channel
 
 
 class _NullChannel:
@@ -47,7 +46,6 @@ class McapFile(NoFile):
         import foxglove
         from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
-        self._foxglove = foxglove
         self.context = foxglove.Context()
         options = MCAPWriteOptions(profile=profile, chunk_size=chunk_size,
                                    compression=MCAPCompression.Zstd)
@@ -55,10 +53,7 @@ class McapFile(NoFile):
                                           writer_options=options)
 
     def channel(self, topic: str, schema_name: str) -> Any:
-        fg = self._foxglove
-        return fg.Channel(topic, message_encoding="json", context=self.context,
-                          schema=fg.Schema(name=schema_name, encoding="jsonschema",
-                                           data=json.dumps(schema(schema_name)).encode()))
+        return json_channel(self.context, topic, schema_name)
 
     def metadata(self, name: str, values: dict[str, str]) -> None:
         self._writer.write_metadata(name, values)

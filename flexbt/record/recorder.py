@@ -39,7 +39,7 @@ from flexbt.events import (
 )
 from flexbt.record.live import LiveStream
 from flexbt.record.mcap_file import McapFile, NoFile
-from flexbt.record.robot_transforms import RobotTransforms, run_view
+from flexbt.record.robot_transforms import RobotTransforms, reader
 from flexbt.record.scene_geometry import planning_scene_update, scene_update
 from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA
 
@@ -237,8 +237,8 @@ class Recorder:
             for n in self._joint_names) + "]}")
         self._qadr = np.array([world.model.jnt_qposadr[j] for j in self._joints], int)
         self._dadr = np.array([world.model.jnt_dofadr[j] for j in self._joints], int)
-        self._qpos, self._qvel = run_view(world.data.qpos, self._qadr), run_view(
-            world.data.qvel, self._dadr)
+        self._qpos, self._qvel = reader(world.data.qpos, self._qadr), reader(world.data.qvel,
+                                                                              self._dadr)
         self._joint_values = np.empty(2 * len(self._qadr))
         self._transforms = RobotTransforms(world, robot)
         self._last, self._live_last = self._transforms.fresh(), self._transforms.fresh()
@@ -298,8 +298,8 @@ class Recorder:
             self._active, self._feedback_json, state_hash), ns, live)
         sec, nsec = divmod(ns, 1_000_000_000)
         joint_values = self._joint_values
-        joint_values[0::2] = self._qpos if self._qpos is not None else d.qpos[self._qadr]
-        joint_values[1::2] = self._qvel if self._qvel is not None else d.qvel[self._dadr]
+        joint_values[0::2] = self._qpos()
+        joint_values[1::2] = self._qvel()
         # Python floats: %-formatting numpy's costs twice as much
         self.write_raw("/joint_states", self._joint_fmt % (sec, nsec, *joint_values.tolist()),
                        ns, live)
@@ -308,7 +308,7 @@ class Recorder:
         if live:  # what moved since the last streamed tick
             stream.log(self.namespace + "/tf", CHANNELS["/tf"],
                        self._transforms.text(sec, nsec, self._live_last, True).encode(), ns)
-        if time.perf_counter() - self._last_flush >= self.options.flush_interval:
+        if began - self._last_flush >= self.options.flush_interval:
             self._flush()
         self.busy_s += time.perf_counter() - began
 

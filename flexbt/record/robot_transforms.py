@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from typing import Any
 
 import mujoco
@@ -29,12 +30,14 @@ def frame_template(child: str, xyz: str, xyzw: str) -> str:
             + '},"rotation":{' + ",".join(f'"{k}":{v}' for k, v in r.items()) + "}}")
 
 
-def run_view(array: np.ndarray, index: np.ndarray) -> np.ndarray | None:
-    """``array[index]`` as a view where ``index`` is a run of consecutive entries (read in place
-    each tick, no copy), else None."""
-    if len(index) and index.tolist() == list(range(index[0], index[0] + len(index))):
-        return array[index[0]:index[0] + len(index)]
-    return None
+def reader(array: np.ndarray, index: np.ndarray) -> Callable[[], np.ndarray]:
+    """``array[index]`` read each tick: in place, as a view made once, where ``index`` is a run
+    of consecutive entries (the usual case: a chain's joints), else by indexing."""
+    n = len(index)
+    if n and index.tolist() == list(range(index[0], index[0] + n)):
+        view = array[index[0]:index[0] + n]
+        return lambda: view
+    return lambda: array[index]
 
 
 def _rows(pos: np.ndarray, quat: np.ndarray, rows: np.ndarray) -> list[float]:
@@ -46,7 +49,6 @@ class RobotTransforms:
     """The ``/tf`` text of ``robot`` (a RobotHandle) in ``world`` at each call of ``text``."""
 
     def __init__(self, world: Any, robot: Any) -> None:
-        self._robot = robot
         self._fmt = (frame_template(f"{robot.prefix}base", "%.5f,%.5f,0.0", "0.0,0.0,%.6f,%.6f")
                      + "," + frame_template(f"{robot.prefix}tcp", "%.5f,%.5f,%.5f",
                                             "%.6f,%.6f,%.6f,%.6f"))
@@ -64,10 +66,10 @@ class RobotTransforms:
         self._link_ids = np.array([b for b, _ in links], int)
         self._objects = FrameTracker([f for _, f in free + mocap])
         self._links = FrameTracker([f for _, f in links])
-        # the base's (x, y, yaw) in place where its joints lie in a row (a fixed base: zeros),
-        # else copied from the robot each tick
-        self._base = (np.zeros(3) if robot.spec.base is None
-                      else run_view(world.data.qpos, robot.base_qadr))
+        # the base's (x, y, yaw); a fixed base: zeros
+        fixed = np.zeros(3)
+        self._base = (reader(d.qpos, robot.base_qadr) if robot.spec.base is not None
+                      else lambda: fixed)
         self._tcp, self._tcp_q = robot.tcp_views(), np.empty(4)
         # views made once: each attribute read of MjData makes a new one
         self._qpos, self._xpose, self._mocap_pose = d.qpos, (d.xpos, d.xquat), (d.mocap_pos,
@@ -80,8 +82,7 @@ class RobotTransforms:
     def text(self, sec: int, nsec: int, last: Last, links: bool) -> str:
         """The FrameTransforms message: base and TCP; each body that moved since ``last``
         (updated), the robot's links only where ``links``."""
-        base = self._base if self._base is not None else self._robot.base_pose()
-        x, y, yaw = base.tolist()
+        x, y, yaw = self._base().tolist()
         pos, rot, quat = self._tcp
         if quat is None:
             quat = self._tcp_q

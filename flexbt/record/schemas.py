@@ -6,6 +6,7 @@ the channel without setup; flexbt's own messages are named ``flexbt.*``.
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 _NUM = {"type": "number"}
@@ -120,3 +121,13 @@ def schema(name: str) -> dict[str, Any]:
     if found is None:
         raise KeyError(name)
     return {"title": name, **found}
+
+
+def json_channel(context: Any, topic: str, schema_name: str) -> Any:
+    """A foxglove-sdk channel of JSON messages on ``topic`` in ``context``, with the JSON
+    schema ``schema_name`` (the recording's file and the live view each have a context)."""
+    import foxglove
+
+    return foxglove.Channel(topic, message_encoding="json", context=context,
+                            schema=foxglove.Schema(name=schema_name, encoding="jsonschema",
+                                                   data=json.dumps(schema(schema_name)).encode()))

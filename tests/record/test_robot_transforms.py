@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from flexbt.record.robot_transforms import RobotTransforms, run_view
+from flexbt.record.robot_transforms import RobotTransforms, reader
 
 
 def _frames(text):
@@ -37,12 +37,13 @@ def test_the_tcp_frame_is_the_robots_tcp_pose(world):
     assert abs(got @ quat) == pytest.approx(1.0, abs=1e-5)
 
 
-def test_a_run_of_indices_is_read_in_place_and_any_other_index_is_not():
+def test_a_run_of_indices_is_read_in_place_and_any_other_index_by_indexing():
     a = np.arange(10.0)
-    view = run_view(a, np.array([3, 4, 5]))
-    a[4] = -1
-    assert view is not None and view.tolist() == [3, -1, 5]
-    assert run_view(a, np.array([3, 5])) is None and run_view(a, np.array([], int)) is None
+    run, scattered = reader(a, np.array([3, 4, 5])), reader(a, np.array([3, 5]))
+    assert np.shares_memory(run(), a) and not np.shares_memory(scattered(), a)
+    a[4], a[5] = -1, -2
+    assert run().tolist() == [3, -1, -2] and scattered().tolist() == [3, -2]
+    assert reader(a, np.array([], int))().tolist() == []
 
 
 def test_object_frames_are_the_bodies_true_poses(world):
