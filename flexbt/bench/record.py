@@ -16,9 +16,9 @@ from flexbt.trees.loader import load_mission
 
 
 def timed_run(mission_path: Path, seed: int, path: Path | None, images: bool = True,
-              live: LiveStream | None = None) -> tuple[float, float, int, float, int]:
+              live: LiveStream | None = None) -> tuple[float, float, int, float, int, float]:
     """The mission run (recorded to ``path`` unless None): (wall s, simulated s, file bytes,
-    the recorder's own wall s, ticks)."""
+    the recorder's own wall s on the simulation's thread, ticks, its writer thread's s)."""
     executive = Executive(load_mission(mission_path), seed=seed)
     recorder = None
     if path is not None:
@@ -29,8 +29,8 @@ def timed_run(mission_path: Path, seed: int, path: Path | None, images: bool = T
     if recorder is not None:
         recorder.finish(result)
         return (result.wall_time_s, result.sim_time_s, path.stat().st_size, recorder.busy_s,
-                result.ticks)
-    return result.wall_time_s, result.sim_time_s, 0, 0.0, result.ticks
+                result.ticks, recorder.writer_s)
+    return result.wall_time_s, result.sim_time_s, 0, 0.0, result.ticks, 0.0
 
 
 def _run_live(mission_path: Path, seed: int, path: Path) -> float:
@@ -52,18 +52,19 @@ def bench_record(mission_path: Path = DEMO, seed: int = 0, repeats: int = 3) -> 
     """Each way ``repeats`` times, alternating; the fastest of each kept (a shared machine's slow
     runs measure its neighbours, as ``timeit`` says)."""
     timed_run(mission_path, seed, None)  # warm-up: GL context, compiled checker cache
-    plain, recorded, streamed, sizes, sims, busy = [], [], [], [], [], []
+    plain, recorded, streamed, sizes, sims, busy, written = [], [], [], [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(repeats):
             plain.append(timed_run(mission_path, seed, None)[0])
-            wall, sim, size, spent, ticks = timed_run(mission_path, seed,
-                                                      Path(tmp) / f"r{k}.mcap")
+            wall, sim, size, spent, ticks, writing = timed_run(mission_path, seed,
+                                                               Path(tmp) / f"r{k}.mcap")
             recorded.append(wall)
             busy.append(spent)
+            written.append(writing)
             sizes.append(size)
             sims.append(sim)
             streamed.append(_run_live(mission_path, seed, Path(tmp) / f"l{k}.mcap"))
-        _, sim_ni, size_ni, _, _ = timed_run(mission_path, seed, Path(tmp) / "noimg.mcap",
+        _, sim_ni, size_ni, *_ = timed_run(mission_path, seed, Path(tmp) / "noimg.mcap",
                                              images=False)
     per_minute = sum(sizes) / sum(sims) * 60.0
     return {"overhead_ratio": min(recorded) / min(plain) - 1.0,
@@ -72,7 +73,9 @@ def bench_record(mission_path: Path = DEMO, seed: int = 0, repeats: int = 3) -> 
             "bytes_per_sim_minute_no_images": size_ni / sim_ni * 60.0,
             "wall_s_without": min(plain), "wall_s_with": min(recorded),
             "wall_s_live": min(streamed),
-            # the recorder's own time (its per-tick and event writing), timed inside the run:
-            # steadier than a difference of two runs' wall times on a shared machine
+            # the recorder's own time on the simulation's thread (the copies it hands over,
+            # the events' encoding), timed inside the run: steadier than a difference of two
+            # runs' wall times on a shared machine; and its writer thread's, beside it
             "recorder_s": min(busy), "recorder_us_per_tick": min(busy) / ticks * 1e6,
+            "writer_s": min(written),
             "sim_time_s": sims[0], "repeats": repeats, "mission": str(mission_path.stem)}

@@ -3,6 +3,9 @@
 JSON messages in zstd chunks. The open chunk is flushed to disk about every ``flush_interval`` s of
 wall time, so a killed run loses at most that much; ``finish`` closes the file properly (the CLI
 calls it on success, failure, exceptions, SIGINT and SIGTERM).
+
+The simulation's thread copies what a tick or an event holds and hands it to a ``WriterThread``,
+which formats and writes it, in order, while the simulation steps (MuJoCo releases the GIL).
 """
 
 from __future__ import annotations
@@ -37,11 +40,13 @@ from flexbt.events import (
     SkillEvent,
     WorldModelEvent,
 )
+from flexbt.record.data_snapshot import DataSnapshot
 from flexbt.record.live import LiveStream
 from flexbt.record.mcap_file import McapFile, NoFile
 from flexbt.record.robot_transforms import RobotTransforms, reader
 from flexbt.record.scene_geometry import planning_scene_update, scene_update
 from flexbt.record.schemas import CHANNELS, IMAGE_SCHEMA
+from flexbt.record.writer_thread import WriterThread
 
 _JSON = json.JSONEncoder(separators=(",", ":"), check_circular=False)
 _TICK = ('{"tick":%d,"time":%r,"status":"%s","statuses":"%s","active":[%s],"feedback":%s,'
@@ -139,8 +144,10 @@ class Recorder:
     """``start(executive)``, then every tick is written; ``finish(result)`` closes the file."""
 
     def __init__(self, path: str | Path | None, options: RecorderOptions | None = None,
-                 command_line: list[str] | None = None, live: LiveStream | None = None) -> None:
-        """``path``: the MCAP file (None: none, only the ``live`` stream)."""
+                 command_line: list[str] | None = None, live: LiveStream | None = None, *,
+                 writer: WriterThread | None = None) -> None:
+        """``path``: the MCAP file (None: none, only the ``live`` stream); ``writer``: the
+        thread that writes it (a fleet's robots share the file's)."""
         self.path = None if path is None else Path(path)
         self.options = options or RecorderOptions()
         self.command_line = list(sys.argv if command_line is None else command_line)
@@ -163,7 +170,8 @@ class Recorder:
         self._live_due = self._live_refresh = 0.0
         self.finished = False
         self.messages = 0
-        self.busy_s = 0.0        # wall time spent in the per-tick and event writing
+        self.busy_s = 0.0        # the simulation thread's time in the per-tick and event work
+        self._writer = writer or WriterThread()
         self.tick = 0
         self.namespace = ""      # a fleet robot's topics: /r1/joint_states, ...
         self._owner = True       # the file is this recorder's (a fleet's robots share one)
@@ -171,35 +179,53 @@ class Recorder:
     def share(self, namespace: str) -> Recorder:
         """A recorder writing into this one's file under ``namespace`` (a fleet's robot): its
         own channels, the file still this one's to finish."""
-        part = Recorder(None, self.options, self.command_line, self.live)
+        part = Recorder(None, self.options, self.command_line, self.live, writer=self._writer)
         part._file, part._channels = self._file, self._channels
         part._owner, part.namespace = False, namespace
         return part
 
-    # --- channels --------------------------------------------------------------------------------
+    @property
+    def writer_s(self) -> float:
+        """The writer thread's time in formatting and writing (beside the simulation's)."""
+        return self._writer.busy_s
+
+    # --- channels: made on the simulation's thread, written on the writer's ----------------------
     def _channel(self, topic: str, schema_name: str | None = None) -> Any:
+        """The file's channel for ``topic`` and the live stream's, made where they are not yet,
+        on the simulation's thread (made on the writer's, the SDK's server refused a live
+        client's subscription to one, as to an unknown channel, in 4 of 11 runs)."""
         key = self.namespace + topic
         channel = self._channels.get(key)
         if channel is None:
-            channel = self._channels[key] = self._file.channel(key, schema_name or CHANNELS[topic])
+            schema_name = schema_name or CHANNELS[topic]
+            channel = self._channels[key] = self._file.channel(key, schema_name)
+            if self.live is not None:
+                self.live.channel(key, schema_name)
         return channel
 
     def write(self, topic: str, message: dict[str, Any], t: float | None = None,
               schema_name: str | None = None) -> None:
+        """``message`` on ``topic`` at ``t`` (the last tick's time if None): encoded now (it may
+        change after), written by the writer's thread."""
         t = self._world_time if t is None else t
-        ns = round(t * 1e9)
-        data = _JSON.encode(message).encode()
-        self._channel(topic, schema_name).log(data, log_time=ns)
-        if self.live is not None:
+        self._writer.put(self._log, self._channel(topic, schema_name), topic, schema_name,
+                         _JSON.encode(message).encode(), round(t * 1e9), True)
+
+    def _log(self, channel: Any, topic: str, schema_name: str | None, data: bytes, ns: int,
+             live: bool) -> None:
+        channel.log(data, log_time=ns)
+        if live and self.live is not None:
             self.live.log(self.namespace + topic, schema_name or CHANNELS[topic], data, ns)
         self.messages += 1
 
-    def write_raw(self, topic: str, text: str, ns: int, live: bool = True) -> None:
-        data = text.encode()
-        self._channel(topic).log(data, log_time=ns)
-        if live and self.live is not None:
-            self.live.log(self.namespace + topic, CHANNELS[topic], data, ns)
-        self.messages += 1
+    def _open_channels(self, cameras: list[str]) -> None:
+        """Every channel, even one that stays empty, and each camera's (a live client
+        subscribes to them before the first image)."""
+        for topic in CHANNELS:
+            self._channel(topic)
+        if self.options.images:
+            for camera in cameras:
+                self._channel(f"/camera/{camera}/compressed", IMAGE_SCHEMA)
 
     # --- lifecycle -------------------------------------------------------------------------------
     def start(self, executive: Any, command: str = "", steps: list[dict[str, Any]] | None = None,
@@ -237,10 +263,11 @@ class Recorder:
             for n in self._joint_names) + "]}")
         self._qadr = np.array([world.model.jnt_qposadr[j] for j in self._joints], int)
         self._dadr = np.array([world.model.jnt_dofadr[j] for j in self._joints], int)
-        self._qpos, self._qvel = reader(world.data.qpos, self._qadr), reader(world.data.qvel,
-                                                                              self._dadr)
+        # the writer reads a copy of the arrays (taken each tick), through views made once
+        self._snapshot = snap = DataSnapshot(world.data)
+        self._qpos, self._qvel = reader(snap.qpos, self._qadr), reader(snap.qvel, self._dadr)
         self._joint_values = np.empty(2 * len(self._qadr))
-        self._transforms = RobotTransforms(world, robot)
+        self._transforms = RobotTransforms(world, robot, snap)
         self._last, self._live_last = self._transforms.fresh(), self._transforms.fresh()
         ns = round(world.time * 1e9)
         sec, nsec = divmod(ns, 1_000_000_000)
@@ -248,10 +275,9 @@ class Recorder:
                                           {"sec": sec, "nsec": nsec}))
         world.events.subscribe(self.on_event)
         executive.observers.append(self.observe)
-        for topic in CHANNELS:  # every channel is listed, even one that stays empty
-            self._channel(topic)
-            if self.live is not None:
-                self.live.channel(self.namespace + topic, CHANNELS[topic])
+        self._open_channels(list(robot.spec.cameras))
+        self._tick_channels = [self._channels[self.namespace + t]
+                               for t in ("/flexbt/tick", "/joint_states", "/tf")]
         self.log(f"mission '{mission.name}' started (robot {robot.spec.name}, scene "
                  f"{world.scene.name}, seed {world.seed})")
         self._flush()
@@ -279,38 +305,48 @@ class Recorder:
             self._file.attach(f"{label}: {path.name}", media, path.read_bytes())
 
     def observe(self, executive: Any) -> None:
-        """Per tick: statuses, active path, feedback; joint states; frames."""
+        """Per tick: statuses, active path, feedback; joint states; frames. Here the statuses
+        and a copy of the simulation's arrays; the writer's thread formats and writes them."""
         began = time.perf_counter()
-        world = executive.world
-        t = self._world_time = world.time
+        t = self._world_time = executive.world.time
         self.tick = executive.ticks
-        d = world.data
-        state_hash = zlib.crc32(d.qpos.tobytes() + d.qvel.tobytes())
-        ns = round(t * 1e9)
         self._statuses_of(self._nodes)
+        self._writer.put(self._write_tick, self.tick, t, executive.tree.root.status.name,
+                         self._letters, self._active, self._feedback_json,
+                         self._snapshot.capture())
+        if began - self._last_flush >= self.options.flush_interval:
+            self._flush()
+        self.busy_s += time.perf_counter() - began
+
+    def _write_tick(self, tick: int, t: float, status: str, letters: str, active: str,
+                    feedback: str, arrays: np.ndarray) -> None:
+        """One tick's messages (on the writer's thread), from ``arrays``: its copy of the
+        simulation's."""
+        self._snapshot.load(arrays)
+        snap, (tick_ch, joints_ch, tf_ch) = self._snapshot, self._tick_channels
+        state_hash = zlib.crc32(snap.qpos.tobytes() + snap.qvel.tobytes())
+        ns = round(t * 1e9)
         stream = self.live
-        live = stream is not None and self._live_tick(self._letters, stream.period)
+        live = stream is not None and self._live_tick(letters, stream.period)
         if live and stream.subscribed:
             stream.resend()
         # the per-tick streams are formatted from templates: json.dumps costs 3x more
-        self.write_raw("/flexbt/tick", _TICK % (
-            self.tick, round(float(t), 6), executive.tree.root.status.name, self._letters,
-            self._active, self._feedback_json, state_hash), ns, live)
+        self._log(tick_ch, "/flexbt/tick", None, (_TICK % (
+            tick, round(float(t), 6), status, letters, active, feedback,
+            state_hash)).encode(), ns, live)
         sec, nsec = divmod(ns, 1_000_000_000)
         joint_values = self._joint_values
         joint_values[0::2] = self._qpos()
         joint_values[1::2] = self._qvel()
         # Python floats: %-formatting numpy's costs twice as much
-        self.write_raw("/joint_states", self._joint_fmt % (sec, nsec, *joint_values.tolist()),
-                       ns, live)
-        links = self.tick % LINK_EVERY == 0
-        self.write_raw("/tf", self._transforms.text(sec, nsec, self._last, links), ns, False)
+        self._log(joints_ch, "/joint_states", None, (self._joint_fmt % (
+            sec, nsec, *joint_values.tolist())).encode(), ns, live)
+        links = tick % LINK_EVERY == 0
+        self._log(tf_ch, "/tf", None, self._transforms.text(sec, nsec, self._last, links).encode(),
+                  ns, False)
         if live:  # what moved since the last streamed tick
             stream.log(self.namespace + "/tf", CHANNELS["/tf"],
                        self._transforms.text(sec, nsec, self._live_last, True).encode(), ns)
-        if began - self._last_flush >= self.options.flush_interval:
-            self._flush()
-        self.busy_s += time.perf_counter() - began
 
     def _statuses_of(self, nodes: list[py_trees.behaviour.Behaviour]) -> None:
         """The tick's status letters, active nodes and feedback, rebuilt only where a node's
@@ -445,20 +481,13 @@ class Recorder:
                        "points": points, "color": colour, "colors": [], "indices": []}]}]}, t)
 
     def _on_look(self, e: LookEvent) -> None:
-        import cv2
-
         look = e.look
-
         t = self._executive.world.time
         ts = stamp(t)
-        if self.options.images:
-            ok, jpeg = cv2.imencode(".jpg", look.image.rgb[:, :, ::-1],
-                                    [cv2.IMWRITE_JPEG_QUALITY, self.options.jpeg_quality])
-            if ok:
-                self.write(f"/camera/{look.camera}/compressed", {
-                    "timestamp": ts, "frame_id": f"camera/{look.camera}",
-                    "data": base64.b64encode(jpeg.tobytes()).decode(), "format": "jpeg"}, t,
-                    IMAGE_SCHEMA)
+        if self.options.images:  # encoded on the writer's thread (a render's image is its own)
+            topic = f"/camera/{look.camera}/compressed"
+            self._writer.put(self._write_image, self._channel(topic, IMAGE_SCHEMA), topic,
+                             look.image.rgb, ts, t)
         dets = [{"name": d.name, "class": d.cls, "colour": d.colour,
                  "position": [round(float(v), 4) for v in d.position],
                  "yaw": None if d.yaw is None else round(float(d.yaw), 4),
@@ -470,6 +499,18 @@ class Recorder:
                                               "render_ms": round(look.render_ms, 2),
                                               "detect_ms": round(look.detect_ms, 2)}, t)
         self._world_model(e.world_model, e.changed, e.world_model.forgotten)
+
+    def _write_image(self, channel: Any, topic: str, rgb: np.ndarray, ts: dict[str, int],
+                     t: float) -> None:
+        import cv2
+
+        ok, jpeg = cv2.imencode(".jpg", rgb[:, :, ::-1],
+                                [cv2.IMWRITE_JPEG_QUALITY, self.options.jpeg_quality])
+        if ok:
+            self._log(channel, topic, IMAGE_SCHEMA, _JSON.encode({
+                "timestamp": ts, "frame_id": topic.removesuffix("/compressed")[1:],
+                "data": base64.b64encode(jpeg.tobytes()).decode(), "format": "jpeg"}).encode(),
+                round(t * 1e9), True)
 
     def _on_world_model(self, e: WorldModelEvent) -> None:
         self._world_model(e.world_model, e.changed, [])
@@ -504,8 +545,16 @@ class Recorder:
 
     # --- end -------------------------------------------------------------------------------------
     def _flush(self) -> None:
-        self._file.flush()
+        self._writer.put(self._file.flush)
         self._last_flush = time.perf_counter()
+
+    def close(self) -> None:
+        """Everything put so far written, the file closed (``finish`` writes the outcome
+        first)."""
+        try:
+            self._writer.close()
+        finally:
+            self._file.close()
 
     def finish(self, result: Any = None, error: str = "") -> None:
         """Write the outcome and close the file (safe to call twice)."""
@@ -525,4 +574,4 @@ class Recorder:
         self.log(f"mission ended: {ended}", "info" if outcome["status"] == "success" else "error")
         if not self._owner:
             return
-        self._file.close()
+        self.close()

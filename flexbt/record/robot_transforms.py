@@ -46,13 +46,15 @@ def _rows(pos: np.ndarray, quat: np.ndarray, rows: np.ndarray) -> list[float]:
 
 
 class RobotTransforms:
-    """The ``/tf`` text of ``robot`` (a RobotHandle) in ``world`` at each call of ``text``."""
+    """The ``/tf`` text of ``robot`` (a RobotHandle) in ``world`` at each call of ``text``, read
+    from ``data``: the world's own, or a copy of it (a ``DataSnapshot``) read on another
+    thread."""
 
-    def __init__(self, world: Any, robot: Any) -> None:
+    def __init__(self, world: Any, robot: Any, data: Any = None) -> None:
         self._fmt = (frame_template(f"{robot.prefix}base", "%.5f,%.5f,0.0", "0.0,0.0,%.6f,%.6f")
                      + "," + frame_template(f"{robot.prefix}tcp", "%.5f,%.5f,%.5f",
                                             "%.6f,%.6f,%.6f,%.6f"))
-        m, d = world.model, world.data
+        m, d = world.model, world.data if data is None else data
         ids, frames = moving_bodies(m, robot.prefix)
         # objects and tools are free bodies (their pose is their joint's qpos, the state
         # itself), people are mocap bodies; links are posed by the kinematics (xpos, xquat)
@@ -70,7 +72,7 @@ class RobotTransforms:
         fixed = np.zeros(3)
         self._base = (reader(d.qpos, robot.base_qadr) if robot.spec.base is not None
                       else lambda: fixed)
-        self._tcp, self._tcp_q = robot.tcp_views(), np.empty(4)
+        self._tcp, self._tcp_q = robot.tcp_views(d), np.empty(4)
         # views made once: each attribute read of MjData makes a new one
         self._qpos, self._xpose, self._mocap_pose = d.qpos, (d.xpos, d.xquat), (d.mocap_pos,
                                                                                   d.mocap_quat)

@@ -238,11 +238,12 @@ class RobotHandle:
             return 0.0
         return float(np.sum(self._d.qpos[self.grip_qadr]))
 
-    def tcp_views(self) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    def tcp_views(self, data: Any = None) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """The TCP's position (3), rotation matrix (9, row-major) and, where MuJoCo holds it,
         quaternion (w x y z; a site turned on its body has none) as views into the
-        simulation's arrays: current after every step, for a per-tick reader (no copies)."""
-        m, d = self._m, self._d
+        simulation's arrays (or ``data``'s, arrays named as MjData's): current after every
+        step, for a per-tick reader (no copies)."""
+        m, d = self._m, self._d if data is None else data
         if self._tcp_site >= 0:
             s = self._tcp_site
             turned = not np.array_equal(m.site_quat[s], [1.0, 0.0, 0.0, 0.0])

@@ -24,7 +24,7 @@ def test_what_is_written_reads_back_equal(tmp_path_factory, messages):
     recorder = Recorder(path, command_line=["test"])
     for topic, t, data in messages:
         recorder.write(topic, data, t)
-    recorder._file.close()  # no outcome message: exactly what was written
+    recorder.close()  # no outcome message: exactly what was written
     rec = Recording.open(path)
     assert rec.complete
     got = sorted((e.topic, e.time, json.dumps(e.data, sort_keys=True)) for e in rec.entries)
@@ -169,6 +169,6 @@ def test_the_world_model_channel_says_what_a_look_forgot(tmp_path):
                            image=SimpleNamespace(time=2.0))
     recorder.options = RecorderOptions(images=False)
     recorder.on_event(LookEvent(look, [], wm))
-    recorder._file.close()
+    recorder.close()
     message = Recording.open(tmp_path / "w.mcap").first("/flexbt/world_model")
     assert message["forgotten"] == ["red_cup"] and message["objects"] == []
