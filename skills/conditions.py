@@ -7,7 +7,7 @@ import numpy as np
 
 from flexbt.skill import Param, Skill, Status
 
-from .manipulation import clear_grasps, grasp_height
+from .manipulation import believed_shape, clear_grasps, grasp_height
 
 
 class Holding(Skill):
@@ -86,7 +86,7 @@ class Blocked(Skill):
         if wm is None or scene is None or name not in wm.objects:
             return self.fail(f"'{name}' has not been perceived")
         est, db = wm.objects[name], ctx.scene.objects
-        spec = db.get(name)
+        spec = believed_shape(ctx, name)
         z = grasp_height(spec, est)
         if clear_grasps(ctx, spec, est, z):
             return self.fail(f"nothing perceived is in the way of grasping {name}")

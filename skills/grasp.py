@@ -9,7 +9,14 @@ from flexbt.motion.obstacle import Obstacle
 from flexbt.motion.pipeline import ArmMotion
 from flexbt.skill import Param, Steps, StepsSkill
 
-from .manipulation import CLEARANCE, GRIP_BELOW_TOP, clear_grasps, grasp_height, jaw_geometries
+from .manipulation import (
+    CLEARANCE,
+    believed_shape,
+    clear_grasps,
+    grasp_height,
+    grip_below_top,
+    jaw_geometries,
+)
 
 APPROACH = 0.10      # m above the grasp for the approach and the lift
 SUPPORT_GAP = 0.002  # m: a held object's model ends this far above the surface it stood on
@@ -48,7 +55,8 @@ class Grasp(StepsSkill):
             self.reason = f"'{name}' has not been perceived; perceived objects are: {known}"
             return
         est = wm.objects[name]
-        self.spec = ctx.scene.objects.get(name)
+        self.spec = believed_shape(ctx, name)  # lying on its side: taken across it
+        self.below_top = grip_below_top(self.spec, est)
         width = self.spec.grasp.width
         if width > ctx.robot.spec.gripper.open_width - 0.004:  # a few mm to spare at least
             width_mm = width * 1000
@@ -167,9 +175,9 @@ class Grasp(StepsSkill):
 
     def _attach(self) -> None:
         ctx = self.ctx
-        bottom_drop = self.spec.height - GRIP_BELOW_TOP  # TCP above the object's bottom
+        bottom_drop = self.spec.height - self.below_top  # TCP above the object's bottom
         height = self._held_height()
-        centre = pin.SE3(np.eye(3), np.array([0.0, 0.0, height / 2 - GRIP_BELOW_TOP]))
+        centre = pin.SE3(np.eye(3), np.array([0.0, 0.0, height / 2 - self.below_top]))
         size = self.spec.size
         if self.spec.shape == "box" and (size[1] > size[0]) != self.quarter:  # turned a quarter
             size = (size[1], size[0], size[2])
@@ -186,7 +194,7 @@ class Grasp(StepsSkill):
         hold it) down: all of it, unless that would reach into the surface it stands on (it was
         perceived lower than it stands, tilted, say: every motion would then start in collision
         with the surface); then down to just above the surface."""
-        top = float(self.ctx.robot.tcp_pose()[0][2]) + GRIP_BELOW_TOP
+        top = float(self.ctx.robot.tcp_pose()[0][2]) + self.below_top
         bottom = top - self.spec.height
         support = self._support_top(self.ctx.perception.world_model.objects[
             self.spec.name].position, bottom)

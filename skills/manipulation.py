@@ -29,9 +29,25 @@ def jaw_geometries(ctx: SkillContext) -> tuple[str, ...]:
                  if model.model.frames[o.parentFrame].name in links or o.name in pads)
 
 
+def believed_shape(ctx: SkillContext, name: str) -> ObjectSpec:
+    """The database entry of ``name``, or, where it is believed lying on its side, the box that
+    holds it (what the hand closes on, carries and sets down)."""
+    spec = ctx.scene.objects.get(name)
+    wm = ctx.perception.world_model if ctx.perception else None
+    est = wm.objects.get(name) if wm is not None else None
+    return spec.on_its_side() if est is not None and est.lying else spec
+
+
+def grip_below_top(spec: ObjectSpec, est) -> float:
+    """How far below the object's top the TCP closes on it: ``GRIP_BELOW_TOP``; a round object
+    lying on its side (``spec`` its box) is taken at its axis, where the pads meet its sides
+    square."""
+    return spec.height / 2 if getattr(est, "lying", False) else GRIP_BELOW_TOP
+
+
 def grasp_height(spec: ObjectSpec, est) -> float:
     """The TCP's height at the grasp of an object estimated at ``est``."""
-    return float(est.position[2]) + spec.height / 2 - GRIP_BELOW_TOP
+    return float(est.position[2]) + spec.height / 2 - grip_below_top(spec, est)
 
 
 def turned(yaw: float) -> np.ndarray:

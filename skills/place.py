@@ -9,6 +9,8 @@ from flexbt.events import WorldModelEvent
 from flexbt.motion.frames import DOWN
 from flexbt.skill import Param, Steps, StepsSkill
 
+from .manipulation import believed_shape
+
 APPROACH = 0.10   # m above the place pose for the approach and the retreat
 DROP = 0.01       # m above the surface at release, as perceived
 TOUCH = 0.03      # m of the descent done slowly, guarded: it stops on contact
@@ -95,7 +97,7 @@ class Place(StepsSkill):
 
     def _release_width(self) -> float:
         """Open just enough to let go: a full opening can push a finger into a wall."""
-        spec = self.ctx.scene.objects.get(self.ctx.held)
+        spec = believed_shape(self.ctx, self.ctx.held)
         return min(self.ctx.robot.spec.gripper.open_width, spec.grasp.width + 0.024)
 
     def _free_spots(self, loc) -> list[np.ndarray]:
@@ -103,7 +105,7 @@ class Place(StepsSkill):
         nearest the robot first (a shelf is reached at its front)."""
         wm = self.ctx.perception.world_model if self.ctx.perception else None
         db = self.ctx.scene.objects
-        mine = db.get(self.ctx.held).footprint_radius
+        mine = believed_shape(self.ctx, self.ctx.held).footprint_radius
         keep = self.params["clear_of"]
         others = [(o.position[:2], db.get(o.name).footprint_radius + mine + GAP
                    + (HAND_ROOM if o.name == keep else 0.0))
@@ -124,7 +126,7 @@ class Place(StepsSkill):
         if ctx.held is not None:
             ctx.motion.checker.detach(ctx.held)
             if ctx.perception is not None:
-                spec = ctx.scene.objects.get(ctx.held)
+                spec = believed_shape(ctx, ctx.held)
                 spot = np.array([*self.pre.translation[:2],
                                  self.surface_z + spec.height / 2])
                 ctx.perception.world_model.put(ctx.held, spot, ctx.time)

@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -80,5 +81,10 @@ class PlanningScene:
         """The perceived objects the arm must keep clear of now."""
         skip = {*self.allowed, self.held()}
         pad = self.options.padding
-        return [estimate_obstacle(self.specs[e.name], e.position, e.yaw, pad)
+        return [estimate_obstacle(self._shape(e), e.position, e.yaw, pad)
                 for e in self.estimates() if e.name in self.specs and e.name not in skip]
+
+    def _shape(self, estimate: Any) -> ObjectSpec:
+        """The database shape, or the box that holds it where it is believed lying down."""
+        spec = self.specs[estimate.name]
+        return spec.on_its_side() if getattr(estimate, "lying", False) else spec

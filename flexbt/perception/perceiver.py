@@ -3,7 +3,9 @@
 Each colour blob is lifted to 3-D with the depth image; its top face gives the centre and, for
 boxes, the yaw; its shape (round or rectangular, footprint, height) is matched against the object
 database entries of its colour. A tag decoded inside a blob names the object outright and gives its
-yaw. A blob that fits no entry is reported as unknown rather than forced onto one.
+yaw. A round object lying on its side is matched as such: its top is a band as long as the
+object is tall, and it stands as high as it is wide (its axis gives the yaw). A blob that fits no
+entry is reported as unknown rather than forced onto one.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ TOP_BAND = 0.006        # m: points this close to the highest one form the top f
 MAX_EXTENT = 0.16       # m: larger blobs are fixtures (bins, the robot), not objects
 MIN_SIZE = 0.012        # m: smaller blobs are slivers of a partly hidden object
 SIDE_BAND = 0.03        # m: an object lying down shows its side this far below its top
+LYING_TOL = 0.015       # m: a lying round object's length and height within this of its own
 ROUND, RECT = np.pi / 4, 1.0
 TAG_YAW_OFFSET = 0.0  # the marker's first edge runs along the object's x axis (builder layout)
 
@@ -85,6 +88,10 @@ class Perceiver:
             return None
         fill = cv2.contourArea(hull) / max(w * h, 1e-9)
         entry, fit = self._match(blob.colour, tag, (w, h), height, fill)
+        lying = entry is not None and _lying(entry, (w, h), height)
+        if lying:  # its top is a band along its axis, the band's middle above the axis's
+            entry = entry.on_its_side()
+            tag = None  # a tag on its end face says what it is, not where its top is
         tag_xy = _lift(tag.corners, image, cam_rot, cam_pos) if tag is not None else None
         if tag_xy is not None and entry is not None:  # the tag sits at the top face's centre
             cx, cy = tag_xy.mean(axis=0)[:2]
@@ -103,7 +110,7 @@ class Perceiver:
             colour=blob.colour, position=position, yaw=yaw,
             size=np.array([max(w, h), min(w, h), height]), confidence=float(confidence),
             camera=image.camera, time=image.time, tag=None if tag is None else tag.tag,
-            pixel=blob.bbox, rotation=rotation)
+            pixel=blob.bbox, rotation=rotation, lying=lying)
 
     @staticmethod
     def _unidentified(blob: Blob, pts: np.ndarray, top_z: float, height: float,
@@ -173,6 +180,12 @@ class Perceiver:
         for entry in self.objects.objects.values():
             if entry.colour != colour:
                 continue
+            if _lying(entry, dims, height):
+                side = entry.on_its_side()
+                cost = (abs(meas_max - side.size[0]) + abs(height - side.height)) / 0.012
+                if cost < best_cost:
+                    best, best_cost = entry, cost
+                continue
             if entry.shape == "box":
                 exp_min, exp_max = sorted(entry.size[:2])
                 shape_fill = RECT
@@ -208,6 +221,19 @@ class Perceiver:
         if entry.size[0] < entry.size[1]:
             yaw += np.pi / 2
         return _wrap(yaw)
+
+
+def _lying(entry: ObjectSpec, dims: tuple[float, float], height: float) -> bool:
+    """Does a top of extents ``dims``, standing ``height`` high, fit the round ``entry`` lying
+    on its side better than upright? (Its top is then a band along its axis, no wider than it
+    is; it stands as high as it is wide.)"""
+    if not entry.rolls:
+        return False
+    diameter, length = entry.size
+    meas_min, meas_max = sorted(dims)
+    return (abs(meas_max - length) <= LYING_TOL and abs(height - diameter) <= LYING_TOL
+            and meas_min <= diameter + LYING_TOL
+            and abs(height - length) > abs(height - diameter))
 
 
 def _lift(pixels: np.ndarray, image: CameraImage, cam_rot: np.ndarray, cam_pos: np.ndarray,

@@ -32,6 +32,7 @@ class ObjectEstimate:
     time: float
     moved: bool = False
     seen: int = 1
+    lying: bool = False  # a round object on its side, its axis along ``yaw``
 
 
 class WorldModel:
@@ -60,7 +61,7 @@ class WorldModel:
                 np.linalg.norm(d.position - old.position)) > self.moved_threshold
             self.objects[name] = ObjectEstimate(
                 name, d.cls, d.colour, d.position.copy(), d.yaw, d.size.copy(), d.confidence,
-                d.camera, d.time, moved, (old.seen + 1) if old else 1)
+                d.camera, d.time, moved, (old.seen + 1) if old else 1, d.lying)
             changed.append(name)
         self.forgotten = []
         if in_view is not None:

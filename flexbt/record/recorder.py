@@ -492,7 +492,7 @@ class Recorder:
                  "position": [round(float(v), 4) for v in d.position],
                  "yaw": None if d.yaw is None else round(float(d.yaw), 4),
                  "size": [round(float(v), 4) for v in d.size],
-                 "confidence": round(float(d.confidence), 3), "tag": d.tag}
+                 "confidence": round(float(d.confidence), 3), "tag": d.tag, "lying": d.lying}
                 for d in look.detections]
         self.write("/perception/detections", {"time": round(t, 6), "camera": look.camera,
                                               "detections": dets,
@@ -524,7 +524,7 @@ class Recorder:
                     "position": [round(float(v), 4) for v in e.position],
                     "yaw": None if e.yaw is None else round(float(e.yaw), 4),
                     "time": round(e.time, 3), "moved": e.moved, "seen": e.seen,
-                    "source": e.camera} for e in world_model.objects.values()]
+                    "source": e.camera, "lying": e.lying} for e in world_model.objects.values()]
         self.write("/flexbt/world_model", {"time": round(t, 6), "changed": changed,
                                            "forgotten": list(forgotten), "objects": objects}, t)
         transforms = []

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -41,6 +41,20 @@ class ObjectSpec:
     @property
     def height(self) -> float:
         return self.size[-1]
+
+    @property
+    def rolls(self) -> bool:
+        """Round (a cylinder or a cup): it can lie on its side."""
+        return self.shape != "box"
+
+    def on_its_side(self) -> ObjectSpec:
+        """A round object lying down, as the box that holds it: its axis along x (length: its
+        height), its diameter across and up; taken across the diameter."""
+        if not self.rolls:
+            raise ValueError(f"'{self.name}' is a box: it has no side to lie on")
+        d, h = self.size
+        return replace(self, shape="box", size=(h, d, d),
+                       grasp=replace(self.grasp, axis="x", width=d))
 
     @property
     def footprint_radius(self) -> float:

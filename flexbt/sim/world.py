@@ -190,19 +190,56 @@ class World:
             raise UnknownNameError("object", name, self.scene.spawn)
         self._set_down(name, lambda xy: xy + np.array([dx, dy]))
 
+    def tip_object(self, name: str, toward: tuple[float, float]) -> None:
+        """Lay a round object on its side, fallen ``toward`` (a direction in x, y) over its
+        bottom edge, at rest (fault injection: someone knocked it over). Its axis points the
+        way it fell; a cup's handle lies level."""
+        spec = self.scene.objects.get(name)
+        if name not in self.scene.spawn or not spec.rolls:
+            rolls = [n for n in self.scene.spawn if self.scene.objects.get(n).rolls]
+            raise UnknownNameError("round object", name, rolls)
+        self._lay_down(name, spec.size[0] / 2, spec.size[1], toward)
+
+    def tip_fits(self, name: str, dx: float, dy: float) -> bool:
+        """Would the object, tipped over toward ``dx, dy``, lie on the fixture it stands on,
+        clear of the robots and the other objects? The world is left as it was."""
+        spec = self.scene.objects.get(name)
+        return self._fits(name, lambda: self._lay_down(name, spec.size[0] / 2, spec.size[1],
+                                                        (dx, dy)))
+
+    def _lay_down(self, name: str, radius: float, height: float,
+                  toward: tuple[float, float]) -> None:
+        dx, dy = np.array(toward, float) / max(float(np.hypot(*toward)), 1e-9)
+        jid = int(self.model.body_jntadr[self.model.body(name).id])
+        adr, dof = self.model.jnt_qposadr[jid], self.model.jnt_dofadr[jid]
+        x, y, z = self.data.qpos[adr:adr + 3]
+        along = radius + height / 2  # the centre's way from where it stood
+        axes = np.array([[-dy, 0.0, dx], [dx, 0.0, dy], [0.0, 1.0, 0.0]])  # columns x y z
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, axes.ravel())
+        self.data.qpos[adr:adr + 7] = [x + along * dx, y + along * dy,
+                                       z - height / 2 + radius, *quat]
+        self.data.qvel[dof:dof + 6] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
     def object_fits(self, name: str, dx: float, dy: float) -> bool:
         """Would the object, set down ``dx, dy`` from where it stands, stand on a fixture as it
         does now, clear of the robots and the other objects (and not sunk in)? The world is left
         as it was."""
         if name not in self.scene.spawn:
             raise UnknownNameError("object", name, self.scene.spawn)
+        return self._fits(name, lambda: self._set_down(name, lambda xy: xy + np.array([dx, dy])))
+
+    def _fits(self, name: str, put: Callable[[], None]) -> bool:
+        """Would the object, where ``put`` puts it, stand on a fixture as it does now, clear of
+        the robots and the other objects? The world is left as it was."""
         m, d = self.model, self.data
         body = m.body(name).id
         movers = self._free_bodies() | {i for i in range(m.nbody) if m.body(i).name.startswith(
             tuple(h.prefix for h in self.robots.values()))}
         drop_now = self._drop(body, movers)
         saved = d.qpos.copy(), d.qvel.copy()
-        self._set_down(name, lambda xy: xy + np.array([dx, dy]))
+        put()
         drop = self._drop(body, movers)
         clear = True
         for c in d.contact[:d.ncon]:

@@ -3,7 +3,8 @@
 ``move`` sets an object down elsewhere (someone moved it: the only write of a position outside
 ``World.reset``, through ``World.reset_object``); ``push`` applies a force to an object for a
 moment (a knock: physics moves it); ``gripper_open`` forces the jaws open (a dropped part);
-``block`` parks a scene body (the cell's cart) at a point, in the way of the robot.
+``block`` parks a scene body (the cell's cart) at a point, in the way of the robot; ``tip`` lays a
+cup or a cylinder on its side (knocked over: ``World.tip_object``).
 Each fires at a simulated time (``at: T``) or when a node of a given skill, or of a given
 name, starts (``when: grasp``).
 """
@@ -19,7 +20,8 @@ from flexbt import yamlio
 from flexbt.errors import ConfigError
 from flexbt.events import FaultEvent
 
-KINDS = ("move", "push", "gripper_open", "block", "breakdown")
+KINDS = ("move", "push", "gripper_open", "block", "breakdown", "tip")
+_TURNED = {"move": "by", "tip": "toward"}  # faults turned to where the object fits: their vector
 
 
 @dataclass
@@ -40,6 +42,7 @@ class Fault:
         what = {"push": f"push {self.params.get('object')} with {self.params.get('force')} N",
                 "move": f"move {self.params.get('object')} by {self.params.get('by')} m",
                 "gripper_open": "force the gripper open",
+                "tip": f"tip {self.params.get('object')} over toward {self.params.get('toward')}",
                 "breakdown": f"break {self.params.get('robot')} down",
                 "block": f"block the way at {self.params.get('position')} with the "
                          f"{self.params.get('with', 'cart')}"}[self.kind]
@@ -72,6 +75,9 @@ def read_faults(items: Any, source: str, skills: set[str]) -> list[Fault]:
         if kind == "breakdown" and "robot" not in params:
             raise ConfigError(f"{where}: breakdown needs 'robot:' (the fleet robot that stops "
                               "for good)")
+        if kind == "tip" and ("object" not in params or not _pair(params.get("toward"))):
+            raise ConfigError(f"{where}: tip needs 'object:' (a cup or a cylinder) and "
+                              f"'toward: [dx, dy]' (the way it falls, not [0, 0])")
         if kind == "move" and ("object" not in params or "by" not in params):
             raise ConfigError(f"{where}: move needs 'object:' and 'by: [dx, dy]' (m)")
         out.append(Fault(kind, dict(params), None if at is None else float(at), when, where))
@@ -110,7 +116,7 @@ class FaultInjector:
                 self._fire(fault, world)
                 executive.break_down(str(fault.params["robot"]))
                 continue
-            if fault.kind != "move":
+            if fault.kind not in _TURNED:
                 self._fire(fault, world)
                 continue
             offset = _free_offset(world, fault)
@@ -127,6 +133,8 @@ class FaultInjector:
             fault.until = world.time + float(fault.params.get("duration", 0.1))
         elif fault.kind == "move":
             world.reset_object(fault.params["object"], *offset)  # type: ignore[misc]
+        elif fault.kind == "tip":
+            world.tip_object(fault.params["object"], offset)
         elif fault.kind == "block":
             x, y = (float(v) for v in fault.params["position"])
             world.place_body(str(fault.params.get("with", "cart")), x, y)
@@ -135,20 +143,29 @@ class FaultInjector:
                 else world.robot
             robot.set_gripper(robot.spec.gripper.open_width)
         entry = {"fault": fault.describe(), "time": f"{world.time:.2f}"}
-        if offset is not None and not np.allclose(offset, fault.params["by"]):
-            entry["moved_by"] = f"[{offset[0]:.3f}, {offset[1]:.3f}]"
+        if offset is not None and not np.allclose(offset, fault.params[_TURNED[fault.kind]]):
+            entry["moved_by" if fault.kind == "move" else "fell_toward"] = (
+                f"[{offset[0]:.3f}, {offset[1]:.3f}]")
         self.log.append(entry)
         world.events.emit(FaultEvent(fault.describe(), fault.kind, fault.params))
 
 
+def _pair(value: Any) -> bool:
+    """Two numbers, not both zero."""
+    return (isinstance(value, list) and len(value) == 2
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+            and any(v != 0 for v in value))
+
+
 def _free_offset(world: Any, fault: Fault) -> tuple[float, float] | None:
-    """The move's offset, or the same distance turned by the least angle (30 degree steps) to
-    where the object fits: a person moving a cup puts it beside the box, not into it. None
-    while no such spot is clear."""
-    dx, dy = (float(v) for v in fault.params["by"])
+    """The move's offset (a tip's direction), or the same turned by the least angle (30 degree
+    steps) to where the object fits: a person moving a cup puts it beside the box, not into
+    it; a cup knocked over falls where nothing stands. None while no such spot is clear."""
+    fits = world.object_fits if fault.kind == "move" else world.tip_fits
+    dx, dy = (float(v) for v in fault.params[_TURNED[fault.kind]])
     for turn in (0, 30, -30, 60, -60, 90, -90, 120, -120, 150, -150, 180):
         c, s = np.cos(np.radians(turn)), np.sin(np.radians(turn))
         offset = (c * dx - s * dy, s * dx + c * dy)
-        if world.object_fits(fault.params["object"], *offset):
+        if fits(fault.params["object"], *offset):
             return offset
     return None

@@ -186,6 +186,12 @@ def _check_names(mission: Mission, meta: dict[str, Any],
     for fault in mission.faults:
         if "object" in fault.params:
             names.check("body", fault.params["object"], fault.where)
+        if fault.kind == "tip":
+            round_ = sorted(n for n in scene.spawn if scene.objects.get(n).rolls)
+            if fault.params["object"] not in round_:
+                error = UnknownNameError("round object", fault.params["object"], round_)
+                raise ConfigError(f"{fault.where}: tip: {error} (a cup or a cylinder is "
+                                  f"tipped over; a box is moved or pushed)")
     named = [(e.spec, e.where) for e in mission.expectations] + \
         [(f.params, f.where) for f in mission.faults]
     for spec, where in named:

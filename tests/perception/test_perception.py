@@ -190,3 +190,29 @@ def test_a_glance_forgets_nothing(cell_world):
     _take_away(cell_world, "red_cup")
     session.look("head", fold=False)
     assert "red_cup" in session.world_model.objects and session.world_model.forgotten == []
+
+
+def test_a_cup_on_its_side_is_named_and_posed_lying(cell_world):
+    """Tipped over, the red cup's top is a band as long as it is tall: it is still the red
+    cup, lying, its axis the way it fell, its centre where it lies."""
+    _look(cell_world)
+    cell_world.tip_object("red_cup", (1.0, 0.0))
+    cell_world.step_for(0.5)
+    session = perception_session(cell_world)
+    look = session.look("head")
+    cup = next(d for d in look.detections if d.name == "red_cup")
+    truth = GroundTruth(cell_world).object_pose("red_cup")
+    assert cup.lying
+    assert float(np.linalg.norm(cup.position - truth.position)) < 0.008
+    rot = np.empty(9)
+    mujoco.mju_quat2Mat(rot, truth.quaternion)
+    axis = rot.reshape(3, 3)[:, 2]
+    assert abs(float(np.cos(cup.yaw) * axis[0] + np.sin(cup.yaw) * axis[1])) > np.cos(0.1)
+    assert session.world_model.objects["red_cup"].lying
+    # the others still stand
+    assert not any(d.lying for d in look.detections if d.name != "red_cup")
+
+
+def test_standing_objects_are_not_taken_for_lying_ones(cell_world):
+    _, look = _look(cell_world)
+    assert look.detections and not any(d.lying for d in look.detections)

@@ -1,5 +1,6 @@
 """World: seeded reset, determinism, actuation, cameras."""
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -209,3 +210,26 @@ def test_base_ramp_computed_ahead_drives_as_step_by_step(world, command):
                     world.step()
         ends.append(world.robot.base_pose())
     np.testing.assert_allclose(ends[1], ends[0], atol=1e-4)
+
+
+def test_a_tipped_cup_lies_at_rest_on_its_side_where_it_fell(world):
+    world.reset(14)  # the red cup stands 0.1 m from the green box here
+    poses = GroundTruth(world).object_poses()
+    cup, box = poses["red_cup"].position, poses["green_box"].position
+    toward_box = box[:2] - cup[:2]
+    assert not world.tip_fits("red_cup", *toward_box)  # it would fall into the box
+    away = -toward_box
+    assert world.tip_fits("red_cup", *away)
+    world.tip_object("red_cup", tuple(away))
+    world.step_for(1.0)  # at rest: it neither rolls nor sinks
+    after = GroundTruth(world).object_pose("red_cup")
+    radius, height = world.scene.objects.get("red_cup").size[0] / 2, 0.09
+    fell = after.position[:2] - cup[:2]
+    np.testing.assert_allclose(np.linalg.norm(fell), radius + height / 2, atol=0.005)
+    assert float(fell @ away) > 0
+    np.testing.assert_allclose(after.position[2], cup[2] - height / 2 + radius, atol=0.003)
+    rot = np.empty(9)
+    mujoco.mju_quat2Mat(rot, after.quaternion)
+    assert abs(rot.reshape(3, 3)[2, 2]) < 0.02  # its axis level
+    with pytest.raises(UnknownNameError, match="round object"):
+        world.tip_object("green_box", (1.0, 0.0))

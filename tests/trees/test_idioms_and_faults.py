@@ -141,3 +141,24 @@ def test_an_object_gone_before_the_descent_fails_the_grasp_above_it(tmp_path):
     result = Executive(load_mission(path)).run()
     assert result.status == "failure" and result.faults
     assert "red_cup is gone: the wrist camera above" in result.failures[-1]["reason"]
+
+
+def test_a_cup_knocked_over_is_seen_lying_picked_across_and_put_on_the_tray():
+    result = Executive(load_mission(TREES / "fallen_cup.tree")).run()
+    assert result.ok, (result.failures, result.expectations)
+    assert result.faults and "tip red_cup over" in result.faults[0]["fault"]
+    assert any("red_cup has moved" in f["reason"] for f in result.failures)
+
+
+def test_a_tip_names_its_object_and_direction(tmp_path):
+    path = _write(tmp_path, "mission: {time_limit: 60}\ntree:\n  wait: {seconds: 1}\n"
+                  "faults:\n  - tip: {object: red_cup, toward: [0, 0]}\n    at: 0.3\n")
+    with pytest.raises(ConfigError, match="toward"):
+        load_mission(path)
+
+
+def test_a_tip_of_a_box_is_refused_before_anything_moves(tmp_path):
+    path = _write(tmp_path, "mission: {time_limit: 60}\ntree:\n  wait: {seconds: 1}\n"
+                  "faults:\n  - tip: {object: green_box, toward: [1, 0]}\n    at: 0.3\n")
+    with pytest.raises(ConfigError, match="unknown round object 'green_box'.*red_cup"):
+        load_mission(path)
