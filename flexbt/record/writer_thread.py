@@ -19,6 +19,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+SLICE_S = 0.0005  # s of work between yields of the GIL (a tick's messages take about 0.3 ms)
 MAX_BACKLOG = 2000  # items waiting: beyond this, ``put`` waits for the thread to catch up
 _CHECK_EVERY = 256  # puts between looks at the backlog (qsize costs more than a put)
 
@@ -64,8 +65,16 @@ class WriterThread:
             raise error
 
     def _run(self) -> None:
-        get, clock, yield_gil = self._queue.get, time.perf_counter, time.sleep
-        while (item := get()) is not None:
+        get, empty, clock, yield_gil = (self._queue.get, self._queue.empty, time.perf_counter,
+                                        time.sleep)
+        held = clock()  # since when this thread has run without letting the GIL go
+        while True:
+            waits = empty()
+            item = get()  # an empty queue: the GIL let go while it waits
+            if waits:
+                held = clock()
+            if item is None:
+                break
             began = clock()
             call, args = item
             try:
@@ -73,5 +82,8 @@ class WriterThread:
             except BaseException as exc:  # a bug: kept for close(), the rest still written
                 if self._error is None:
                     self._error = exc
-            self.busy_s += clock() - began
-            yield_gil(0)
+            done = clock()
+            self.busy_s += done - began
+            if done - held >= SLICE_S:
+                yield_gil(0)
+                held = clock()
