@@ -113,6 +113,7 @@ def test_bench_record_measures_the_live_stream_with_a_client(short_mission):
     assert math.isfinite(out["overhead_ratio_live"]) and out["wall_s_live"] > 0
     # the recorder's own time is part of the recorded run's
     assert 0 < out["recorder_s"] < out["wall_s_with"] and out["recorder_us_per_tick"] > 0
+    assert 0 < out["writer_s"] < out["wall_s_with"]  # the writing, done beside the run
 
 
 def test_a_fleet_run_streams_each_robot_under_its_name(tmp_path):

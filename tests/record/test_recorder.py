@@ -172,3 +172,32 @@ def test_the_world_model_channel_says_what_a_look_forgot(tmp_path):
     recorder.close()
     message = Recording.open(tmp_path / "w.mcap").first("/flexbt/world_model")
     assert message["forgotten"] == ["red_cup"] and message["objects"] == []
+
+
+def test_each_tick_is_written_as_the_simulation_stood_at_it(tmp_path, short_mission):
+    """The writer thread formats a tick after the simulation has gone on: what it writes is the
+    copy taken at the tick (joint positions and the state's hash), not the arrays later."""
+    import zlib
+
+    from flexbt.trees.executive import Executive
+    from flexbt.trees.loader import load_mission
+
+    executive = Executive(load_mission(short_mission))
+    recorder = Recorder(tmp_path / "t.mcap", command_line=["test"])
+    recorder.start(executive)
+    truth = []
+    arm = executive.world.robot.arm_qadr
+    executive.observers.append(lambda e: truth.append((
+        zlib.crc32(e.world.data.qpos.tobytes() + e.world.data.qvel.tobytes()),
+        e.world.data.qpos[arm].round(6).tolist())))
+    recorder.finish(executive.run())
+    rec = Recording.open(tmp_path / "t.mcap")
+    assert [t["state_hash"] for t in rec.ticks] == [h for h, _ in truth]
+    joints = [e.data for e in rec.entries if e.topic == "/joint_states"]
+    names = [j["name"] for j in joints[0]["joints"]]
+    arm_names = [executive.world.model.joint(j).name for j in range(executive.world.model.njnt)
+                 if executive.world.model.jnt_qposadr[j] in set(arm.tolist())]
+    got = [[j["position"] for j in msg["joints"] if j["name"] in arm_names] for msg in joints]
+    assert len(got) == len(truth) and set(arm_names) <= set(names)
+    assert all(abs(a - b) < 2e-6 for g, (_, q) in zip(got, truth, strict=True)
+               for a, b in zip(g, q, strict=True))
