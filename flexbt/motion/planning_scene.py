@@ -12,9 +12,9 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from flexbt.errors import FlexbtError
 from flexbt.motion.obstacle import Obstacle
@@ -35,16 +35,21 @@ class PlanningSceneOptions:
 
 
 def estimate_obstacle(spec: ObjectSpec, position: np.ndarray, yaw: float | None,
-                      padding: float = 0.0) -> Obstacle:
-    """An object's database shape at an estimated pose (upright), grown by ``padding``."""
+                      padding: float = 0.0, lying: bool = False) -> Obstacle:
+    """An object's database shape at an estimated pose, grown by ``padding``: upright, or, for
+    a round object ``lying`` on its side, its axis level along ``yaw`` (the hand passing over
+    it meets the cylinder, not the corners of a box round it)."""
     yaw = yaw or 0.0
     quat = (float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2)))
     pos = tuple(float(v) for v in position)
     if spec.shape == "box":
         size = tuple(float(s) + 2 * padding for s in spec.size)
         return Obstacle(PREFIX + spec.name, "box", size, pos, quat)
-    return Obstacle(PREFIX + spec.name, "cylinder",
-                    (spec.size[0] / 2 + padding, spec.size[1] + 2 * padding), pos)
+    size = (spec.size[0] / 2 + padding, spec.size[1] + 2 * padding)
+    if not lying:
+        return Obstacle(PREFIX + spec.name, "cylinder", size, pos)
+    q = pin.Quaternion(pin.rpy.rpyToMatrix(0.0, np.pi / 2, yaw))  # z turned level, along yaw
+    return Obstacle(PREFIX + spec.name, "cylinder", size, pos, (q.w, q.x, q.y, q.z))
 
 
 class PlanningScene:
@@ -81,10 +86,6 @@ class PlanningScene:
         """The perceived objects the arm must keep clear of now."""
         skip = {*self.allowed, self.held()}
         pad = self.options.padding
-        return [estimate_obstacle(self._shape(e), e.position, e.yaw, pad)
+        return [estimate_obstacle(self.specs[e.name], e.position, e.yaw, pad,
+                                  getattr(e, "lying", False))
                 for e in self.estimates() if e.name in self.specs and e.name not in skip]
-
-    def _shape(self, estimate: Any) -> ObjectSpec:
-        """The database shape, or the box that holds it where it is believed lying down."""
-        spec = self.specs[estimate.name]
-        return spec.on_its_side() if getattr(estimate, "lying", False) else spec

@@ -33,6 +33,16 @@ def test_an_estimate_is_its_database_shape_grown_by_the_padding():
     assert cup.shape == "cylinder" and cup.size == pytest.approx((0.045, 0.11))
 
 
+def test_a_round_object_lying_is_a_level_cylinder_along_its_yaw():
+    cup = estimate_obstacle(CUP, np.array([1.0, 0.0, 0.8]), np.pi / 6, padding=0.01, lying=True)
+    assert cup.shape == "cylinder" and cup.size == pytest.approx((0.045, 0.11))
+    axis = cup.placement().rotation[:, 2]
+    assert axis == pytest.approx((np.cos(np.pi / 6), np.sin(np.pi / 6), 0.0), abs=1e-9)
+    scene = PlanningScene(lambda: [SimpleNamespace(name="cup", position=np.array([1, 0, 0.8]),
+                                                   yaw=0.0, lying=True)], {"cup": CUP})
+    assert scene.obstacles()[0].placement().rotation[:, 2] == pytest.approx((1, 0, 0), abs=1e-9)
+
+
 def test_what_is_held_or_allowed_is_left_out():
     scene = PlanningScene(lambda: [_est("box", (1, 0, 0.8)), _est("cup", (1, 0.2, 0.8))],
                           {"box": BOX, "cup": CUP})
