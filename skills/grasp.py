@@ -70,12 +70,15 @@ class Grasp(StepsSkill):
             self.reason = (f"every way of closing the jaws on '{name}' meets a perceived "
                            f"neighbour")
             return
-        _, self.jaw_width, self.quarter = grasps[0]
+        _, self.jaw_width, self.quarter, xy = grasps[0]
         width = self.jaw_width
-        at = np.array([*est.position[:2], self.grasp_z + APPROACH])
+        # off the middle of a lying object (past a neighbour): the object's centre from the TCP
+        self.off_centre = np.append(est.position[:2] - xy, 0.0)
+        at = np.array([*xy, self.grasp_z + APPROACH])
         # parallel jaws: a box held turned half a turn about the tool axis is the same grasp,
         # and may be the one the wrist reaches
-        self.pre, *self.alternatives = [pin.SE3(rot, at) for rot, w, _ in grasps if w == width]
+        self.pre, *self.alternatives = [pin.SE3(rot, at) for rot, w, _, _ in grasps
+                                        if w == width]
         s = Steps(ctx, [])
         open_width = min(ctx.robot.spec.gripper.open_width, width + 2 * CLEARANCE)
         s.steps = [
@@ -177,7 +180,10 @@ class Grasp(StepsSkill):
         ctx = self.ctx
         bottom_drop = self.spec.height - self.below_top  # TCP above the object's bottom
         height = self._held_height()
-        centre = pin.SE3(np.eye(3), np.array([0.0, 0.0, height / 2 - self.below_top]))
+        offset = np.array([0.0, 0.0, height / 2 - self.below_top])
+        if np.any(self.off_centre):
+            offset += self.ctx.robot.tcp_pose()[1].T @ self.off_centre  # world to TCP frame
+        centre = pin.SE3(np.eye(3), offset)
         size = self.spec.size
         if self.spec.shape == "box" and (size[1] > size[0]) != self.quarter:  # turned a quarter
             size = (size[1], size[0], size[2])

@@ -16,7 +16,10 @@ GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
 CLEARANCE = 0.012      # m of jaw opening beyond the object on each side
 JAW_SPARE = 0.004      # m the jaws must open beyond an object at least
 
-Grip = tuple[np.ndarray, float, bool]  # tool rotation, jaw width, turned a quarter
+ALONG = (0.0, 0.02, -0.02)  # m along a lying round object's axis: off its middle, past a neighbour
+
+Grip = tuple[np.ndarray, float, bool, np.ndarray]  # tool rotation, jaw width, turned a quarter,
+#                                                    where the TCP closes (x, y)
 
 
 def jaw_geometries(ctx: SkillContext) -> tuple[str, ...]:
@@ -58,7 +61,9 @@ def turned(yaw: float) -> np.ndarray:
 def clear_grasps(ctx: SkillContext, spec: ObjectSpec, est, grasp_z: float) -> list[Grip]:
     """The ways of closing the jaws on the object whose open hand, at the grasp, meets none of
     the perceived neighbours in the planning scene: across the narrow side (either way round)
-    first, then across the wide side if the jaws open that far. Empty: every way is blocked."""
+    first, then across the wide side if the jaws open that far; a round object lying on its
+    side, across its middle, else 2 cm to either side of it along its axis (a neighbour beside
+    one end). Empty: every way is blocked."""
     width = spec.grasp.width
     if spec.shape != "box" or est.yaw is None:
         groups = [[(DOWN, width, False)]]
@@ -70,16 +75,22 @@ def clear_grasps(ctx: SkillContext, spec: ObjectSpec, est, grasp_z: float) -> li
             groups.append([(turned(yaw + np.pi / 2), wide, True),
                            (turned(yaw - np.pi / 2), wide, True)])
     free_axis = spec.shape != "box"
+    centre = np.asarray(est.position[:2], float)
+    spots = [centre]
+    if getattr(est, "lying", False) and est.yaw is not None:
+        axis = np.array([np.cos(est.yaw), np.sin(est.yaw)])
+        spots = [centre + s * axis for s in ALONG]
     for group in groups:
-        clear = [g for g in group
-                 if not meets_neighbour(ctx, est, grasp_z, g[0], g[1], free_axis)]
-        if clear:
-            return clear
+        for xy in spots:
+            clear = [(*g, xy) for g in group
+                     if not meets_neighbour(ctx, est.name, xy, grasp_z, g[0], g[1], free_axis)]
+            if clear:
+                return clear
     return []
 
 
-def meets_neighbour(ctx: SkillContext, est, grasp_z: float, rot: np.ndarray, jaw_width: float,
-                    free_axis: bool) -> bool:
+def meets_neighbour(ctx: SkillContext, name: str, xy: np.ndarray, grasp_z: float,
+                    rot: np.ndarray, jaw_width: float, free_axis: bool) -> bool:
     """Would the hand, open around the object at the grasp, meet a perceived object beside it?
     (IK at the grasp in the planning scene, the object itself allowed.)"""
     scene = ctx.motion.scene
@@ -87,7 +98,7 @@ def meets_neighbour(ctx: SkillContext, est, grasp_z: float, rot: np.ndarray, jaw
         return False
     opened = min(ctx.robot.spec.gripper.open_width, jaw_width + 2 * CLEARANCE)
     state = replace(ctx.robot.state(), gripper_width=opened)
-    pose = pin.SE3(rot, np.array([est.position[0], est.position[1], grasp_z]))
-    with scene.allowing(est.name):
+    pose = pin.SE3(rot, np.array([xy[0], xy[1], grasp_z]))
+    with scene.allowing(name):
         result = ctx.motion.solve_ik(state, pose, free_axis)
     return not result.success and "only in collision" in result.reason
