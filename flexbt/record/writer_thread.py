@@ -5,10 +5,12 @@ on; this thread formats and writes them, in the order they were put, while the s
 thread is inside MuJoCo (``mj_step`` and rendering release the GIL). A tick's copy costs a few
 microseconds; its formatting and writing costs a few hundred.
 
-Between items it yields the GIL (``time.sleep(0)``), so the simulation thread, back from a
-step, waits at most one item's work, not the interpreter's 5 ms switch interval. An error in an
-item is a bug: the items after it are still written (the file keeps what it can), and ``close``
-raises the first error.
+After each ``SLICE_S`` of work it lets the GIL go (``time.sleep(0)``), so the simulation thread,
+back from a step, waits at most that long, not the interpreter's 5 ms switch interval (measured:
+never yielding cost the run 0.098 of its time, yielding 0.055-0.064; yielding after every item
+wrote one item per switch interval while the simulation ran Python). An error in an item is a
+bug: the items after it are still written (the file keeps what it can), and ``close`` raises
+the first error.
 """
 
 from __future__ import annotations
@@ -47,8 +49,9 @@ class WriterThread:
             self.drain()
 
     def drain(self) -> None:
-        """Wait until everything put so far is written."""
-        if self._closed:
+        """Wait until everything put so far is written (from the writer's own thread: a call
+        that puts more, nothing to wait for)."""
+        if self._closed or threading.current_thread() is self._thread:
             return
         done = threading.Event()
         self._queue.put((done.set, ()))

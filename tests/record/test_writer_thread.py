@@ -39,3 +39,10 @@ def test_a_closed_writer_takes_no_more_calls():
     writer.drain()  # nothing to wait for
     with pytest.raises(RuntimeError, match="closed"):
         writer.put(print)
+
+
+def test_a_call_that_drains_from_the_writer_itself_does_not_wait_for_itself():
+    writer, seen = WriterThread(), []
+    writer.put(lambda: (writer.drain(), seen.append("drained")))
+    writer.close()
+    assert seen == ["drained"]

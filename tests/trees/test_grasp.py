@@ -88,3 +88,37 @@ def test_blocked_fails_where_nothing_is_in_the_way(tmp_path):
     result = Executive(load_mission(path)).run()
     assert result.status == "failure"
     assert "nothing perceived is in the way of grasping red_cup" in result.failures[-1]["reason"]
+
+
+def test_a_lying_cup_with_a_neighbour_beside_its_middle_is_taken_off_its_middle(monkeypatch):
+    """A round object on its side: across its middle, else 2 cm to either side along its
+    axis; the rest of the ways (a cup has one: across its diameter) at each spot in turn."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from flexbt.builtin_skills import manipulation
+
+    spec = SimpleNamespace(shape="box", size=(0.09, 0.07, 0.07), grasp=SimpleNamespace(width=0.07))
+    est = SimpleNamespace(name="red_cup", position=np.array([1.0, 0.5, 0.8]), yaw=np.pi / 2,
+                          lying=True)
+    ctx = SimpleNamespace(robot=SimpleNamespace(spec=SimpleNamespace(
+        gripper=SimpleNamespace(open_width=0.08))))
+    tried = []
+
+    def meets(ctx, name, xy, grasp_z, rot, width, free_axis):
+        tried.append(np.round(xy, 3).tolist())
+        return abs(xy[1] - 0.5) < 0.01 or xy[1] > 0.5  # the middle and the +axis end blocked
+
+    monkeypatch.setattr(manipulation, "meets_neighbour", meets)
+    grips = manipulation.clear_grasps(ctx, spec, est, 0.8)
+    assert [np.round(g[3], 3).tolist() for g in grips] == [[1.0, 0.48]] * 2
+    assert tried[:2] == [[1.0, 0.5]] * 2 and [1.0, 0.52] in tried  # middle first
+    est.lying = False
+    assert manipulation.clear_grasps(ctx, spec, est, 0.8) == []  # standing: the middle only
+
+
+def test_a_knocked_over_cup_beside_a_neighbour_is_picked_past_it():
+    # seed 53: the cup falls with the green box beside its middle; taken 2 cm off it
+    result = Executive(load_mission(TREES / "fallen_cup.tree"), seed=53).run()
+    assert result.ok, (result.failures, result.expectations)
