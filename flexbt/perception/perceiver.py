@@ -89,6 +89,12 @@ class Perceiver:
         fill = cv2.contourArea(hull) / max(w * h, 1e-9)
         entry, fit = self._match(blob.colour, tag, (w, h), height, fill)
         lying = entry is not None and _lying(entry, (w, h), height)
+        if not lying and tag is not None and entry is not None and entry.rolls:
+            # seen in part (the band runs off the image), its top's tag still says it lies: the
+            # tag stands level-facing on its end
+            on_end = self._tag_on_end(blob, tag, entry, image, cam_rot, cam_pos)
+            if on_end is not None:
+                return on_end
         if lying:  # its top is a band along its axis, the band's middle above the axis's
             entry = entry.on_its_side()
             tag = None  # a tag on its end face says what it is, not where its top is
@@ -111,6 +117,27 @@ class Perceiver:
             size=np.array([max(w, h), min(w, h), height]), confidence=float(confidence),
             camera=image.camera, time=image.time, tag=None if tag is None else tag.tag,
             pixel=blob.bbox, rotation=rotation, lying=lying)
+
+    def _tag_on_end(self, blob: Blob, tag: TagObservation, entry: ObjectSpec,
+                    image: CameraImage, cam_rot: np.ndarray,
+                    cam_pos: np.ndarray) -> Detection | None:
+        """The round object whose top's tag faces sideways (its normal within 30 degrees of
+        level), lying: its centre half its height behind the tag along the normal, its axis
+        along the normal. None where the tag faces up (it stands) or its pose is not read."""
+        rotation = self._tag_rotation(tag, entry, image, cam_rot, cam_pos)
+        corners = _lift(tag.corners, image, cam_rot, cam_pos)
+        if rotation is None or corners is None or abs(rotation[2, 2]) > np.sin(np.radians(30)):
+            return None
+        normal = rotation[:, 2] * np.array([1.0, 1.0, 0.0])
+        normal /= max(float(np.linalg.norm(normal)), 1e-9)
+        side = entry.on_its_side()
+        centre = corners.mean(axis=0) - normal * entry.height / 2
+        centre[2] = float(corners.mean(axis=0)[2])  # the tag's centre is on the axis
+        return Detection(
+            name=entry.name, cls=entry.cls, colour=entry.colour, position=centre,
+            yaw=_wrap(float(np.arctan2(normal[1], normal[0]))),
+            size=np.array(side.size, float), confidence=0.9 * (0.8 if blob.touches_border else 1),
+            camera=image.camera, time=image.time, tag=tag.tag, pixel=blob.bbox, lying=True)
 
     @staticmethod
     def _unidentified(blob: Blob, pts: np.ndarray, top_z: float, height: float,
