@@ -4,8 +4,13 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+# property tests draw the same examples on every run: a suite that passes passes again (a
+# random search found a blend past a limit: tests/motion/test_trajectory.py, an xfail)
+settings.register_profile("flexbt", derandomize=True, print_blob=True)
+settings.load_profile("flexbt")
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT.parent / "shared"

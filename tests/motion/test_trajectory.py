@@ -121,3 +121,15 @@ def test_collaborative_mode_caps_link_speed():
 def test_bad_scaling_is_an_error():
     with pytest.raises(FlexbtError, match="velocity_scaling must be in"):
         TrajectoryOptions(velocity_scaling=1.5)
+
+
+@pytest.mark.xfail(strict=True, reason="known defect: the second segment's Ruckig position "
+                   "extrema say 0.0095 for joint 1, sampling finds 0.0107 (over the 0.01 "
+                   "limit), so the check that would stop it at the waypoint passes it")
+def test_a_blend_found_past_the_limit_by_a_random_search():
+    waypoints = np.array([[0.0, -1.0, 2.0], [0.0, 0.0, 0.5], [0.0, -0.125, -2.0]])
+    lower, upper = waypoints.min(axis=0) - 0.01, waypoints.max(axis=0) + 0.01
+    traj = time_parameterize(waypoints, Limits(LIMITS.velocity, LIMITS.acceleration,
+                                               LIMITS.jerk, lower, upper))
+    samples = np.array([traj.sample(t)[0] for t in traj.times(0.005)])
+    assert np.all(samples <= upper + 1e-9) and np.all(samples >= lower - 1e-9)
