@@ -45,7 +45,7 @@ def grip_below_top(spec: ObjectSpec, est) -> float:
     """How far below the object's top the TCP closes on it: ``GRIP_BELOW_TOP``; a round object
     lying on its side (``spec`` its box) is taken at its axis, where the pads meet its sides
     square."""
-    return spec.height / 2 if getattr(est, "lying", False) else GRIP_BELOW_TOP
+    return spec.height / 2 if est.lying else GRIP_BELOW_TOP
 
 
 def grasp_height(spec: ObjectSpec, est) -> float:
@@ -77,7 +77,7 @@ def clear_grasps(ctx: SkillContext, spec: ObjectSpec, est, grasp_z: float) -> li
     free_axis = spec.shape != "box"
     centre = np.asarray(est.position[:2], float)
     spots = [centre]
-    if getattr(est, "lying", False) and est.yaw is not None:
+    if est.lying and est.yaw is not None:
         axis = np.array([np.cos(est.yaw), np.sin(est.yaw)])
         spots = [centre + s * axis for s in ALONG]
     for group in groups:

@@ -54,7 +54,8 @@ def estimate_obstacle(spec: ObjectSpec, position: np.ndarray, yaw: float | None,
 
 class PlanningScene:
     """The perceived objects as obstacles: ``estimates()`` gives what is believed now (objects
-    with ``name``, ``position`` and ``yaw``), ``specs`` the object database."""
+    with ``name``, ``position`` and ``yaw``, and ``lying`` where one may lie on its side),
+    ``specs`` the object database."""
 
     def __init__(self, estimates: Callable[[], Iterable], specs: dict[str, ObjectSpec],
                  options: PlanningSceneOptions = PlanningSceneOptions()) -> None:

@@ -87,8 +87,7 @@ class Perceiver:
         if max(w, h) > MAX_EXTENT:
             return None
         fill = cv2.contourArea(hull) / max(w * h, 1e-9)
-        entry, fit = self._match(blob.colour, tag, (w, h), height, fill)
-        lying = entry is not None and _lying(entry, (w, h), height)
+        entry, fit, lying = self._match(blob.colour, tag, (w, h), height, fill)
         if not lying and tag is not None and entry is not None and entry.rolls:
             # seen in part (the band runs off the image), its top's tag still says it lies: the
             # tag stands level-facing on its end
@@ -128,16 +127,15 @@ class Perceiver:
         corners = _lift(tag.corners, image, cam_rot, cam_pos)
         if rotation is None or corners is None or abs(rotation[2, 2]) > np.sin(np.radians(30)):
             return None
-        normal = rotation[:, 2] * np.array([1.0, 1.0, 0.0])
-        normal /= max(float(np.linalg.norm(normal)), 1e-9)
-        side = entry.on_its_side()
+        normal = rotation[:, 2] * np.array([1.0, 1.0, 0.0])  # level: the tag's centre is on
+        normal /= max(float(np.linalg.norm(normal)), 1e-9)   # the axis, the axis is level
         centre = corners.mean(axis=0) - normal * entry.height / 2
-        centre[2] = float(corners.mean(axis=0)[2])  # the tag's centre is on the axis
         return Detection(
             name=entry.name, cls=entry.cls, colour=entry.colour, position=centre,
             yaw=_wrap(float(np.arctan2(normal[1], normal[0]))),
-            size=np.array(side.size, float), confidence=0.9 * (0.8 if blob.touches_border else 1),
-            camera=image.camera, time=image.time, tag=tag.tag, pixel=blob.bbox, lying=True)
+            size=np.array(entry.on_its_side().size, float),
+            confidence=0.9 * (0.8 if blob.touches_border else 1.0), camera=image.camera,
+            time=image.time, tag=tag.tag, pixel=blob.bbox, lying=True)
 
     @staticmethod
     def _unidentified(blob: Blob, pts: np.ndarray, top_z: float, height: float,
@@ -197,13 +195,14 @@ class Perceiver:
         return best
 
     def _match(self, colour: str, tag: TagObservation | None, dims: tuple[float, float],
-               height: float, fill: float) -> tuple[ObjectSpec | None, float]:
+               height: float, fill: float) -> tuple[ObjectSpec | None, float, bool]:
+        """The entry the top fits best, its confidence, and whether it lies on its side."""
         if tag is not None:
             entry = self.objects.by_tag(tag.tag)
             if entry is not None and entry.colour == colour:
-                return entry, 0.99
+                return entry, 0.99, _lying(entry, dims, height)
         meas_min, meas_max = sorted(dims)
-        best, best_cost = None, np.inf
+        best, best_cost, best_lying = None, np.inf, False
         for entry in self.objects.objects.values():
             if entry.colour != colour:
                 continue
@@ -211,7 +210,7 @@ class Perceiver:
                 side = entry.on_its_side()
                 cost = (abs(meas_max - side.size[0]) + abs(height - side.height)) / 0.012
                 if cost < best_cost:
-                    best, best_cost = entry, cost
+                    best, best_cost, best_lying = entry, cost, True
                 continue
             if entry.shape == "box":
                 exp_min, exp_max = sorted(entry.size[:2])
@@ -228,10 +227,10 @@ class Perceiver:
             if meas_min > 0.8 * exp_min:  # seen whole: its outline tells round from square
                 cost += abs(fill - shape_fill) / 0.1
             if cost < best_cost:
-                best, best_cost = entry, cost
+                best, best_cost, best_lying = entry, cost, False
         if best is None:
-            return None, 0.5
-        return best, float(np.clip(0.95 - 0.05 * best_cost, 0.6, 0.95))
+            return None, 0.5, False
+        return best, float(np.clip(0.95 - 0.05 * best_cost, 0.6, 0.95)), best_lying
 
     def _yaw(self, entry: ObjectSpec | None, tag: TagObservation | None, image: CameraImage,
              cam_rot: np.ndarray, cam_pos: np.ndarray, dims: tuple[float, float],

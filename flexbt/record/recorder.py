@@ -94,6 +94,10 @@ def stamp(t: float) -> dict[str, int]:
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
+def _image_topic(camera: str) -> str:
+    return f"/camera/{camera}/compressed"
+
+
 def _vec(p: Any, digits: int = 5) -> dict[str, float]:
     x, y, z = np.round(np.asarray(p, float)[:3], digits).tolist()
     return {"x": x, "y": y, "z": z}
@@ -225,7 +229,7 @@ class Recorder:
             self._channel(topic)
         if self.options.images:
             for camera in cameras:
-                self._channel(f"/camera/{camera}/compressed", IMAGE_SCHEMA)
+                self._channel(_image_topic(camera), IMAGE_SCHEMA)
 
     # --- lifecycle -------------------------------------------------------------------------------
     def start(self, executive: Any, command: str = "", steps: list[dict[str, Any]] | None = None,
@@ -483,11 +487,9 @@ class Recorder:
     def _on_look(self, e: LookEvent) -> None:
         look = e.look
         t = self._executive.world.time
-        ts = stamp(t)
         if self.options.images:  # encoded on the writer's thread (a render's image is its own)
-            topic = f"/camera/{look.camera}/compressed"
-            self._writer.put(self._write_image, self._channel(topic, IMAGE_SCHEMA), topic,
-                             look.image.rgb, ts, t)
+            self._writer.put(self._write_image, look.camera, look.image.rgb, t,
+                             self._channel(_image_topic(look.camera), IMAGE_SCHEMA))
         dets = [{"name": d.name, "class": d.cls, "colour": d.colour,
                  "position": [round(float(v), 4) for v in d.position],
                  "yaw": None if d.yaw is None else round(float(d.yaw), 4),
@@ -500,15 +502,14 @@ class Recorder:
                                               "detect_ms": round(look.detect_ms, 2)}, t)
         self._world_model(e.world_model, e.changed, e.world_model.forgotten)
 
-    def _write_image(self, channel: Any, topic: str, rgb: np.ndarray, ts: dict[str, int],
-                     t: float) -> None:
+    def _write_image(self, camera: str, rgb: np.ndarray, t: float, channel: Any) -> None:
         import cv2
 
         ok, jpeg = cv2.imencode(".jpg", rgb[:, :, ::-1],
                                 [cv2.IMWRITE_JPEG_QUALITY, self.options.jpeg_quality])
         if ok:
-            self._log(channel, topic, IMAGE_SCHEMA, _JSON.encode({
-                "timestamp": ts, "frame_id": topic.removesuffix("/compressed")[1:],
+            self._log(channel, _image_topic(camera), IMAGE_SCHEMA, _JSON.encode({
+                "timestamp": stamp(t), "frame_id": f"camera/{camera}",
                 "data": base64.b64encode(jpeg.tobytes()).decode(), "format": "jpeg"}).encode(),
                 round(t * 1e9), True)
 

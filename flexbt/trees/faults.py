@@ -21,7 +21,8 @@ from flexbt.errors import ConfigError
 from flexbt.events import FaultEvent
 
 KINDS = ("move", "push", "gripper_open", "block", "breakdown", "tip")
-_TURNED = {"move": "by", "tip": "toward"}  # faults turned to where the object fits: their vector
+# faults turned to where the object fits: their vector, the world's check, the log's key
+_TURNED = {"move": ("by", "object_fits", "moved_by"), "tip": ("toward", "tip_fits", "fell_toward")}
 
 
 @dataclass
@@ -143,9 +144,10 @@ class FaultInjector:
                 else world.robot
             robot.set_gripper(robot.spec.gripper.open_width)
         entry = {"fault": fault.describe(), "time": f"{world.time:.2f}"}
-        if offset is not None and not np.allclose(offset, fault.params[_TURNED[fault.kind]]):
-            entry["moved_by" if fault.kind == "move" else "fell_toward"] = (
-                f"[{offset[0]:.3f}, {offset[1]:.3f}]")
+        if offset is not None:
+            vector, _, key = _TURNED[fault.kind]
+            if not np.allclose(offset, fault.params[vector]):
+                entry[key] = f"[{offset[0]:.3f}, {offset[1]:.3f}]"
         self.log.append(entry)
         world.events.emit(FaultEvent(fault.describe(), fault.kind, fault.params))
 
@@ -161,8 +163,9 @@ def _free_offset(world: Any, fault: Fault) -> tuple[float, float] | None:
     """The move's offset (a tip's direction), or the same turned by the least angle (30 degree
     steps) to where the object fits: a person moving a cup puts it beside the box, not into
     it; a cup knocked over falls where nothing stands. None while no such spot is clear."""
-    fits = world.object_fits if fault.kind == "move" else world.tip_fits
-    dx, dy = (float(v) for v in fault.params[_TURNED[fault.kind]])
+    vector, check, _ = _TURNED[fault.kind]
+    fits = getattr(world, check)
+    dx, dy = (float(v) for v in fault.params[vector])
     for turn in (0, 30, -30, 60, -60, 90, -90, 120, -120, 150, -150, 180):
         c, s = np.cos(np.radians(turn)), np.sin(np.radians(turn))
         offset = (c * dx - s * dy, s * dx + c * dy)
