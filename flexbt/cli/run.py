@@ -26,7 +26,7 @@ from flexbt.cli.common import (
     skill_registry,
 )
 from flexbt.errors import FlexbtError
-from flexbt.record.fleet_recorder import FleetRecorder
+from flexbt.record.fleet_recorder import FleetRecorder, live_topics
 from flexbt.record.recorder import Recorder
 from flexbt.running import LiveView, exit_code, run_mission
 from flexbt.trees.view import tree_png, tree_svg, tree_text
@@ -53,13 +53,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     temporary = recorder is None and bool(args.video)
     if temporary:  # the video is filmed from a recording: one for it alone
         recorder = Recorder(Path(tempfile.mkdtemp()) / f"{mission.name}.mcap")
-    live = _live(args)
+    executive = executive_for(mission, rate=args.rate,
+                              realtime=args.realtime or args.viewer or args.live is not None,
+                              seed=args.seed)
+    live = _live(args, executive.world, fleet)
     if live is not None:  # streamed as it is recorded (or only streamed)
         recorder = recorder or (FleetRecorder(None) if fleet else Recorder(None))
         recorder.live = live
-    executive = executive_for(mission, rate=args.rate,
-                              realtime=args.realtime or args.viewer or live is not None,
-                              seed=args.seed)
     if args.viewer:
         executive.observers.append(_viewer(executive))
     try:
@@ -210,7 +210,7 @@ def cmd_shell(args: argparse.Namespace) -> int:
     else:
         session = CommandSession(args.robot, args.scene, args.seed, skill_registry(args))
     record_dir = None if args.no_record else str(recordings_dir(args.record_dir))
-    live = _live(args)
+    live = _live(args, (fleet or session).world, False)  # the shell records each robot alone
     try:
         return Shell(session, console, record_dir, live, fleet).loop()
     finally:
@@ -219,13 +219,14 @@ def cmd_shell(args: argparse.Namespace) -> int:
             live.close()
 
 
-def _live(args: argparse.Namespace):
-    """The --live stream, announced (None without --live)."""
+def _live(args: argparse.Namespace, world, fleet: bool):
+    """The --live stream, announced (None without --live), with the channels a run on ``world``
+    opens already made."""
     if args.live is None:
         return None
     from flexbt.record.live import LiveStream
 
-    live = LiveStream(args.live)
+    live = LiveStream(args.live, topics=live_topics(world, fleet))
     err_console.print(f"live view: {live.url} (in Foxglove: Open connection, Foxglove "
                       f"WebSocket, {live.url})", highlight=False, markup=False, soft_wrap=True)
     return live

@@ -23,10 +23,30 @@ from flexbt.record.recorder import (
     RecorderOptions,
     describe_nodes,
     file_hash,
+    robot_topics,
     tree_nodes,
     world_state,
 )
+from flexbt.record.schemas import CHANNELS
 from flexbt.sim.robot_world import RobotWorld
+
+# the fleet's own channels (each robot's are under its name), opened at the start
+FLEET_TOPICS: dict[str, str] = {
+    **{t: CHANNELS[t] for t in ("/flexbt/tree", "/flexbt/start", "/flexbt/faults", "/log",
+                                "/flexbt/outcome")},
+    "/orders/decisions": "flexbt.OrderDecision"}
+
+
+def live_topics(world: Any, fleet: bool, images: bool = True) -> list[tuple[str, str]]:
+    """The channels a run on ``world`` opens at its start, with their schema names: a fleet's
+    (``fleet``: each robot's under its name) or one recorder's for any of its robots (the
+    live stream makes them before a client can connect)."""
+    if fleet:
+        return list(FLEET_TOPICS.items()) + [
+            (f"/{name}{topic}", schema_name) for name, handle in world.robots.items()
+            for topic, schema_name in robot_topics(handle.spec.cameras, images)]
+    cameras = {c: None for handle in world.robots.values() for c in handle.spec.cameras}
+    return robot_topics(cameras, images)
 
 
 @dataclass
@@ -102,6 +122,8 @@ class FleetRecorder:
         main.write("/flexbt/start", {"time": world.time, "spec": int(START_STATE),
                                      "physics": base64.b64encode(world_state(world)).decode(),
                                      "prelude": prelude or []})
+        for topic, schema_name in FLEET_TOPICS.items():
+            main._channel(topic, schema_name)
         world.events.subscribe(main.on_event)  # faults and the world's log
         for name, unit in executive.robots.items():
             part, run = main.share(f"/{name}"), _RobotRun(executive, unit)
@@ -124,7 +146,7 @@ class FleetRecorder:
     def decision(self, message: dict[str, Any]) -> None:
         """One of the orchestrator's decisions (an assignment with its cost terms, a retry)."""
         self.main.write("/orders/decisions", message, self.main._world_time,
-                        "flexbt.OrderDecision")
+                        FLEET_TOPICS["/orders/decisions"])
 
     def observe(self, executive: Any) -> None:
         self.main._world_time = executive.world.time

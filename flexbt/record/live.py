@@ -13,6 +13,7 @@ message again.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Iterable
 from typing import Any
 
 from flexbt.errors import FlexbtError
@@ -29,14 +30,22 @@ class LiveStream:
     """A Foxglove WebSocket server with a channel for each topic the recorder writes."""
 
     def __init__(self, port: int = DEFAULT_PORT, host: str = "127.0.0.1",
-                 tick_rate: float = DEFAULT_TICK_RATE) -> None:
+                 tick_rate: float = DEFAULT_TICK_RATE,
+                 topics: Iterable[tuple[str, str]] = ()) -> None:
         """``tick_rate``: the per-tick channels' most messages a second of wall time (ticks where
-        a node's status changed are streamed whatever the rate)."""
+        a node's status changed are streamed whatever the rate). ``topics``: (topic, schema
+        name) of the channels to make before the server starts: a channel made while a client
+        is connected is advertised to it before the SDK's server (0.30) records that it did,
+        and the client's subscription, if it comes in between, is refused as to an unknown
+        channel (seen in 1 of 12 runs, three at once on two cores)."""
         if not tick_rate > 0:
             raise FlexbtError(f"live tick_rate must be > 0 per second, got {tick_rate}")
         import foxglove
 
         self.context = foxglove.Context()   # its own channels, apart from any other server's
+        self._channels: dict[str, Any] = {}
+        for topic, schema_name in topics:
+            self.channel(topic, schema_name)
         self._latched: dict[str, tuple[str, bytes, int]] = {}
         self.subscribed: deque[str] = deque()  # topics subscribed to since the last resend
         try:
@@ -49,7 +58,6 @@ class LiveStream:
                               f"one)") from None
         self.host = host
         self.period = 1.0 / tick_rate
-        self._channels: dict[str, Any] = {}
 
     @property
     def port(self) -> int:

@@ -17,7 +17,7 @@ import math
 import sys
 import time
 import zlib
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
@@ -96,6 +96,15 @@ def stamp(t: float) -> dict[str, int]:
 
 def _image_topic(camera: str) -> str:
     return f"/camera/{camera}/compressed"
+
+
+def robot_topics(cameras: Iterable[str], images: bool = True) -> list[tuple[str, str]]:
+    """The channels a robot's recording opens at its start, each with its schema name: every
+    channel, and each camera's where images are recorded."""
+    topics = list(CHANNELS.items())
+    if images:
+        topics += [(_image_topic(camera), IMAGE_SCHEMA) for camera in cameras]
+    return topics
 
 
 def _vec(p: Any, digits: int = 5) -> dict[str, float]:
@@ -225,11 +234,8 @@ class Recorder:
     def _open_channels(self, cameras: list[str]) -> None:
         """Every channel, even one that stays empty, and each camera's (a live client
         subscribes to them before the first image)."""
-        for topic in CHANNELS:
-            self._channel(topic)
-        if self.options.images:
-            for camera in cameras:
-                self._channel(_image_topic(camera), IMAGE_SCHEMA)
+        for topic, schema_name in robot_topics(cameras, self.options.images):
+            self._channel(topic, schema_name)
 
     # --- lifecycle -------------------------------------------------------------------------------
     def start(self, executive: Any, command: str = "", steps: list[dict[str, Any]] | None = None,

@@ -179,3 +179,53 @@ def test_the_stream_keeps_every_change_of_status_and_thins_the_rest(tmp_path):
     frames = [json.loads(d)["transforms"] for t, d in stream.messages if t == "/tf"]
     assert len(frames) == len(streamed)
     assert any(f["child_frame_id"].startswith("links/") for f in frames[-1])  # the arm moved
+
+
+def _channels_made_during(mission_text, tmp_path, fleet):
+    """A run of ``mission_text`` streamed live: the topics whose channels the run made after
+    the server started (made while a client may be connected)."""
+    from flexbt.record.fleet_recorder import FleetRecorder, live_topics
+    from flexbt.record.live import LiveStream
+    from flexbt.record.recorder import Recorder
+    from flexbt.running import run_mission
+    from flexbt.trees.fleet_executive import executive_for
+    from flexbt.trees.loader import load_mission
+
+    mission = tmp_path / "m.tree"
+    mission.write_text(mission_text)
+    executive = executive_for(load_mission(mission), seed=0)
+    live = LiveStream(0, topics=live_topics(executive.world, fleet))
+    before = set(live._channels)
+    try:
+        run_mission(executive, (FleetRecorder if fleet else Recorder)(None, live=live))
+    finally:
+        live.close()
+    return set(live._channels) - before
+
+
+def test_a_run_makes_no_channel_after_the_server_started(tmp_path):
+    assert _channels_made_during("tree:\n  sequence:\n    - perceive: {object: red_cup}\n"
+                                 "    - wait: {seconds: 0.2}\n", tmp_path, False) == set()
+
+
+def test_a_fleet_run_makes_no_channel_after_the_server_started(tmp_path):
+    assert _channels_made_during(
+        "mission: {scene: fleet_cell}\nrobots:\n  r1: {tree: {wait: {seconds: 0.2}}}\n"
+        "  r2: {tree: {wait: {seconds: 0.2}}}\n", tmp_path, True) == set()
+
+
+def test_channels_made_first_are_advertised_as_a_client_connects():
+    from flexbt.record.live import LiveStream
+
+    live = LiveStream(0, topics=[("/a", "foxglove.Log"), ("/b", "foxglove.Log")])
+    try:
+        with websockets.connect(live.url, subprotocols=["foxglove.sdk.v1"],
+                                open_timeout=10) as ws:
+            topics, end = set(), time.monotonic() + 10
+            while topics != {"/a", "/b"} and time.monotonic() < end:
+                message = ws.recv(timeout=5)
+                if isinstance(message, str) and json.loads(message).get("op") == "advertise":
+                    topics |= {c["topic"] for c in json.loads(message)["channels"]}
+            assert topics == {"/a", "/b"}
+    finally:
+        live.close()
