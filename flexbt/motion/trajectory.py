@@ -10,6 +10,7 @@ stop-to-stop segment (which, phase-synchronized, stays on the line).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -18,6 +19,7 @@ from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
 
 from flexbt.errors import FlexbtError
 
+CONTAINS_STEP = 0.005  # s between samples of a segment checked against the position limits
 REDUCED_SPEED = 0.25  # m/s, ISO 10218-1's reduced speed, for every point of the robot
 
 
@@ -52,12 +54,20 @@ class Limits:
     upper: np.ndarray | None = None
 
     def contains(self, traj: Trajectory) -> bool:
-        """Does a segment stay inside the position limits (Ruckig's own extrema)?"""
+        """Does a segment stay inside the position limits? Sampled every ``CONTAINS_STEP`` s,
+        each sample allowed only what stays inside once the most the path can pass it between
+        samples is added: at an extremum the velocity is zero, so within half a step of a
+        sample the path passes it by at most half the acceleration limit times that half-step
+        squared. (Ruckig's own extrema are sometimes wrong in its community edition,
+        pantor/ruckig#215: one said 0.0095 past a waypoint where the path went 0.0107.)"""
         if self.lower is None or self.upper is None:
             return True
-        ext = traj.position_extrema
-        return all(self.lower[i] - 1e-9 <= e.min and e.max <= self.upper[i] + 1e-9
-                   for i, e in enumerate(ext))
+        n = max(2, math.ceil(traj.duration / CONTAINS_STEP) + 1)
+        half = traj.duration / (n - 1) / 2
+        rise = 0.5 * np.asarray(self.acceleration) * half**2
+        q = np.array([traj.at_time(t)[0] for t in np.linspace(0.0, traj.duration, n).tolist()])
+        return bool(np.all(q.max(axis=0) + rise <= self.upper + 1e-9)
+                    and np.all(q.min(axis=0) - rise >= self.lower - 1e-9))
 
 
 class JointTrajectory:
@@ -158,6 +168,30 @@ def _segment_valid(traj: Trajectory, is_valid: Callable[[np.ndarray], bool], ste
     return True
 
 
+def _segments(waypoints: np.ndarray, via: np.ndarray, lim: Limits,
+              fits: Callable[[Trajectory], bool]) -> list[Trajectory]:
+    """The segments between the waypoints, through them at the ``via`` velocities where a
+    segment so timed ``fits``; where one does not, it leaves its waypoint from a stop and
+    arrives at the next stopped (which, phase-synchronized, stays on the line), and the
+    segments on either side are timed again and checked again."""
+    via = via.copy()
+    segments: list[Trajectory] = [None] * (len(waypoints) - 1)  # type: ignore[list-item]
+    todo = set(range(len(segments)))
+    while todo:
+        failed = []
+        for i in sorted(todo):
+            segments[i] = _segment(waypoints[i], waypoints[i + 1], via[i], via[i + 1], lim)
+            if (via[i].any() or via[i + 1].any()) and not fits(segments[i]):
+                failed.append(i)
+        todo = set()
+        for i in failed:
+            for k in (i, i + 1):
+                if via[k].any():
+                    via[k] = 0.0
+                    todo |= {j for j in (k - 1, k) if 0 <= j < len(segments)}
+    return segments
+
+
 def time_parameterize(waypoints: np.ndarray, limits: Limits,
                       options: TrajectoryOptions = TrajectoryOptions(),
                       is_valid: Callable[[np.ndarray], bool] | None = None,
@@ -179,20 +213,8 @@ def time_parameterize(waypoints: np.ndarray, limits: Limits,
                   if np.max(np.abs(waypoints[i] - waypoints[i - 1])) > 1e-9]
     waypoints = waypoints[keep]
     via = _via_velocities(waypoints, lim) if options.blend else np.zeros_like(waypoints)
-    segments = []
-    for i in range(len(waypoints) - 1):
-        a, b = waypoints[i], waypoints[i + 1]
-        traj = _segment(a, b, via[i], via[i + 1], lim)
-        blended = via[i].any() or via[i + 1].any()
-        if blended and (not lim.contains(traj) or (is_valid is not None and not _segment_valid(
-                traj, is_valid, options.check_step, lim.velocity))):
-            # leave this waypoint from a stop and arrive at the next one stopped
-            if via[i].any() and segments:
-                via[i] = 0.0
-                segments[-1] = _segment(waypoints[i - 1], a, via[i - 1], via[i], lim)
-            via[i + 1] = 0.0
-            traj = _segment(a, b, np.zeros_like(a), np.zeros_like(b), lim)
-        segments.append(traj)
+    segments = _segments(waypoints, via, lim, lambda traj: lim.contains(traj) and (
+        is_valid is None or _segment_valid(traj, is_valid, options.check_step, lim.velocity)))
     result = JointTrajectory(segments, waypoints)
     if options.collaborative:
         if link_speed is None:

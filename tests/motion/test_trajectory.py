@@ -123,9 +123,8 @@ def test_bad_scaling_is_an_error():
         TrajectoryOptions(velocity_scaling=1.5)
 
 
-@pytest.mark.xfail(strict=True, reason="known defect: the second segment's Ruckig position "
-                   "extrema say 0.0095 for joint 1, sampling finds 0.0107 (over the 0.01 "
-                   "limit), so the check that would stop it at the waypoint passes it")
+# a case a random search found: Ruckig's own extrema said 0.0095 past the waypoint for joint 1
+# where the path went 0.0107, over the 0.01 allowed (pantor/ruckig#215)
 def test_a_blend_found_past_the_limit_by_a_random_search():
     waypoints = np.array([[0.0, -1.0, 2.0], [0.0, 0.0, 0.5], [0.0, -0.125, -2.0]])
     lower, upper = waypoints.min(axis=0) - 0.01, waypoints.max(axis=0) + 0.01
