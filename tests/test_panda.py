@@ -52,3 +52,27 @@ def test_panda_is_driven_by_added_servos(panda_world):
     panda_world.robot.set_arm_target(target)
     panda_world.step_for(3.0)
     np.testing.assert_allclose(panda_world.robot.state().q_arm, target, atol=0.01)
+
+
+def test_a_clearance_margin_keeps_goals_off_the_floor(panda_world, panda_model):
+    # a goal the servos settle a few mrad off must not lie within a hair of the floor
+    from flexbt.testing.robot_check import Clearance
+
+    tight, kept = Clearance(panda_world, panda_model), Clearance(panda_world, panda_model, 0.05)
+    spec, m = panda_world.robot.spec, panda_world.model
+    floor = [g for g in range(m.ngeom) if g not in set(panda_world.robot.geoms())]
+    rng = np.random.default_rng(0)
+    refused = 0
+    for _ in range(300):
+        q = rng.uniform(spec.arm.lower, spec.arm.upper)
+        if kept(q):
+            assert tight(q)  # the margin only ever refuses more
+        elif tight(q):
+            refused += 1  # clear, but a link within 5 cm of the floor
+            d = mujoco.MjData(m)
+            d.qpos[kept._qpos] = q
+            mujoco.mj_forward(m, d)
+            near = min(mujoco.mj_geomDistance(m, d, g, f, 0.1, None)
+                       for g in kept._geoms for f in floor)
+            assert 0 <= near < 0.05
+    assert refused > 0

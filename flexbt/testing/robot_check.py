@@ -6,6 +6,7 @@ fix."""
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -177,16 +178,19 @@ _STEP = 0.3  # rad (m for a slide) of the test motion per joint
 
 class Clearance:
     """Is an arm configuration clear: free of self-collision for the planner, and no link the
-    arm moves touching anything in MuJoCo (the floor, say)? Kinematics in a copy of the world's
-    data: the world itself is not moved."""
+    arm moves touching anything in MuJoCo (the floor, say), or within ``margin`` m of it?
+    Kinematics in a copy of the world's model and data: the world itself is not moved."""
 
-    def __init__(self, world: Any, model: Any) -> None:
+    def __init__(self, world: Any, model: Any, margin: float = 0.0) -> None:
         from flexbt.motion.collision import CollisionChecker
 
+        if margin < 0:
+            raise InvalidValueError(f"clearance margin {margin} m: give 0 or more")
         self.world, self.model = world, model
         self.checker = CollisionChecker(model)
-        self._data = mujoco.MjData(world.model)
         m = world.model
+        self._model = copy.copy(m)  # contacts found within the margin: MuJoCo's geom margin
+        self._data = mujoco.MjData(self._model)
         arm = [m.joint(world.robot.mj_name(j)).id for j in world.robot.spec.arm.joints]
         self._qpos = [int(m.jnt_qposadr[j]) for j in arm]
         moved = {int(m.jnt_bodyid[j]) for j in arm}
@@ -194,15 +198,22 @@ class Clearance:
             if int(m.body_parentid[b]) in moved:
                 moved.add(b)
         self._geoms = {g for g in world.robot.geoms() if int(m.geom_bodyid[g]) in moved}
+        self._own = set(world.robot.geoms())
+        self._model.geom_margin[sorted(self._geoms)] = margin
 
     def __call__(self, q_arm: np.ndarray) -> bool:
         if not self.checker.is_valid(self.model.configuration(q_arm)):
             return False
-        m, d = self.world.model, self._data
+        m, d = self._model, self._data
         d.qpos[:] = self.world.data.qpos
         d.qpos[self._qpos] = q_arm
         mujoco.mj_forward(m, d)
-        return not self.touching(d)
+        own = self._own
+        # within the margin of the world; the robot's own links only in contact (some sit
+        # closer than any margin by design: a telescoping torso in its column)
+        return not any((int(c.geom1) in self._geoms or int(c.geom2) in self._geoms) and (
+            c.dist < 0 or not (int(c.geom1) in own and int(c.geom2) in own))
+            for c in d.contact[:d.ncon])
 
     def touching(self, data: mujoco.MjData) -> bool:
         """Does a link the arm moves touch anything in ``data`` (a state of this world)?"""

@@ -16,11 +16,16 @@ from flexbt.testing.robot_check import Clearance
 _GOAL_TRIES = 500
 PLAN_TIME = 2.0  # s per plan
 REACH = 1.2      # rad (m for a slide) each joint's goal lies at most from its start
+# m a goal keeps from anything in MuJoCo: the servos settle a few mrad off a goal (an xArm7 goal
+# 0.0 mm above the floor touched it by 0.1 mm when reached, and the arm, resting in contact, had
+# every later start refused as in collision)
+GOAL_MARGIN = 0.005
 
 
 def random_goal(clear: Clearance, start: np.ndarray, lower: np.ndarray, upper: np.ndarray,
                 rng: np.random.Generator) -> np.ndarray | None:
-    """A configuration clear of the robot itself and of what it stands on, each joint up to
+    """A configuration clear of the robot itself and of what it stands on (by ``clear``'s
+    margin), each joint up to
     ``REACH`` from ``start`` (a goal a turn away may lie behind the floor: unreachable, and
     no test of the paths) (None: none found)."""
     for _ in range(_GOAL_TRIES):
@@ -40,7 +45,8 @@ def random_plans(world: Any, model: Any, plans: int, seed: int = 0) -> dict[str,
     config = load_motion_config(spec.motion_config)
     # what the paths touch is checked here, not how fast they are found: a longer budget
     config = replace(config, planner=replace(config.planner, time_limit=PLAN_TIME))
-    clear, pipeline = Clearance(world, model), MotionPipeline(world, config=config)
+    clear = Clearance(world, model, GOAL_MARGIN)
+    pipeline = MotionPipeline(world, config=config)
     rng = np.random.default_rng(seed)
     planned = done = touched = 0
     worst, reasons = 0.0, []
