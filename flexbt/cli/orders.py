@@ -163,15 +163,15 @@ def cmd_serve(args: argparse.Namespace) -> int:
         raise FlexbtError(f"--host {args.host} --port {args.port}: cannot listen there "
                           f"({exc.strerror})") from None
     sock.listen(128)  # requests wait in the backlog until the server takes them
-    live = None
-    if args.live is not None:
-        from flexbt.record.live import LiveStream
-
-        live = LiveStream(args.live)
-        err_console.print(f"live view: {live.url} (in Foxglove: Open connection, Foxglove "
-                          f"WebSocket, {live.url})", highlight=False, markup=False, soft_wrap=True)
-    service = OrderService(str(db), args.robots, args.scene, args.seed, args.speed, live)
+    service = OrderService(str(db), args.robots, args.scene, args.seed, args.speed, args.live)
     service.start()
+    if service.live_error:
+        service.stop()
+        raise FlexbtError(service.live_error)
+    if service.live is not None:
+        url = service.live.url
+        err_console.print(f"live view: {url} (in Foxglove: Open connection, Foxglove "
+                          f"WebSocket, {url})", highlight=False, markup=False, soft_wrap=True)
     mes = None
     if args.mes:
         from flexbt.orders.mes import MesLink
@@ -191,8 +191,6 @@ def cmd_serve(args: argparse.Namespace) -> int:
         if mes is not None:
             mes.stop()
         service.stop()
-        if live is not None:
-            live.close()
     return EXIT_OK
 
 

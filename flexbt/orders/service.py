@@ -21,8 +21,10 @@ class OrderService:
     """Submissions, queries and changes of orders, and the robots' state, for the API."""
 
     def __init__(self, db: str, robots: int = 3, scene: str = "fleet_cell", seed: int = 0,
-                 speed: float = 1.0, live: Any = None) -> None:
-        """``live``: a LiveStream the cell streams to (every robot, the decisions)."""
+                 speed: float = 1.0, live_port: int | None = None) -> None:
+        """``live_port``: the port of a live stream of the cell (every robot, the decisions;
+        0: a free one), started with the cell (its channels made before a client can
+        connect)."""
         self.lock = threading.RLock()
         self.queue = OrderQueue(db)
         self.checker = OrderChecker(load_scene_spec(scene), load_tasks())
@@ -34,7 +36,9 @@ class OrderService:
         self._ready = threading.Event()
         self._stop = False
         self.error = ""
-        self.live = live
+        self.live_port = live_port
+        self.live: Any = None         # the LiveStream, once the cell has started
+        self.live_error = ""          # why it could not start (a port taken, say)
         self.recorder: Any = None
         self.mes: Any = None  # a MesLink, when the server polls an MES
 
@@ -82,12 +86,9 @@ class OrderService:
                 with self.lock:
                     self.cell = self._make_cell()
                     self.robots = self._robots()
-                    if self.live is not None:  # streamed, not recorded: a server runs for days
-                        from flexbt.record.fleet_recorder import FleetRecorder
-
-                        self.recorder = FleetRecorder(None, live=self.live)
-                        self.recorder.start(self.cell.ex, "flexbt serve")
-                        self.cell.recorder = self.recorder
+                    if self.live_port is not None and not self._stream():
+                        self._ready.set()
+                        return
                 self._ready.set()
                 self.cell.ex.run()
             except Exception as exc:  # the API says so at /health; the queue keeps its state
@@ -99,6 +100,24 @@ class OrderService:
         self._thread.start()
         self._ready.wait(timeout=120)
 
+    def _stream(self) -> bool:
+        """The cell streamed live, not recorded (a server runs for days); False where the
+        stream could not start (``live_error`` says why)."""
+        from flexbt.errors import FlexbtError
+        from flexbt.record.fleet_recorder import FleetRecorder, live_topics
+        from flexbt.record.live import LiveStream
+
+        try:
+            self.live = LiveStream(int(self.live_port),
+                                   topics=live_topics(self.cell.ex.world, True))
+        except FlexbtError as exc:
+            self.live_error = str(exc)
+            return False
+        self.recorder = FleetRecorder(None, live=self.live)
+        self.recorder.start(self.cell.ex, "flexbt serve")
+        self.cell.recorder = self.recorder
+        return True
+
     def stop(self) -> None:
         self._stop = True
         if self.cell is not None:
@@ -107,6 +126,8 @@ class OrderService:
             self._thread.join(timeout=10)
         if self.recorder is not None:
             self.recorder.finish()
+        if self.live is not None:
+            self.live.close()
         self.queue.close()
 
     @property

@@ -191,6 +191,25 @@ def test_the_served_cell_streams_its_robots_and_decisions_live(tmp_path):
         server.stop()
 
 
+
+def test_a_live_port_taken_is_a_clear_error(tmp_path):
+    import socket
+
+    taken = socket.socket()
+    taken.bind(("127.0.0.1", 0))
+    taken.listen(1)
+    token = tmp_path / "token"
+    token.write_text(TOKEN + "\n")
+    try:
+        out = subprocess.run(
+            [sys.executable, "-m", "flexbt", "serve", "--port", "0", "--token-file", str(token),
+             "--db", str(tmp_path / "orders.db"), "--live", str(taken.getsockname()[1])],
+            capture_output=True, text=True, timeout=120)
+    finally:
+        taken.close()
+    assert out.returncode == 2 and "could not start the server" in out.stderr
+    assert "Traceback" not in out.stderr
+
 FAKE_MES = '''
 import json, sys
 from http.server import BaseHTTPRequestHandler, HTTPServer
