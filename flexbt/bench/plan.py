@@ -11,7 +11,7 @@ from flexbt.bench.mbm import default_mbm_dir, load_problems, panda_spec
 from flexbt.errors import FlexbtError
 from flexbt.motion.collision import CollisionChecker
 from flexbt.motion.planner import ArmPlanner, Plan, PlannerOptions, first_invalid_segment
-from flexbt.motion.spheres import SphereChecker
+from flexbt.motion.spheres import SphereChecker, sure_or_exact
 from flexbt.robot.model import RobotModel, load_collision_geometry
 
 
@@ -29,14 +29,16 @@ def summarize(plans: list[Plan]) -> dict[str, object]:
     }
 
 
-CHECKERS = ("spheres", "meshes")
+CHECKERS = ("spheres", "meshes", "cover")
 
 
 def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None,
               scenes: list[str] | None = None, limit: int | None = None,
               checker: str = "spheres") -> dict[str, object]:
     """``checker``: ``spheres`` plans with the benchmark's spherized Panda on the compiled sphere
-    checker (as VAMP does); ``meshes`` with Pinocchio + coal on the collision meshes."""
+    checker (as VAMP does); ``meshes`` with Pinocchio + coal on the collision meshes; ``cover``
+    with the sphere cover flexbt makes of the meshes, the meshes deciding where it meets
+    something (what a robot with mesh geometry plans with)."""
     if checker not in CHECKERS:
         raise FlexbtError(f"unknown checker '{checker}'; checkers are: {', '.join(CHECKERS)}")
     options = options or PlannerOptions()
@@ -61,6 +63,10 @@ def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None
         if spheres is not None:
             fast = SphereChecker(robot, problem.obstacles, q, exact.self_pairs, spheres)
             planner = ArmPlanner(fast.is_valid, lower, upper, opts, fast.motion_valid)
+        elif checker == "cover":
+            state, edge = sure_or_exact(
+                SphereChecker(robot, problem.obstacles, q, exact.self_pairs), valid)
+            planner = ArmPlanner(state, lower, upper, opts, edge)
         else:
             planner = ArmPlanner(valid, lower, upper, opts)
         plan = planner.plan(problem.start, problem.goal)

@@ -327,9 +327,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--resolution", type=positive_float, default=PLAN_RESOLUTION,
                    help=f"mbm: motion checking step while planning, rad (default: "
                    f"{PLAN_RESOLUTION}); every path is then checked every 0.01 rad")
-    p.add_argument("--checker", choices=["spheres", "meshes"], default="spheres",
+    p.add_argument("--checker", choices=["spheres", "meshes", "cover"], default="spheres",
                    help="mbm: the benchmark's spherized Panda on the compiled sphere checker "
-                   "(default), or the collision meshes with Pinocchio + coal")
+                   "(default), the collision meshes with Pinocchio + coal, or flexbt's sphere "
+                   "cover of the meshes with the meshes where it meets something")
     p.add_argument("--scenes", help="mbm: comma-separated scenes (default: all seven)")
     p.add_argument("--limit", type=positive_int, help="mbm: at most this many problems per scene")
     p.add_argument("--json", action="store_true", help="print JSON")

@@ -27,7 +27,7 @@ from flexbt.motion.plan_cache import PlanCache
 from flexbt.motion.planner import ArmPlanner, Plan
 from flexbt.motion.planning_scene import PREFIX, PlanningScene
 from flexbt.motion.scene_obstacles import fixed_obstacles
-from flexbt.motion.spheres import SphereChecker
+from flexbt.motion.spheres import SphereChecker, has_meshes
 from flexbt.motion.trajectory import JointTrajectory, Limits, time_parameterize
 from flexbt.robot.model import RobotModel
 from flexbt.sim.robot_handle import RobotHandle
@@ -209,13 +209,17 @@ class MotionPipeline:
                 tuple(sorted(self.checker.attached)))
 
     def _sphere_checker(self, q_full: np.ndarray) -> SphereChecker | None:
-        """The compiled checker, where the robot's geometry is primitives and nothing is held."""
-        if self.checker.attached:
+        """The compiled checker, where the robot's geometry is primitives and nothing is held.
+        Meshes stay with the exact checker: their sphere cover, grown up to a cube's
+        half-diagonal past them, left the exact meshes to decide so often among MotionBenchMaker's
+        shelves that planning took 2.3x as long and solved 62 of 70 against 70 (``flexbt bench
+        plan --suite mbm --checker cover --limit 10``)."""
+        if self.checker.attached or has_meshes(self.model):
             return None
         try:
             return SphereChecker(self.model, self.checker.obstacles, q_full,
                                  self.checker.self_pairs)
-        except FlexbtError:  # meshes: stay with the exact checker
+        except FlexbtError:  # a joint the compiled chain does not take
             return None
 
     def plan_cartesian(self, state: RobotState, direction: np.ndarray, distance: float,
@@ -285,3 +289,4 @@ class MotionPipeline:
                                             self.robot.state(), tuple(self.scene_obstacles())))
         return TrajectoryExecutor(self._world, self.robot, motion.trajectory, self.limits,
                                   self.config.execution)
+

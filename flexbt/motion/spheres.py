@@ -10,6 +10,7 @@ once per state.
 from __future__ import annotations
 
 import copy
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import coal
@@ -23,6 +24,7 @@ from flexbt.robot.model import RobotModel
 
 _AXES = {"X": 0, "Y": 1, "Z": 2}
 _BOX, _CYLINDER, _SPHERE, _CAPSULE = 0, 1, 2, 3
+MESH_CELLS = 6  # cubes along a mesh's longest axis in its sphere cover (finer: more, tighter)
 _SHAPE_CODES = {"box": _BOX, "cylinder": _CYLINDER, "sphere": _SPHERE, "capsule": _CAPSULE}
 
 
@@ -63,8 +65,42 @@ def _cover(geometry: coal.CollisionGeometry, placement: pin.SE3) -> list[tuple[n
                 for i in range(3)]
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 3)
         return [(t + rot @ p, radius) for p in grid]
+    if isinstance(geometry, coal.ConvexBase):
+        return [(t + rot @ c, r) for c, r in _cover_convex(geometry)]
     raise FlexbtError(f"cannot cover a {type(geometry).__name__} with spheres; give a spherized "
                       "model (sphere primitives) for planning")
+
+
+def has_meshes(robot: RobotModel) -> bool:
+    """Is any of the robot's collision geometry a mesh (its cover of spheres then grows past
+    it: a miss is sure, a hit only a doubt)?"""
+    return any(isinstance(g.geometry, coal.ConvexBase)
+               for g in robot.collision_model.geometryObjects)
+
+
+def _cover_convex(hull: coal.ConvexBase) -> list[tuple[np.ndarray, float]]:
+    """Spheres that hold a convex mesh (as MuJoCo collides a mesh: its hull, solid): a grid of
+    cubes along the hull's principal axes, at most ``MESH_CELLS`` along its longest, each cube
+    that reaches the hull covered by its circumscribed sphere. A point of the hull lies in some
+    cube whose centre is within the cube's half-diagonal of it, and the hull's plane distance (a
+    1-Lipschitz function, at most 0 in the hull) is then at most that much at the centre: that
+    cube is kept."""
+    points = np.asarray(hull.points(), float)
+    normals = np.asarray(hull.normals(), float)
+    offsets = np.asarray(hull.offsets(), float).ravel()  # inside: n . x + d <= 0
+    centre = points.mean(axis=0)
+    _, axes = np.linalg.eigh(np.cov((points - centre).T))
+    local = (points - centre) @ axes
+    lo, hi = local.min(axis=0), local.max(axis=0)
+    extent = hi - lo
+    cell = max(float(extent.max()) / MESH_CELLS, float(extent.min()) / 2, 1e-4)
+    counts = np.maximum(1, np.ceil(extent / cell)).astype(int)
+    grid = np.stack(np.meshgrid(*[lo[i] + (np.arange(counts[i]) + 0.5) * cell
+                                  for i in range(3)], indexing="ij"), -1).reshape(-1, 3)
+    at = centre + grid @ axes.T
+    radius = float(np.sqrt(3) * cell / 2)
+    plane = np.max(at @ normals.T + offsets, axis=1)
+    return [(c, radius) for c in at[plane <= radius]]
 
 
 def _shape(geometry: coal.CollisionGeometry) -> tuple[int, np.ndarray]:
@@ -253,10 +289,19 @@ class SphereChecker:
             mask = np.isin(self.sphere_joint, list(partners))
             if not mask.any():
                 continue
+            at = gdata.oMg[gi]
+            if isinstance(obj.geometry, coal.ConvexBase):  # a mesh: its cover, as spheres
+                for c, r in _cover_convex(obj.geometry):
+                    codes.append(_SPHERE)
+                    rots.append(np.eye(3))
+                    poss.append(at.act(c))
+                    dims.append(np.array([r, 0.0, 0.0]))
+                    masks.append(mask)
+                continue
             code, dim = _shape(obj.geometry)
             codes.append(code)
-            rots.append(gdata.oMg[gi].rotation.T)
-            poss.append(gdata.oMg[gi].translation)
+            rots.append(at.rotation.T)
+            poss.append(at.translation)
             dims.append(dim)
             masks.append(mask)
         self.obs_code = np.array(codes, np.int64)
@@ -430,3 +475,20 @@ def _edge_valid(a, b, step, geometry, work):
         if not _valid(q, geometry, work):
             return False
     return True
+
+def sure_or_exact(fast: SphereChecker, exact: Callable[[np.ndarray], bool]
+                   ) -> tuple[Callable[[np.ndarray], bool],
+                              Callable[[np.ndarray, np.ndarray, float], bool]]:
+    """A state and an edge check: the compiled spheres' answer where they are clear (sure), the
+    exact shapes' where they meet something (the spheres are grown past the meshes they
+    cover): as exact as the exact checker, as fast as the spheres in free space."""
+    def state(q_arm: np.ndarray) -> bool:
+        return fast.is_valid(q_arm) or exact(q_arm)
+
+    def edge(a: np.ndarray, b: np.ndarray, step: float) -> bool:
+        if fast.motion_valid(a, b, step):
+            return True
+        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
+        return all(state(a + t * (b - a)) for t in np.arange(1, n + 1) / n)
+
+    return state, edge

@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from flexbt.errors import InvalidValueError
+from flexbt.errors import FlexbtError, InvalidValueError
 
 
 @dataclass(frozen=True)
@@ -159,6 +159,73 @@ def _shapes(world: Any, model: Any, opts: CheckOptions) -> tuple[bool, list[str]
     return not problems, problems
 
 
+def _dense_points(m: mujoco.MjModel, d: mujoco.MjData, g: int) -> np.ndarray:
+    """:func:`_surface_points`, and, on round shapes, their rims and caps all round (a cover
+    of spheres may hold a shape's extremes and still leave the curve between them out)."""
+    kind, size = int(m.geom_type[g]), m.geom_size[g]
+    if kind not in (_G.mjGEOM_SPHERE, _G.mjGEOM_CYLINDER, _G.mjGEOM_CAPSULE):
+        return _surface_points(m, d, g)
+    a = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    ring = np.stack([np.cos(a), np.sin(a), np.zeros_like(a)], 1)
+    r = size[0]
+    if kind == _G.mjGEOM_SPHERE:
+        tilt = [np.cos(t) * ring + [0, 0, np.sin(t)] for t in np.linspace(-1.5, 1.5, 7)]
+        local = r * np.vstack([*tilt, [[0, 0, 1], [0, 0, -1]]])
+    else:
+        h = size[1]
+        zs = np.linspace(-h, h, 9)
+        local = np.vstack([r * ring + [0, 0, z] for z in zs])
+        if kind == _G.mjGEOM_CAPSULE:  # the caps' hemispheres
+            caps = [r * (np.cos(t) * ring + [0, 0, np.sin(t)]) for t in np.linspace(0.3, 1.5, 5)]
+            local = np.vstack([local, *[c + np.array([0, 0, h]) for c in caps],
+                               *[c * [1, 1, -1] - [0, 0, h] for c in caps],
+                               [[0, 0, h + r], [0, 0, -h - r]]])
+        else:  # the end faces' rims are in the rings; their centres
+            local = np.vstack([local, [[0, 0, h], [0, 0, -h]]])
+    return np.asarray(local, float) @ d.geom_xmat[g].reshape(3, 3).T + d.geom_xpos[g]
+
+
+def _spheres(world: Any, model: Any, opts: CheckOptions) -> tuple[bool | None, int, float,
+                                                                   list[str]]:
+    """Does the compiled checker's sphere cover hold what MuJoCo collides on every link the
+    arm moves (at the reset pose: a link's spheres ride on it)? (None where there is no cover:
+    the planner then checks the exact shapes.) Also the spheres' count and how far the
+    farthest point lies outside them (m)."""
+    from flexbt.motion.spheres import SphereChecker
+    from flexbt.robot.self_pairs import self_collision_pairs
+
+    q = model.state_configuration(world.robot.state())
+    try:
+        cover = SphereChecker(model, (), q, self_collision_pairs(model))
+    except FlexbtError:
+        return None, 0, 0.0, []
+    data = model.model.createData()
+    pin.forwardKinematics(model.model, data, q)
+    centres = np.array([data.oMi[int(j)].act(c) for j, c in
+                        zip(cover.sphere_joint, cover.sphere_center, strict=True)])
+    radii = cover.sphere_radius
+    m, d = world.model, world.data
+    arm = [m.joint(world.robot.mj_name(j)).id for j in world.robot.spec.arm.joints]
+    moved = {int(m.jnt_bodyid[j]) for j in arm}
+    for b in range(m.nbody):  # bodies are numbered parents first
+        if int(m.body_parentid[b]) in moved:
+            moved.add(b)
+    worst, where = 0.0, ""
+    for g in world.robot.geoms():
+        if int(m.geom_bodyid[g]) not in moved or not (m.geom_contype[g] or m.geom_conaffinity[g]):
+            continue
+        points = _dense_points(m, d, g)
+        gaps = np.linalg.norm(points[:, None, :] - centres[None], axis=2) - radii[None]
+        beyond = float(np.max(np.min(gaps, axis=1), initial=0.0))
+        if beyond > worst:
+            worst, where = beyond, m.body(m.geom_bodyid[g]).name[len(world.robot.prefix):]
+    ok = worst <= opts.shape_tolerance
+    problems = [] if ok else [
+        f"collision: on link '{where}' MuJoCo collides {worst * 1000:.1f} mm beyond the "
+        f"compiled checker's spheres: the planner would let the arm touch there"]
+    return ok, len(radii), worst, problems
+
+
 def _limits(spec: Any) -> list[str]:
     problems = []
     for name, lo, hi in zip(spec.arm.joints, spec.arm.lower, spec.arm.upper, strict=True):
@@ -286,6 +353,8 @@ def check_robot(config: str | Path, opts: CheckOptions | None = None) -> dict[st
         frames_err, problems = _frames(world, model, rng, opts)
         agree, more = _shapes(world, model, opts)
         problems += more + _limits(spec)
+        conservative, n_spheres, outside, more = _spheres(world, model, opts)
+        problems += more
         objs = model.collision_model.geometryObjects
         kept = len(self_collision_pairs(model))
         total = len(objs) * (len(objs) - 1) // 2
@@ -298,7 +367,8 @@ def check_robot(config: str | Path, opts: CheckOptions | None = None) -> dict[st
     return {"robot": spec.name, "config": str(spec.config_path), "frames_max_err_m": frames_err,
             "collision_agree": agree, "self_pairs_kept": kept,
             "self_pairs_dropped": total - kept, "tracking_err_max_rad": tracking,
-            "spheres_conservative": None, **motions, "problems": problems}
+            "spheres_conservative": conservative, "spheres": n_spheres,
+            "spheres_outside_max_m": outside, **motions, "problems": problems}
 
 
 def _motions(world: Any, model: Any, opts: CheckOptions, problems: list[str]

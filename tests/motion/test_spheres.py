@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from flexbt.motion.collision import CollisionChecker
 from flexbt.motion.obstacle import Obstacle
@@ -102,3 +104,42 @@ def test_against_some_obstacles_checks_those_alone_and_none_out_of_reach(checker
     for _ in range(300):
         q_arm = rng.uniform(spec.lower, spec.upper)
         assert only.is_valid(q_arm) == alone.is_valid(q_arm)
+
+
+_clouds = st.lists(st.tuples(*[st.floats(-0.2, 0.2)] * 3), min_size=8, max_size=40, unique=True)
+
+
+@settings(max_examples=30, deadline=None)
+@given(_clouds, st.floats(0.05, 1.0))
+def test_a_mesh_cover_holds_every_point_of_its_hull(cloud, flat):
+    import coal
+
+    from flexbt.motion.spheres import _cover_convex
+
+    points = np.array(cloud) * [1.0, 1.0, flat]  # long, flat and round hulls
+    vec = coal.StdVec_Vec3s()
+    for p in points:
+        vec.append(p)
+    try:
+        hull = coal.ConvexBase.convexHull(vec, True, "Qt")
+    except Exception:  # qhull refuses points that are all in one plane
+        return
+    spheres = _cover_convex(hull)
+    centres, radii = np.array([c for c, _ in spheres]), np.array([r for _, r in spheres])
+    corners = np.asarray(hull.points())
+    rng = np.random.default_rng(0)
+    inside = rng.dirichlet(np.ones(len(corners)), 200) @ corners  # points within the hull
+    for p in np.vstack([corners, inside]):
+        assert np.min(np.linalg.norm(centres - p, axis=1) - radii) <= 1e-9
+
+
+def test_robots_check_says_a_mesh_robots_cover_is_conservative():
+    from flexbt.testing.robot_check import CheckOptions, check_robot
+
+    from ..conftest import MBM_PANDA, PANDA_CONFIG
+
+    if not (MBM_PANDA / "panda.urdf").is_file():
+        pytest.skip(f"the MotionBenchMaker Panda is not at {MBM_PANDA}")
+    report = check_robot(PANDA_CONFIG, CheckOptions(samples=5))
+    assert report["spheres_conservative"] is True and report["spheres"] > 0
+    assert report["spheres_outside_max_m"] == 0.0
