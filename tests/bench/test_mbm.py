@@ -41,6 +41,30 @@ def test_bench_solves_table_pick_problems():
             "median_path_length"} <= set(result)
 
 
+def test_the_cover_of_the_meshes_gives_paths_the_meshes_accept():
+    from flexbt.bench.mbm import load_problems, panda_spec
+    from flexbt.motion.collision import CollisionChecker
+    from flexbt.motion.planner import ArmPlanner, first_invalid_segment
+    from flexbt.motion.spheres import SphereChecker, sure_or_exact
+    from flexbt.robot.model import RobotModel
+
+    robot = RobotModel(panda_spec(MBM_DIR))
+    problem = load_problems(MBM_DIR, ["table_pick"], 1)[0]
+    exact, q = CollisionChecker(robot, problem.obstacles), robot.neutral()
+
+    def valid(q_arm):
+        q[robot.arm_idx] = q_arm
+        return exact.is_valid(q)
+
+    state, edge = sure_or_exact(SphereChecker(robot, problem.obstacles, q, exact.self_pairs),
+                                valid)
+    options = PlannerOptions(time_limit=20.0)
+    plan = ArmPlanner(state, np.array(robot.spec.arm.lower), np.array(robot.spec.arm.upper),
+                      options, edge).plan(problem.start, problem.goal)
+    assert plan.success, plan.reason
+    assert first_invalid_segment(plan.waypoints, valid, options.validation_step) is None
+
+
 def test_a_relative_mbm_dir_finds_the_meshes(monkeypatch):
     # `flexbt bench plan --suite mbm --mbm-dir ../shared/...` from the project folder: the
     # meshes are found however the folder is written
