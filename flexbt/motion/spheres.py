@@ -476,6 +476,7 @@ def _edge_valid(a, b, step, geometry, work):
             return False
     return True
 
+
 def sure_or_exact(fast: SphereChecker, exact: Callable[[np.ndarray], bool]
                    ) -> tuple[Callable[[np.ndarray], bool],
                               Callable[[np.ndarray, np.ndarray, float], bool]]:

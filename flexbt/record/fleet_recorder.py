@@ -116,14 +116,14 @@ class FleetRecorder:
             "command_line": json.dumps(main.command_line),
             "started": datetime.now(UTC).isoformat(timespec="seconds")})
         main._attach("scene config", Path(world.scene.config_path))
+        for topic, schema_name in FLEET_TOPICS.items():
+            main._channel(topic, schema_name)
         main.write("/flexbt/tree", {"mission": mission.name, "source": mission.text,
                                     "command": command, "robots": list(executive.robots),
                                     "nodes": describe_nodes(executive.tree.root)})
         main.write("/flexbt/start", {"time": world.time, "spec": int(START_STATE),
                                      "physics": base64.b64encode(world_state(world)).decode(),
                                      "prelude": prelude or []})
-        for topic, schema_name in FLEET_TOPICS.items():
-            main._channel(topic, schema_name)
         world.events.subscribe(main.on_event)  # faults and the world's log
         for name, unit in executive.robots.items():
             part, run = main.share(f"/{name}"), _RobotRun(executive, unit)

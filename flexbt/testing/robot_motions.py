@@ -25,9 +25,8 @@ GOAL_MARGIN = 0.005
 def random_goal(clear: Clearance, start: np.ndarray, lower: np.ndarray, upper: np.ndarray,
                 rng: np.random.Generator) -> np.ndarray | None:
     """A configuration clear of the robot itself and of what it stands on (by ``clear``'s
-    margin), each joint up to
-    ``REACH`` from ``start`` (a goal a turn away may lie behind the floor: unreachable, and
-    no test of the paths) (None: none found)."""
+    margin), each joint up to ``REACH`` from ``start`` (a goal a turn away may lie behind the
+    floor: unreachable, and no test of the paths) (None: none found)."""
     for _ in range(_GOAL_TRIES):
         q = np.clip(start + rng.uniform(-REACH, REACH, start.shape), lower, upper)
         if clear(q):
