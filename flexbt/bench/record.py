@@ -9,6 +9,7 @@ import tempfile
 from pathlib import Path
 
 from flexbt.bench.mission import DEMO
+from flexbt.record.fleet_recorder import live_topics
 from flexbt.record.live import LiveStream
 from flexbt.record.recorder import Recorder, RecorderOptions
 from flexbt.trees.executive import Executive
@@ -36,7 +37,10 @@ def timed_run(mission_path: Path, seed: int, path: Path | None, images: bool = T
 def _run_live(mission_path: Path, seed: int, path: Path) -> float:
     """Recorded and streamed to one Foxglove client (another process, subscribed to every
     channel): the run's wall time."""
-    live = LiveStream(0)
+    probe = Executive(load_mission(mission_path), seed=seed)  # the channels the run opens
+    topics = live_topics(probe.world, False)
+    probe.world.close()
+    live = LiveStream(0, topics=topics)  # made before the client connects, as flexbt run does
     client = subprocess.Popen([sys.executable, "-m", "flexbt.bench.live_client", live.url],
                               stdout=subprocess.PIPE, text=True)
     try:
