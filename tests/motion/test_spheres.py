@@ -106,28 +106,24 @@ def test_against_some_obstacles_checks_those_alone_and_none_out_of_reach(checker
         assert only.is_valid(q_arm) == alone.is_valid(q_arm)
 
 
-_clouds = st.lists(st.tuples(*[st.floats(-0.2, 0.2)] * 3), min_size=8, max_size=40, unique=True)
-
-
 @settings(max_examples=30, deadline=None)
-@given(_clouds, st.floats(0.05, 1.0))
-def test_a_mesh_cover_holds_every_point_of_its_hull(cloud, flat):
+@given(st.integers(0, 2**31), st.integers(8, 40),
+       st.tuples(*[st.floats(0.01, 0.2)] * 3))
+def test_a_mesh_cover_holds_every_point_of_its_hull(seed, n, scales):
     import coal
 
     from flexbt.motion.spheres import _cover_convex
 
-    points = np.array(cloud) * [1.0, 1.0, flat]  # long, flat and round hulls
+    # points in general position (qhull crashes on some degenerate sets: a mesh's are not)
+    rng = np.random.default_rng(seed)
+    points = rng.normal(size=(n, 3)) * scales  # long, flat and round hulls
     vec = coal.StdVec_Vec3s()
     for p in points:
         vec.append(p)
-    try:
-        hull = coal.ConvexBase.convexHull(vec, True, "Qt")
-    except Exception:  # qhull refuses points that are all in one plane
-        return
+    hull = coal.ConvexBase.convexHull(vec, True, "Qt")
     spheres = _cover_convex(hull)
     centres, radii = np.array([c for c, _ in spheres]), np.array([r for _, r in spheres])
     corners = np.asarray(hull.points())
-    rng = np.random.default_rng(0)
     inside = rng.dirichlet(np.ones(len(corners)), 200) @ corners  # points within the hull
     for p in np.vstack([corners, inside]):
         assert np.min(np.linalg.norm(centres - p, axis=1) - radii) <= 1e-9
