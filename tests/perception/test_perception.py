@@ -218,28 +218,25 @@ def test_standing_objects_are_not_taken_for_lying_ones(cell_world):
     assert look.detections and not any(d.lying for d in look.detections)
 
 
-def test_a_lying_cup_seen_in_part_is_posed_from_the_tag_on_its_end():
-    """fallen_cup seed 70: above a grasp 2 cm off the lying cup's middle, the wrist camera sees
-    part of it (its blob runs off the image) and the tag on its end face: the tag facing
-    sideways says it lies (it was posed upright from the tag, 47 mm off)."""
+def test_a_lying_cup_seen_in_part_is_posed_from_the_tag_on_its_end(cell_world):
+    """Above a grasp 2 cm off the lying cup's middle (fallen_cup seed 70, its state saved: the
+    run that leads there changes with the physics version), the wrist camera sees part of it
+    (its blob runs off the image) and the tag on its end face: the tag facing sideways says it
+    lies (it was posed upright from the tag, 47 mm off)."""
+    import json
     from pathlib import Path
 
-    from flexbt.events import LookEvent
-    from flexbt.trees.executive import Executive
-    from flexbt.trees.loader import load_mission
-
-    trees = Path(__file__).resolve().parents[2] / "trees"
-    executive = Executive(load_mission(trees / "fallen_cup.tree"), seed=70)
-    seen = []
-
-    def on(event):
-        if isinstance(event, LookEvent) and event.look.camera == "wrist":
-            truth = GroundTruth(executive.world).object_pose("red_cup").position
-            seen.extend((d, truth) for d in event.look.detections if d.name == "red_cup")
-
-    executive.world.events.subscribe(on)
-    executive.run(max_ticks=800)
-    assert seen, "the wrist camera did not see the cup"
-    d, truth = seen[0]
+    state = json.loads((Path(__file__).parent / "fallen_cup_70_wrist.json").read_text())
+    world = cell_world
+    world.reset(70)
+    assert world.model.nq == len(state["qpos"]), "the cell changed: save the state again"
+    world.data.qpos[:] = state["qpos"]
+    world.data.qvel[:] = 0.0
+    mujoco.mj_forward(world.model, world.data)
+    look = perception_session(world).look("wrist")
+    cups = [d for d in look.detections if d.name == "red_cup"]
+    assert cups, "the wrist camera did not see the cup"
+    d, truth = cups[0], GroundTruth(world).object_pose("red_cup").position
+    assert d.pixel[1] == 0, "the cup's blob should run off the image"
     assert d.lying and d.tag == 0
     assert float(np.linalg.norm(d.position - truth)) < 0.005

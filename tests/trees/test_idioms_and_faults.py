@@ -117,18 +117,23 @@ def test_block_needs_a_position_and_a_movable_body(tmp_path):
         World().place_body("station_a", 0.0, 0.0)
 
 
-def test_an_object_knocked_over_is_reported_as_unidentified(tmp_path):
-    # a light push tips the cup onto its side: it is no cup shape any more, but it is there
+def test_an_object_knocked_over_is_seen_lying_where_it_fell(tmp_path):
+    # a light push tips the cup onto its side: no upright cup any more, but a cup lying there
+    from flexbt.sim.truth import GroundTruth
+
     path = _write(tmp_path, "mission: {seed: 0, time_limit: 40}\ntree:\n  sequence:\n"
                   "    - navigate: {to: station_a}\n    - wait: {seconds: 2}\n"
                   "    - perceive: {object: red_cup}\n"
                   "faults:\n  - push: {object: red_cup, force: [2, 0, 0], duration: 0.1}\n"
                   "    when: wait\n")
-    result = Executive(load_mission(path)).run()
-    assert result.status == "failure"
-    reason = result.failures[-1]["reason"]
-    assert reason.startswith("no red_cup in view of the head camera; an unidentified red "
-                             "object is at (1.2"), reason
+    executive = Executive(load_mission(path))
+    result = executive.run()
+    truth = GroundTruth(executive.world).object_pose("red_cup").position
+    assert truth[2] < 0.79, "the push no longer tips the cup (upright its centre is at 0.795)"
+    assert result.ok, result.failures
+    seen = executive.context.perception.world_model.objects["red_cup"]
+    assert seen.lying
+    assert abs(seen.position[0] - truth[0]) < 0.02 and abs(seen.position[1] - truth[1]) < 0.02
 
 
 def test_an_object_gone_before_the_descent_fails_the_grasp_above_it(tmp_path):
