@@ -10,6 +10,7 @@ from flexbt.motion.frames import DOWN
 from flexbt.skill import MotionStatus, Param, Skill, Status, arm_to
 
 _STOWED = 0.05  # rad: the arm counts as stowed this close to its stow pose
+_ON_MARGIN = 0.05  # m: an object this far past a surface's edge still stands on it
 
 
 class Navigate(Skill):
@@ -25,6 +26,12 @@ class Navigate(Skill):
     def start(self) -> None:
         self.arm = self.base = None
         self.reason = ""
+        self.stays = self.ctx.robot.spec.base is None
+        if self.stays:  # a fixed arm: there already, or never
+            self.reason = self._out_of_reach(self.params["to"])
+            if not self.reason:
+                self.feedback_message = f"works at {self.params['to']} from where it stands"
+            return
         goal = self._goal()
         if goal is None:
             return
@@ -87,7 +94,28 @@ class Navigate(Skill):
         self.base = FleetDrive(self.ctx.fleet, self.ctx.robot, self.ctx.motion, self.goal,
                                target, resource, release_others=loc is not None)
 
+    def _out_of_reach(self, target: str) -> str:
+        """Why a fixed-base arm cannot work at ``target`` from where it stands ("" where it
+        can): a location its config's ``mount.reaches`` names, or a perceived object on one."""
+        spec, scene = self.ctx.robot.spec, self.ctx.scene
+        reaches = spec.mount.reaches if spec.mount is not None else ()
+        where = (f"robot '{spec.name}' has a fixed base and works only at "
+                 f"{', '.join(reaches) or 'no location (its config has no mount.reaches)'}")
+        if target in scene.locations:
+            return "" if target in reaches else f"{where}, not at '{target}'"
+        wm = self.ctx.perception.world_model if self.ctx.perception else None
+        if wm is not None and target in wm.objects:
+            xy = wm.objects[target].position[:2]
+            if any(scene.locations[r].contains_xy(xy, _ON_MARGIN) for r in reaches):
+                return ""
+            return f"{where}; '{target}' at ({xy[0]:.2f}, {xy[1]:.2f}) is on none of them"
+        known = sorted(scene.locations) + (sorted(wm.objects) if wm else [])
+        return f"unknown destination '{target}'; locations and perceived objects are: " \
+               f"{', '.join(known)}"
+
     def step(self) -> Status:
+        if self.stays:
+            return self.fail(self.reason) if self.reason else Status.SUCCESS
         if isinstance(self.base, FleetDrive):
             return self._fleet_step()
         if self.arm is not None:

@@ -210,7 +210,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.at:
         if world.robot.spec.base is None:
             raise FlexbtError(f"--at {args.at}: robot '{world.robot.spec.name}' has a fixed "
-                              f"base, which stays where the scene mounts it; leave --at out")
+                              f"base, which stays where its config's mount: (or the scene's "
+                              f"robot_mount frame) puts it; leave --at out")
         base = world.scene.base_pose_at(args.at)
     world.reset(args.seed, base_pose=base, arm_pose=args.start)
     out, ok = query.run(world)

@@ -51,7 +51,7 @@ class RobotTransforms:
     thread."""
 
     def __init__(self, world: Any, robot: Any, data: Any = None) -> None:
-        self._fmt = (frame_template(f"{robot.prefix}base", "%.5f,%.5f,0.0", "0.0,0.0,%.6f,%.6f")
+        self._fmt = (frame_template(f"{robot.prefix}base", "%.5f,%.5f,%.5f", "0.0,0.0,%.6f,%.6f")
                      + "," + frame_template(f"{robot.prefix}tcp", "%.5f,%.5f,%.5f",
                                             "%.6f,%.6f,%.6f,%.6f"))
         m, d = world.model, world.data if data is None else data
@@ -68,10 +68,13 @@ class RobotTransforms:
         self._link_ids = np.array([b for b, _ in links], int)
         self._objects = FrameTracker([f for _, f in free + mocap])
         self._links = FrameTracker([f for _, f in links])
-        # the base's (x, y, yaw); a fixed base: zeros
-        fixed = np.zeros(3)
+        # the base's (x, y, yaw); a fixed base: where it is mounted (the world's origin, or
+        # its config's mount:)
+        mount = robot.spec.mount
+        fixed = np.array([mount.at[0], mount.at[1], mount.yaw] if mount else [0.0, 0.0, 0.0])
         self._base = (reader(d.qpos, robot.base_qadr) if robot.spec.base is not None
                       else lambda: fixed)
+        self._base_z = mount.at[2] if mount else 0.0
         self._tcp, self._tcp_q = robot.tcp_views(d), np.empty(4)
         # views made once: each attribute read of MjData makes a new one
         self._qpos, self._xpose, self._mocap_pose = d.qpos, (d.xpos, d.xquat), (d.mocap_pos,
@@ -90,7 +93,7 @@ class RobotTransforms:
             quat = self._tcp_q
             mujoco.mju_mat2Quat(quat, rot)
         w, qx, qy, qz = quat.tolist()
-        text = self._fmt % (sec, nsec, x, y, math.sin(yaw / 2), math.cos(yaw / 2),
+        text = self._fmt % (sec, nsec, x, y, self._base_z, math.sin(yaw / 2), math.cos(yaw / 2),
                             sec, nsec, *pos.tolist(), qx, qy, qz, w)
         poses = self._qpos[self._free_q].tolist()
         if len(self._mocap):

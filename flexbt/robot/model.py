@@ -123,7 +123,26 @@ def _load(spec: RobotSpec) -> tuple[pin.Model, pin.GeometryModel]:
                                                    package_dirs=[str(d) for d in spec.package_dirs])
     except (ValueError, RuntimeError) as exc:
         raise ModelError(f"{path}: Pinocchio could not load the model: {exc}") from None
+    if spec.mount is not None:
+        w, x, y, z = spec.mount.quat
+        _move_root(model, geom, pin.XYZQUATToSE3(np.array([*spec.mount.at, x, y, z, w])))
     return model, convex_meshes(geom)
+
+
+def _move_root(model: pin.Model, geom: pin.GeometryModel, mount: pin.SE3) -> None:
+    """Stand the robot at ``mount`` in the world: whatever hangs on the universe (the root
+    link's frame and shapes, the first joints) is moved, as MuJoCo attaches the root there."""
+    for j in range(1, model.njoints):
+        if model.parents[j] == 0:
+            model.jointPlacements[j] = mount * model.jointPlacements[j]
+    for f in range(1, len(model.frames)):
+        frame = model.frames[f]
+        if frame.parentJoint == 0:
+            frame.placement = mount * frame.placement
+            model.frames[f] = frame
+    for obj in geom.geometryObjects:
+        if obj.parentJoint == 0:
+            obj.placement = mount * obj.placement
 
 
 def convex_meshes(geom: pin.GeometryModel) -> pin.GeometryModel:

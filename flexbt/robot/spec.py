@@ -22,7 +22,7 @@ from flexbt.robot.model_file import INERTIA_CHOICES, compile_spec, load_mjspec, 
 DEFAULT_ROBOT = "flexmm"  # the one place that names the default robot
 _TOP_KEYS = ("name", "description", "model", "root_body", "package_dirs", "srdf", "base", "arm",
              "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo", "motion",
-             "inertia", "force_torque")
+             "inertia", "force_torque", "mount")
 
 
 @dataclass(frozen=True)
@@ -100,6 +100,26 @@ class ServoSpec:
 
 
 @dataclass(frozen=True)
+class MountSpec:
+    """Where a fixed-base arm stands in the cell: its root's pose in the world (on a station,
+    say) and the scene locations it works at from there (it never drives)."""
+
+    at: tuple[float, float, float]
+    yaw: float = 0.0
+    reaches: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if len(self.at) != 3 or not all(np.isfinite(self.at)) or not np.isfinite(self.yaw):
+            raise ConfigError(f"mount: at must be three finite numbers (x, y, z) and yaw finite; "
+                              f"got at={self.at}, yaw={self.yaw}")
+
+    @property
+    def quat(self) -> tuple[float, float, float, float]:
+        """The root's orientation (w, x, y, z): a turn about the vertical."""
+        return (float(np.cos(self.yaw / 2)), 0.0, 0.0, float(np.sin(self.yaw / 2)))
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """What a robot is: its parts, frames, cameras, limits and named poses, read from its YAML
     config."""
@@ -123,6 +143,7 @@ class RobotSpec:
     motion_config: Path | None = None
     inertia: str = "as_written"   # or repaired, from_geometry (the config's inertia:)
     force_torque: tuple[str, str] | None = None  # the wrist sensor's force and torque sensors
+    mount: MountSpec | None = None  # a fixed-base arm's place in the cell (None: the scene's)
 
     @property
     def model_format(self) -> str:
@@ -199,8 +220,26 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
         motion_config=(path.parent / top.str("motion")).resolve() if top.has("motion") else None,
         inertia=inertia,
         force_torque=_read_force_torque(top, names),
+        mount=_read_mount(top),
     )
+    if spec.mount is not None and spec.base is not None:
+        raise top.error("mount", "a robot with a base: drives to its locations and cannot be "
+                        "mounted; remove mount: (a fixed arm) or base: (a mobile one)")
     return spec
+
+
+def _read_mount(top: Section) -> MountSpec | None:
+    """``mount: {at: [x, y, z], yaw: rad, reaches: [LOCATION, ...]}``: a fixed-base arm's root
+    in the world, and the locations it works at from there (checked against the scene)."""
+    sec = top.section("mount", required=False)
+    if sec is None:
+        return None
+    sec.check_keys(("at", "yaw", "reaches"))
+    at, yaw = sec.numbers("at", 3), sec.number("yaw", 0.0)
+    for key, values in (("at", at), ("yaw", (yaw,))):
+        if not all(np.isfinite(values)):
+            raise sec.error(key, "expected finite numbers (metres; yaw in radians)")
+    return MountSpec(at=at, yaw=yaw, reaches=sec.strs("reaches", ()))  # type: ignore[arg-type]
 
 
 def _read_force_torque(top: Section, names: _ModelNames) -> tuple[str, str] | None:

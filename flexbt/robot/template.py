@@ -113,7 +113,11 @@ class RobotTemplate:
             kp, kv = (", ".join(_num(v) for v in gains) for gains in self.servo)
             servo = (f"servo: {{kp: [{kp}], kv: [{kv}]}}   # CHECK: PD servos added for MuJoCo, "
                      "from each joint's least inertia")
-        lines += [servo,
+        lines += ["# CHECK: in a cell, where the arm stands (the scene's world frame: metres,",
+                  "# radians) and the locations it works at from there; without mount: at the",
+                  "# scene's robot_mount frame, working nowhere it would have to drive to",
+                  "# mount: {at: [1.45, -0.9, 0.75], yaw: 3.1416, reaches: [station_b, tray]}",
+                  "", servo,
                   f"tcp: {self.tcp}" + ("   # " + "; ".join(self.notes) if self.notes else ""),
                   "", "named_poses:"]
         poses = dict(self.poses) or {"home": [_mid(j) for j in self.arm]}

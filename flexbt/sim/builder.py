@@ -14,7 +14,7 @@ import cv2
 import mujoco
 import numpy as np
 
-from flexbt.errors import ConfigError
+from flexbt.errors import ConfigError, UnknownNameError
 from flexbt.robot.model_file import compile_spec, load_mjspec
 from flexbt.robot.spec import RobotSpec
 from flexbt.scene.objects import ObjectSpec
@@ -66,12 +66,26 @@ def _attach_robot(world: mujoco.MjSpec, scene: SceneSpec, placement: RobotPlacem
     root = robot.body(spec.root_body)
     if root is None:
         raise ConfigError(f"{spec.config_path}: root body '{spec.root_body}' not in the model")
+    frame = _mount_frame(world, scene, spec)
+    frame.attach_body(root, placement.prefix, "")
+
+
+def _mount_frame(world: mujoco.MjSpec, scene: SceneSpec, spec: RobotSpec) -> mujoco.MjsFrame:
+    """Where the robot's root goes: its config's ``mount:`` (a fixed arm on a station), else
+    the scene's mount frame."""
+    if spec.mount is not None:
+        for name in spec.mount.reaches:
+            if name not in scene.locations:
+                raise ConfigError(f"{spec.config_path}: mount.reaches: "
+                                  f"{UnknownNameError('location', name, scene.locations)} "
+                                  f"(in scene '{scene.name}')")
+        return world.worldbody.add_frame(pos=list(spec.mount.at), quat=list(spec.mount.quat))
     frame = world.frame(scene.robot_mount)
     if frame is None:
         frames = [f.name for f in world.frames]
         raise ConfigError(f"{scene.config_path}: robot mount frame '{scene.robot_mount}' not in "
                           f"{scene.model_path.name}; frames are: {', '.join(frames) or '(none)'}")
-    frame.attach_body(root, placement.prefix, "")
+    return frame
 
 
 _UNCHECKED: dict[tuple[str, str], tuple[tuple[str, str], ...]] = {}
