@@ -20,6 +20,7 @@ from flexbt.paths import builtin_configs, resolve_config, robots_dir
 from flexbt.robot.model_file import INERTIA_CHOICES, compile_spec, load_mjspec, model_format
 
 DEFAULT_ROBOT = "flexmm"  # the one place that names the default robot
+ADDED_GRIPPER = "gripper"  # the jaw servo the world adds where the model has none
 _TOP_KEYS = ("name", "description", "model", "root_body", "package_dirs", "srdf", "base", "arm",
              "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo", "motion",
              "inertia", "force_torque", "mount")
@@ -64,6 +65,12 @@ class GripperSpec:
     max_force: float
     pads: tuple[str, ...] = ()
     links: tuple[str, ...] = ()   # the hand's bodies: the palm and the fingers
+    added: bool = False  # no actuator in the model (a URDF's jaws): the world adds a servo
+
+    @property
+    def per_joint(self) -> float:
+        """What one finger joint moves for a unit of width (the jaws share the opening)."""
+        return 1.0 / len(self.joints)
 
 
 @dataclass(frozen=True)
@@ -399,14 +406,34 @@ def _read_gripper(top: Section, names: _ModelNames) -> GripperSpec | None:
     links = sec.strs("links", tuple(([parent] if parent else []) + moved))
     for link in links:
         names.body(sec, "links", link)
+    added = not sec.has("actuator")
+    if added:
+        _check_sliding(sec, names, joints)
     return GripperSpec(
         joints=joints,
-        actuator=names.actuator(sec, "actuator", sec.str("actuator")),
+        actuator=ADDED_GRIPPER if added else names.actuator(sec, "actuator", sec.str("actuator")),
+        added=added,
         open_width=sec.number("open_width", positive=True),
         max_force=sec.number("max_force", positive=True),
         pads=pads,
         links=tuple(links),
     )
+
+
+def _check_sliding(sec: Section, names: _ModelNames, joints: tuple[str, ...]) -> None:
+    """The servo flexbt adds drives jaws that slide (one finger, or two sharing the opening)."""
+    model = names.model
+    if names.actuators and ADDED_GRIPPER in names.actuators:
+        raise sec.error("actuator", f"the model has an actuator '{ADDED_GRIPPER}': name it here")
+    if not 1 <= len(joints) <= 2:
+        raise sec.error("joints", f"flexbt adds a jaw servo for one or two sliding finger "
+                        f"joints, not {len(joints)}: give the model an actuator and name it in "
+                        "gripper.actuator")
+    for j in joints:
+        if model.jnt_type[model.joint(j).id] != mujoco.mjtJoint.mjJNT_SLIDE:
+            raise sec.error("joints", f"finger joint '{j}' turns: flexbt adds a jaw servo for "
+                            "sliding fingers only; give the model an actuator and name it in "
+                            "gripper.actuator")
 
 
 def _read_head(top: Section, names: _ModelNames) -> HeadSpec | None:

@@ -94,12 +94,23 @@ class RobotTemplate:
                   "   # CHECK: a guess (2x velocity), set from the datasheet",
                   f"  jerk_limits: [{', '.join(f'{100 * v:g}' for v in velocity)}]"
                   "   # CHECK: a guess (100x velocity)", ""]
-        if self.gripper:
+        sliding = 1 <= len(self.gripper) <= 2 and all(j.kind == "prismatic"
+                                                       for j in self.gripper)
+        if sliding:
+            joint_names = ", ".join(j.name for j in self.gripper)
+            opening = sum((j.upper or 0.04) for j in self.gripper)
+            lines += ["# CHECK: the gripper, found by its joints' names: flexbt adds a",
+                      "# force-limited position servo for the jaws (a URDF has no actuators)",
+                      "gripper:",
+                      f"  joints: [{joint_names}]",
+                      f"  open_width: {opening:g}",
+                      "  max_force: 70   # CHECK: N, from the hand's datasheet", ""]
+        elif self.gripper:
             joint_names = ", ".join(j.name for j in self.gripper)
             opening = sum((j.upper or 0.04) for j in self.gripper)
             lines += ["# CHECK: the gripper, found by its joints' names; a URDF has no actuators",
-                      "# and flexbt adds servos for the arm only: give the model an actuator for",
-                      "# the jaws (an MJCF of the robot) and uncomment",
+                      "# and flexbt adds a jaw servo for sliding fingers only: give the model an",
+                      "# actuator for these jaws (an MJCF of the robot) and uncomment",
                       "# gripper:",
                       f"#   joints: [{joint_names}]",
                       "#   actuator: ACTUATOR",

@@ -60,6 +60,8 @@ def _attach_robot(world: mujoco.MjSpec, scene: SceneSpec, placement: RobotPlacem
     spec = placement.spec
     robot = load_mjspec(spec.model_path, spec.package_dirs, spec.inertia)
     _add_missing_servos(robot, spec)
+    if spec.gripper is not None and spec.gripper.added:
+        _add_jaw_servo(robot, spec)
     if spec.model_format == "urdf":
         for a, b in unchecked_link_pairs(spec):
             robot.add_exclude(bodyname1=a, bodyname2=b)
@@ -128,6 +130,32 @@ def _add_missing_servos(robot: mujoco.MjSpec, spec: RobotSpec) -> None:
         act = robot.add_actuator(name=joint, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         kp, kv = spec.servo.gains(k)
         act.set_to_position(kp=kp, kv=kv)
+
+
+JAW_KP, JAW_KV = 4000.0, 20.0  # the jaw servo's gains, as flexmm's (light fingers)
+
+
+def _add_jaw_servo(robot: mujoco.MjSpec, spec: RobotSpec) -> None:
+    """A URDF's sliding fingers get what flexmm's MJCF has: a tendon of their mean opening, a
+    joint equality that moves them together (a URDF's mimic), and a force-limited position
+    servo on the tendon (``set_gripper`` sets its force limit)."""
+    g = spec.gripper
+    assert g is not None
+    tendon = robot.add_tendon(name=f"{g.actuator}_split")
+    for joint in g.joints:
+        tendon.wrap_joint(joint, g.per_joint)
+        j = robot.joint(joint)
+        j.damping, j.frictionloss = np.zeros_like(j.damping), 0.0
+    if len(g.joints) == 2:
+        robot.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name1=g.joints[0], name2=g.joints[1],
+                           data=[0.0, 1.0] + [0.0] * (mujoco.mjNEQDATA - 2), solref=[0.005, 1])
+    act = robot.add_actuator(name=g.actuator, target=tendon.name,
+                             trntype=mujoco.mjtTrn.mjTRN_TENDON)
+    act.set_to_position(kp=JAW_KP, kv=JAW_KV)
+    act.ctrlrange = [0.0, g.open_width * g.per_joint]
+    act.ctrllimited = 1
+    act.forcerange = [-g.max_force, g.max_force]
+    act.forcelimited = 1
 
 
 def tag_texture(tag_id: int) -> np.ndarray:

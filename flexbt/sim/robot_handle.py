@@ -124,7 +124,7 @@ class RobotHandle:
             raise FlexbtError(f"robot '{self.instance}' has no gripper")
         force = g.max_force if force is None else float(np.clip(force, 0.0, g.max_force))
         self._m.actuator_forcerange[self.grip_act] = (-force, force)
-        self._d.ctrl[self.grip_act] = np.clip(width, 0.0, g.open_width) / 2
+        self._d.ctrl[self.grip_act] = np.clip(width, 0.0, g.open_width) * g.per_joint
 
     def set_head(self, pan: float, tilt: float) -> None:
         if self.spec.head is None:
@@ -284,7 +284,7 @@ class RobotHandle:
             d.ctrl[self.head_act] = q_head
         self.set_arm_target(q_arm)
         if self.spec.gripper is not None:
-            d.qpos[self.grip_qadr] = self.spec.gripper.open_width / 2
+            d.qpos[self.grip_qadr] = self.spec.gripper.open_width * self.spec.gripper.per_joint
             self.set_gripper(self.spec.gripper.open_width)
         self._base_mode, self._base_cmd, self._base_vel = "velocity", np.zeros(3), np.zeros(3)
         if self.spec.base is not None:

@@ -45,7 +45,8 @@ def test_init_writes_a_config_that_loads_and_checks(tmp_path, capsys):
                  str(tmp_path / "tiny.srdf"), "--out", str(out)]) == 0
     text = out.read_text()
     assert "joints: [j1, j2, j3]" in text and "tcp: tool0" in text
-    assert "#   joints: [left_finger_joint, right_finger_joint]" in text  # to give an actuator
+    # sliding fingers: flexbt adds their servo, so the block is live
+    assert "gripper:\n  joints: [left_finger_joint, right_finger_joint]" in text
     assert "ready: [0.1, 0.5, -0.5]" in text and "model: ../tiny.urdf" in text
     capsys.readouterr()
     assert main(["robots", "check", str(out), "--samples", "20", "--json"]) == 0

@@ -1,0 +1,90 @@
+"""The world builder gives a URDF's sliding fingers the jaw servo flexmm's MJCF has: they open
+and close together to the width asked, and squeeze no harder than the force asked."""
+
+import textwrap
+
+import mujoco
+import numpy as np
+import pytest
+
+from tests.robot.test_template import URDF
+
+ANVIL = """\
+<mujoco model="anvil">
+  <compiler angle="radian"/>
+  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10"/>
+  <worldbody>
+    <geom name="floor" type="plane" size="2 2 0.05"/>
+    <frame name="robot_mount" pos="0 0 0"/>
+    <!-- between the tiny arm's fingers when it stands straight up -->
+    <geom name="anvil" type="box" size="0.01 0.03 0.01" pos="0 0 0.51"/>
+  </worldbody>
+</mujoco>
+"""
+
+
+def _config(tmp_path):
+    (tmp_path / "tiny.urdf").write_text(URDF)
+    (tmp_path / "tiny.yaml").write_text(textwrap.dedent("""\
+        name: tiny
+        model: tiny.urdf
+        root_body: base
+        arm:
+          joints: [j1, j2, j3]
+          velocity_limits: [1.5, 1.5, 1.5]
+          acceleration_limits: [3, 3, 3]
+          jerk_limits: [150, 150, 150]
+        gripper:
+          joints: [left_finger_joint, right_finger_joint]
+          open_width: 0.08
+          max_force: 40
+        servo: {kp: 400, kv: 40}
+        tcp: tool0
+        """))
+    return tmp_path / "tiny.yaml"
+
+
+def _scene(tmp_path, with_anvil):
+    text = ANVIL if with_anvil else "\n".join(line for line in ANVIL.splitlines()
+                                              if "anvil" not in line or "model" in line)
+    (tmp_path / "anvil.xml").write_text(text)
+    (tmp_path / "anvil.yaml").write_text("name: anvil\nmodel: anvil.xml\nlocations:\n"
+                                         "  home: {base_pose: [0.0, 0.0, 0.0]}\n")
+    return tmp_path / "anvil.yaml"
+
+
+@pytest.mark.parametrize("width", [0.0, 0.03, 0.08])
+def test_the_fingers_go_together_to_the_width_asked(tmp_path, width):
+    from flexbt.sim import World
+
+    world = World(str(_config(tmp_path)), str(_scene(tmp_path, with_anvil=False)))
+    world.reset(0)
+    world.robot.set_gripper(width)
+    world.step_for(1.0)
+    left, right = world.data.qpos[world.robot.grip_qadr]
+    assert world.robot.gripper_width() == pytest.approx(width, abs=1e-3)
+    assert left == pytest.approx(right, abs=1e-3)
+    world.close()
+
+
+@pytest.mark.parametrize("force", [10.0, 40.0])
+def test_closing_on_something_squeezes_no_harder_than_asked(tmp_path, force):
+    from flexbt.sim import World
+
+    world = World(str(_config(tmp_path)), str(_scene(tmp_path, with_anvil=True)))
+    world.reset(0)
+    world.robot.set_gripper(0.0, force=force)
+    world.step_for(1.0)
+    m, d = world.model, world.data
+    anvil = m.geom("anvil").id
+    pressed = np.zeros(6)
+    total = 0.0
+    for i in range(d.ncon):
+        if anvil in (d.contact[i].geom[0], d.contact[i].geom[1]):
+            mujoco.mj_contactForce(m, d, i, pressed)
+            total += pressed[0]
+    # each finger (1 cm thick) stops at the anvil (2 cm wide): 1.5 cm out
+    assert world.robot.gripper_width() == pytest.approx(0.03, abs=2e-3)
+    # the servo pulls the fingers' mean opening: each finger presses half its force
+    assert 0.8 * force / 2 < total / 2 <= force / 2 * 1.02
+    world.close()
