@@ -47,6 +47,38 @@ def resolve_packages(text: str, package_dirs: tuple[Path, ...]) -> str:
     return re.sub(r"package://([^\"'<>\s]+)", repl, text)
 
 
+def package_roots() -> tuple[Path, ...]:
+    """Where ``package://NAME/`` is looked for, as ROS 2 finds a package's share folder:
+    ``ROS_PACKAGE_PATH``'s folders, ``AMENT_PREFIX_PATH``'s ``share/``, and the ``share/`` of
+    the cmeel prefix in the Python environment (where pip puts robot packages such as
+    example-robot-data, Pinocchio's own)."""
+    import os
+    import sys
+
+    roots = [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    roots += [Path(p) / "share" for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep)
+              if p]
+    roots += [Path(p) / "cmeel.prefix" / "share" for p in sys.path if p]
+    return tuple(dict.fromkeys(r for r in roots if r.is_dir()))
+
+
+def locate(value: str, base: Path) -> Path:
+    """A path a config names: ``package://NAME/REST`` (found under :func:`package_roots`), or
+    a path relative to ``base`` (the config's folder)."""
+    if not value.startswith("package://"):
+        return (base / value).resolve()
+    rel = Path(value[len("package://"):])
+    roots = package_roots()
+    for root in roots:
+        if (root / rel).exists():
+            return (root / rel).resolve()
+    looked = ", ".join(str(r) for r in roots) or "(no ROS_PACKAGE_PATH, AMENT_PREFIX_PATH or " \
+                                                "cmeel prefix found)"
+    raise ModelError(f"{value}: package '{rel.parts[0]}' not found; looked in: {looked}. Install "
+                     "it (pip install example-robot-data, for its robots) or add its parent "
+                     "folder to ROS_PACKAGE_PATH")
+
+
 def find_package_dirs(path: Path) -> tuple[Path, ...]:
     """Where the ``package://NAME/`` paths of the URDF at ``path`` lead, found as ROS does
     without a workspace: a folder above the file named NAME, or holding a package.xml whose

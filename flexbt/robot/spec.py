@@ -15,9 +15,9 @@ import numpy as np
 
 from flexbt import yamlio
 from flexbt.config import Section
-from flexbt.errors import ConfigError, UnknownNameError
+from flexbt.errors import ConfigError, ModelError, UnknownNameError
 from flexbt.paths import builtin_configs, resolve_config, robots_dir
-from flexbt.robot.model_file import INERTIA_CHOICES, compile_spec, load_mjspec, model_format
+from flexbt.robot.model_file import INERTIA_CHOICES, compile_spec, load_mjspec, locate, model_format
 
 DEFAULT_ROBOT = "flexmm"  # the one place that names the default robot
 ADDED_GRIPPER = "gripper"  # the jaw servo the world adds where the model has none
@@ -82,14 +82,27 @@ class HeadSpec:
 
 
 @dataclass(frozen=True)
+class CameraMount:
+    """A camera the config adds to a link (a URDF has none): its pose on the link (MuJoCo's
+    camera axes: it looks along -z, +y up) and its vertical field of view."""
+
+    link: str
+    pos: tuple[float, float, float]
+    quat: tuple[float, float, float, float]  # w, x, y, z
+    fovy: float
+
+
+@dataclass(frozen=True)
 class CameraSpec:
-    """A robot camera: its role (head, wrist), name in the model, image size and depth."""
+    """A robot camera: its role (head, wrist), name in the model, image size and depth, and
+    where the config mounts it (None: the model has it)."""
 
     role: str
     name: str
     width: int
     height: int
     depth: bool
+    mount: CameraMount | None = None
 
 
 @dataclass(frozen=True)
@@ -197,8 +210,8 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
     data = yamlio.load(path)
     top = Section(data, "robot", str(path))
     top.check_keys(_TOP_KEYS)
-    model_path = (path.parent / top.str("model")).resolve()
-    package_dirs = tuple((path.parent / p).resolve() for p in top.strs("package_dirs", ()))
+    model_path = _locate(top, "model", path.parent)
+    package_dirs = tuple(locate(p, path.parent) for p in top.strs("package_dirs", ()))
     inertia = top.str("inertia", "as_written")
     if inertia not in INERTIA_CHOICES:
         raise top.error("inertia", f"unknown inertia '{inertia}'; choices are: "
@@ -222,7 +235,7 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
         named_poses=_read_poses(top, "named_poses", arm.lower, arm.upper),
         head_poses=_read_poses(top, "head_poses", *names.limits(top, "head")),
         package_dirs=package_dirs or (model_path.parent,),
-        srdf_path=(path.parent / top.str("srdf")).resolve() if top.has("srdf") else None,
+        srdf_path=_locate(top, "srdf", path.parent) if top.has("srdf") else None,
         servo=_read_servo(top),
         motion_config=(path.parent / top.str("motion")).resolve() if top.has("motion") else None,
         inertia=inertia,
@@ -233,6 +246,14 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
         raise top.error("mount", "a robot with a base: drives to its locations and cannot be "
                         "mounted; remove mount: (a fixed arm) or base: (a mobile one)")
     return spec
+
+
+def _locate(top: Section, key: str, base: Path) -> Path:
+    """The file a config field names: relative to the config, or a ``package://`` path."""
+    try:
+        return locate(top.str(key), base)
+    except ModelError as exc:
+        raise top.error(key, str(exc)) from None
 
 
 def _read_mount(top: Section) -> MountSpec | None:
@@ -454,15 +475,44 @@ def _read_cameras(top: Section, names: _ModelNames) -> dict[str, CameraSpec]:
     cams = {}
     for role, data in top.mapping("cameras", {}).items():
         sec = Section(data, f"robot.cameras.{role}", top.source)
-        sec.check_keys(("name", "width", "height", "depth"))
+        sec.check_keys(("name", "width", "height", "depth", "link", "pos", "xyaxes", "fovy"))
+        mount = _read_camera_mount(sec, names) if sec.has("link") else None
+        name = sec.str("name", f"{role}_camera")
+        if mount is None:
+            names.camera(sec, "name", name)
+        elif name in names.cameras:
+            raise sec.error("name", f"the model has a camera '{name}' already: name another, "
+                            "or leave link: out to use the model's")
         cams[role] = CameraSpec(
             role=role,
-            name=names.camera(sec, "name", sec.str("name")),
+            name=name,
             width=sec.int("width", 640),
             height=sec.int("height", 480),
             depth=sec.bool("depth", True),
+            mount=mount,
         )
     return cams
+
+
+def _read_camera_mount(sec: Section, names: _ModelNames) -> CameraMount:
+    """``link: BODY, pos: [x, y, z], xyaxes: [6 numbers], fovy: deg``: a camera added to a link,
+    its axes as MuJoCo writes them (the image's right and up directions in the link's frame)."""
+    link = names.body(sec, "link", sec.str("link"))
+    pos = sec.numbers("pos", 3, (0.0, 0.0, 0.0))
+    axes = np.array(sec.numbers("xyaxes", 6, (1.0, 0.0, 0.0, 0.0, 1.0, 0.0)))
+    x, y = axes[:3], axes[3:]
+    if np.linalg.norm(x) < 1e-9 or np.linalg.norm(y - x * (x @ y) / (x @ x)) < 1e-9:
+        raise sec.error("xyaxes", "the image's right and up axes must be two independent "
+                        "directions")
+    x = x / np.linalg.norm(x)
+    y = y - x * (x @ y)
+    y = y / np.linalg.norm(y)
+    quat = np.empty(4)
+    mujoco.mju_mat2Quat(quat, np.column_stack((x, y, np.cross(x, y))).ravel())
+    fovy = sec.number("fovy", 60.0, positive=True)
+    if fovy >= 180:
+        raise sec.error("fovy", f"a field of view under 180 degrees, not {fovy:g}")
+    return CameraMount(link, pos, tuple(float(v) for v in quat), fovy)  # type: ignore[arg-type]
 
 
 def _read_poses(top: Section, key: str, lower: tuple[float, ...], upper: tuple[float, ...]

@@ -62,6 +62,11 @@ def _attach_robot(world: mujoco.MjSpec, scene: SceneSpec, placement: RobotPlacem
     _add_missing_servos(robot, spec)
     if spec.gripper is not None and spec.gripper.added:
         _add_jaw_servo(robot, spec)
+    for cam in spec.cameras.values():
+        if cam.mount is not None:
+            robot.body(cam.mount.link).add_camera(name=cam.name, pos=list(cam.mount.pos),
+                                                  quat=list(cam.mount.quat),
+                                                  fovy=cam.mount.fovy)
     if spec.model_format == "urdf":
         for a, b in unchecked_link_pairs(spec):
             robot.add_exclude(bodyname1=a, bodyname2=b)
@@ -146,7 +151,9 @@ def _add_jaw_servo(robot: mujoco.MjSpec, spec: RobotSpec) -> None:
         tendon.wrap_joint(joint, g.per_joint)
         j = robot.joint(joint)
         j.damping, j.frictionloss = np.zeros_like(j.damping), 0.0
-    if len(g.joints) == 2:
+    coupled = any(eq.type == mujoco.mjtEq.mjEQ_JOINT and {eq.name1, eq.name2} == set(g.joints)
+                  for eq in robot.equalities)  # MuJoCo reads a URDF's <mimic> as one
+    if len(g.joints) == 2 and not coupled:
         robot.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name1=g.joints[0], name2=g.joints[1],
                            data=[0.0, 1.0] + [0.0] * (mujoco.mjNEQDATA - 2), solref=[0.005, 1])
     act = robot.add_actuator(name=g.actuator, target=tendon.name,

@@ -94,7 +94,8 @@ def load_mission(path: str | Path, registry: SkillRegistry | None = None,
         root = builder.node(data["tree"], data, "tree")
     mission = Mission(
         name=str(meta.get("name", path.stem)), source=path,
-        robot=str(meta.get("robot", DEFAULT_ROBOT)), scene=str(meta.get("scene", DEFAULT_SCENE)),
+        robot=_beside(str(meta.get("robot", DEFAULT_ROBOT)), path),
+        scene=_beside(str(meta.get("scene", DEFAULT_SCENE)), path),
         seed=meta.get("seed", 0), time_limit=float(meta.get("time_limit", 300.0)),
         root=root, expectations=read_expectations(data.get("expect") or [], str(path)),
         text=yamlio.read_text(path) if text is None else text,
@@ -138,7 +139,7 @@ def mission_scene(mission: Mission) -> SceneSpec:
 
 def _scene(meta: Any, path: Path) -> Any:
     try:
-        return load_scene_spec(str(meta.get("scene", DEFAULT_SCENE)))
+        return load_scene_spec(_beside(str(meta.get("scene", DEFAULT_SCENE)), path))
     except FlexbtError as exc:
         raise ConfigError(f"{_value_at(meta, 'scene', path)}: {exc}") from None
 
@@ -158,6 +159,15 @@ def _meta(data: Any, path: Path) -> Any:
 
 def _value_at(mapping: Any, key: str, path: Path) -> str:
     return mapping.where_value(key) if isinstance(mapping, yamlio.YamlMap) else str(path)
+
+
+def _beside(config: str, path: Path) -> str:
+    """A robot or scene config a mission names by a relative path: beside the mission where it
+    is there (an example's own config), else from where flexbt runs; a built-in's name as is."""
+    ref = Path(config)
+    if ref.suffix in (".yaml", ".yml") and not ref.is_absolute() and (path.parent / ref).is_file():
+        return str(path.parent / ref)
+    return config
 
 
 def _check_names(mission: Mission, meta: dict[str, Any],

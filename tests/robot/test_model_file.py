@@ -151,3 +151,35 @@ def test_a_collada_mesh_is_converted_for_mujoco(tmp_path, monkeypatch):
     assert stl.endswith(".stl") and f"{tmp_path}/keep.stl" in out
     bounds = trimesh.load(stl).bounds
     assert np.allclose(bounds[1] - bounds[0], (0.1, 0.2, 0.3))
+
+
+def test_a_config_names_its_model_by_package_as_ros_does(tmp_path, monkeypatch):
+    from flexbt.robot.spec import load_robot_spec
+
+    pkg = tmp_path / "ws" / "my_arm_description"
+    (pkg / "urdf" / "meshes").mkdir(parents=True)
+    (pkg / "urdf" / "arm.urdf").write_text(URDF)
+    (pkg / "urdf" / "meshes" / "cube.obj").write_text(CUBE)
+    config = tmp_path / "elsewhere" / "arm.yaml"
+    config.parent.mkdir()
+    config.write_text("name: arm\nmodel: package://my_arm_description/urdf/arm.urdf\n"
+                      "arm: {joints: [j1], velocity_limits: [1], acceleration_limits: [2], "
+                      "jerk_limits: [50]}\ntcp: l1\n")
+    monkeypatch.setenv("ROS_PACKAGE_PATH", str(tmp_path / "ws"))
+    assert load_robot_spec(config).model_path == (pkg / "urdf" / "arm.urdf").resolve()
+
+
+def test_a_package_not_found_says_where_it_looked_and_what_to_do(tmp_path, monkeypatch):
+    import pytest
+
+    from flexbt.errors import ConfigError
+    from flexbt.robot.spec import load_robot_spec
+
+    config = tmp_path / "arm.yaml"
+    config.write_text("name: arm\nmodel: package://no_such_description/urdf/arm.urdf\n")
+    monkeypatch.setenv("ROS_PACKAGE_PATH", str(tmp_path))
+    with pytest.raises(ConfigError) as exc:
+        load_robot_spec(config)
+    msg = str(exc.value)
+    assert f"{config}:2" in msg and "package 'no_such_description' not found" in msg
+    assert str(tmp_path) in msg and "ROS_PACKAGE_PATH" in msg

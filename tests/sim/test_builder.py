@@ -88,3 +88,46 @@ def test_closing_on_something_squeezes_no_harder_than_asked(tmp_path, force):
     # the servo pulls the fingers' mean opening: each finger presses half its force
     assert 0.8 * force / 2 < total / 2 <= force / 2 * 1.02
     world.close()
+
+
+def test_a_camera_the_config_adds_to_a_link_is_where_the_planner_poses_it(tmp_path):
+    from flexbt.perception.camera import CameraModel
+    from flexbt.robot.model import RobotModel
+    from flexbt.sim import World
+
+    config = _config(tmp_path)
+    config.write_text(config.read_text() + textwrap.dedent("""\
+        cameras:
+          wrist: {link: l3, pos: [0.04, 0.0, 0.05], xyaxes: [0, -1, 0, -1, 0, 0], fovy: 58}
+        """))
+    world = World(str(config), str(_scene(tmp_path, with_anvil=False)))
+    robot = RobotModel(world.robot.spec)
+    camera = CameraModel(world.model, world.robot.mj_name("wrist_camera"), robot,
+                         world.robot.prefix)
+    rng = np.random.default_rng(2)
+    for _ in range(10):
+        q_arm = rng.uniform(-1.5, 1.5, 3)
+        world.data.qpos[world.robot.arm_qadr] = q_arm
+        mujoco.mj_forward(world.model, world.data)
+        pose = camera.pose(robot.configuration(q_arm, gripper_width=world.robot.gripper_width()))
+        cid = world.model.camera(world.robot.mj_name("wrist_camera")).id
+        np.testing.assert_allclose(pose.translation, world.data.cam_xpos[cid], atol=1e-9)
+        gl = world.data.cam_xmat[cid].reshape(3, 3)
+        np.testing.assert_allclose(pose.rotation, gl @ np.diag([1, -1, -1]), atol=1e-9)
+    assert camera.fovy == pytest.approx(58)
+    world.close()
+
+
+@pytest.mark.parametrize(("camera", "message"), [
+    ("{link: l9}", "unknown body 'l9'"),
+    ("{link: l3, xyaxes: [1, 0, 0, 2, 0, 0]}", "two independent directions"),
+    ("{link: l3, fovy: 200}", "under 180 degrees"),
+])
+def test_a_camera_on_a_link_is_checked(tmp_path, camera, message):
+    from flexbt.errors import ConfigError
+    from flexbt.robot.spec import load_robot_spec
+
+    config = _config(tmp_path)
+    config.write_text(config.read_text() + f"cameras:\n  wrist: {camera}\n")
+    with pytest.raises(ConfigError, match=message):
+        load_robot_spec(config)
