@@ -123,10 +123,19 @@ def _load(spec: RobotSpec) -> tuple[pin.Model, pin.GeometryModel]:
                                                    package_dirs=[str(d) for d in spec.package_dirs])
     except (ValueError, RuntimeError) as exc:
         raise ModelError(f"{path}: Pinocchio could not load the model: {exc}") from None
+    if spec.hand is not None:
+        model, geom = spec.hand.append(model, geom, _body_frame(model, spec.hand.at))
     if spec.mount is not None:
         w, x, y, z = spec.mount.quat
         _move_root(model, geom, pin.XYZQUATToSE3(np.array([*spec.mount.at, x, y, z, w])))
     return model, convex_meshes(geom)
+
+
+def _body_frame(model: pin.Model, name: str) -> int:
+    for kind in (pin.FrameType.BODY, pin.FrameType.FIXED_JOINT, pin.FrameType.OP_FRAME):
+        if model.existFrame(name, kind):
+            return model.getFrameId(name, kind)
+    raise UnknownNameError("link", name, sorted({f.name for f in model.frames}), "hand.at")
 
 
 def _move_root(model: pin.Model, geom: pin.GeometryModel, mount: pin.SE3) -> None:

@@ -15,15 +15,16 @@ import numpy as np
 
 from flexbt import yamlio
 from flexbt.config import Section
-from flexbt.errors import ConfigError, ModelError, UnknownNameError
+from flexbt.errors import ConfigError, FlexbtError, ModelError, UnknownNameError
 from flexbt.paths import builtin_configs, resolve_config, robots_dir
+from flexbt.robot.hand import HandSpec
 from flexbt.robot.model_file import INERTIA_CHOICES, compile_spec, load_mjspec, locate, model_format
 
 DEFAULT_ROBOT = "flexmm"  # the one place that names the default robot
 ADDED_GRIPPER = "gripper"  # the jaw servo the world adds where the model has none
 _TOP_KEYS = ("name", "description", "model", "root_body", "package_dirs", "srdf", "base", "arm",
              "gripper", "head", "tcp", "cameras", "named_poses", "head_poses", "servo", "motion",
-             "inertia", "force_torque", "mount")
+             "inertia", "force_torque", "mount", "hand")
 
 
 @dataclass(frozen=True)
@@ -164,6 +165,7 @@ class RobotSpec:
     inertia: str = "as_written"   # or repaired, from_geometry (the config's inertia:)
     force_torque: tuple[str, str] | None = None  # the wrist sensor's force and torque sensors
     mount: MountSpec | None = None  # a fixed-base arm's place in the cell (None: the scene's)
+    hand: HandSpec | None = None  # an MJCF hand the config bolts onto the arm (None: its own)
 
     @property
     def model_format(self) -> str:
@@ -216,8 +218,14 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
     if inertia not in INERTIA_CHOICES:
         raise top.error("inertia", f"unknown inertia '{inertia}'; choices are: "
                         f"{', '.join(INERTIA_CHOICES)}")
-    model = compile_spec(load_mjspec(model_path, package_dirs or (model_path.parent,),
-                                     inertia), model_path)
+    hand = _read_hand(top, path.parent)
+    mjspec = load_mjspec(model_path, package_dirs or (model_path.parent,), inertia)
+    if hand is not None:
+        try:
+            hand.attach(mjspec)
+        except FlexbtError as exc:
+            raise top.error("hand", str(exc)) from None
+    model = compile_spec(mjspec, model_path)
     names = _ModelNames(model, str(path))
     arm = _read_arm(top, names)
     spec = RobotSpec(
@@ -241,6 +249,7 @@ def load_robot_spec(name_or_path: str | Path) -> RobotSpec:
         inertia=inertia,
         force_torque=_read_force_torque(top, names),
         mount=_read_mount(top),
+        hand=hand,
     )
     if spec.mount is not None and spec.base is not None:
         raise top.error("mount", "a robot with a base: drives to its locations and cannot be "
@@ -254,6 +263,24 @@ def _locate(top: Section, key: str, base: Path) -> Path:
         return locate(top.str(key), base)
     except ModelError as exc:
         raise top.error(key, str(exc)) from None
+
+
+def _read_hand(top: Section, base: Path) -> HandSpec | None:
+    """``hand: {model: FILE.xml, at: LINK, pos: [x, y, z], quat: [w, x, y, z], prefix: hand/}``:
+    an MJCF hand bolted onto the arm's link (its names then carry the prefix)."""
+    sec = top.section("hand", required=False)
+    if sec is None:
+        return None
+    sec.check_keys(("model", "at", "pos", "quat", "prefix"))
+    path = _locate(sec, "model", base)
+    if not path.is_file() or model_format(path) != "mjcf":
+        raise sec.error("model", f"'{path}': a hand is an MJCF file (.xml) that exists")
+    try:
+        return HandSpec(path, sec.str("at"), sec.numbers("pos", 3, (0.0, 0.0, 0.0)),  # type: ignore[arg-type]
+                        sec.numbers("quat", 4, (1.0, 0.0, 0.0, 0.0)),  # type: ignore[arg-type]
+                        sec.str("prefix", "hand/"))
+    except ModelError as exc:
+        raise sec.error("quat" if "quat" in str(exc) else "prefix", str(exc)) from None
 
 
 def _read_mount(top: Section) -> MountSpec | None:

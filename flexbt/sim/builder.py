@@ -59,6 +59,8 @@ def build_model(scene: SceneSpec, robots: list[RobotPlacement],
 def _attach_robot(world: mujoco.MjSpec, scene: SceneSpec, placement: RobotPlacement) -> None:
     spec = placement.spec
     robot = load_mjspec(spec.model_path, spec.package_dirs, spec.inertia)
+    if spec.hand is not None:
+        spec.hand.attach(robot)
     _add_missing_servos(robot, spec)
     if spec.gripper is not None and spec.gripper.added:
         _add_jaw_servo(robot, spec)

@@ -7,6 +7,7 @@ fix."""
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -346,6 +347,8 @@ def check_robot(config: str | Path, opts: CheckOptions | None = None) -> dict[st
 
     opts = opts or CheckOptions()
     spec = load_robot_spec(str(config))
+    if spec.mount is not None:  # on the empty floor where it is mounted; its cell's places aside
+        spec = dataclasses.replace(spec, mount=dataclasses.replace(spec.mount, reaches=()))
     world = World(spec, "empty")
     try:
         model = RobotModel(spec)
