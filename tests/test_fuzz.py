@@ -182,3 +182,56 @@ def test_any_path_builds_a_world_or_is_refused_cleanly(points, speed):
         World(people=(PersonSpec("p", tuple(Waypoint(p) for p in points), speed=speed),))
     except FlexbtError as exc:
         assert "\n" not in str(exc) and "people walk round fixtures" in str(exc)
+
+
+def _maybe(strategy):
+    return st.one_of(SCALARS, strategy)
+
+
+NUMBERS = st.lists(st.one_of(st.floats(-3, 3), st.integers(-2, 2), SCALARS), max_size=7)
+VALUES = st.one_of(st.floats(-3, 3), st.integers(-2, 2))
+MOUNT = st.fixed_dictionaries({"at": st.one_of(st.lists(VALUES, min_size=3, max_size=3), NUMBERS)},
+                              optional={"yaw": st.one_of(VALUES, SCALARS), "reaches": _maybe(
+                                  st.lists(st.sampled_from(["station_b", "tray", "nowhere", ""]),
+                                           max_size=3))})
+HAND = st.fixed_dictionaries(
+    {"model": st.one_of(st.just("JAWS"), st.just("JAWS"), st.sampled_from(
+        ["tiny.urdf", "missing.xml", "package://x/y.xml"]), SCALARS),
+     "at": st.one_of(st.sampled_from(["tool0", "l3", "base", "hand", "nowhere"]), SCALARS)},
+    optional={"pos": st.one_of(st.lists(VALUES, min_size=3, max_size=3), NUMBERS),
+              "quat": st.one_of(st.just([1, 0, 0, 0]), st.just([0, 0, 0, 1]), NUMBERS),
+              "prefix": st.one_of(st.sampled_from(["hand/", "j:", ""]), SCALARS)})
+CAMERA = st.fixed_dictionaries({"link": st.one_of(st.sampled_from(
+    ["l3", "tool0", "hand/hand", "nowhere"]), SCALARS)}, optional={
+    "name": SCALARS, "pos": _maybe(NUMBERS), "fovy": st.one_of(VALUES, st.floats(0, 360), SCALARS),
+    "xyaxes": st.one_of(st.lists(VALUES, min_size=6, max_size=6), NUMBERS)})
+CAMERAS = st.dictionaries(st.sampled_from(["wrist", "head"]), _maybe(CAMERA), max_size=2)
+
+
+@FUZZ
+@given(st.one_of(st.none(), MOUNT, MOUNT, SCALARS), st.one_of(st.none(), HAND, HAND, SCALARS),
+       st.one_of(st.none(), CAMERAS, CAMERAS, SCALARS))
+def test_random_mounts_hands_and_cameras_load_or_are_refused_cleanly(tmp_path, mount, hand,
+                                                                      cameras):
+    from pathlib import Path
+
+    from flexbt.robot.model import RobotModel
+    from flexbt.robot.spec import load_robot_spec
+    from tests.robot.test_template import URDF
+
+    jaws = Path(__file__).resolve().parents[1] / "examples" / "fixed_ur5" / "jaws.xml"
+    (tmp_path / "tiny.urdf").write_text(URDF)
+    config = {"name": "tiny", "model": "tiny.urdf", "root_body": "base", "tcp": "tool0",
+              "arm": {"joints": ["j1", "j2", "j3"], "velocity_limits": [1, 1, 1],
+                      "acceleration_limits": [2, 2, 2], "jerk_limits": [50, 50, 50]}}
+    if isinstance(hand, dict) and hand.get("model") == "JAWS":
+        hand["model"] = str(jaws)
+    for key, value in (("mount", mount), ("hand", hand), ("cameras", cameras)):
+        if value is not None:
+            config[key] = value
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump(config, allow_unicode=True), encoding="utf-8")
+    try:
+        RobotModel(load_robot_spec(path))
+    except FlexbtError as exc:
+        assert str(exc).strip() and "\n" not in str(exc).strip(), str(exc)
