@@ -57,23 +57,58 @@ def panda_spec(mbm_dir: Path) -> RobotSpec:
     )
 
 
-def _problems_dir(mbm_dir: Path) -> Path:
-    archive = mbm_dir / "panda" / "problems.tar.bz2"
-    if not archive.is_file():
-        raise ConfigError(f"{archive}: MotionBenchMaker problems not found")
-    key = hashlib.sha256(f"{archive.resolve()}:{archive.stat().st_size}".encode()).hexdigest()[:12]
+def default_problems(mbm_dir: Path) -> Path:
+    return mbm_dir / "panda" / "problems.tar.bz2"
+
+
+ARCHIVES = (".tar.bz2", ".tar.gz", ".tgz", ".tar.xz", ".tar")
+
+
+def problems_root(source: Path) -> Path:
+    """A folder of problems: ``source`` itself, or an archive of them unpacked once into the
+    cache (keyed by its path and size)."""
+    if source.is_dir():
+        return source
+    if not source.is_file():
+        raise ConfigError(f"{source}: problems not found (a folder of scene/request YAML pairs, "
+                          f"or an archive of one: {', '.join(ARCHIVES)})")
+    if not str(source).endswith(ARCHIVES):
+        raise ConfigError(f"{source}: not a folder or an archive ({', '.join(ARCHIVES)})")
+    key = hashlib.sha256(f"{source.resolve()}:{source.stat().st_size}".encode()).hexdigest()[:12]
     cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
     base = cache / "flexbt" / f"mbm-{key}"
     done = base / ".complete"
     if not done.exists():
         base.mkdir(parents=True, exist_ok=True)
-        with tarfile.open(archive) as tar:
-            tar.extractall(base, filter="data")
+        try:
+            with tarfile.open(source) as tar:
+                tar.extractall(base, filter="data")
+        except (tarfile.TarError, OSError) as exc:
+            raise ConfigError(f"{source}: could not unpack the problems: {exc}") from None
         done.touch()
-    found = [p for p in base.rglob("*_panda") if p.is_dir()]
-    if not found:
-        raise ConfigError(f"{archive}: no '<scene>_panda' folders inside")
-    return found[0].parent
+    return base
+
+
+def _scene_folders(root: Path) -> dict[str, Path]:
+    """Each folder holding ``request*.yaml`` files, by scene name: its name, less a suffix all
+    of them share (MotionBenchMaker's ``_panda``)."""
+    folders = sorted({p.parent for p in root.rglob("request*.yaml")})
+    if not folders:
+        raise ConfigError(f"{root}: no folder of sceneNNNN.yaml / requestNNNN.yaml pairs")
+    names = [f.name for f in folders]
+    tails = {n.rsplit("_", 1)[-1] for n in names if "_" in n}
+    tail = f"_{tails.pop()}" if len(tails) == 1 and all("_" in n for n in names) else ""
+    return {f.name.removesuffix(tail): f for f in folders}
+
+
+def _arm_values(values: dict[str, float], joints: tuple[str, ...], path: Path) -> np.ndarray:
+    """The arm's joint values, by name, from a problem that names its joints."""
+    missing = [j for j in joints if j not in values]
+    if missing:
+        raise ConfigError(f"{path}: the problem has no value for the arm's "
+                          f"{', '.join(missing)}; it names {', '.join(sorted(values))}: give "
+                          "a robot config whose arm.joints are the problems' joint names")
+    return np.array([values[j] for j in joints], float)
 
 
 def _quat_wxyz(xyzw: list[float]) -> tuple[float, float, float, float]:
@@ -112,25 +147,38 @@ def _obstacles(scene: dict) -> tuple[Obstacle, ...]:
     return tuple(out)
 
 
-def load_problems(mbm_dir: Path, scenes: list[str] | None = None, limit: int | None = None
-                  ) -> list[Problem]:
-    root = _problems_dir(mbm_dir)
+def load_problems(source: Path, scenes: list[str] | None = None, limit: int | None = None,
+                  joints: tuple[str, ...] = PANDA_JOINTS) -> list[Problem]:
+    """The problems of a folder or an archive (``source``; a MotionBenchMaker folder: its
+    Panda's archive), the start and goal of ``joints`` (the robot's arm) read by name."""
+    if (source / "panda" / "problems.tar.bz2").is_file():
+        source = default_problems(source)
+    folders = _scene_folders(problems_root(source))
+    if scenes:
+        unknown = [s for s in scenes if s not in folders]
+        if unknown:
+            raise ConfigError(f"--scenes: unknown scene '{unknown[0]}'; scenes are: "
+                              f"{', '.join(folders)}")
     problems = []
-    for folder in sorted(root.glob("*_panda")):
-        name = folder.name.removesuffix("_panda")
+    for name, folder in folders.items():
         if scenes and name not in scenes:
             continue
-        requests = sorted(folder.glob("request*.yaml"))[:limit]
-        for req_path in requests:
+        for req_path in sorted(folder.glob("request*.yaml"))[:limit]:
             index = int(req_path.stem.removeprefix("request"))
-            scene = yaml.load((folder / f"scene{index:04d}.yaml").read_text(), Loader=SafeLoader)
-            req = yaml.load(req_path.read_text(), Loader=SafeLoader)
-            js = req["start_state"]["joint_state"]
-            start = dict(zip(js["name"], js["position"], strict=True))
-            goal = {c["joint_name"]: c["position"]
-                    for c in req["goal_constraints"][0]["joint_constraints"]}
+            scene_path = folder / f"scene{index:04d}.yaml"
+            try:
+                scene = yaml.load(scene_path.read_text(), Loader=SafeLoader)
+                req = yaml.load(req_path.read_text(), Loader=SafeLoader)
+                js = req["start_state"]["joint_state"]
+                start = dict(zip(js["name"], js["position"], strict=True))
+                goal = {c["joint_name"]: c["position"]
+                        for c in req["goal_constraints"][0]["joint_constraints"]}
+                obstacles = _obstacles(scene)
+            except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError, IndexError) as exc:
+                raise ConfigError(f"{req_path}: not a MoveIt scene/request pair "
+                                  f"({type(exc).__name__}: {exc})") from None
             problems.append(Problem(
-                scene=name, index=index, obstacles=_obstacles(scene),
-                start=np.array([start[j] for j in PANDA_JOINTS]),
-                goal=np.array([goal[j] for j in PANDA_JOINTS])))
+                scene=name, index=index, obstacles=obstacles,
+                start=_arm_values(start, joints, req_path),
+                goal=_arm_values(goal, joints, req_path)))
     return problems

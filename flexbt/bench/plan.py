@@ -7,12 +7,13 @@ from pathlib import Path
 
 import numpy as np
 
-from flexbt.bench.mbm import default_mbm_dir, load_problems, panda_spec
+from flexbt.bench.mbm import default_mbm_dir, default_problems, load_problems, panda_spec
 from flexbt.errors import FlexbtError
 from flexbt.motion.collision import CollisionChecker
 from flexbt.motion.planner import ArmPlanner, Plan, PlannerOptions, first_invalid_segment
 from flexbt.motion.spheres import SphereChecker, sure_or_exact
 from flexbt.robot.model import RobotModel, load_collision_geometry
+from flexbt.robot.spec import load_robot_spec
 
 
 def summarize(plans: list[Plan]) -> dict[str, object]:
@@ -34,20 +35,33 @@ CHECKERS = ("spheres", "meshes", "cover")
 
 def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None,
               scenes: list[str] | None = None, limit: int | None = None,
-              checker: str = "spheres") -> dict[str, object]:
+              checker: str = "spheres", robot_config: str | None = None,
+              problems_path: Path | None = None) -> dict[str, object]:
     """``checker``: ``spheres`` plans with the benchmark's spherized Panda on the compiled sphere
     checker (as VAMP does); ``meshes`` with Pinocchio + coal on the collision meshes; ``cover``
     with the sphere cover flexbt makes of the meshes, the meshes deciding where it meets
-    something (what a robot with mesh geometry plans with)."""
+    something (what a robot with mesh geometry plans with). ``robot_config``: another robot
+    (its arm joints named as the problems name them), planned in its own root frame, as the
+    problems are written; ``problems_path``: a folder or archive of MoveIt scene/request pairs
+    (default: the benchmark's Panda problems)."""
     if checker not in CHECKERS:
         raise FlexbtError(f"unknown checker '{checker}'; checkers are: {', '.join(CHECKERS)}")
+    if robot_config is not None and checker == "spheres":
+        raise FlexbtError("--checker spheres plans on the benchmark's spherized Panda only; with "
+                          "--robot use --checker cover (flexbt's sphere cover) or meshes")
     options = options or PlannerOptions()
     # absolute: Pinocchio resolves mesh paths against its own working assumptions, not ours
     mbm_dir = (Path(mbm_dir) if mbm_dir else default_mbm_dir()).resolve()
-    robot = RobotModel(panda_spec(mbm_dir))
+    if robot_config is None:
+        robot = RobotModel(panda_spec(mbm_dir))
+    else:  # the problems are in the robot's own frame: wherever a cell mounts it, not here
+        robot = RobotModel(replace(load_robot_spec(robot_config), mount=None))
     spheres = load_collision_geometry(robot, str(mbm_dir / "panda" / "panda_spherized.urdf")) \
         if checker == "spheres" else None
-    problems = load_problems(mbm_dir, scenes, limit)
+    source = Path(problems_path).resolve() if problems_path else default_problems(mbm_dir)
+    problems = load_problems(source, scenes, limit, robot.spec.arm.joints)
+    if not problems:
+        raise FlexbtError(f"{source}: no problems selected")
     plans, per_scene, mesh_valid = [], {}, 0
     lower, upper = np.array(robot.spec.arm.lower), np.array(robot.spec.arm.upper)
     for k, problem in enumerate(problems):

@@ -50,16 +50,19 @@ def cmd_bench_plan(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from flexbt.motion.planner import PlannerOptions
+    from flexbt.robot.spec import DEFAULT_ROBOT
 
     if args.suite == "cell":
         from flexbt.bench.cell_suite import bench_cell
 
-        result = bench_cell(args.seed, args.robot, args.scene)
-        title = f"Cell queries ({args.robot} in {args.scene}): IK + planning from stow"
+        result = bench_cell(args.seed, args.robot or DEFAULT_ROBOT, args.scene)
+        title = (f"Cell queries ({args.robot or DEFAULT_ROBOT} in {args.scene}): IK + planning "
+                 "from stow")
     elif args.suite == "cache":
         from flexbt.bench.plan_cache import bench_cache
 
-        result = bench_cache(args.repeats, args.seed, args.perturb, args.robot, args.scene)
+        result = bench_cache(args.repeats, args.seed, args.perturb, args.robot or DEFAULT_ROBOT,
+                             args.scene)
         if not args.json:
             _print_cache(result)
             return EXIT_OK
@@ -71,9 +74,10 @@ def cmd_bench_plan(args: argparse.Namespace) -> int:
         options = replace(PlannerOptions(), planner=args.planner, time_limit=args.time_limit,
                           seed=args.seed, resolution=args.resolution)
         scenes = args.scenes.split(",") if args.scenes else None
-        result = bench_mbm(args.mbm_dir, options, scenes, args.limit, args.checker)
-        title = (f"MotionBenchMaker Panda, {args.planner}, {args.time_limit:g} s each, "
-                 f"{args.checker}")
+        result = bench_mbm(args.mbm_dir, options, scenes, args.limit, args.checker, args.robot,
+                           args.problems)
+        who = args.robot or "MotionBenchMaker Panda"
+        title = f"{who}, {args.planner}, {args.time_limit:g} s each, {args.checker}"
     if args.json:
         print_json(result)
         return EXIT_OK
@@ -318,8 +322,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--perturb", type=positive_float, default=0.05,
                    help="cache: rad each start joint is perturbed by, at most (default: 0.05)")
     add_world_args(p)
+    p.set_defaults(robot=None)  # mbm: the benchmark's Panda; cell and cache: flexmm
     p.add_argument("--mbm-dir", type=Path, default=None,
                    help="folder holding panda/ (default: ../shared/benchmarks/motionbenchmaker)")
+    p.add_argument("--problems", type=Path, default=None,
+                   help="mbm: a folder or archive (.tar.bz2) of MoveIt scene/request YAML pairs "
+                   "for --robot (default: the benchmark's Panda problems)")
     p.add_argument("--planner", default="RRTConnect", help="mbm: OMPL planner (default: "
                    "RRTConnect)")
     p.add_argument("--time-limit", type=positive_float, default=1.0,
