@@ -62,7 +62,7 @@ def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None
     problems = load_problems(source, scenes, limit, robot.spec.arm.joints)
     if not problems:
         raise FlexbtError(f"{source}: no problems selected")
-    plans, per_scene, mesh_valid = [], {}, 0
+    plans, per_scene, mesh_valid, rejected_by = [], {}, 0, {}
     lower, upper = np.array(robot.spec.arm.lower), np.array(robot.spec.arm.upper)
     for k, problem in enumerate(problems):
         exact = CollisionChecker(robot, problem.obstacles)
@@ -85,7 +85,12 @@ def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None
             planner = ArmPlanner(valid, lower, upper, opts)
         plan = planner.plan(problem.start, problem.goal)
         if plan.success and spheres is not None:
-            mesh_valid += first_invalid_segment(plan.waypoints, valid, opts.validation_step) is None
+            if first_invalid_segment(plan.waypoints, valid, opts.validation_step) is None:
+                mesh_valid += 1
+            else:
+                for pair in _touching_links(plan.waypoints, valid, exact, q, idx,
+                                            opts.validation_step):
+                    rejected_by[pair] = rejected_by.get(pair, 0) + 1
         plans.append(plan)
         per_scene.setdefault(problem.scene, []).append(plan)
     result = summarize(plans)
@@ -93,7 +98,30 @@ def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None
     if spheres is not None:
         # how many sphere-model paths the exact meshes also accept (the spheres are approximate)
         result["mesh_valid"] = int(mesh_valid)
+        # what the meshes find touching on the paths they reject: paths per pair of links
+        # (``obstacle`` for the scene's), most first
+        result["mesh_rejected_by"] = dict(sorted(rejected_by.items(), key=lambda kv: -kv[1]))
     result["scenes"] = {name: summarize(p) for name, p in per_scene.items()}
     result["failures"] = [f"{pr.scene}/{pr.index}: {pl.reason}"
                           for pr, pl in zip(problems, plans, strict=True) if not pl.success][:20]
     return result
+
+
+def _touching_links(waypoints: np.ndarray, valid, exact: CollisionChecker, q: np.ndarray,
+                    idx: np.ndarray, step: float) -> set[str]:
+    """The pairs of links ("a/b", sorted; ``obstacle`` for a scene object) the exact checker
+    finds in contact anywhere along a path, checked every ``step`` rad."""
+    frames = exact.model.frames
+    names = {o.name: ("obstacle" if o.name.startswith("obstacle/") else frames[o.parentFrame].name)
+             for o in exact.geom_model.geometryObjects}
+    found: set[str] = set()
+    for k in range(len(waypoints) - 1):
+        a, b = waypoints[k], waypoints[k + 1]
+        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
+        for t in np.arange(1, n + 1) / n:
+            state = a + t * (b - a)
+            if valid(state):
+                continue
+            q[idx] = state
+            found |= {"/".join(sorted((names[x], names[y]))) for x, y in exact.colliding_pairs(q)}
+    return found

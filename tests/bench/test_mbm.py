@@ -89,3 +89,13 @@ def test_a_collision_objects_own_pose_places_its_primitives():
     (obstacle,) = _obstacles(scene)
     assert np.allclose(obstacle.position, (1.0, 0.5, 0.0))
     assert np.allclose(np.abs(obstacle.quaternion), (s, 0, 0, s))
+
+
+def test_the_sphere_paths_the_meshes_reject_are_told_by_the_links_touching():
+    # cage: the spherized Panda's paths the meshes reject there meet the cage's bars
+    result = bench_mbm(MBM_DIR, PlannerOptions(time_limit=5.0), scenes=["cage"], limit=6)
+    rejected = result["solved"] - result["mesh_valid"]
+    assert rejected > 0 and sum(result["mesh_rejected_by"].values()) >= rejected
+    for pair in result["mesh_rejected_by"]:
+        a, b = pair.split("/")
+        assert a <= b and ("panda_" in a or a == "obstacle")
