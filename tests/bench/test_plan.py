@@ -12,7 +12,7 @@ from flexbt.bench.plan import bench_mbm
 from flexbt.cli import main
 from flexbt.errors import ConfigError, FlexbtError
 from flexbt.motion.planner import PlannerOptions
-from tests.robot.test_template import URDF
+from tests.robot.test_template import tiny_config
 
 # a post beside the tiny arm, as MoveIt writes it: the object's pose, its primitive's relative
 SCENE = textwrap.dedent("""\
@@ -46,12 +46,7 @@ def _problems(tmp_path, request=REQUEST):
 
 
 def _robot(tmp_path):
-    (tmp_path / "tiny.urdf").write_text(URDF)
-    (tmp_path / "tiny.yaml").write_text(
-        "name: tiny\nmodel: tiny.urdf\nroot_body: base\ntcp: tool0\n"
-        "arm: {joints: [j1, j2, j3], velocity_limits: [1, 1, 1], acceleration_limits: [2, 2, 2],"
-        " jerk_limits: [50, 50, 50]}\n")
-    return str(tmp_path / "tiny.yaml")
+    return str(tiny_config(tmp_path))
 
 
 def test_an_objects_pose_is_composed_with_its_primitives():

@@ -2,7 +2,6 @@
 bodies, TCP and camera at the same place, its names carry the prefix, and mistakes say what to
 fix."""
 
-import textwrap
 from pathlib import Path
 
 import mujoco
@@ -10,28 +9,13 @@ import numpy as np
 import pytest
 
 from flexbt.errors import ConfigError, ModelError
-from tests.robot.test_template import URDF
+from tests.robot.test_template import URDF, tiny_config
 
 JAWS = Path(__file__).resolve().parents[2] / "examples" / "fixed_ur5" / "jaws.xml"
 
 
 def _config(tmp_path, hand=f"{{model: {JAWS}, at: tool0}}"):
-    (tmp_path / "tiny.urdf").write_text(URDF)
-    path = tmp_path / "tiny.yaml"
-    path.write_text(textwrap.dedent(f"""\
-        name: tiny
-        model: tiny.urdf
-        root_body: base
-        arm:
-          joints: [j1, j2, j3]
-          velocity_limits: [1.5, 1.5, 1.5]
-          acceleration_limits: [3, 3, 3]
-          jerk_limits: [150, 150, 150]
-        hand: {hand}
-        servo: {{kp: 400, kv: 40}}
-        tcp: hand/tcp
-        """))
-    return path
+    return tiny_config(tmp_path, f"hand: {hand}\ntcp: hand/tcp\n")
 
 
 def test_the_hand_is_where_pinocchio_and_mujoco_both_put_it(tmp_path):

@@ -33,6 +33,21 @@ URDF = ("<robot name='tiny'>" + "".join(_link(n) for n in ("base", "l1", "l2", "
         _joint("left_finger_joint", "prismatic", "l3", "left_finger", 0.1, "1 0 0", 0.0, 0.04) +
         _joint("right_finger_joint", "prismatic", "l3", "right_finger", 0.1, "-1 0 0", 0.0, 0.04)
         + "</robot>")
+TINY_ARM = ("name: tiny\nmodel: tiny.urdf\nroot_body: base\n"
+            "arm: {joints: [j1, j2, j3], velocity_limits: [1.5, 1.5, 1.5], "
+            "acceleration_limits: [3, 3, 3], jerk_limits: [150, 150, 150]}\n"
+            "servo: {kp: 400, kv: 40}\n")
+
+
+def tiny_config(folder, extra="tcp: tool0\n"):
+    """The tiny URDF arm and a config of it in ``folder``, with ``extra`` YAML lines (its TCP
+    by default): for tests of what a config adds to a URDF."""
+    (folder / "tiny.urdf").write_text(URDF)
+    path = folder / "tiny.yaml"
+    path.write_text(TINY_ARM + extra)
+    return path
+
+
 SRDF = ("<robot name='tiny'><group_state name='ready' group='arm'><joint name='j1' value='0.1'/>"
         "<joint name='j2' value='0.5'/><joint name='j3' value='-0.5'/></group_state></robot>")
 

@@ -7,7 +7,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from tests.robot.test_template import URDF
+from tests.robot.test_template import tiny_config
 
 ANVIL = """\
 <mujoco model="anvil">
@@ -24,24 +24,8 @@ ANVIL = """\
 
 
 def _config(tmp_path):
-    (tmp_path / "tiny.urdf").write_text(URDF)
-    (tmp_path / "tiny.yaml").write_text(textwrap.dedent("""\
-        name: tiny
-        model: tiny.urdf
-        root_body: base
-        arm:
-          joints: [j1, j2, j3]
-          velocity_limits: [1.5, 1.5, 1.5]
-          acceleration_limits: [3, 3, 3]
-          jerk_limits: [150, 150, 150]
-        gripper:
-          joints: [left_finger_joint, right_finger_joint]
-          open_width: 0.08
-          max_force: 40
-        servo: {kp: 400, kv: 40}
-        tcp: tool0
-        """))
-    return tmp_path / "tiny.yaml"
+    return tiny_config(tmp_path, "gripper: {joints: [left_finger_joint, right_finger_joint], "
+                       "open_width: 0.08, max_force: 40}\ntcp: tool0\n")
 
 
 def _scene(tmp_path, with_anvil):
