@@ -99,8 +99,9 @@ class Navigate(Skill):
         can): a location its config's ``mount.reaches`` names, or a perceived object on one."""
         spec, scene = self.ctx.robot.spec, self.ctx.scene
         reaches = spec.mount.reaches if spec.mount is not None else ()
-        where = (f"robot '{spec.name}' has a fixed base and works only at "
-                 f"{', '.join(reaches) or 'no location (its config has no mount.reaches)'}")
+        where = (f"robot '{spec.name}' has a fixed base and works only at {', '.join(reaches)}"
+                 if reaches else f"robot '{spec.name}' has a fixed base and its config names "
+                 "no location it reaches (mount.reaches)")
         if target in scene.locations:
             return "" if target in reaches else f"{where}, not at '{target}'"
         wm = self.ctx.perception.world_model if self.ctx.perception else None

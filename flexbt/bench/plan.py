@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
@@ -107,7 +108,8 @@ def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None
     return result
 
 
-def _touching_links(waypoints: np.ndarray, valid, exact: CollisionChecker, q: np.ndarray,
+def _touching_links(waypoints: np.ndarray, valid: Callable[[np.ndarray], bool],
+                    exact: CollisionChecker, q: np.ndarray,
                     idx: np.ndarray, step: float) -> set[str]:
     """The pairs of links ("a/b", sorted; ``obstacle`` for a scene object) the exact checker
     finds in contact anywhere along a path, checked every ``step`` rad."""

@@ -275,12 +275,16 @@ def _read_hand(top: Section, base: Path) -> HandSpec | None:
     path = _locate(sec, "model", base)
     if not path.is_file() or model_format(path) != "mjcf":
         raise sec.error("model", f"'{path}': a hand is an MJCF file (.xml) that exists")
-    try:
-        return HandSpec(path, sec.str("at"), sec.numbers("pos", 3, (0.0, 0.0, 0.0)),  # type: ignore[arg-type]
-                        sec.numbers("quat", 4, (1.0, 0.0, 0.0, 0.0)),  # type: ignore[arg-type]
-                        sec.str("prefix", "hand/"))
-    except ModelError as exc:
-        raise sec.error("quat" if "quat" in str(exc) else "prefix", str(exc)) from None
+    pos, quat = sec.numbers("pos", 3, (0.0, 0.0, 0.0)), sec.numbers("quat", 4, (1.0, 0.0, 0.0, 0.0))
+    prefix = sec.str("prefix", "hand/")
+    if not prefix:
+        raise sec.error("prefix", "a prefix for the hand's names (MuJoCo's attach needs one), "
+                        "such as hand/")
+    if not all(np.isfinite(pos)):
+        raise sec.error("pos", "expected three finite numbers (metres)")
+    if abs(float(np.linalg.norm(quat)) - 1.0) > 1e-6:
+        raise sec.error("quat", "expected a unit quaternion (w, x, y, z)")
+    return HandSpec(path, sec.str("at"), pos, quat, prefix)  # type: ignore[arg-type]
 
 
 def _read_mount(top: Section) -> MountSpec | None:
