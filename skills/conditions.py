@@ -3,6 +3,9 @@ reason."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 
 from flexbt.skill import Param, Skill, Status
@@ -69,6 +72,30 @@ class Visible(Skill):
         return Status.SUCCESS
 
 
+_ROOM_NEAR = 0.15  # m: a neighbour this near an object blocked in is moved to make room
+
+
+def _xy_distance(a, b) -> float:
+    return float(np.linalg.norm(a.position[:2] - b.position[:2]))
+
+
+def room_maker(near: list, frees: Callable[[Any], bool], takeable: Callable[[Any], bool]
+               ) -> tuple[Any, Any]:
+    """Which neighbour to move aside first, and the one in the way (``near``: the neighbours,
+    nearest first): one whose removal frees a grasp and that can itself be taken; else, where
+    that one is hemmed in too, a neighbour of it that can be taken (a crowded corner clears a
+    step a try); else the one in the way, whose grasp then says why it cannot be taken."""
+    freeing = [o for o in near if frees(o)]
+    in_way = (freeing or near)[0]
+    able = [o for o in near if takeable(o)]
+    first = next((o for o in freeing if o in able), None)
+    if first is not None:
+        return first, first
+    around = sorted((o for o in able if _xy_distance(o, in_way) <= _ROOM_NEAR),
+                    key=lambda o: _xy_distance(o, in_way))
+    return (around[0] if around else in_way), in_way
+
+
 class Blocked(Skill):
     """The ``blocked`` skill: is a perceived neighbour in the way of grasping an object? Writes
     the one to move (the nearest whose removal frees a grasp) to the blackboard."""
@@ -95,15 +122,22 @@ class Blocked(Skill):
                       key=lambda o: float(np.linalg.norm(o.position[:2] - est.position[:2])))
         if not near:
             return self.fail(f"every grasp of {name} is blocked, by nothing perceived")
-        blocker = near[0]  # one of several in the way together: the nearest first
-        for other in near:
+        def frees(other) -> bool:
             with scene.allowing(other.name):
-                if clear_grasps(ctx, spec, est, z):
-                    blocker = other
-                    break
+                return bool(clear_grasps(ctx, spec, est, z))
+
+        blocker, in_way = room_maker(near, frees, self._takeable)
         self.write(self.params["as"], blocker.name)
-        self.feedback_message = f"{blocker.name} is in the way of grasping {name}"
+        self.feedback_message = (f"{blocker.name} is in the way of grasping {name}"
+                                 if blocker is in_way else
+                                 f"{blocker.name} hems in {in_way.name}, which is in the way of "
+                                 f"grasping {name}")
         return Status.SUCCESS
+
+    def _takeable(self, other) -> bool:
+        """Is there a way of closing the jaws on ``other`` that meets no perceived neighbour?"""
+        spec = believed_shape(self.ctx, other.name)
+        return bool(clear_grasps(self.ctx, spec, other, grasp_height(spec, other)))
 
 
 SKILLS = [Holding, At, Visible, Blocked]

@@ -122,3 +122,25 @@ def test_a_knocked_over_cup_beside_a_neighbour_is_picked_past_it():
     # seed 53: the cup falls with the green box beside its middle; taken 2 cm off it
     result = Executive(load_mission(TREES / "fallen_cup.tree"), seed=53).run()
     assert result.ok, (result.failures, result.expectations)
+
+
+def test_a_neighbour_hemming_in_the_one_in_the_way_is_moved_first():
+    # fallen_cup: the orange cylinder stands in the lying cup's way, and the green box and the
+    # cup hem it in; the green box can be taken: it goes first (the next try takes the orange)
+    from types import SimpleNamespace
+
+    import numpy as np
+    from flexbt.builtin_skills.conditions import room_maker
+
+    def obj(name, x, y):
+        return SimpleNamespace(name=name, position=np.array([x, y, 0.8]))
+
+    orange, green, yellow = obj("orange", 1.08, 0.48), obj("green", 1.06, 0.35), obj(
+        "yellow", 1.05, 0.70)
+    near = [orange, yellow, green]  # from the cup, nearest first
+    chosen, in_way = room_maker(near, lambda o: o is orange, lambda o: o is not orange)
+    assert (chosen, in_way) == (green, orange)  # 13 cm from the orange; the yellow 22
+    # one in the way that can be taken goes itself; nothing takeable near it: it, to say why
+    assert room_maker(near, lambda o: o is orange, lambda o: True) == (orange, orange)
+    assert room_maker(near, lambda o: o is orange, lambda o: o is yellow) == (orange, orange)
+    assert room_maker(near, lambda o: False, lambda o: o is orange) == (orange, orange)
