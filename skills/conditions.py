@@ -86,14 +86,13 @@ def room_maker(near: list, frees: Callable[[Any], bool], takeable: Callable[[Any
     that one is hemmed in too, a neighbour of it that can be taken (a crowded corner clears a
     step a try); else the one in the way, whose grasp then says why it cannot be taken."""
     freeing = [o for o in near if frees(o)]
-    in_way = (freeing or near)[0]
-    able = [o for o in near if takeable(o)]
-    first = next((o for o in freeing if o in able), None)
+    first = next((o for o in freeing if takeable(o)), None)
     if first is not None:
         return first, first
-    around = sorted((o for o in able if _xy_distance(o, in_way) <= _ROOM_NEAR),
+    in_way = (freeing or near)[0]
+    around = sorted((o for o in near if _xy_distance(o, in_way) <= _ROOM_NEAR),
                     key=lambda o: _xy_distance(o, in_way))
-    return (around[0] if around else in_way), in_way
+    return next((o for o in around if takeable(o)), in_way), in_way
 
 
 class Blocked(Skill):

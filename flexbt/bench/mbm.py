@@ -149,10 +149,9 @@ def _obstacles(scene: dict) -> tuple[Obstacle, ...]:
 
 def load_problems(source: Path, scenes: list[str] | None = None, limit: int | None = None,
                   joints: tuple[str, ...] = PANDA_JOINTS) -> list[Problem]:
-    """The problems of a folder or an archive (``source``; a MotionBenchMaker folder: its
-    Panda's archive), the start and goal of ``joints`` (the robot's arm) read by name."""
-    if (source / "panda" / "problems.tar.bz2").is_file():
-        source = default_problems(source)
+    """The problems of a folder or an archive (``source``: the benchmark's is
+    :func:`default_problems`), the start and goal of ``joints`` (the robot's arm) read by
+    name."""
     folders = _scene_folders(problems_root(source))
     if scenes:
         unknown = [s for s in scenes if s not in folders]

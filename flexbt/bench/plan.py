@@ -11,7 +11,7 @@ import numpy as np
 from flexbt.bench.mbm import default_mbm_dir, default_problems, load_problems, panda_spec
 from flexbt.errors import FlexbtError
 from flexbt.motion.collision import CollisionChecker
-from flexbt.motion.planner import ArmPlanner, Plan, PlannerOptions, first_invalid_segment
+from flexbt.motion.planner import ArmPlanner, Plan, PlannerOptions, path_states
 from flexbt.motion.spheres import SphereChecker, sure_or_exact
 from flexbt.robot.model import RobotModel, load_collision_geometry
 from flexbt.robot.spec import load_robot_spec
@@ -86,12 +86,11 @@ def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None
             planner = ArmPlanner(valid, lower, upper, opts)
         plan = planner.plan(problem.start, problem.goal)
         if plan.success and spheres is not None:
-            if first_invalid_segment(plan.waypoints, valid, opts.validation_step) is None:
-                mesh_valid += 1
-            else:
-                for pair in _touching_links(plan.waypoints, valid, exact, q, idx,
-                                            opts.validation_step):
-                    rejected_by[pair] = rejected_by.get(pair, 0) + 1
+            rejected, pairs = _touching_links(plan.waypoints, valid, exact, q, idx,
+                                              opts.validation_step)
+            mesh_valid += not rejected
+            for pair in pairs:
+                rejected_by[pair] = rejected_by.get(pair, 0) + 1
         plans.append(plan)
         per_scene.setdefault(problem.scene, []).append(plan)
     result = summarize(plans)
@@ -110,20 +109,17 @@ def bench_mbm(mbm_dir: Path | None = None, options: PlannerOptions | None = None
 
 def _touching_links(waypoints: np.ndarray, valid: Callable[[np.ndarray], bool],
                     exact: CollisionChecker, q: np.ndarray,
-                    idx: np.ndarray, step: float) -> set[str]:
-    """The pairs of links ("a/b", sorted; ``obstacle`` for a scene object) the exact checker
-    finds in contact anywhere along a path, checked every ``step`` rad."""
+                    idx: np.ndarray, step: float) -> tuple[bool, set[str]]:
+    """Does the exact checker reject a path (checked every ``step`` rad), and the pairs of links
+    ("a/b", sorted; ``obstacle`` for a scene object) it finds in contact along it."""
     frames = exact.model.frames
     names = {o.name: ("obstacle" if o.name.startswith("obstacle/") else frames[o.parentFrame].name)
              for o in exact.geom_model.geometryObjects}
-    found: set[str] = set()
-    for k in range(len(waypoints) - 1):
-        a, b = waypoints[k], waypoints[k + 1]
-        n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
-        for t in np.arange(1, n + 1) / n:
-            state = a + t * (b - a)
-            if valid(state):
-                continue
-            q[idx] = state
-            found |= {"/".join(sorted((names[x], names[y]))) for x, y in exact.colliding_pairs(q)}
-    return found
+    rejected, found = False, set()
+    for _, state in path_states(waypoints, step):
+        if valid(state):
+            continue
+        rejected = True
+        q[idx] = state
+        found |= {"/".join(sorted((names[x], names[y]))) for x, y in exact.colliding_pairs(q)}
+    return rejected, found

@@ -7,7 +7,7 @@ timings, length) to inspect before anything moves; a failure carries its reason.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Hashable
+from collections.abc import Callable, Hashable, Iterator
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -216,15 +216,22 @@ class _EdgeValidator(ob.MotionValidator):
         return bool(self.motion_valid(self.a, self.b, self.step))
 
 
-def first_invalid_segment(waypoints: np.ndarray, is_valid: Callable[[np.ndarray], bool],
-                          step: float) -> int | None:
-    """Index of the first segment with a colliding state (checked every ``step`` rad)."""
+def path_states(waypoints: np.ndarray, step: float) -> Iterator[tuple[int, np.ndarray]]:
+    """The states along a path every ``step`` rad at most (each segment's end included, its
+    start left to the segment before), with the index of their segment."""
     for k in range(len(waypoints) - 1):
         a, b = waypoints[k], waypoints[k + 1]
         n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
         for t in np.arange(1, n + 1) / n:
-            if not is_valid(a + t * (b - a)):
-                return k
+            yield k, a + t * (b - a)
+
+
+def first_invalid_segment(waypoints: np.ndarray, is_valid: Callable[[np.ndarray], bool],
+                          step: float) -> int | None:
+    """Index of the first segment with a colliding state (checked every ``step`` rad)."""
+    for k, state in path_states(waypoints, step):
+        if not is_valid(state):
+            return k
     return None
 
 

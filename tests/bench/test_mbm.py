@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from flexbt.bench.mbm import load_problems, panda_spec
+from flexbt.bench.mbm import default_problems, load_problems, panda_spec
 from flexbt.bench.plan import bench_mbm
 from flexbt.motion.collision import CollisionChecker
 from flexbt.motion.planner import PlannerOptions
@@ -20,7 +20,7 @@ MBM_DIR = MBM_PANDA.parent
 
 def test_problems_load_with_valid_endpoints():
     robot = RobotModel(panda_spec(MBM_DIR))
-    problems = load_problems(MBM_DIR, ["table_pick", "cage"], limit=3)
+    problems = load_problems(default_problems(MBM_DIR), ["table_pick", "cage"], limit=3)
     assert len(problems) == 6
     for problem in problems:
         assert problem.obstacles and problem.start.shape == (7,)
@@ -42,14 +42,14 @@ def test_bench_solves_table_pick_problems():
 
 
 def test_the_cover_of_the_meshes_gives_paths_the_meshes_accept():
-    from flexbt.bench.mbm import load_problems, panda_spec
+    from flexbt.bench.mbm import default_problems, load_problems, panda_spec
     from flexbt.motion.collision import CollisionChecker
     from flexbt.motion.planner import ArmPlanner, first_invalid_segment
     from flexbt.motion.spheres import SphereChecker, sure_or_exact
     from flexbt.robot.model import RobotModel
 
     robot = RobotModel(panda_spec(MBM_DIR))
-    problem = load_problems(MBM_DIR, ["table_pick"], 1)[0]
+    problem = load_problems(default_problems(MBM_DIR), ["table_pick"], 1)[0]
     exact, q = CollisionChecker(robot, problem.obstacles), robot.neutral()
 
     def valid(q_arm):
