@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import cv2
 import numpy as np
 
+from flexbt.perception.detection import Detection
 from flexbt.skill import Param, Skill, Status
 
 SIZE_TOLERANCE = 0.006   # m on each measured extent
 MARK_PIXELS = 12         # dark pixels on the sides that make a flaw
 _SETTLE = 0.5
+_EDGE_PX = 1           # silhouette pixels set aside: colour and depth blend there
 
 
 class Inspect(Skill):
@@ -45,35 +49,38 @@ class Inspect(Skill):
             return self.fail(f"{name} fails inspection: measured {det.size[2] * 1000:.0f} mm "
                              f"high, {measured[1] * 1000:.0f} mm wide (expected "
                              f"{spec.height * 1000:.0f} and {expect[1] * 1000:.0f} mm)")
-        marks = self._marks(look, det, spec.height)
+        q = self.ctx.perception.model.state_configuration(self.ctx.robot.state())
+        pose = self.ctx.perception.camera(self.params["camera"]).pose(q)
+        marks = side_marks(look.image, pose, det, spec.height)
         if marks >= MARK_PIXELS:
             return self.fail(f"{name} fails inspection: {marks} dark pixels (marks) on its sides")
         self.feedback_message = f"{name} passes inspection"
         return Status.SUCCESS
 
-    def _marks(self, look, det, height: float) -> int:
-        """Dark, unsaturated pixels whose 3-D points lie on the part's sides."""
-        image, k = look.image, look.image.intrinsics
-        x, y, w, h = det.pixel
-        m = 3
-        x0, y0 = max(0, x - m), max(0, y - m)
-        x1, y1 = min(k.width, x + w + m), min(k.height, y + h + m)
-        hsv = cv2.cvtColor(image.rgb[y0:y1, x0:x1], cv2.COLOR_RGB2HSV)
-        dark = (hsv[:, :, 2] < 70) & (hsv[:, :, 1] < 120)
-        vs, us = np.nonzero(dark)
-        if len(us) == 0:
-            return 0
-        us, vs = us + x0, vs + y0
-        z = image.depth[vs, us]
-        state = self.ctx.robot.state()
-        q = self.ctx.perception.model.state_configuration(state)
-        pose = self.ctx.perception.camera(self.params["camera"]).pose(q)
-        pts = k.back_project(us, vs, z, pose.rotation, pose.translation)
-        radius = max(det.size[0], det.size[1]) / 2 + 0.005
-        near = np.linalg.norm(pts[:, :2] - det.position[:2], axis=1) < radius
-        top = det.position[2] + height / 2
-        side = (pts[:, 2] < top - 0.006) & (pts[:, 2] > det.position[2] - height / 2 + 0.004)
-        return int(np.count_nonzero(near & side))
+
+
+def side_marks(image: Any, pose: Any, det: Detection, height: float) -> int:
+    """Dark, unsaturated pixels inside the part's own silhouette on its sides (``image`` the
+    camera's, ``pose`` where it was). The silhouette, where the depth image's points lie on
+    the sides, is eroded first: an edge pixel blends the part's colour with what lies behind
+    it, and a dark floor behind a ragged outline (a cup's handle) read as marks."""
+    k = image.intrinsics
+    x, y, w, h = det.pixel
+    m = 3
+    x0, y0 = max(0, x - m), max(0, y - m)
+    x1, y1 = min(k.width, x + w + m), min(k.height, y + h + m)
+    vs, us = np.mgrid[y0:y1, x0:x1]
+    us, vs = us.ravel(), vs.ravel()
+    pts = k.back_project(us, vs, image.depth[vs, us], pose.rotation, pose.translation)
+    radius = max(det.size[0], det.size[1]) / 2 + 0.005
+    near = np.linalg.norm(pts[:, :2] - det.position[:2], axis=1) < radius
+    top = det.position[2] + height / 2
+    side = (pts[:, 2] < top - 0.006) & (pts[:, 2] > det.position[2] - height / 2 + 0.004)
+    sides = (near & side).reshape(y1 - y0, x1 - x0).astype(np.uint8)
+    inside = cv2.erode(sides, np.ones((3, 3), np.uint8), iterations=_EDGE_PX) > 0
+    hsv = cv2.cvtColor(image.rgb[y0:y1, x0:x1], cv2.COLOR_RGB2HSV)
+    dark = (hsv[:, :, 2] < 70) & (hsv[:, :, 1] < 120)
+    return int(np.count_nonzero(dark & inside))
 
 
 SKILLS = [Inspect]

@@ -40,3 +40,31 @@ def test_unknown_defect_kind_lists_the_kinds(tmp_path):
     cfg.write_text(cfg.read_text().replace("yellow_box: marks", "yellow_box: dents"))
     with pytest.raises(ConfigError, match="unknown defect 'dents'; defects are: marks"):
         load_scene_spec(cfg)
+
+
+def test_a_good_cup_against_a_dark_tray_shows_no_marks_at_its_outline():
+    """r2's head on the red cup set in the tray at a turn that puts the handle at its outline
+    (state saved from an order shift): the edge pixels blend the red with the dark tray, and
+    counted, they failed a good part (25 'marks')."""
+    import json
+
+    import mujoco
+
+    from flexbt.orders.cell import OrderCell
+    from flexbt.orders.queue import OrderQueue
+    from flexbt.trees.context import perception_session
+    from skills.inspect import MARK_PIXELS, side_marks
+
+    state = json.loads((Path(__file__).parent / "red_cup_in_tray_r2.json").read_text())
+    world = OrderCell(OrderQueue(":memory:")).ex.world
+    assert world.model.nq == len(state["qpos"]), "the cell changed: save the state again"
+    world.data.qpos[:] = state["qpos"]
+    world.data.qvel[:] = 0.0
+    mujoco.mj_forward(world.model, world.data)
+    robot = world.robots["r2"]
+    session = perception_session(world, robot)
+    look = session.look("head")
+    cup = next(d for d in look.detections if d.name == "red_cup")
+    pose = session.camera("head").pose(session.model.state_configuration(robot.state()))
+    assert side_marks(look.image, pose, cup, world.scene.objects.get("red_cup").height) < \
+        MARK_PIXELS
