@@ -70,14 +70,16 @@ class Grasp(StepsSkill):
             self.reason = (f"every way of closing the jaws on '{name}' meets a perceived "
                            f"neighbour")
             return
-        _, self.jaw_width, self.quarter, xy = grasps[0]
+        _, self.jaw_width, self.quarter, xy, kept = grasps[0]
+        # a round object's turn the neighbour check found clear is kept on the way down
+        self.approach_free = self.free_axis and not kept
         width = self.jaw_width
         # off the middle of a lying object (past a neighbour): the object's centre from the TCP
         self.off_centre = np.append(est.position[:2] - xy, 0.0)
         at = np.array([*xy, self.grasp_z + APPROACH])
         # parallel jaws: a box held turned half a turn about the tool axis is the same grasp,
         # and may be the one the wrist reaches
-        self.pre, *self.alternatives = [pin.SE3(rot, at) for rot, w, _, _ in grasps
+        self.pre, *self.alternatives = [pin.SE3(rot, at) for rot, w, *_ in grasps
                                         if w == width]
         s = Steps(ctx, [])
         open_width = min(ctx.robot.spec.gripper.open_width, width + 2 * CLEARANCE)
@@ -111,8 +113,11 @@ class Grasp(StepsSkill):
         """To above the object; the first of the equivalent grasps that plans."""
         ctx = self.ctx
         first = None
-        for pose in [self.pre, *self.alternatives]:
-            motion = ctx.motion.plan_to_pose(ctx.robot.state(), pose, self.free_axis)
+        tries = [(pose, self.approach_free) for pose in [self.pre, *self.alternatives]]
+        if self.free_axis and not self.approach_free:  # the kept turn out of reach: any turn
+            tries.append((self.pre, True))           # (the descent still stops short of a hit)
+        for pose, free in tries:
+            motion = ctx.motion.plan_to_pose(ctx.robot.state(), pose, free)
             if motion.success:
                 return motion
             first = first or motion

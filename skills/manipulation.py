@@ -18,8 +18,9 @@ JAW_SPARE = 0.004      # m the jaws must open beyond an object at least
 
 ALONG = (0.0, 0.02, -0.02)  # m along a lying round object's axis: off its middle, past a neighbour
 
-Grip = tuple[np.ndarray, float, bool, np.ndarray]  # tool rotation, jaw width, turned a quarter,
-#                                                    where the TCP closes (x, y)
+# tool rotation, jaw width, turned a quarter, where the TCP closes (x, y), and whether the
+# rotation's turn about the tool axis must be kept (a round object's: the one found clear)
+Grip = tuple[np.ndarray, float, bool, np.ndarray, bool]
 
 
 def jaw_geometries(ctx: SkillContext) -> tuple[str, ...]:
@@ -82,23 +83,37 @@ def clear_grasps(ctx: SkillContext, spec: ObjectSpec, est, grasp_z: float) -> li
         spots = [centre + s * axis for s in ALONG]
     for group in groups:
         for xy in spots:
-            clear = [(*g, xy) for g in group
-                     if not meets_neighbour(ctx, est.name, xy, grasp_z, g[0], g[1], free_axis)]
+            clear = []
+            for rot, w, quarter in group:
+                blocked, turn = neighbour_check(ctx, est.name, xy, grasp_z, rot, w, free_axis)
+                if not blocked:
+                    clear.append((rot if turn is None else turn, w, quarter, xy,
+                                  turn is not None))
             if clear:
                 return clear
     return []
 
 
-def meets_neighbour(ctx: SkillContext, name: str, xy: np.ndarray, grasp_z: float,
-                    rot: np.ndarray, jaw_width: float, free_axis: bool) -> bool:
+def neighbour_check(ctx: SkillContext, name: str, xy: np.ndarray, grasp_z: float,
+                    rot: np.ndarray, jaw_width: float, free_axis: bool
+                    ) -> tuple[bool, np.ndarray | None]:
     """Would the hand, open around the object at the grasp, meet a perceived object beside it?
-    (IK at the grasp in the planning scene, the object itself allowed.)"""
+    (IK at the grasp in the planning scene, the object itself allowed.) With the turn about the
+    tool axis free (a round object), also the hand's rotation in the clear answer: the approach
+    must keep it, as IK above the object, where nothing is near, keeps the arm's own turn and
+    the straight descent brings that down onto the neighbour."""
     scene = ctx.motion.scene
     if scene is None:
-        return False
+        return False, None
     opened = min(ctx.robot.spec.gripper.open_width, jaw_width + 2 * CLEARANCE)
     state = replace(ctx.robot.state(), gripper_width=opened)
     pose = pin.SE3(rot, np.array([xy[0], xy[1], grasp_z]))
     with scene.allowing(name):
         result = ctx.motion.solve_ik(state, pose, free_axis)
-    return not result.success and "only in collision" in result.reason
+    if not result.success:
+        return "only in collision" in result.reason, None
+    if not free_axis:
+        return False, None
+    model = ctx.motion.model
+    q = model.configuration(result.q_arm, state.base_pose, state.q_head, opened)
+    return False, model.tcp_pose(q).rotation

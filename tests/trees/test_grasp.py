@@ -108,9 +108,9 @@ def test_a_lying_cup_with_a_neighbour_beside_its_middle_is_taken_off_its_middle(
 
     def meets(ctx, name, xy, grasp_z, rot, width, free_axis):
         tried.append(np.round(xy, 3).tolist())
-        return abs(xy[1] - 0.5) < 0.01 or xy[1] > 0.5  # the middle and the +axis end blocked
+        return abs(xy[1] - 0.5) < 0.01 or xy[1] > 0.5, None  # the middle and +axis end blocked
 
-    monkeypatch.setattr(manipulation, "meets_neighbour", meets)
+    monkeypatch.setattr(manipulation, "neighbour_check", meets)
     grips = manipulation.clear_grasps(ctx, spec, est, 0.8)
     assert [np.round(g[3], 3).tolist() for g in grips] == [[1.0, 0.48]] * 2
     assert tried[:2] == [[1.0, 0.5]] * 2 and [1.0, 0.52] in tried  # middle first
@@ -144,3 +144,18 @@ def test_a_neighbour_hemming_in_the_one_in_the_way_is_moved_first():
     assert room_maker(near, lambda o: o is orange, lambda o: True) == (orange, orange)
     assert room_maker(near, lambda o: o is orange, lambda o: o is yellow) == (orange, orange)
     assert room_maker(near, lambda o: False, lambda o: o is orange) == (orange, orange)
+
+
+def test_a_cup_beside_a_neighbour_is_approached_turned_as_the_check_found_it_clear():
+    # pick_and_place seed 17: the red cup stands 8 cm from the orange cylinder. The neighbour
+    # check found a turn of the hand about the tool axis clear of it; the approach, planned 10 cm
+    # above with the turn free again, kept the arm's own turn, and the descent met the cylinder
+    from flexbt.events import SkillEvent
+
+    executive = Executive(load_mission(TREES / "pick_and_place.tree"), seed=17)
+    events = []
+    executive.world.events.subscribe(
+        lambda e: events.append(e) if isinstance(e, SkillEvent) else None)
+    result = executive.run()
+    assert result.ok, result.failures
+    assert not [e for e in events if e.skill == "grasp" and e.event == "failure"]
