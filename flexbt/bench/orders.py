@@ -3,7 +3,10 @@
 20 seeded instances of 8-12 steps (orders of 1-3 steps: pick_and_place with the gripper,
 quality_inspection with the gripper or the suction tool; some orders depending on an earlier
 one; priority 5 for most, 7 or 10 for some), 3 robots starting at their parking spots, 2 tools.
-The optimum knows no priorities: the ratio counts what ranking by priority costs too. Both
+The optimum keeps the dispatcher's rules: priority first (the highest priority's steps end as
+soon as they can, then the next's, then the makespan is the least it can be), robots driving
+and changing tools ahead of a step that waits. The optimum that ignores priorities is reported
+beside it (``makespan_ratio_vs_priority_blind``): what ranking by priority costs. Both
 schedules use the same estimates
 (:class:`~flexbt.orders.dispatcher.DispatchOptions`: step durations, driving at the cell's
 average speed over 1.25x the straight distance between work poses, tool changes at the stand).
@@ -89,18 +92,27 @@ def bench_orders(instances: int = 20, robots: int = 3, seed: int = 0,
         jobs = instance(seed + i, options)
         greedy = dispatcher_schedule(jobs, robots, distance, home, options)
         best = optimal_schedule(jobs, robots, distance, home, options, time_limit=time_limit,
-                                seed=seed)
+                                seed=seed, priorities=True)
+        blind = optimal_schedule(jobs, robots, distance, home, options, time_limit=time_limit,
+                                 seed=seed)
         orders = len({j.order for j in jobs})
         rows.append({"steps": len(jobs), "orders": orders,
+                     "priorities": sorted({j.priority for j in jobs}, reverse=True),
                      "dispatcher_s": round(greedy["makespan_s"], 1),
                      "optimal_s": round(best["makespan_s"], 1), "proven": best["optimal"],
                      "ratio": round(greedy["makespan_s"] / best["makespan_s"], 3),
+                     "priority_blind_s": round(blind["makespan_s"], 1),
+                     "ratio_vs_priority_blind": round(greedy["makespan_s"] /
+                                                      blind["makespan_s"], 3),
                      "violations": greedy["violations"]})
     ratios = [r["ratio"] for r in rows]
+    blind_ratios = [r["ratio_vs_priority_blind"] for r in rows]
     alloc = allocation_ms(options)
     hours = sum(r["dispatcher_s"] for r in rows) / 3600
     return {"makespan_ratio_vs_optimal": round(max(ratios), 3),
             "makespan_ratio_mean": round(float(np.mean(ratios)), 3),
+            "makespan_ratio_vs_priority_blind": round(max(blind_ratios), 3),
+            "makespan_ratio_vs_priority_blind_mean": round(float(np.mean(blind_ratios)), 3),
             "instances": rows, "allocation_ms_p95": round(float(np.percentile(alloc, 95)), 3),
             "dependency_violations": sum(r["violations"] for r in rows),
             "orders_per_sim_hour": round(sum(r["orders"] for r in rows) / hours, 1),

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from flexbt.orders.dispatcher import Assignment, Dispatcher, DispatchOptions, FreeRobot
+from flexbt.orders.dispatcher import Assignment, Dispatcher, DispatchOptions, FreeRobot, Waiting
 from flexbt.orders.order import Order, OrderStep
 from flexbt.orders.queue import ENDED, OrderQueue
 from flexbt.orders.task import TaskType, load_tasks, tasks_dir
@@ -32,7 +32,7 @@ _PARK = "park"
 class Job:
     """What a robot is running: a step (with its assignment) or its drive home."""
 
-    kind: str                        # step | park
+    kind: str                        # step | park | ahead (driving ahead of a step) | staged
     assignment: Assignment | None = None
     started: float = 0.0
 
@@ -70,7 +70,8 @@ class OrderCell:
         self.jobs: dict[str, Job] = {}
         self.avoid: dict[str, set[tuple[str, int]]] = {r: set() for r in self.ex.robots}
         self.log = ShiftLog(busy_s=dict.fromkeys(self.ex.robots, 0.0))
-        self.dispatcher = Dispatcher(self._travel, self._between, self._place_of, self.options)
+        self.dispatcher = Dispatcher(self._travel, self._between, self._place_of, self.options,
+                                     self._end_of)
         self._travel_cache: dict[tuple[str, tuple[float, float], str], float] = {}
         self.arrivals: list[tuple[float, Order]] = []
         self.recorder: Any = None  # a FleetRecorder: new trees and decisions go into it
@@ -86,6 +87,12 @@ class OrderCell:
             return self.scene.tools.location if self.scene.tools else "tool_stand"
         obj = step.values.get("object")
         return self.object_at.get(obj, "") if obj else next(iter(step.values.values()), "")
+
+    def _end_of(self, step: OrderStep) -> str:
+        to = step.values.get("to") or step.values.get("into")
+        if to in self.scene.locations:
+            return str(to)
+        return self.object_at.get(str(to), self._place_of(step)) if to else self._place_of(step)
 
     def _travel(self, robot: str, place: str) -> float:
         """The navigation planner's path length from where the robot is (cached)."""
@@ -147,29 +154,67 @@ class OrderCell:
     def _dispatch(self, free: list[FleetRobot], now: float) -> None:
         # a part one robot is working on is no one else's until that step ends
         in_use = {job.assignment.step.values.get("object") for job in self.jobs.values()
-                  if job.assignment is not None} - {None}
+                  if job.assignment is not None and job.kind == "step"} - {None}
         ready = [r for r in self.queue.ready() if r[1].values.get("object") not in in_use]
-        if not ready:
+        waiting = [Waiting(o, st, frozenset(map(tuple, needs)))  # type: ignore[arg-type]
+                   for o, st, needs in self.queue.waiting()]
+        if not ready and not waiting:
             return
         t0 = time.perf_counter()
-        own = self.scene.tools.mounted if self.scene.tools else None
-        mounted = {r.name: r.context.tool for r in self.ex.robots.values()}
-        robots = [FreeRobot(r.name, r.context.tool, frozenset(self.avoid[r.name]),
-                            taken=frozenset(t for n, t in mounted.items()
-                                            if n != r.name and t not in (None, own)))
-                  for r in free]
-        chosen = self.dispatcher.assign(ready, robots)
+        chosen = self.dispatcher.assign(ready, self._robots(free, now), waiting)
         self.log.allocation_ms.append((time.perf_counter() - t0) * 1000)
-        taken = {(a.order_id, a.seq) for a in chosen}
+        taken = {(a.order_id, a.seq) for a in chosen if not a.ahead}
         left = [o["priority"] for o, s in ready if (o["id"], s.seq) not in taken]
         for a in chosen:  # a step started while one of a higher priority stays waiting
-            self.log.priority_inversions += int(any(p > a.priority for p in left))
+            if not a.ahead:
+                self.log.priority_inversions += int(any(p > a.priority for p in left))
             self._start(a, now)
+        given = {a.robot for a in chosen}
+        for r in free:  # staged for a step the plan now gives elsewhere: home
+            job = self.jobs.get(r.name)
+            if job is not None and job.kind == "staged" and r.name not in given:
+                first = self.dispatcher.last_plan.first(r.name) if \
+                    self.dispatcher.last_plan else None
+                if first is None or (first.assignment.order_id, first.assignment.seq) != \
+                        (job.assignment.order_id, job.assignment.seq):
+                    del self.jobs[r.name]
+
+    def _robots(self, free: list[FleetRobot], now: float) -> list[FreeRobot]:
+        """Every working robot as the dispatcher plans with it: the free ones from where they
+        stand, the busy ones from when and where their step should end."""
+        own = self.scene.tools.mounted if self.scene.tools else None
+        mounted = {r.name: r.context.tool for r in self.ex.robots.values()}
+        free_names = {r.name for r in free}
+        out = []
+        for r in self.ex.robots.values():
+            if r.status == "broken":
+                continue
+            job = self.jobs.get(r.name)
+            a = job.assignment if job is not None else None
+            taken = frozenset(t for n, t in mounted.items() if n != r.name and t not in
+                              (None, own))
+            key = (a.order_id, a.seq) if a is not None else None
+            ahead = key if job is not None and job.kind in ("ahead", "staged") else None
+            if r.name in free_names or a is None or job.kind == "staged":
+                out.append(FreeRobot(r.name, r.context.tool, frozenset(self.avoid[r.name]),
+                                     taken=taken, ahead_for=ahead))
+                continue
+            left = job.started + a.cost_s - now
+            if job.kind == "step":
+                left += self.options.step_s.get(a.step.type, 0.0)
+            place = self._end_of(a.step) if job.kind == "step" else self._place_of(a.step)
+            out.append(FreeRobot(r.name, a.tool_change or r.context.tool,
+                                 frozenset(self.avoid[r.name]), max(1.0, left), place, taken,
+                                 key if job.kind == "step" else None, ahead))
+        return out
 
     def _start(self, a: Assignment, now: float) -> None:
         robot = self.ex.robots[a.robot]
         if robot.status == "running":  # driving home: it gives way to work
             self.ex.halt(a.robot)
+        if a.ahead:
+            self._ahead(a, now)
+            return
         self.ex.assign(a.robot, self._tree(a))
         self.jobs[a.robot] = Job("step", a, now)
         self.log.tool_changes += int(a.tool_change is not None)
@@ -181,6 +226,31 @@ class OrderCell:
                               f"cost {a.cost_s:.1f} s (travel {a.travel_s:.1f}, tool "
                               f"{a.tool_s:.1f})")
         self.queue.step_state(a.order_id, a.seq, "running", now, a.robot)
+
+    def _ahead(self, a: Assignment, now: float) -> None:
+        """Drive (and change tools) ahead of a step that waits for another to end."""
+        place = self._place_of(a.step)
+        pose = self.scene.locations[place].base_pose if place in self.scene.locations else None
+        here = self.ex.robots[a.robot].context.robot.base_pose()[:2]
+        if a.tool_change is None and (pose is None or np.hypot(*(here - np.array(
+                pose[:2]))) < 0.3):
+            self.jobs[a.robot] = Job("staged", a, now)  # there already
+            return
+        parts: list[dict[str, Any]] = []
+        if a.tool_change:
+            parts.append({"include": {"file": str(self.tasks["tool_change"].path.resolve()),
+                                      "params": {"end_effector": a.tool_change}}})
+        parts.append({"navigate": {"to": place}})
+        text = json.dumps({"mission": {"name": f"{a.order_id}/{a.seq} ahead",
+                                       "scene": self.scene.name},
+                           "tree": {"sequence": parts}})
+        self.ex.assign(a.robot, load_mission(tasks_dir() / "step.tree", text=text).root)
+        self.jobs[a.robot] = Job("ahead", a, now)
+        self.log.tool_changes += int(a.tool_change is not None)
+        self.log.assignments.append({"time": round(now, 2), **a.to_json()})
+        if self.recorder is not None:
+            self.recorder.retree(a.robot, f"{a.order_id}/{a.seq} ahead to {place}")
+            self.recorder.decision({"time": round(now, 3), "kind": "ahead", **a.to_json()})
 
     def _tree(self, a: Assignment) -> Any:
         task = self.tasks[a.step.type]
@@ -212,6 +282,9 @@ class OrderCell:
 
     def _ended(self, robot: FleetRobot) -> None:
         job = self.jobs.pop(robot.name, None)
+        if job is not None and job.kind == "ahead" and robot.status == "success":
+            self.jobs[robot.name] = Job("staged", job.assignment, job.started)  # it waits there
+            return
         if job is None or job.kind != "step":
             return
         a, now = job.assignment, self.ex.world.time

@@ -143,6 +143,28 @@ class OrderQueue:
                                                  step["end_effector"])))
         return out
 
+    def waiting(self) -> list[tuple[dict[str, Any], OrderStep, list[tuple[str, int]]]]:
+        """Steps of live orders that may not start yet, each with the steps it waits for (its
+        order's earlier steps not completed, those of the orders it depends on)."""
+        live = {r["id"]: dict(r) for r in self.db.execute(
+            "SELECT * FROM orders WHERE state IN ('stored', 'dispatched', 'running')")}
+        left: dict[str, list[sqlite3.Row]] = {}
+        for step in self.db.execute("SELECT * FROM steps WHERE state NOT IN ('completed', "
+                                    "'failed', 'cancelled') ORDER BY order_id, seq"):
+            left.setdefault(step["order_id"], []).append(step)
+        ready = {(o["id"], st.seq) for o, st in self.ready()}
+        out = []
+        for oid, row in live.items():
+            deps = [(d, st["seq"]) for d in json.loads(row["depends_on"])
+                    for st in left.get(d, [])]
+            for k, step in enumerate(left.get(oid, [])):
+                if step["state"] != "stored" or (oid, step["seq"]) in ready:
+                    continue
+                needs = [(oid, st["seq"]) for st in left[oid][:k]] + deps
+                out.append((row, OrderStep(step["seq"], step["type"], json.loads(step["vals"]),
+                                           step["end_effector"]), needs))
+        return out
+
     def step_state(self, oid: str, seq: int, state: str, now: float, robot: str | None = None,
                    detail: str = "") -> None:
         """A step's change of state (and its order's: running with its first step, completed

@@ -1,6 +1,10 @@
-"""Dispatcher: priority first, then the cheapest robot, a tool change counted in its cost."""
+"""Dispatcher: priority first, then the cheapest robot, a tool change counted in its cost;
+its plan keeps every step after what it waits for and every robot's steps apart."""
 
-from flexbt.orders.dispatcher import Dispatcher, FreeRobot
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from flexbt.orders.dispatcher import Dispatcher, FreeRobot, Waiting
 from flexbt.orders.order import OrderStep
 
 PLACES = {"station_a": 0.0, "station_b": 4.0, "tool_stand": 2.0}
@@ -46,3 +50,74 @@ def test_a_step_avoids_the_robot_it_failed_on_where_another_is_free():
                               [FreeRobot("r1", "gripper", frozenset({("A", 1)})),
                                FreeRobot("r2", "gripper")])
     assert out[0].robot == "r2"
+
+
+def later(oid, priority, at, needs, tool=None, seq=1):
+    o, step = ready(oid, priority, at, tool)
+    return Waiting(o, OrderStep(seq, step.type, step.values, tool), frozenset(needs))
+
+
+def test_a_robot_whose_next_step_waits_drives_and_changes_tools_ahead():
+    out = dispatcher().assign([ready("A", 5, "station_a")],
+                              [FreeRobot("r1", "gripper"), FreeRobot("r2", "gripper")],
+                              [later("B", 5, "station_b", {("A", 1)}, tool="suction")])
+    ahead = next(a for a in out if a.ahead)
+    assert (ahead.order_id, ahead.tool_change) == ("B", "suction")
+    assert next(a for a in out if not a.ahead).order_id == "A"
+
+
+def test_a_routine_order_a_more_urgent_one_waits_on_goes_first():
+    """Priority is inherited: C (9) waits on A (5), so A goes before B (7)."""
+    out = dispatcher().assign([ready("A", 5, "station_a"), ready("B", 7, "station_a")],
+                              [FreeRobot("r1", "gripper")],
+                              [later("C", 9, "station_a", {("A", 1)})])
+    assert [a.order_id for a in out] == ["A"]
+
+
+def test_a_rush_order_stays_with_the_robot_driving_ahead_for_it():
+    """r2 began the rush step by driving ahead for it; r1, free sooner, does not take it."""
+    out = dispatcher().assign([ready("R", 10, "station_b", tool="suction")],
+                              [FreeRobot("r1", "gripper"),
+                               FreeRobot("r2", "suction", busy_s=1.0, place="station_b",
+                                         ahead_for=("R", 1))])
+    assert out == []
+    plan = dispatcher().plan([ready("R", 10, "station_b", tool="suction")],
+                             [FreeRobot("r1", "gripper"),
+                              FreeRobot("r2", "suction", busy_s=1.0, place="station_b",
+                                        ahead_for=("R", 1))])
+    assert plan.first("r2").assignment.order_id == "R"
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(st.lists(st.tuples(st.integers(1, 10), st.sampled_from(sorted(PLACES)),
+                          st.sampled_from(["gripper", "suction", None]),
+                          st.integers(0, 3)), min_size=1, max_size=10),
+       st.lists(st.tuples(st.sampled_from(["gripper", "suction"]), st.floats(0, 30)),
+                min_size=1, max_size=3))
+def test_a_plan_keeps_steps_after_what_they_wait_for_and_each_robots_steps_apart(steps, fleet):
+    """Each step of a random queue (some waiting on an earlier one) is planned once, after what
+    it waits for, and a robot's steps follow one another with the way between them."""
+    robots = [FreeRobot(f"r{k}", tool, busy_s=busy, place="station_a" if busy else None)
+              for k, (tool, busy) in enumerate(fleet)]
+    d = Dispatcher(lambda robot, place: abs(1.0 - PLACES[place]),
+                   lambda a, b: abs(PLACES[a] - PLACES[b]), lambda step: step.values["at"])
+    ready_now, waiting = [], []
+    for k, (priority, at, tool, dep) in enumerate(steps):
+        if dep and k >= dep:
+            waiting.append(later(f"O{k}", priority, at, {(f"O{k - dep}", 1)}, tool))
+        else:
+            ready_now.append(ready(f"O{k}", priority, at, tool))
+    plan = d.plan(ready_now, robots, waiting)
+    assert sorted(p.assignment.order_id for p in plan.steps) == sorted(f"O{k}" for k in
+                                                                       range(len(steps)))
+    end = {p.assignment.order_id: p.end_s for p in plan.steps}
+    for w in waiting:
+        mine = next(p for p in plan.steps if p.assignment.order_id == w.order["id"])
+        assert all(mine.begin_s >= end[n[0]] - 1e-9 for n in w.needs)
+    for r in robots:
+        mine = [p for p in plan.steps if p.assignment.robot == r.name]
+        free = r.busy_s
+        for p in mine:
+            assert p.begin_s >= free + p.assignment.cost_s - 1e-9
+            free = p.end_s
+    assert abs(plan.makespan_s - max(end.values())) < 1e-5

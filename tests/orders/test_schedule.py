@@ -33,3 +33,20 @@ def test_remaining_work_follows_the_longest_chain_of_waiting_orders():
 def test_allocation_is_timed_with_100_orders_and_10_robots():
     times = allocation_ms(OPTIONS, repeats=5)
     assert len(times) == 5 and all(t > 0 for t in times)
+
+
+@settings(max_examples=4, deadline=None, derandomize=True)
+@given(st.integers(0, 10_000))
+def test_priority_first_ends_the_top_priority_no_later_than_the_dispatcher(seed):
+    """The priority-first optimum: its highest priority ends no later than in the dispatcher's
+    play-out, and its makespan is no shorter than the optimum that ignores priorities."""
+    jobs = instance(seed, OPTIONS)[:8]
+    top = max(j.priority for j in jobs)
+    greedy = dispatcher_schedule(jobs, 3, DISTANCE, HOME, OPTIONS)
+    first = optimal_schedule(jobs, 3, DISTANCE, HOME, OPTIONS, time_limit=10, priorities=True)
+    blind = optimal_schedule(jobs, 3, DISTANCE, HOME, OPTIONS, time_limit=10)
+    if first["optimal"] and blind["optimal"]:
+        assert first["makespan_s"] >= blind["makespan_s"] - 0.1
+        if top in first["last_end_s"]:
+            dispatched = [greedy["ended"][j.key] for j in jobs if j.priority == top]
+            assert first["last_end_s"][top] <= max(dispatched) + 0.1
