@@ -7,7 +7,7 @@ import pinocchio as pin
 
 from flexbt.events import WorldModelEvent
 from flexbt.motion.frames import DOWN
-from flexbt.skill import Param, Steps, StepsSkill
+from flexbt.skill import MotionStatus, Param, Steps, StepsSkill
 
 from .manipulation import believed_shape
 
@@ -20,6 +20,8 @@ GAP = 0.012       # m kept between the object and the others the robot knows of
 EDGE = 0.06       # m kept from the edges (walls) of the place
 MAX_SPOTS = 12    # free spots tried for reach
 HAND_ROOM = 0.08  # m more kept from the object named in clear_of (room for the hand around it)
+LOOK_TILT = 0.8   # rad: the head's tilt for the look at the place (as perceive's)
+LOOK_SETTLE = 0.5  # s for the head to reach it
 
 
 class Place(StepsSkill):
@@ -46,24 +48,16 @@ class Place(StepsSkill):
             places = [n for n, loc in scene.locations.items() if loc.center is not None]
             self.reason = f"unknown place '{target}'; places are: {', '.join(sorted(places))}"
             return
-        loc = scene.locations[target]
-        self.surface_z = loc.center[2]
-        z = loc.center[2] + ctx.held_drop + DROP
-        spots = self._free_spots(loc)
-        if not spots:
-            self.reason = f"no free spot on {target}"
-            return
-        state = ctx.robot.state()
+        self.loc = scene.locations[target]
+        self.surface_z = self.loc.center[2]
         self.pre = None
-        for spot in spots[:MAX_SPOTS]:  # the first free spot that the arm reaches
-            self.pre = self._reachable(state, spot, z)
-            if self.pre is not None:
-                break
-        if self.pre is None:
-            self.reason = f"no free spot on {target} within the arm's reach from here"
-            return
+        self.looked_at = ctx.time
+        if self._looks():
+            ctx.robot.set_head(0.0, LOOK_TILT)
         s = Steps(ctx, [])
         s.steps = [
+            ("look", self._look),
+            ("choose a spot", self._choose),
             ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre))),
             ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
                                                                  [0, 0, -1], APPROACH - TOUCH))),
@@ -79,6 +73,34 @@ class Place(StepsSkill):
         ]
         self.steps = s
         self.feedback_message = f"placing {ctx.held} on {target}"
+
+    def _looks(self) -> bool:
+        """A robot with a head looks at the place first: what stands there, and what the
+        robot has not seen yet, is in the way of a spot (a part set down on a cup it did not
+        know of pushes it over)."""
+        return self.ctx.robot.spec.head is not None and self.ctx.perception is not None
+
+    def _look(self) -> MotionStatus | None:
+        if not self._looks():
+            return None
+        if self.ctx.time - self.looked_at < LOOK_SETTLE:
+            return MotionStatus.RUNNING
+        self.ctx.perception.look("head")
+        return None
+
+    def _choose(self) -> str | None:
+        """The first free spot the arm reaches, from what the robot knows now."""
+        ctx, target = self.ctx, self.params["on"]
+        z = self.surface_z + ctx.held_drop + DROP
+        spots = self._free_spots(self.loc)
+        if not spots:
+            return f"no free spot on {target}"
+        state = ctx.robot.state()
+        for spot in spots[:MAX_SPOTS]:
+            self.pre = self._reachable(state, spot, z)
+            if self.pre is not None:
+                return None
+        return f"no free spot on {target} within the arm's reach from here"
 
     def _reachable(self, state, spot: np.ndarray, z: float) -> pin.SE3 | None:
         """The pose above ``spot`` (the tool turned as IK finds it there) from which the hand,

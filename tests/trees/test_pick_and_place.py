@@ -46,3 +46,23 @@ def test_place_without_holding_says_so(tmp_path):
     path.write_text("tree: {place: {on: tray}}\n")
     result = Executive(load_mission(path)).run()
     assert result.failures[0]["reason"] == "not holding anything"
+
+
+def test_a_part_is_set_down_clear_of_what_the_robot_had_not_seen_there(pick):
+    """Station B holds a blue cup and a red box the robot never perceived: place looks first,
+    so they are in its world model, the part stands clear of them and they stand where they
+    were (seed 24 of crowded_station set a cylinder down on that unseen cup)."""
+    ex = pick("orange_cylinder", seed=24, then="    - navigate: {to: station_b}\n"
+              "    - place: {on: station_b}\n")
+    before = {n: GroundTruth(ex.world).object_pose(n).position.copy()
+              for n in ("blue_cup", "red_box")}
+    result = ex.run()
+    assert result.status == "success", result.failures
+    truth = GroundTruth(ex.world)
+    placed = truth.object_pose("orange_cylinder").position
+    known = ex.context.perception.world_model.objects
+    for name, was in before.items():
+        assert name in known
+        now = truth.object_pose(name).position
+        assert np.linalg.norm(now - was) < 0.005
+        assert np.linalg.norm(placed[:2] - now[:2]) > 0.06
