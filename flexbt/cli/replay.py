@@ -166,7 +166,13 @@ def _tree_picture(rec, args: argparse.Namespace) -> int:
 def _print_comparison(out: dict, as_json: bool, what: str) -> int:
     if as_json:
         print_json(out)
-    elif out["diverged"]:
+        return EXIT_FAILED if out["diverged"] else EXIT_OK
+    changed = out.get("versions_changed") or {}
+    if changed:
+        err_console.print("[yellow]note:[/] recorded with " + ", ".join(
+            f"{n} {a or '(none)'} (now {b or 'none'})" for n, (a, b) in changed.items())
+            + ": a run may take another course on other versions", highlight=False)
+    if out["diverged"]:
         d = out["first_difference"]
         extra = ""
         if "max_joint_difference" in d:

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from flexbt import __version__
+from flexbt.record import versions
 from flexbt.record.recorder import (
     START_STATE,
     Recorder,
@@ -114,7 +115,8 @@ class FleetRecorder:
             "realtime": str(executive.realtime).lower(), "timestep": f"{world.timestep:g}",
             "time_limit_s": f"{mission.time_limit:g}",
             "command_line": json.dumps(main.command_line),
-            "started": datetime.now(UTC).isoformat(timespec="seconds")})
+            "started": datetime.now(UTC).isoformat(timespec="seconds"),
+            "versions": json.dumps(versions.installed())})
         main._attach("scene config", Path(world.scene.config_path))
         for topic, schema_name in FLEET_TOPICS.items():
             main._channel(topic, schema_name)

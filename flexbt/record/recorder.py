@@ -40,6 +40,7 @@ from flexbt.events import (
     SkillEvent,
     WorldModelEvent,
 )
+from flexbt.record import versions
 from flexbt.record.data_snapshot import DataSnapshot
 from flexbt.record.live import LiveStream
 from flexbt.record.mcap_file import McapFile, NoFile
@@ -307,6 +308,7 @@ class Recorder:
             "timestep": f"{world.timestep:g}", "time_limit_s": f"{mission.time_limit:g}",
             "command_line": json.dumps(self.command_line),
             "started": datetime.now(UTC).isoformat(timespec="seconds"),
+            "versions": json.dumps(versions.installed()),
         })
 
     def _attach(self, label: str, path: Path) -> None:

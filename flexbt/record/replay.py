@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from flexbt.errors import FlexbtError
+from flexbt.record import versions
 from flexbt.record.recording import Recording
 
 STATUS_NAME = {"S": "SUCCESS", "F": "FAILURE", "R": "RUNNING", "-": "INVALID"}
@@ -263,7 +264,8 @@ def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | Non
     if mismatch:
         return {"a": str(rec.path), "b": "", "ticks_a": len(rec.ticks), "ticks_b": 0,
                 "diverged": True, "ticks_compared": 0, "resim_status": "not run",
-                "first_difference": {"tick": 0, "time": 0.0, "detail": mismatch}}
+                "first_difference": {"tick": 0, "time": 0.0, "detail": mismatch},
+                "versions_changed": versions.changed(rec.info.get("versions"))}
     with tempfile.TemporaryDirectory() as tmp:
         path = record or Path(tmp) / "resim.mcap"
         recorder = (FleetRecorder if rec.robots else Recorder)(
@@ -281,6 +283,7 @@ def resimulate(rec: Recording, skills: tuple[Path, ...] = (), record: Path | Non
     out = diff(rec, again)
     out["ticks_compared"] = min(out["ticks_a"], out["ticks_b"])
     out["resim_status"] = result.status
+    out["versions_changed"] = versions.changed(rec.info.get("versions"))
     return out
 
 

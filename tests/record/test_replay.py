@@ -54,6 +54,22 @@ def test_resim_reports_no_divergence(recorded, capsys):
     assert main(["replay", "--resim", str(recorded[0]), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["diverged"] is False and out["ticks_compared"] == recorded[1].ticks
+    assert out["versions_changed"] == {}
+
+
+def test_a_recording_names_the_versions_it_was_made_with(recorded, monkeypatch):
+    """The metadata names MuJoCo's version (and the others'); a re-simulation on another one
+    is told what changed."""
+    import mujoco
+
+    from flexbt.record import versions
+
+    rec = Recording.open(recorded[0])
+    made = json.loads(rec.info["versions"])
+    assert made["mujoco"] == mujoco.__version__ and set(made) == set(versions.PACKAGES)
+    monkeypatch.setattr(versions, "installed", lambda: {**made, "mujoco": "9.9.9"})
+    assert versions.changed(rec.info["versions"]) == {"mujoco": [mujoco.__version__, "9.9.9"]}
+    assert versions.changed(None) == {}
 
 
 def test_diff_finds_the_first_differing_tick(recorded, short_mission, tmp_path, capsys):
