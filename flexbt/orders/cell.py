@@ -13,7 +13,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -56,7 +56,9 @@ class OrderCell:
                  tasks: dict[str, TaskType] | None = None, time_limit: float = 3600.0) -> None:
         self.queue = queue
         self.tasks = tasks or load_tasks()
-        self.options = options or DispatchOptions()
+        # one robot at a place at a time (the fleet's resources): a robot drives ahead only
+        # to a place no other robot's planned work needs first
+        self.options = replace(options or DispatchOptions(), exclusive_places=True)
         spots = [f"park_{k + 1}" for k in range(robots)]
         text = json.dumps({"mission": {"name": "shift", "scene": scene, "seed": seed,
                                        "time_limit": time_limit},
@@ -138,7 +140,7 @@ class OrderCell:
         if self.queue.version != self._read_at:
             self._fail_orphans(now)
         free = [r for r in ex.robots.values() if r.status not in ("running", "broken")
-                or (r.status == "running" and self.jobs.get(r.name, Job(_PARK)).kind == _PARK)]
+                or (r.status == "running" and self._interruptible(r.name))]
         key = (self.queue.version, tuple(r.name for r in free))
         if free and key != self._dispatched:
             self._dispatch(free, now)
@@ -150,6 +152,13 @@ class OrderCell:
             self._pending = any(o["state"] not in ENDED for o in self.queue.orders())
             self._read_at = self.queue.version
         return self._pending or bool(self.arrivals)
+
+    def _interruptible(self, robot: str) -> bool:
+        """A drive home, or a drive ahead of a step with no tool change in it: work may stop
+        it anywhere (a tool change half done may not)."""
+        job = self.jobs.get(robot, Job(_PARK))
+        return job.kind == _PARK or (job.kind == "ahead" and job.assignment is not None
+                                     and job.assignment.tool_change is None)
 
     def _dispatch(self, free: list[FleetRobot], now: float) -> None:
         # a part one robot is working on is no one else's until that step ends
@@ -210,7 +219,12 @@ class OrderCell:
 
     def _start(self, a: Assignment, now: float) -> None:
         robot = self.ex.robots[a.robot]
-        if robot.status == "running":  # driving home: it gives way to work
+        job = self.jobs.get(a.robot)
+        if a.ahead and job is not None and job.kind in ("ahead", "staged") and \
+                job.assignment is not None and (job.assignment.order_id, job.assignment.seq) \
+                == (a.order_id, a.seq):
+            return  # already on its way there (or there)
+        if robot.status == "running":  # driving home or ahead: it gives way to work
             self.ex.halt(a.robot)
         if a.ahead:
             self._ahead(a, now)

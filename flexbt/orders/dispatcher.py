@@ -46,6 +46,8 @@ class DispatchOptions:
     effort: int = 4000            # step-on-robot trials per decision, at most (big queues)
     seed: int = 0                 # the random list orders'
     drive_ahead: bool = True      # a robot whose next step waits drives (and changes tool) ahead
+    exclusive_places: bool = False  # one robot at a place (the cell's): none waits where
+    #                                 another's planned work comes first
 
     def __post_init__(self) -> None:
         if self.speed <= 0 or self.tool_change_s < 0 or self.max_attempts < 1:
@@ -185,10 +187,24 @@ class Dispatcher:
                 continue
             if first.ready:
                 out.append(first.assignment)
-            elif self.options.drive_ahead and first.assignment.cost_s > 0.0:
+            elif self.options.drive_ahead and first.assignment.cost_s > 0.0 and (
+                    not self.options.exclusive_places or self._free_to_wait_at(first, plan)):
                 out.append(replace(first.assignment, ahead=True))
         names = [r.name for r in robots]
         return sorted(out, key=lambda a: (a.ahead, -a.priority, names.index(a.robot)))
+
+    def _free_to_wait_at(self, first: Planned, plan: Plan) -> bool:
+        """Whether a robot may wait where ``first`` begins: no other robot's planned step
+        works there before it begins (a robot waiting at a station holds it: the step it waits
+        for may need that very place)."""
+        place = self.place_of(first.assignment.step)
+        for p in plan.steps:
+            if p.assignment.robot == first.assignment.robot or p.begin_s >= first.begin_s:
+                continue
+            if place in (self.place_of(p.assignment.step), self.end_of(p.assignment.step)) or (
+                    place == "tool_stand" and p.assignment.tool_change):
+                return False
+        return True
 
     def plan(self, ready: list[tuple[dict[str, Any], OrderStep]], robots: list[FreeRobot],
              waiting: list[Waiting] = ()) -> Plan:  # type: ignore[assignment]

@@ -121,3 +121,20 @@ def test_a_plan_keeps_steps_after_what_they_wait_for_and_each_robots_steps_apart
             assert p.begin_s >= free + p.assignment.cost_s - 1e-9
             free = p.end_s
     assert abs(plan.makespan_s - max(end.values())) < 1e-5
+
+
+def test_with_one_robot_a_place_none_waits_where_another_works_first():
+    """B waits on A, and both are at station A: r2 would drive ahead there and wait, but with
+    one robot at a place (the cell's), the place is A's first, so r2 does not go."""
+    from dataclasses import replace as with_
+
+    from flexbt.orders.dispatcher import DispatchOptions
+
+    queue = ([ready("A", 5, "station_a")], [FreeRobot("r1", "gripper"),
+                                            FreeRobot("r2", "suction")],
+             [later("B", 5, "station_a", {("A", 1)}, tool="suction")])
+    shared = dispatcher().assign(*queue)
+    assert any(a.ahead and a.robot == "r2" for a in shared)
+    d = dispatcher()
+    d.options = with_(d.options, exclusive_places=True)
+    assert not any(a.ahead for a in d.assign(*queue))
