@@ -73,7 +73,8 @@ class OrderCell:
         self.avoid: dict[str, set[tuple[str, int]]] = {r: set() for r in self.ex.robots}
         self.log = ShiftLog(busy_s=dict.fromkeys(self.ex.robots, 0.0))
         self.dispatcher = Dispatcher(self._travel, self._between, self._place_of, self.options,
-                                     self._end_of)
+                                     self._end_of, single_tools=frozenset(
+                                         self.scene.tools.slots if self.scene.tools else ()))
         self._travel_cache: dict[tuple[str, tuple[float, float], str], float] = {}
         self.arrivals: list[tuple[float, Order]] = []
         self.recorder: Any = None  # a FleetRecorder: new trees and decisions go into it
@@ -188,11 +189,22 @@ class OrderCell:
                         (job.assignment.order_id, job.assignment.seq):
                     del self.jobs[r.name]
 
+    def _tool_coming(self, robot: FleetRobot) -> str | None:
+        """The tool the robot has, or is on its way to mount (a tool taken off the stand is no
+        one else's from the moment a robot sets out for it)."""
+        job = self.jobs.get(robot.name)
+        a = job.assignment if job is not None and job.kind != _PARK else None
+        if a is not None and a.step.type == "tool_change":
+            return a.step.values.get("end_effector") or a.step.end_effector or robot.context.tool
+        if a is not None and a.tool_change:
+            return a.tool_change
+        return robot.context.tool
+
     def _robots(self, free: list[FleetRobot], now: float) -> list[FreeRobot]:
         """Every working robot as the dispatcher plans with it: the free ones from where they
         stand, the busy ones from when and where their step should end."""
         own = self.scene.tools.mounted if self.scene.tools else None
-        mounted = {r.name: r.context.tool for r in self.ex.robots.values()}
+        mounted = {r.name: self._tool_coming(r) for r in self.ex.robots.values()}
         free_names = {r.name for r in free}
         out = []
         for r in self.ex.robots.values():

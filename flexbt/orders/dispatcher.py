@@ -158,18 +158,20 @@ class _Slot:
 class Dispatcher:
     """Assigns with the cell's estimates: ``travel(robot, place)`` and ``between(place,
     place)`` in metres, ``place_of(step)``, where a step starts, ``end_of(step)``, where it
-    ends (its start by default), and ``duration_of(step)`` (s; its type's estimate by
-    default)."""
+    ends (its start by default), ``duration_of(step)`` (s; its type's estimate by default);
+    ``single_tools``: the tools the cell has one of (one robot takes each in a plan)."""
 
     def __init__(self, travel: Callable[[str, str], float], between: Callable[[str, str], float],
                  place_of: Callable[[OrderStep], str],
                  options: DispatchOptions | None = None,
                  end_of: Callable[[OrderStep], str] | None = None,
-                 duration_of: Callable[[OrderStep], float] | None = None) -> None:
+                 duration_of: Callable[[OrderStep], float] | None = None,
+                 single_tools: frozenset[str] = frozenset()) -> None:
         self.travel, self.between, self.place_of = travel, between, place_of
         self.end_of = end_of or place_of
         self.options = options or DispatchOptions()
         self.duration_of = duration_of or (lambda step: self.options.step_s.get(step.type, 0.0))
+        self.single_tools = single_tools  # tools the cell has one of
         self._best: list[Key] = []  # the last decision's list order: tried first next time
         self._memo: dict[tuple[str, str, bool], float] = {}
         self.last_plan: Plan | None = None
@@ -278,6 +280,11 @@ class Dispatcher:
         order that is ready goes first on the robot that frees up first."""
         line: dict[str, list[_Slot]] = {r.name: [] for r in robots}
         end: dict[Key, float] = {}
+        # a tool the cell has one of goes to one robot in a plan: the one that has it, or the
+        # first planned to take it
+        claims = {r.tool: r.name for r in robots if r.tool in self.single_tools}
+        claims.update({t: "" for r in robots for t in r.taken if t in self.single_tools
+                       and t not in claims})
         left = list(keys)
         while left:
             i = next((i for i, k in enumerate(left) if all(
@@ -286,8 +293,10 @@ class Dispatcher:
                 break  # what is left waits on what is not given (or a cycle)
             item = by_key[left.pop(i)]
             after = max((end.get(n, running.get(n, 0.0)) for n in item.needs), default=0.0)
-            slot = self._slot_for(item, robots, line, after)
+            slot = self._slot_for(item, robots, line, after, claims)
             if slot is not None:
+                if slot[2].tool in self.single_tools:
+                    claims.setdefault(slot[2].tool, slot[0])
                 tl = line[slot[0]]
                 tl.insert(slot[1], slot[2])
                 for k in range(slot[1] + 1, len(tl)):  # a step without a tool keeps the one before
@@ -310,9 +319,10 @@ class Dispatcher:
                 round(max(last.values(), default=0.0), 6))
 
     def _slot_for(self, item: _Item, robots: list[FreeRobot], line: dict[str, list[_Slot]],
-                  after: float) -> tuple[str, int, _Slot] | None:
-        pool = [r for r in robots
-                if self._wanted_tool(item.step, r.tool) not in r.taken]
+                  after: float, claims: dict[str | None, str]) -> tuple[str, int, _Slot] | None:
+        want = self._wanted_tool(item.step, None)
+        pool = [r for r in robots if self._wanted_tool(item.step, r.tool) not in r.taken
+                and claims.get(want, r.name) == r.name]
         pool = [r for r in pool if item.key not in r.avoid] or pool
         rush = item.order["priority"] >= 10 and item.ready
         if rush and pool:  # a rush order: the first robot to free up

@@ -138,3 +138,19 @@ def test_with_one_robot_a_place_none_waits_where_another_works_first():
     d = dispatcher()
     d.options = with_(d.options, exclusive_places=True)
     assert not any(a.ahead for a in d.assign(*queue))
+
+
+def test_a_tool_the_cell_has_one_of_goes_to_one_robot_in_a_plan():
+    """Two orders each want the suction tool: the cell has one, so one robot takes both (the
+    other would drive to an empty slot)."""
+    d = Dispatcher(lambda robot, place: abs(WHERE[robot] - PLACES[place]),
+                   lambda a, b: abs(PLACES[a] - PLACES[b]), lambda step: step.values["at"],
+                   single_tools=frozenset({"suction"}))
+    plan = d.plan([ready("A", 5, "station_a", tool="suction"),
+                   ready("B", 5, "station_b", tool="suction")],
+                  [FreeRobot("r1", "gripper"), FreeRobot("r2", "gripper")])
+    assert len({p.assignment.robot for p in plan.steps}) == 1 and len(plan.steps) == 2
+    held = d.plan([ready("A", 5, "station_a", tool="suction")],
+                  [FreeRobot("r1", "gripper", taken=frozenset({"suction"})),
+                   FreeRobot("r2", "suction", busy_s=20.0, place="station_b")])
+    assert [p.assignment.robot for p in held.steps] == ["r2"]
