@@ -146,6 +146,7 @@ class OrderCell:
         if free and key != self._dispatched:
             self._dispatch(free, now)
             self._dispatched = key
+        self._make_way(ex)
         for robot in ex.robots.values():
             if robot.status in ("success", "failure", "idle") and robot.name not in self.jobs:
                 self._park(robot)
@@ -153,6 +154,16 @@ class OrderCell:
             self._pending = any(o["state"] not in ENDED for o in self.queue.orders())
             self._read_at = self.queue.version
         return self._pending or bool(self.arrivals)
+
+    def _make_way(self, ex: FleetExecutive) -> None:
+        """A robot waiting at a place for its step gives the place up (drives home) when
+        another robot waits for it: the step it waits for may be that robot's."""
+        waited = {b for w in ex.coordinator.waits.values() if w.kind == "resource"
+                  for b in w.blockers}
+        for name in waited:
+            job = self.jobs.get(name)
+            if job is not None and job.kind == "staged":
+                del self.jobs[name]
 
     def _interruptible(self, robot: str) -> bool:
         """A drive home, or a drive ahead of a step with no tool change in it: work may stop
