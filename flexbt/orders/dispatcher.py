@@ -19,7 +19,7 @@ most one step. The plan is a value (:meth:`Dispatcher.plan`) that can be printed
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -177,7 +177,7 @@ class Dispatcher:
         self.last_plan: Plan | None = None
 
     def assign(self, ready: list[tuple[dict[str, Any], OrderStep]], robots: list[FreeRobot],
-               waiting: list[Waiting] = ()) -> list[Assignment]:  # type: ignore[assignment]
+               waiting: Sequence[Waiting] = ()) -> list[Assignment]:
         """Steps for the free robots now: each free robot's first step in the best plan, where
         that step is ready; where it waits, the drive to it (and its tool change) ahead."""
         plan = self.plan(ready, robots, waiting)
@@ -209,7 +209,7 @@ class Dispatcher:
         return True
 
     def plan(self, ready: list[tuple[dict[str, Any], OrderStep]], robots: list[FreeRobot],
-             waiting: list[Waiting] = ()) -> Plan:  # type: ignore[assignment]
+             waiting: Sequence[Waiting] = ()) -> Plan:
         """The best plan found of every step given on ``robots``."""
         self._memo.clear()
         items = [_Item(o, s, frozenset(), True) for o, s in ready]
