@@ -128,7 +128,6 @@ def test_with_one_robot_a_place_none_waits_where_another_works_first():
     one robot at a place (the cell's), the place is A's first, so r2 does not go."""
     from dataclasses import replace as with_
 
-    from flexbt.orders.dispatcher import DispatchOptions
 
     queue = ([ready("A", 5, "station_a")], [FreeRobot("r1", "gripper"),
                                             FreeRobot("r2", "suction")],
