@@ -7,6 +7,7 @@ import pinocchio as pin
 
 from flexbt.events import WorldModelEvent
 from flexbt.motion.frames import DOWN
+from flexbt.motion.pipeline import ArmMotion
 from flexbt.skill import MotionStatus, Param, Steps, StepsSkill
 
 from .manipulation import believed_shape
@@ -51,6 +52,7 @@ class Place(StepsSkill):
         self.loc = scene.locations[target]
         self.surface_z = self.loc.center[2]
         self.pre = None
+        self.released = ""
         self.looked_at = ctx.time
         if self._looks():
             ctx.robot.set_head(0.0, LOOK_TILT)
@@ -68,8 +70,7 @@ class Place(StepsSkill):
                 guard=TOUCH_FORCE)),
             ("release", s.gripper(self._release_width())),
             ("detach", self._detach),
-            ("retreat", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
-                                                                 [0, 0, 1], APPROACH))),
+            ("retreat", s.move(self._plan_retreat)),
         ]
         self.steps = s
         self.feedback_message = f"placing {ctx.held} on {target}"
@@ -143,8 +144,18 @@ class Place(StepsSkill):
             grid.sort(key=lambda p: float(np.linalg.norm(p - base)))
         return [p for p in grid if all(np.linalg.norm(p - o) >= room for o, room in others)]
 
+    def _plan_retreat(self) -> ArmMotion:
+        """Straight up from the part just let go: the pads may start touching it (its believed
+        box, padded, is where they are), as MoveIt lets a retreat touch what was released."""
+        ctx, scene = self.ctx, self.ctx.motion.scene
+        if scene is None or not self.released:
+            return ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, 1], APPROACH)
+        with scene.allowing(self.released):
+            return ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, 1], APPROACH)
+
     def _detach(self) -> str | None:
         ctx = self.ctx
+        self.released = ctx.held or ""
         if ctx.held is not None:
             ctx.motion.checker.detach(ctx.held)
             if ctx.perception is not None:

@@ -68,3 +68,10 @@ def test_a_good_cup_against_a_dark_tray_shows_no_marks_at_its_outline():
     pose = session.camera("head").pose(session.model.state_configuration(robot.state()))
     assert side_marks(look.image, pose, cup, world.scene.objects.get("red_cup").height) < \
         MARK_PIXELS
+
+
+def test_the_retreat_from_a_part_just_set_aside_may_touch_it():
+    """inspection_loop seed 94: the flawed yellow box set in bin B, the pads start inside its
+    believed (padded) box, and the retreat was refused at 0.000 m as a collision with it."""
+    result = Executive(load_mission(TREES / "inspection_loop.tree"), seed=94).run()
+    assert result.ok, (result.failures, result.expectations)
