@@ -254,11 +254,7 @@ class OrderCell:
             return
         self.ex.assign(a.robot, self._tree(a))
         self.jobs[a.robot] = Job("step", a, now)
-        self.log.tool_changes += int(a.tool_change is not None)
-        self.log.assignments.append({"time": round(now, 2), **a.to_json()})
-        if self.recorder is not None:
-            self.recorder.retree(a.robot, f"{a.order_id}/{a.seq} {a.step.type}")
-            self.recorder.decision({"time": round(now, 3), "kind": "assign", **a.to_json()})
+        self._logged(a, now, "assign", f"{a.order_id}/{a.seq} {a.step.type}")
         self.queue.step_state(a.order_id, a.seq, "dispatched", now, a.robot,
                               f"cost {a.cost_s:.1f} s (travel {a.travel_s:.1f}, tool "
                               f"{a.tool_s:.1f})")
@@ -273,32 +269,37 @@ class OrderCell:
                 pose[:2]))) < 0.3):
             self.jobs[a.robot] = Job("staged", a, now)  # there already
             return
-        parts: list[dict[str, Any]] = []
-        if a.tool_change:
-            parts.append({"include": {"file": str(self.tasks["tool_change"].path.resolve()),
-                                      "params": {"end_effector": a.tool_change}}})
-        parts.append({"navigate": {"to": place}})
+        parts = [*self._tool_change(a), {"navigate": {"to": place}}]
         text = json.dumps({"mission": {"name": f"{a.order_id}/{a.seq} ahead",
                                        "scene": self.scene.name},
                            "tree": {"sequence": parts}})
         self.ex.assign(a.robot, load_mission(tasks_dir() / "step.tree", text=text).root)
         self.jobs[a.robot] = Job("ahead", a, now)
+        self._logged(a, now, "ahead", f"{a.order_id}/{a.seq} ahead to {place}")
+
+    def _logged(self, a: Assignment, now: float, kind: str, label: str) -> None:
+        """An assignment begun: in the shift's log, and (recording) the robot's new tree and
+        the decision."""
         self.log.tool_changes += int(a.tool_change is not None)
         self.log.assignments.append({"time": round(now, 2), **a.to_json()})
         if self.recorder is not None:
-            self.recorder.retree(a.robot, f"{a.order_id}/{a.seq} ahead to {place}")
-            self.recorder.decision({"time": round(now, 3), "kind": "ahead", **a.to_json()})
+            self.recorder.retree(a.robot, label)
+            self.recorder.decision({"time": round(now, 3), "kind": kind, **a.to_json()})
+
+    def _tool_change(self, a: Assignment) -> list[dict[str, Any]]:
+        """The tool change the assignment makes first, as a tree part (none: [])."""
+        if not a.tool_change:
+            return []
+        return [{"include": {"file": str(self.tasks["tool_change"].path.resolve()),
+                             "params": {"end_effector": a.tool_change}}}]
 
     def _tree(self, a: Assignment) -> Any:
         task = self.tasks[a.step.type]
         values = dict(a.step.values)
         if task.uses_object:
             values["at"] = self.object_at[values["object"]]
-        parts = []
-        if a.tool_change:
-            parts.append({"include": {"file": str(self.tasks["tool_change"].path.resolve()),
-                                      "params": {"end_effector": a.tool_change}}})
-        parts.append({"include": {"file": str(task.path.resolve()), "params": values}})
+        parts = [*self._tool_change(a),
+                 {"include": {"file": str(task.path.resolve()), "params": values}}]
         text = json.dumps({"mission": {"name": f"{a.order_id}/{a.seq}",
                                        "scene": self.scene.name},
                            "tree": {"sequence": parts}})

@@ -66,13 +66,7 @@ def test_a_box_hemmed_in_by_its_neighbours_is_freed_by_moving_one_aside():
     # cylinder, both taller than it; every way of closing the jaws puts the palm into one of
     # them (the descent used to push into it). Now the grasp refuses before moving, `blocked`
     # names the neighbour in the way, and it is set aside on the station first.
-    from flexbt.events import SkillEvent
-
-    executive = Executive(load_mission(TREES / "restock_shelf.tree"), seed=30)
-    events = []
-    executive.world.events.subscribe(
-        lambda e: events.append(e) if isinstance(e, SkillEvent) else None)
-    result = executive.run()
+    result, events = _run_with_skill_events("restock_shelf.tree", 30)
     assert result.ok, result.failures
     refused = [e for e in events if e.skill == "grasp" and e.event == "failure"]
     assert refused and "meets a perceived neighbour" in refused[0].reason
@@ -150,12 +144,17 @@ def test_a_cup_beside_a_neighbour_is_approached_turned_as_the_check_found_it_cle
     # pick_and_place seed 17: the red cup stands 8 cm from the orange cylinder. The neighbour
     # check found a turn of the hand about the tool axis clear of it; the approach, planned 10 cm
     # above with the turn free again, kept the arm's own turn, and the descent met the cylinder
+    result, events = _run_with_skill_events("pick_and_place.tree", 17)
+    assert result.ok, result.failures
+    assert not [e for e in events if e.skill == "grasp" and e.event == "failure"]
+
+
+def _run_with_skill_events(tree: str, seed: int):
+    """A mission of ``trees/`` run at ``seed``, and the skill events it sent."""
     from flexbt.events import SkillEvent
 
-    executive = Executive(load_mission(TREES / "pick_and_place.tree"), seed=17)
+    executive = Executive(load_mission(TREES / tree), seed=seed)
     events = []
     executive.world.events.subscribe(
         lambda e: events.append(e) if isinstance(e, SkillEvent) else None)
-    result = executive.run()
-    assert result.ok, result.failures
-    assert not [e for e in events if e.skill == "grasp" and e.event == "failure"]
+    return executive.run(), events
