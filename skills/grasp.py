@@ -11,6 +11,7 @@ from flexbt.skill import Param, Steps, StepsSkill
 
 from .manipulation import (
     CLEARANCE,
+    LIFT_AT_LEAST,
     believed_shape,
     clear_grasps,
     grasp_height,
@@ -92,8 +93,8 @@ class Grasp(StepsSkill):
                                                                  [0, 0, -1], APPROACH))),
             ("close", s.gripper(0.0, self.params["force"])),
             ("check", self._check_hold),
-            ("lift", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
-                                                              [0, 0, 1], APPROACH))),
+            ("lift", s.move(lambda: ctx.motion.plan_cartesian(
+                ctx.robot.state(), [0, 0, 1], APPROACH, at_least=LIFT_AT_LEAST))),
             ("check after lift", self._check_hold),
         ]
         self.steps = s

@@ -10,7 +10,7 @@ from flexbt.motion.frames import DOWN
 from flexbt.motion.pipeline import ArmMotion
 from flexbt.skill import MotionStatus, Param, Steps, StepsSkill
 
-from .manipulation import believed_shape
+from .manipulation import LIFT_AT_LEAST, believed_shape
 
 APPROACH = 0.10   # m above the place pose for the approach and the retreat
 DROP = 0.01       # m above the surface at release, as perceived
@@ -149,9 +149,11 @@ class Place(StepsSkill):
         box, padded, is where they are), as MoveIt lets a retreat touch what was released."""
         ctx, scene = self.ctx, self.ctx.motion.scene
         if scene is None or not self.released:
-            return ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, 1], APPROACH)
+            return ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, 1], APPROACH,
+                                             at_least=LIFT_AT_LEAST)
         with scene.allowing(self.released):
-            return ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, 1], APPROACH)
+            return ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, 1], APPROACH,
+                                             at_least=LIFT_AT_LEAST)
 
     def _detach(self) -> str | None:
         ctx = self.ctx

@@ -149,10 +149,12 @@ class IKSolver:
                         [], *best)
 
     def cartesian_path(self, q_start: np.ndarray, direction: np.ndarray, distance: float,
-                       step: float = 0.005, max_joint_step: float = 0.1
-                       ) -> tuple[np.ndarray | None, str]:
+                       step: float = 0.005, max_joint_step: float = 0.1,
+                       at_least: float | None = None) -> tuple[np.ndarray | None, str]:
         """Arm waypoints moving the TCP ``distance`` m along ``direction`` (world) in a straight
-        line, orientation kept, by small IK steps each checked for collision and joint jumps."""
+        line, orientation kept, by small IK steps each checked for collision and joint jumps.
+        With ``at_least``, a line that stops after that far is returned as far as it goes (as
+        MoveIt's Cartesian path fraction), the reason saying where it stopped."""
         direction = np.asarray(direction, float)
         direction = direction / np.linalg.norm(direction)
         start_pose = self.robot.tcp_pose(q_start)
@@ -164,15 +166,19 @@ class IKSolver:
             target = pin.SE3(start_pose.rotation,
                              start_pose.translation + direction * distance * k / n)
             q_next, pos_err, rot_err = self._descend(q, target, False)
+            why = ""
             if pos_err >= 1e-3 or rot_err >= 1e-2:
-                return None, (f"straight-line move stops after {distance * (k - 1) / n:.3f} m: "
-                              "the next pose is out of reach")
-            if np.max(np.abs(q_next[idx] - q[idx])) > max_joint_step:
-                return None, (f"straight-line move stops after {distance * (k - 1) / n:.3f} m: "
-                              "the arm would jump (near a singularity or a joint limit)")
-            if self.checker is not None and self.checker.in_collision(q_next):
-                return None, (f"straight-line move stops after {distance * (k - 1) / n:.3f} m: "
-                              f"collision ({self.checker.describe_collision(q_next)})")
+                why = "the next pose is out of reach"
+            elif np.max(np.abs(q_next[idx] - q[idx])) > max_joint_step:
+                why = "the arm would jump (near a singularity or a joint limit)"
+            elif self.checker is not None and self.checker.in_collision(q_next):
+                why = f"collision ({self.checker.describe_collision(q_next)})"
+            if why:
+                done = distance * (k - 1) / n
+                reason = f"straight-line move stops after {done:.3f} m: {why}"
+                if at_least is not None and done >= at_least:
+                    return np.array(path), reason
+                return None, reason
             q = q_next
             path.append(q[idx].copy())
         return np.array(path), ""

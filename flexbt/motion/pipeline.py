@@ -223,19 +223,22 @@ class MotionPipeline:
             return None
 
     def plan_cartesian(self, state: RobotState, direction: np.ndarray, distance: float,
-                       speed: float = 1.0) -> ArmMotion:
+                       speed: float = 1.0, at_least: float | None = None) -> ArmMotion:
         """A straight TCP line (approach, retreat), each small IK step checked, then timed
-        (``speed``: a fraction of the configured speeds, for a slow, guarded move)."""
+        (``speed``: a fraction of the configured speeds, for a slow, guarded move); with
+        ``at_least``, one that stops after that far goes as far as it can (its reason says
+        where it stopped)."""
         q_full = self.configuration(state)
         with self._with_others(state):
-            path, reason = self.ik.cartesian_path(q_full, np.asarray(direction, float), distance)
+            path, reason = self.ik.cartesian_path(q_full, np.asarray(direction, float), distance,
+                                                  at_least=at_least)
         if path is None:
             return ArmMotion(False, reason)
         opts = self.config.trajectory
         traj = time_parameterize(path, self.limits, replace(
             opts, blend=False, velocity_scaling=opts.velocity_scaling * speed,
             acceleration_scaling=opts.acceleration_scaling * speed))
-        return ArmMotion(True, "", None, traj, path[-1])
+        return ArmMotion(True, reason, None, traj, path[-1])
 
     def plan_to_named(self, state: RobotState, name: str) -> ArmMotion:
         return self.plan_to_joints(state, self.model.spec.named_pose(name))

@@ -4,8 +4,9 @@ Each colour blob is lifted to 3-D with the depth image; its top face gives the c
 boxes, the yaw; its shape (round or rectangular, footprint, height) is matched against the object
 database entries of its colour. A tag decoded inside a blob names the object outright and gives its
 yaw. A round object lying on its side is matched as such: its top is a band as long as the
-object is tall, and it stands as high as it is wide (its axis gives the yaw). A blob that fits no
-entry is reported as unknown rather than forced onto one.
+object is tall, and it stands as high as it is wide (its axis gives the yaw); with a cup's handle
+up, the band below the handle. A blob that fits no entry is reported as unknown rather than
+forced onto one.
 """
 
 from __future__ import annotations
@@ -83,7 +84,8 @@ class Perceiver:
         hull = cv2.convexHull(top.astype(np.float32))
         (cx, cy), (w, h), angle = cv2.minAreaRect(hull)
         if min(w, h) < MIN_SIZE:  # no flat top: an object on its side (a cup's handle up)?
-            return self._unidentified(blob, pts, top_z, height, image)
+            return self._handle_up(blob, pts, tag, top_z, image) \
+                or self._unidentified(blob, pts, top_z, height, image)
         if max(w, h) > MAX_EXTENT:
             return None
         fill = cv2.contourArea(hull) / max(w * h, 1e-9)
@@ -136,6 +138,38 @@ class Perceiver:
             size=np.array(entry.on_its_side().size, float),
             confidence=0.9 * (0.8 if blob.touches_border else 1.0), camera=image.camera,
             time=image.time, tag=tag.tag, pixel=blob.bbox, lying=True)
+
+    def _handle_up(self, blob: Blob, pts: np.ndarray, tag: TagObservation | None,
+                   top_z: float, image: CameraImage) -> Detection | None:
+        """A cup lying with its handle up: the sliver on top is the handle, the band below it
+        (``SIDE_BAND``) is as long as the cup is tall and no wider than it, and its body's top
+        (the 90th percentile of its points: the handle's few are above) stands no higher than
+        the cup is wide, and at least half that (a rim may hide its lower part). None where no
+        cup of its colour fits."""
+        upper = pts[pts[:, 2] > top_z - SIDE_BAND][:, :2]
+        if len(upper) < 10:
+            return None
+        (cx, cy), (w, h), angle = cv2.minAreaRect(cv2.convexHull(upper.astype(np.float32)))
+        body_top = float(np.percentile(pts[:, 2], 90))
+        body = body_top - float(np.percentile(pts[:, 2], 1))
+        named = self.objects.by_tag(tag.tag) if tag is not None else None
+        cups = [named] if named is not None else list(self.objects.objects.values())
+        fits = [(abs(max(w, h) - e.size[1]), e) for e in cups
+                if e.shape == "cup" and e.colour == blob.colour
+                and abs(max(w, h) - e.size[1]) <= LYING_TOL
+                and min(w, h) <= e.size[0] + LYING_TOL
+                and e.size[0] / 2 <= body <= e.size[0] + LYING_TOL]
+        if not fits:
+            return None
+        miss, entry = min(fits, key=lambda f: f[0])
+        yaw = np.radians(angle) + (0.0 if w >= h else np.pi / 2)  # along the band
+        confidence = float(np.clip(0.9 - miss / 0.03, 0.6, 0.9))
+        return Detection(
+            name=entry.name, cls=entry.cls, colour=blob.colour,
+            position=np.array([cx, cy, body_top - entry.size[0] / 2]), yaw=_wrap(yaw),
+            size=np.array([max(w, h), min(w, h), body]),
+            confidence=confidence * (0.8 if blob.touches_border else 1.0), camera=image.camera,
+            time=image.time, tag=None, pixel=blob.bbox, lying=True)
 
     @staticmethod
     def _unidentified(blob: Blob, pts: np.ndarray, top_z: float, height: float,

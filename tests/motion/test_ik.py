@@ -92,3 +92,18 @@ def test_cartesian_move_into_the_table_stops_with_the_reason(ik, cell, at_statio
     q[model.arm_idx] = start.q_arm
     path, why = ik.cartesian_path(q, [0, 0, -1], 0.3)
     assert path is None and "collision" in why and "station_a_top" in why
+
+
+def test_a_cartesian_move_with_at_least_goes_as_far_as_it_can(ik, cell, at_station_a):
+    """As MoveIt's path fraction: a line that stops past ``at_least`` is kept up to where it
+    stops (restock_shelf seed 42: a lift stopped 5 mm short of its 10 cm and failed the pick)."""
+    _, model, _ = cell
+    start = ik.solve(pin.SE3(DOWN, np.array([1.05, 0.55, 0.9])), at_station_a)
+    q = at_station_a.copy()
+    q[model.arm_idx] = start.q_arm
+    z0 = model.tcp_pose(q).translation[2]
+    path, why = ik.cartesian_path(q, [0, 0, -1], 0.3, at_least=0.05)
+    assert path is not None and "collision" in why
+    assert ik.cartesian_path(q, [0, 0, -1], 0.3, at_least=0.3)[0] is None
+    q[model.arm_idx] = path[-1]
+    assert 0.05 <= z0 - model.tcp_pose(q).translation[2] < 0.3

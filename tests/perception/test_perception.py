@@ -213,6 +213,27 @@ def test_a_cup_on_its_side_is_named_and_posed_lying(cell_world):
     assert not any(d.lying for d in look.detections if d.name != "red_cup")
 
 
+def test_a_cup_lying_with_its_handle_up_is_named_lying(cell_world):
+    """Lying with its handle up (order shift seed 2, in the tray), the cup's top is the
+    handle, a sliver: the band below it still says it is the red cup on its side, and its
+    centre is the body's, not the handle's (it was "an unidentified red object")."""
+    _look(cell_world)
+    cell_world.tip_object("red_cup", (1.0, 0.0))
+    jid = int(cell_world.model.body_jntadr[cell_world.model.body("red_cup").id])
+    adr = cell_world.model.jnt_qposadr[jid]
+    # columns: the handle's axis (local x) up, the cup's axis (local z) the way it fell
+    axes = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
+    mujoco.mju_mat2Quat(cell_world.data.qpos[adr + 3:adr + 7], axes.ravel())
+    mujoco.mj_forward(cell_world.model, cell_world.data)
+    cell_world.step_for(0.5)
+    look = perception_session(cell_world).look("head")
+    cup = next(d for d in look.detections if d.name == "red_cup")
+    truth = GroundTruth(cell_world).object_pose("red_cup").position
+    assert cup.lying
+    assert float(np.linalg.norm(cup.position - truth)) < 0.012
+    assert abs(float(np.cos(cup.yaw))) > np.cos(0.15)  # its axis along x, the way it fell
+
+
 def test_standing_objects_are_not_taken_for_lying_ones(cell_world):
     _, look = _look(cell_world)
     assert look.detections and not any(d.lying for d in look.detections)
