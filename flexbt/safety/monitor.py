@@ -89,6 +89,7 @@ class SafetyMonitor:
         self.override = SpeedOverride(rate, jerk)
         self.override.watcher = self.update
         robot.override = self.override
+        robot.safety = self
         sc = options.scanner
         self.params = SeparationParams(
             reaction_time=sc.response_time + options.processing_time,
@@ -269,6 +270,23 @@ class SafetyMonitor:
             self.stats.max_reduced_speed_mps = max(self.stats.max_reduced_speed_mps, self.speed)
         if now - self._last_status >= self.options.status_period - 1e-9:
             self._emit("status", now)
+
+    @property
+    def has_read(self) -> bool:
+        """Has a scan been read yet (before it, the robot is held and no one is known)?"""
+        return self._enabled
+
+    def nearest_person(self, xy: np.ndarray) -> float:
+        """How far (m, on the floor) from ``xy`` the nearest intrusion the scanners saw is: the
+        newest seen, less 1.6 m/s times its age (kept ``intrusion_hold``); inf: no one seen."""
+        if self._last_seen is None:
+            return math.inf
+        t_seen, points = self._last_seen
+        age = self.world.time - t_seen
+        if age > self.options.intrusion_hold:
+            return math.inf
+        gap = float(np.min(np.linalg.norm(points - np.asarray(xy, float)[None, :2], axis=1)))
+        return max(0.0, gap - self.params.human_speed * age)
 
     def _nearest(self, points: np.ndarray, centres: np.ndarray) -> float:
         """The horizontal distance from intrusion ``points`` to the robot's nearest shape."""

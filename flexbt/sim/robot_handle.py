@@ -52,6 +52,7 @@ class RobotHandle:
         # the safety layer's speed override (None: always full speed), and the arm motion
         # playing now (for what speed it plans next)
         self.override: SpeedOverride | None = None
+        self.safety: Any = None  # its SafetyMonitor, once the safety layer is installed
         self.motion: Any = None
         self._base_mode = "velocity"
         self._base_cmd = np.zeros(3)  # body-frame twist target, or world pose target

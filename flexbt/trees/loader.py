@@ -21,6 +21,7 @@ from flexbt.safety.options import SafetyOptions, read_safety
 from flexbt.scene.people import PersonSpec, RandomPerson, read_people
 from flexbt.scene.spec import DEFAULT_SCENE, SceneSpec, load_scene_spec
 from flexbt.seeds import read_seeds
+from flexbt.trees.any_order import CLEAR, AnyOrder
 from flexbt.trees.decorators import SimTimeout
 from flexbt.trees.expect import Expectation, read_expectations
 from flexbt.trees.faults import Fault, read_faults
@@ -28,7 +29,7 @@ from flexbt.trees.fleet_mission import FleetMember, fleet_root, read_fleet
 from flexbt.trees.names import NameChecker
 from flexbt.trees.registry import SkillRegistry
 
-COMPOSITES = ("sequence", "selector", "fallback", "parallel")
+COMPOSITES = ("sequence", "selector", "fallback", "parallel", "any_order")
 INCLUDE = "include"
 DECORATORS = ("retry", "timeout", "repeat", "inverter", "force_success", "force_failure")
 _TOP_KEYS = ("mission", "tree", "expect", "faults", "seeds", "robots", "people", "safety",
@@ -275,7 +276,8 @@ class _Builder:
         options: dict[str, Any] = {}
         if isinstance(body, dict):
             options = dict(body)
-            allowed = ("children", "name", "memory") + (("policy",) if kind == "parallel" else ())
+            own = {"parallel": ("memory", "policy"), "any_order": ("clear",)}
+            allowed = ("children", "name", *own.get(kind, ("memory",)))
             for k in options:
                 if k not in allowed:
                     raise ConfigError(f"{yamlio.where(body, k)}: unknown option '{k}' for "
@@ -285,6 +287,12 @@ class _Builder:
         else:
             children = self._children(body, here)
         name = self._name(kind, options.get("name"))
+        if kind == "any_order":
+            clear = options.get("clear", CLEAR)
+            if isinstance(clear, bool) or not isinstance(clear, int | float) or clear <= 0:
+                raise ConfigError(f"{yamlio.where(body, 'clear')}: any_order's clear is a "
+                                  f"distance in metres (a positive number), got {clear!r}")
+            return AnyOrder(name, children, float(clear))
         if kind == "sequence":
             return py_trees.composites.Sequence(name, bool(options.get("memory", True)), children)
         if kind in ("selector", "fallback"):

@@ -14,15 +14,20 @@ import numpy as np
 import py_trees
 
 from flexbt.errors import FlexbtError
+from flexbt.trees.any_order import AnyOrder
 
 Behaviour = py_trees.behaviour.Behaviour
 STATUS = {"SUCCESS": "✔", "FAILURE": "✘", "RUNNING": "…", "INVALID": "·"}
 LEGEND = ("legend: [-] sequence: its children in order, until one fails · [o] selector: the "
-          "first child that succeeds · /_/ parallel: all at once · -^- decorator · --> skill")
+          "first child that succeeds · /_/ parallel: all at once · [~] any order: each child "
+          "once, the next where no one is · -^- decorator · --> skill")
 
 
 def marker(node: Behaviour) -> str:
-    """py_trees' markers: [-] sequence, [o] selector, /_/ parallel, -^- decorator, --> skill."""
+    """py_trees' markers: [-] sequence, [o] selector, /_/ parallel, -^- decorator, --> skill;
+    flexbt's [~] any order."""
+    if isinstance(node, AnyOrder):
+        return "[~]"
     if isinstance(node, py_trees.composites.Sequence):
         return "[-]"
     if isinstance(node, py_trees.composites.Selector):
@@ -71,12 +76,13 @@ def tree_text(root: Behaviour, statuses: bool = False, legend: bool = True) -> s
 _FONT, _SCALE, _THICK = cv2.FONT_HERSHEY_SIMPLEX, 0.45, 1
 _BOX_H, _GAP_X, _GAP_Y, _PAD = 44, 16, 36, 8
 _FILL = {"[-]": (235, 206, 135), "[o]": (150, 215, 150), "/_/": (200, 170, 230),
+         "[~]": (180, 225, 235),
          "-^-": (200, 200, 200), "-->": (250, 250, 250)}   # BGR
 _EDGE = {"SUCCESS": (40, 160, 40), "FAILURE": (40, 40, 220), "RUNNING": (0, 170, 230),
          "INVALID": (60, 60, 60)}                           # BGR
 _DECORATORS = ("Retry", "Repeat", "SimTimeout", "Timeout", "Inverter", "FailureIsSuccess",
                "SuccessIsFailure", "Decorator")
-_KIND_MARKS = {"Sequence": "[-]", "Selector": "[o]", "Parallel": "/_/"}
+_KIND_MARKS = {"Sequence": "[-]", "Selector": "[o]", "Parallel": "/_/", "AnyOrder": "[~]"}
 
 
 @dataclass(frozen=True)

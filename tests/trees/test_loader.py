@@ -57,6 +57,10 @@ tree:
     ("tree: {wait: null}\nexpect:\n  - {object: red_cup}\n",
      r"m.tree:3:5: an object expectation needs 'on:' or 'in:'"),
     ("tre: {wait: null}\n", r"m.tree:1:1: unknown key 'tre'; keys are: mission, tree, expect"),
+    ("tree:\n  any_order: {clear: -1, children: [{wait: null}]}\n",
+     r"m.tree:2:15: any_order's clear is a distance in metres \(a positive number\), got -1"),
+    ("tree:\n  any_order: {memory: true, children: [{wait: null}]}\n",
+     r"m.tree:2:15: unknown option 'memory' for any_order; options are: children, name, clear"),
 ])
 def test_errors_name_the_place_and_the_fix(tmp_path, text, message):
     with pytest.raises(ConfigError, match=message):
