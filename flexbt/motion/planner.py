@@ -47,6 +47,11 @@ class PlannerOptions:
     resolution: float = 0.05        # rad, motion checking step while planning
     validation_step: float = 0.01   # rad (largest joint step), dense check of the final path
     seed: int = 0
+    # a start in collision (an arm left pressing on something) is moved to a free state up
+    # to this far (rad, any joint), the nearest of start_tries samples, as MoveIt's
+    # FixStartStateCollision adapter does; 0: refused
+    start_jiggle: float = 0.15
+    start_tries: int = 100
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -55,8 +60,10 @@ class PlannerOptions:
         for name in ("time_limit", "resolution", "validation_step"):
             if getattr(self, name) <= 0:
                 raise FlexbtError(f"planner option {name} must be positive")
-        if self.range < 0 or self.simplify_rounds < 0:
-            raise FlexbtError("planner options range and simplify_rounds must not be negative")
+        if self.range < 0 or self.simplify_rounds < 0 or self.start_jiggle < 0 \
+                or self.start_tries < 0:
+            raise FlexbtError("planner options range, simplify_rounds, start_jiggle and "
+                              "start_tries must not be negative")
 
 
 @dataclass(frozen=True)
@@ -135,18 +142,37 @@ class ArmPlanner:
         if start.shape == self.lower.shape:  # a servo holds a joint at its limit within this
             near = (start >= self.lower - START_TOLERANCE) & (start <= self.upper + START_TOLERANCE)
             start = np.where(near, np.clip(start, self.lower, self.upper), start)
+        stuck = None
+        if self._check_endpoint(start, "start") == "start is in collision":
+            free = self._free_near(start)
+            if free is not None:  # planned from there; the path's first step leaves the contact
+                stuck, start = start, free
         for q, what in ((start, "start"), (goal, "goal")):
             reason = self._check_endpoint(q, what)
             if reason:
                 return Plan(False, reason, planner=opts.planner)
-        if cache is not None:
-            reused = self._reuse(cache, context, start, goal, scene, fixed)
-            if reused is not None:
-                return reused
-        plan = self._search(start, goal)
-        if cache is not None and plan.success:
-            cache.store(context, plan.waypoints, scene, fixed)
+        plan = self._reuse(cache, context, start, goal, scene, fixed) \
+            if cache is not None else None
+        if plan is None:
+            plan = self._search(start, goal)
+            if cache is not None and plan.success:
+                cache.store(context, plan.waypoints, scene, fixed)
+        if stuck is not None and plan.success:
+            plan = replace(plan, waypoints=np.vstack([stuck, plan.waypoints]))
         return plan
+
+    def _free_near(self, start: np.ndarray) -> np.ndarray | None:
+        """A collision-free state within ``start_jiggle`` of a start in collision, of
+        ``start_tries`` samples drawn ever farther out (the first found is about the nearest;
+        seeded: the same start gives the same state), or None."""
+        opts = self.options
+        rng = np.random.default_rng(opts.seed)
+        for k in range(opts.start_tries):
+            reach = opts.start_jiggle * (k + 1) / opts.start_tries
+            q = np.clip(start + rng.uniform(-reach, reach, start.size), self.lower, self.upper)
+            if self.is_valid(q):
+                return q
+        return None
 
     def _reuse(self, cache: PlanCache, context: Hashable, start: np.ndarray, goal: np.ndarray,
                scene: frozenset, fixed: bytes) -> Plan | None:

@@ -26,6 +26,11 @@ from flexbt.trees.fleet_executive import FleetExecutive, FleetRobot
 from flexbt.trees.loader import load_mission
 
 _PARK = "park"
+# a robot whose steps fail this many times in a row, each within QUICK_FAIL s of its start, is
+# stuck (an arm it cannot move, say): it is taken out of service, as if it broke down, rather
+# than given every order's next try
+STUCK_AFTER = 3
+QUICK_FAIL = 2.0
 
 
 @dataclass
@@ -46,6 +51,7 @@ class ShiftLog:
     tool_changes: int = 0
     priority_inversions: int = 0
     allocation_ms: list[float] = field(default_factory=list)
+    out_of_service: dict[str, str] = field(default_factory=dict)  # robot: why
 
 
 class OrderCell:
@@ -71,6 +77,7 @@ class OrderCell:
                           for o, r in self.scene.spawn.items()}
         self.jobs: dict[str, Job] = {}
         self.avoid: dict[str, set[tuple[str, int]]] = {r: set() for r in self.ex.robots}
+        self.quick_fails: dict[str, int] = dict.fromkeys(self.ex.robots, 0)
         self.log = ShiftLog(busy_s=dict.fromkeys(self.ex.robots, 0.0))
         self.dispatcher = Dispatcher(self._travel, self._between, self._place_of, self.options,
                                      self._end_of, single_tools=frozenset(
@@ -114,8 +121,9 @@ class OrderCell:
         return self._travel_cache[key]
 
     def _between(self, a: str, b: str) -> float:
-        pa, pb = self.scene.locations[a].base_pose, self.scene.locations[b].base_pose
-        if pa is None or pb is None:
+        la, lb = self.scene.locations.get(a), self.scene.locations.get(b)
+        pa, pb = (la.base_pose if la else None), (lb.base_pose if lb else None)
+        if pa is None or pb is None:  # a step type that works where the robot is
             return 0.0
         return 1.25 * math.hypot(pa[0] - pb[0], pa[1] - pb[1])  # a way round the tables
 
@@ -327,6 +335,8 @@ class OrderCell:
             return
         a, now = job.assignment, self.ex.world.time
         self.log.busy_s[robot.name] += now - job.started
+        self.quick_fails[robot.name] = 0 if robot.status == "success" or \
+            now - job.started > QUICK_FAIL else self.quick_fails[robot.name] + 1
         if robot.status == "success":
             self.queue.step_state(a.order_id, a.seq, "completed", now, robot.name)
             obj, to = a.step.values.get("object"), a.step.values.get("to") or \
@@ -346,6 +356,18 @@ class OrderCell:
         if attempts >= self.options.max_attempts:
             self.queue.step_state(a.order_id, a.seq, "failed", now, robot.name,
                                   f"step {a.seq} failed {attempts} times; last: {reason}")
+        if self.quick_fails[robot.name] >= STUCK_AFTER:
+            self._out_of_service(robot, reason, now)
+
+    def _out_of_service(self, robot: FleetRobot, reason: str, now: float) -> None:
+        """A stuck robot stops for good, as a breakdown, with why (a person must look)."""
+        why = (f"{robot.name} out of service: {STUCK_AFTER} steps in a row failed as they "
+               f"started; last: {reason}")
+        self.log.out_of_service[robot.name] = why
+        if self.recorder is not None:
+            self.recorder.decision({"time": round(now, 3), "kind": "out_of_service",
+                                    "robot": robot.name, "reason": why})
+        self.ex.break_down(robot.name)
 
     def _fail_orphans(self, now: float) -> None:
         """Orders whose dependency failed or was cancelled fail, saying which."""

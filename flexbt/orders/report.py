@@ -67,4 +67,5 @@ def shift_report(queue: OrderQueue, log: Any, robots: list[str]) -> dict[str, An
             "tool_changes": log.tool_changes,
             "robot_utilization": {r: round(log.busy_s.get(r, 0.0) / makespan, 3)
                                   if makespan else 0.0 for r in robots},
+            "out_of_service": dict(log.out_of_service),
             "per_order": per_order}

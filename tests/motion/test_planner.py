@@ -104,6 +104,24 @@ def test_start_in_collision_is_a_reason(setup):
     assert not plan.success and plan.reason == "start is in collision"
 
 
+def test_a_start_just_in_collision_is_planned_from_a_free_state_beside_it(setup):
+    """As MoveIt's FixStartStateCollision: an arm left grazing the wall (a descent that
+    pressed on a part) is planned from the nearest free state found, its path's first step."""
+    valid, lo, hi = setup
+    inside = np.array([0.0, 0.3, 0.0, -1.2, 0.0, 1.5, 0.785])
+    ts = np.linspace(0, 1, 401)
+    first = next(t for t in ts if not valid(START + t * (inside - START)))
+    grazing = START + (first + 0.005) * (inside - START)
+    assert not valid(grazing)
+    plan = ArmPlanner(valid, lo, hi).plan(grazing, GOAL)
+    assert plan.success, plan.reason
+    np.testing.assert_array_equal(plan.waypoints[0], grazing)
+    assert valid(plan.waypoints[1]) and np.max(np.abs(plan.waypoints[1] - grazing)) <= 0.15
+    assert _densely_valid(valid, plan.waypoints[1:])
+    refused = ArmPlanner(valid, lo, hi, PlannerOptions(start_jiggle=0.0)).plan(grazing, GOAL)
+    assert not refused.success and refused.reason == "start is in collision"
+
+
 def test_goal_outside_limits_is_a_reason(setup):
     valid, lo, hi = setup
     plan = ArmPlanner(valid, lo, hi).plan(START, GOAL + np.array([0, 0, 0, 5.0, 0, 0, 0]))

@@ -46,3 +46,29 @@ def test_a_packaging_step_puts_the_part_into_the_bin():
     # inside the bin's walls, standing on its floor (the simulator's truth)
     assert np.all(np.abs(cup[:2] - np.array(bin_a.center[:2])) < np.array(bin_a.half_extents))
     assert bin_a.center[2] < cup[2] < bin_a.center[2] + 0.1
+
+
+def test_a_robot_whose_steps_fail_as_they_start_is_taken_out_of_service(tmp_path):
+    """Stuck (an arm it cannot move, say), a robot failing every step at once would use up
+    every order's tries: after three in a row it is out of service, saying why."""
+    import shutil
+
+    from flexbt.orders.task import tasks_dir
+
+    for task in tasks_dir().glob("*.tree"):
+        shutil.copy(task, tmp_path)
+    (tmp_path / "jammed.tree").write_text(
+        "task:\n  doc: fails at once (a stuck robot)\n  params: {}\n"
+        "tree:\n  inverter: {child: {say: {text: stuck}}}\n")
+    tasks = load_tasks(tmp_path)
+    check = OrderChecker(load_scene_spec("fleet_cell"), tasks)
+    queue = OrderQueue()
+    cell = OrderCell(queue, robots=1, tasks=tasks, time_limit=30)
+    for k in range(5):
+        cell.submit_at(0.0, check.check({"id": f"J{k}", "steps": [{"seq": 1, "type": "jammed"}]}))
+    cell.run()
+    assert cell.ex.robots["r1"].status == "broken"
+    assert cell.log.out_of_service["r1"].startswith(
+        "r1 out of service: 3 steps in a row failed as they started; last: ")
+    attempts = sum(s["attempts"] for o in queue.orders() for s in o["steps"])
+    assert attempts == 3  # the other orders' tries are left for a robot that can work
