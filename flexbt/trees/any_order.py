@@ -6,9 +6,11 @@ pending child whose place (the location its first ``navigate`` drives to) has no
 robot's safety scanners see within ``clear`` metres; with none clear, the one whose nearest
 person is farthest. The scanners' intrusions are all it knows (a person's pose from the
 simulator is never read); without a safety layer, or with no one seen, the children run in
-their listed order. A child that fails fails the composite, as in a sequence; once started a
-child runs to its end (it is not preempted for a person arriving later: its motions slow or
-stop as the monitor decides).
+their listed order. A child that fails fails the composite, as in a sequence. A child still
+on its way (its first ``navigate`` running) whose robot has been held in a protective stop for
+``PATIENCE`` s by someone near its place gives way to a pending child whose place is clear: it
+is halted (nothing has been done there yet) and runs again later; once it has arrived it runs
+to its end, its motions slowed or stopped as the monitor decides.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from flexbt.errors import FlexbtError
 
 Status = py_trees.common.Status
 CLEAR = 2.0  # m: about S_p at the reduced speed (docs/safety.md): a person nearer stops work
+PATIENCE = 1.0  # s in a protective stop on the way before going elsewhere (no flapping)
 
 
 class AnyOrder(py_trees.composites.Composite):
@@ -35,7 +38,8 @@ class AnyOrder(py_trees.composites.Composite):
             raise FlexbtError(f"any_order: clear must be positive (metres), got {clear}")
         super().__init__(name, children)
         self.clear = clear
-        self.places = [first_destination(child) for child in children]
+        self.ways = [first_navigate(child) for child in children]
+        self.places = [_destination(way) for way in self.ways]
         self.context: Any = None
         self.done: set[int] = set()
         self.chosen: list[str] = []  # the children's names in the order they ran
@@ -64,6 +68,11 @@ class AnyOrder(py_trees.composites.Composite):
                 self.current_child = self.children[self._choose(pending)]
                 self.chosen.append(self.current_child.name)
             child = self.current_child
+            other = self._instead(child)
+            if other is not None:  # held on its way by someone there: elsewhere first
+                child.stop(Status.INVALID)
+                child = self.current_child = self.children[other]
+                self.chosen.append(child.name)
             for node in child.tick():
                 yield node
                 if node is child and node.status != Status.SUCCESS:
@@ -90,6 +99,25 @@ class AnyOrder(py_trees.composites.Composite):
         self.feedback_message = f"{self.children[k].name}: no place is clear of people"
         return k
 
+    def _instead(self, child: py_trees.behaviour.Behaviour) -> int | None:
+        """A pending child to go to instead of ``child``: it is still on its way, held in a
+        protective stop for ``PATIENCE`` s, with someone near its place, and the other's place
+        is clear."""
+        k = self.children.index(child)
+        way, ctx = self.ways[k], self.context
+        monitor = ctx.robot.safety if ctx is not None else None
+        if way is None or way.status != Status.RUNNING or monitor is None \
+                or monitor.zone != "stop" or ctx.time - monitor.zone_since < PATIENCE:
+            return None
+        if self._nearest_person(self.places[k]) > self.clear:
+            return None  # held by someone on the way, not at the place: going elsewhere won't help
+        for j in range(len(self.children)):
+            if j != k and j not in self.done and self._nearest_person(self.places[j]) > self.clear:
+                self.feedback_message = (f"{self.children[j].name} first: someone is near "
+                                         f"{self.places[k]}")
+                return j
+        return None
+
     def _scanned(self) -> bool:
         monitor = self.context.robot.safety if self.context is not None else None
         return monitor is None or monitor.has_read
@@ -105,10 +133,11 @@ class AnyOrder(py_trees.composites.Composite):
         return monitor.nearest_person(np.array(pose[:2], float))
 
 
-def first_destination(node: py_trees.behaviour.Behaviour) -> str | None:
-    """Where the first ``navigate`` under ``node`` drives to, as written (None: it has none)."""
-    for n in node.iterate():
-        if getattr(n, "NAME", None) == "navigate":
-            to = getattr(n, "given", {}).get("to")
-            return str(to) if to else None
-    return None
+def first_navigate(node: py_trees.behaviour.Behaviour) -> py_trees.behaviour.Behaviour | None:
+    """The first ``navigate`` skill under ``node`` (None: it has none)."""
+    return next((n for n in node.iterate() if getattr(n, "NAME", None) == "navigate"), None)
+
+
+def _destination(way: py_trees.behaviour.Behaviour | None) -> str | None:
+    to = getattr(way, "given", {}).get("to") if way is not None else None
+    return str(to) if to else None

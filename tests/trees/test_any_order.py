@@ -42,3 +42,19 @@ def test_with_no_one_there_the_children_run_in_their_order(tmp_path):
 def test_a_person_at_the_first_place_sends_the_robot_to_the_second_first(tmp_path):
     node = _run(tmp_path, WORKER)
     assert node.chosen == ["tend the tray", "tend station_a"]
+
+
+# someone walks up to station A as the robot sets out for it, and stays
+ARRIVING = """people:
+  - name: ben
+    speed: 1.0
+    path:
+      - [3.4, 0.7]
+      - {at: [1.9, 0.7], dwell: 40}
+      - [3.8, 0.7]
+"""
+
+
+def test_held_on_its_way_by_someone_at_the_place_the_robot_goes_elsewhere_first(tmp_path):
+    node = _run(tmp_path, ARRIVING)
+    assert node.chosen == ["tend station_a", "tend the tray", "tend station_a"]
