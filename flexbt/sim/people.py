@@ -70,6 +70,14 @@ def add_people(world: mujoco.MjSpec, people: tuple[PersonSpec, ...]) -> None:
 _BODY_RADIUS = 0.2  # m: a person's half width, kept clear of fixtures along the path
 
 
+def _passes(robot: np.ndarray, a: np.ndarray, b: np.ndarray) -> bool:
+    """Does the straight way from ``a`` to ``b`` run past the robot shape at ``robot``, within
+    a body's width of it?"""
+    ab = b - a
+    t = float(np.clip((robot - a) @ ab / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+    return t > 0.0 and float(np.linalg.norm(a + t * ab - robot)) < _KEEP_CLEAR + 2 * _BODY_RADIUS
+
+
 def _fixture_on(model: mujoco.MjModel, data: mujoco.MjData, a: tuple[float, float],
                b: tuple[float, float], parked: bool = False) -> tuple[str, float, float] | None:
     """The first fixture (static, not the floor; with ``parked``, a free-standing body too,
@@ -222,12 +230,17 @@ class PeopleMotion:
 
     def _skip(self, k: int, data: mujoco.MjData, here: np.ndarray, robot: np.ndarray,
               now: float) -> None:
-        """Person ``k`` gives up their next waypoint (a robot stands on the way to it); one
-        who came in and finds their way out blocked leaves by another."""
-        person, rest = self.people[k], self._remaining(k, now)
-        if len(rest) <= 1 and person.walks_in:
-            rest = self._other_exit(data, here, robot) or rest
-        rest = rest[1:] or rest[-1:]
+        """Person ``k`` gives up their next waypoint (a robot stands on the way to it), and
+        those after it whose way runs past the same robot (they do not walk into it again, to
+        wait there once more); one who came in and finds their way out blocked leaves by
+        another."""
+        person, given = self.people[k], self._remaining(k, now)
+        rest = given[1:]
+        while rest and _passes(robot, here, np.array(rest[0].xy)):
+            rest = rest[1:]
+        if not rest:
+            out = self._other_exit(data, here, robot) if person.walks_in else ()
+            rest = out[1:] or given[-1:]
         self.people[k] = dataclasses.replace(person, path=(Waypoint(tuple(here)), *rest),
                                              start=now)
         self.delay[k], self._waiting[k] = 0.0, np.nan

@@ -74,3 +74,17 @@ def test_one_who_came_in_and_finds_the_way_out_blocked_leaves_by_another():
     body = world.model.body("person/ann").id
     assert world.data.xpos[body][0] == pytest.approx(100.0)  # gone out of the cell
     assert np.allclose(world.robot.base_pose(), 0.0, atol=1e-3)
+
+
+def test_one_who_gives_up_a_place_does_not_walk_into_the_same_robot_again():
+    """Their next two waypoints lie beyond the robot (safety bench seed 10: a visitor stood
+    16 cm from the stopped robot for 30 s, giving up one waypoint after another on the same
+    line through it): they give up both at once and leave by another way."""
+    world = _world([(0.3, 1.1), (0.3, -0.6), (0.3, -0.7)], speed=1.0,
+                   walks_in=True)
+    body = world.model.body("person/ann").id
+    while world.data.xpos[body][0] != pytest.approx(100.0) and world.time < 40.0:
+        world.step_for(0.2)
+    # one wait (10 s, then they give up), not one per waypoint on the same line
+    assert world.time < 16.0, f"still in the cell at {world.time:.1f} s"
+    assert np.allclose(world.robot.base_pose(), 0.0, atol=1e-3)
