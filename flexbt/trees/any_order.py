@@ -9,8 +9,10 @@ simulator is never read); without a safety layer, or with no one seen, the child
 their listed order. A child that fails fails the composite, as in a sequence. A child still
 on its way (its first ``navigate`` running) whose robot has been held in a protective stop for
 ``PATIENCE`` s by someone near its place gives way to a pending child whose place is clear: it
-is halted (nothing has been done there yet) and runs again later; once it has arrived it runs
-to its end, its motions slowed or stopped as the monitor decides.
+is halted (nothing has been done there yet) and runs again later. Once it has arrived it runs
+to its end, its motions slowed or stopped as the monitor decides, unless the children are
+declared ``restartable`` (each may be halted anywhere and run again from its start: motions
+only, no part left in the hand), when it gives way so wherever it is.
 """
 
 from __future__ import annotations
@@ -33,11 +35,11 @@ class AnyOrder(py_trees.composites.Composite):
     """Each child once, the first pending one whose place is clear of people first."""
 
     def __init__(self, name: str, children: list[py_trees.behaviour.Behaviour],
-                 clear: float = CLEAR) -> None:
+                 clear: float = CLEAR, restartable: bool = False) -> None:
         if clear <= 0:
             raise FlexbtError(f"any_order: clear must be positive (metres), got {clear}")
         super().__init__(name, children)
-        self.clear = clear
+        self.clear, self.restartable = clear, restartable
         self.ways = [first_navigate(child) for child in children]
         self.places = [_destination(way) for way in self.ways]
         self.context: Any = None
@@ -100,13 +102,14 @@ class AnyOrder(py_trees.composites.Composite):
         return k
 
     def _instead(self, child: py_trees.behaviour.Behaviour) -> int | None:
-        """A pending child to go to instead of ``child``: it is still on its way, held in a
-        protective stop for ``PATIENCE`` s, with someone near its place, and the other's place
-        is clear."""
+        """A pending child to go to instead of ``child``: it is still on its way (or the
+        children are restartable), held in a protective stop for ``PATIENCE`` s, with someone
+        near its place, and the other's place is clear."""
         k = self.children.index(child)
         way, ctx = self.ways[k], self.context
         monitor = ctx.robot.safety if ctx is not None else None
-        if way is None or way.status != Status.RUNNING or monitor is None \
+        on_its_way = way is not None and way.status == Status.RUNNING
+        if not (on_its_way or self.restartable) or monitor is None \
                 or monitor.zone != "stop" or ctx.time - monitor.zone_since < PATIENCE:
             return None
         if self._nearest_person(self.places[k]) > self.clear:

@@ -276,7 +276,7 @@ class _Builder:
         options: dict[str, Any] = {}
         if isinstance(body, dict):
             options = dict(body)
-            own = {"parallel": ("memory", "policy"), "any_order": ("clear",)}
+            own = {"parallel": ("memory", "policy"), "any_order": ("clear", "restartable")}
             allowed = ("children", "name", *own.get(kind, ("memory",)))
             for k in options:
                 if k not in allowed:
@@ -292,7 +292,11 @@ class _Builder:
             if isinstance(clear, bool) or not isinstance(clear, int | float) or clear <= 0:
                 raise ConfigError(f"{yamlio.where(body, 'clear')}: any_order's clear is a "
                                   f"distance in metres (a positive number), got {clear!r}")
-            return AnyOrder(name, children, float(clear))
+            restartable = options.get("restartable", False)
+            if not isinstance(restartable, bool):
+                raise ConfigError(f"{yamlio.where(body, 'restartable')}: any_order's restartable "
+                                  f"is true or false, got {restartable!r}")
+            return AnyOrder(name, children, float(clear), restartable)
         if kind == "sequence":
             return py_trees.composites.Sequence(name, bool(options.get("memory", True)), children)
         if kind in ("selector", "fallback"):

@@ -60,7 +60,8 @@ tree:
     ("tree:\n  any_order: {clear: -1, children: [{wait: null}]}\n",
      r"m.tree:2:15: any_order's clear is a distance in metres \(a positive number\), got -1"),
     ("tree:\n  any_order: {memory: true, children: [{wait: null}]}\n",
-     r"m.tree:2:15: unknown option 'memory' for any_order; options are: children, name, clear"),
+     r"m.tree:2:15: unknown option 'memory' for any_order; options are: children, name, "
+     r"clear, restartable"),
 ])
 def test_errors_name_the_place_and_the_fix(tmp_path, text, message):
     with pytest.raises(ConfigError, match=message):
