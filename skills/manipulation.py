@@ -17,8 +17,6 @@ CLEARANCE = 0.012      # m of jaw opening beyond the object on each side
 JAW_SPARE = 0.004      # m the jaws must open beyond an object at least
 
 LIFT_AT_LEAST = 0.06   # m: a lift or retreat stopped past this has cleared what it left
-FINGER = 0.012         # m of finger outside the jaw opening, each side
-FINGER_ROOM = 0.03     # m from a finger's outer face to a neighbour that needs no better way
 ALONG = (0.0, 0.02, -0.02)  # m along a lying round object's axis: off its middle, past a neighbour
 
 # tool rotation, jaw width, turned a quarter, where the TCP closes (x, y), and whether the
@@ -67,9 +65,7 @@ def clear_grasps(ctx: SkillContext, spec: ObjectSpec, est, grasp_z: float) -> li
     the perceived neighbours in the planning scene: across the narrow side (either way round)
     first, then across the wide side if the jaws open that far; a round object lying on its
     side, across its middle, else 2 cm to either side of it along its axis (a neighbour beside
-    one end). A way whose fingers pass within ``FINGER_ROOM`` of a neighbour gives way to a
-    later one with more room (a finger between a box and a cup beside it lifted the cup with
-    the box and tipped it over: an order shift, seed 2). Empty: every way is blocked."""
+    one end). Empty: every way is blocked."""
     width = spec.grasp.width
     if spec.shape != "box" or est.yaw is None:
         groups = [[(DOWN, width, False)]]
@@ -86,7 +82,6 @@ def clear_grasps(ctx: SkillContext, spec: ObjectSpec, est, grasp_z: float) -> li
     if est.lying and est.yaw is not None:
         axis = np.array([np.cos(est.yaw), np.sin(est.yaw)])
         spots = [centre + s * axis for s in ALONG]
-    best: tuple[float, list[Grip]] | None = None
     for group in groups:
         for xy in spots:
             clear = []
@@ -96,35 +91,8 @@ def clear_grasps(ctx: SkillContext, spec: ObjectSpec, est, grasp_z: float) -> li
                     clear.append((rot if turn is None else turn, w, quarter, xy,
                                   turn is not None))
             if clear:
-                room = min(finger_room(ctx, est.name, g[3], g[0], g[1]) for g in clear)
-                if room >= FINGER_ROOM:
-                    return clear
-                if best is None or room > best[0]:
-                    best = (room, clear)
-                break
-    return best[1] if best is not None else []
-
-
-def finger_room(ctx: SkillContext, name: str, xy: np.ndarray, rot: np.ndarray,
-                jaw_width: float) -> float:
-    """How far the open fingers' outer faces (the jaws along ``rot``'s y axis, closing on
-    ``name`` at ``xy``) are from the nearest perceived neighbour's footprint; inf: none."""
-    perception = getattr(ctx, "perception", None)
-    if perception is None:
-        return np.inf
-    opened = min(ctx.robot.spec.gripper.open_width, jaw_width + 2 * CLEARANCE)
-    axis = np.asarray(rot, float)[:2, 1]
-    axis = axis / max(float(np.linalg.norm(axis)), 1e-9)
-    reach = opened / 2 + FINGER
-    fingers = [np.asarray(xy, float) + reach * axis, np.asarray(xy, float) - reach * axis]
-    room = np.inf
-    for other in perception.world_model.objects.values():
-        if other.name in (name, ctx.held) or other.name not in ctx.scene.objects.objects:
-            continue
-        radius = believed_shape(ctx, other.name).footprint_radius
-        for f in fingers:
-            room = min(room, float(np.linalg.norm(f - other.position[:2])) - radius)
-    return room
+                return clear
+    return []
 
 
 def neighbour_check(ctx: SkillContext, name: str, xy: np.ndarray, grasp_z: float,

@@ -158,33 +158,3 @@ def _run_with_skill_events(tree: str, seed: int):
     executive.world.events.subscribe(
         lambda e: events.append(e) if isinstance(e, SkillEvent) else None)
     return executive.run(), events
-
-
-def test_a_way_with_a_finger_against_a_neighbour_gives_way_to_one_with_room(monkeypatch):
-    """Order shift seed 2: the green box taken with a finger between it and the red cup 9 cm
-    away (6 mm of room) lifted the cup with it and tipped it over; the quarter turn, fingers
-    clear of the cup by 6 cm, comes first."""
-    from types import SimpleNamespace
-
-    import numpy as np
-
-    from flexbt.builtin_skills import manipulation
-    from flexbt.scene.spec import load_scene_spec
-
-    scene = load_scene_spec("fleet_cell")
-    box = SimpleNamespace(name="green_box", position=np.array([1.0, 0.5, 0.78]), yaw=0.0,
-                          lying=False)
-    cup = SimpleNamespace(name="red_cup", position=np.array([1.0, 0.59, 0.8]), yaw=None,
-                          lying=False)
-    ctx = SimpleNamespace(
-        robot=SimpleNamespace(spec=SimpleNamespace(gripper=SimpleNamespace(open_width=0.08))),
-        scene=scene, held=None,
-        perception=SimpleNamespace(world_model=SimpleNamespace(objects={"green_box": box,
-                                                                         "red_cup": cup})))
-    monkeypatch.setattr(manipulation, "neighbour_check", lambda *a: (False, None))
-    spec = scene.objects.get("green_box")
-    grips = manipulation.clear_grasps(ctx, spec, box, 0.8)
-    assert grips and all(g[2] for g in grips)  # turned a quarter: the jaws along x
-    assert manipulation.finger_room(ctx, "green_box", box.position[:2], grips[0][0], 0.05) > 0.05
-    cup.position = np.array([1.09, 0.5, 0.8])  # beside it the other way: the first way has room
-    assert not any(g[2] for g in manipulation.clear_grasps(ctx, spec, box, 0.8))
