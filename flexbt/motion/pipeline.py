@@ -128,10 +128,13 @@ class MotionPipeline:
 
     # --- arm queries --------------------------------------------------------------------------
     @contextmanager
-    def _with_others(self, state: RobotState | None = None) -> Iterator[None]:
+    def _with_others(self, state: RobotState | None = None, keep_touched: bool = False
+                     ) -> Iterator[None]:
         """The other robots of a fleet and the perceived objects in the arm's collision scene,
         for one query. A perceived object the robot already touches where it stands (``state``)
-        is left out: the query is how to move away from it."""
+        is left out (the query is how to move away from it), unless ``keep_touched``: a plan
+        then starts from a free state beside the contact (the planner's start fix) and keeps
+        clear of the object the rest of the way."""
         if self._among_others:
             yield
             return
@@ -142,7 +145,7 @@ class MotionPipeline:
             return
         self._among_others = True
         try:
-            if perceived and state is not None:
+            if perceived and state is not None and not keep_touched:
                 touched = self._touched(state, perceived)
                 perceived = [o for o in perceived if o.name not in touched]
             with self.checker.with_obstacles([*others, *perceived]):
@@ -169,6 +172,14 @@ class MotionPipeline:
 
     def plan_to_joints(self, state: RobotState, goal: np.ndarray, seed: int | None = None
                        ) -> ArmMotion:
+        """A planned motion to ``goal``. What the arm (or the part it holds) touches at the
+        start stays in the scene, the plan leaving the contact first: left out, a carry motion
+        swept a held box through the cup it stood beside (an order shift, seed 2). Where no
+        plan is found so, planned without what it touches, as a retreat is."""
+        with self._with_others(state, keep_touched=True):
+            motion = self._plan_to_joints(state, goal, seed)
+        if motion.success or self._among_others:
+            return motion
         with self._with_others(state):
             return self._plan_to_joints(state, goal, seed)
 
@@ -247,9 +258,9 @@ class MotionPipeline:
                      ) -> ArmMotion:
         with self._with_others(state):
             result = self.solve_ik(state, target, free_axis)
-            if not result.success:
-                return ArmMotion(False, f"IK: {result.reason}")
-            return self.plan_to_joints(state, result.q_arm)
+        if not result.success:
+            return ArmMotion(False, f"IK: {result.reason}")
+        return self.plan_to_joints(state, result.q_arm)
 
     def solve_ik(self, state: RobotState, target: pin.SE3, free_axis: bool = False) -> IKResult:
         """IK for ``target`` from where the robot is, clear of all the arm's plans avoid (the

@@ -81,3 +81,28 @@ def test_a_perceived_object_the_hand_already_touches_does_not_block_moving_away(
     pipeline.scene = PlanningScene(lambda: [_est("box", tcp)], {"box": BOX})
     up = pipeline.plan_cartesian(world.robot.state(), np.array([0, 0, 1.0]), 0.1)
     assert up.success, up.reason
+
+
+def test_a_plan_from_touching_a_perceived_object_keeps_clear_of_it_after(world):
+    """Order shift seed 2: a carry motion from beside a cup the held box touched (within the
+    padding) was planned without the cup and swept the box through it. The plan now leaves the
+    contact in a short first step and keeps clear of the object the rest of the way."""
+    pipeline = MotionPipeline(world)
+    state = world.robot.state()
+    goal = np.array(pipeline.model.spec.named_pose("carry"))
+    q = pipeline.configuration(state)
+    start = q[pipeline.model.arm_idx].copy()
+    q[pipeline.model.arm_idx] = start + 0.14 * (goal - start)  # on the straight way, grazing
+    box = pipeline.model.tcp_pose(q).translation
+    pipeline.scene = PlanningScene(lambda: [_est("box", box)], {"box": BOX})
+    obstacles = pipeline.scene.obstacles()
+    assert pipeline._touched(state, obstacles), "the hand should start touching the box"
+    motion = pipeline.plan_to_joints(state, goal)
+    assert motion.success, motion.reason
+    path = motion.plan.waypoints
+    assert np.max(np.abs(path[1] - path[0])) <= 0.15 + 1e-9  # only the way out of the contact
+    with pipeline.checker.with_obstacles(obstacles):
+        for a, b in zip(path[1:-1], path[2:], strict=True):
+            for t in np.linspace(0.0, 1.0, 30):
+                q[pipeline.model.arm_idx] = a + t * (b - a)
+                assert not pipeline.checker.in_collision(q)
