@@ -1,6 +1,7 @@
 """PlanningScene: perceived objects in the arm's collision scene, padded, less what is held or
 allowed; a pipeline query keeps clear of them, except one the robot already touches."""
 
+import itertools
 from types import SimpleNamespace
 
 import numpy as np
@@ -102,7 +103,7 @@ def test_a_plan_from_touching_a_perceived_object_keeps_clear_of_it_after(world):
     path = motion.plan.waypoints
     assert np.max(np.abs(path[1] - path[0])) <= 0.15 + 1e-9  # only the way out of the contact
     with pipeline.checker.with_obstacles(obstacles):
-        for a, b in zip(path[1:-1], path[2:], strict=True):
+        for a, b in itertools.pairwise(path[1:]):
             for t in np.linspace(0.0, 1.0, 30):
                 q[pipeline.model.arm_idx] = a + t * (b - a)
                 assert not pipeline.checker.in_collision(q)
