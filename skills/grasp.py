@@ -24,6 +24,8 @@ SUPPORT_GAP = 0.002  # m: a held object's model ends this far above the surface 
 SUPPORT_REACH = 0.03  # m: a surface this far above an object's modelled bottom is under it
 MOVED = 0.015        # m: seen this far from where it was perceived, it has moved
 NEIGHBOURS = 0.25    # m: objects this near the one grasped, moved less than this, are watched
+LIFT_CLEARANCE = 0.03  # m the held part's bottom is lifted above its neighbours' tops
+MAX_LIFT = 0.2       # m: the highest lift
 GLANCE_MOVED = 0.03  # m: a glance with the arm in view misplaces a partly hidden object by ~2 cm
 
 
@@ -94,7 +96,7 @@ class Grasp(StepsSkill):
             ("close", s.gripper(0.0, self.params["force"])),
             ("check", self._check_hold),
             ("lift", s.move(lambda: ctx.motion.plan_cartesian(
-                ctx.robot.state(), [0, 0, 1], APPROACH, at_least=LIFT_AT_LEAST))),
+                ctx.robot.state(), [0, 0, 1], self._lift_height(), at_least=LIFT_AT_LEAST))),
             ("check after lift", self._check_hold),
         ]
         self.steps = s
@@ -200,6 +202,22 @@ class Grasp(StepsSkill):
         ctx.motion.checker.attach(self.spec.name, shape, ctx.robot.spec.tcp, centre,
                                   touching=jaw_geometries(ctx))
         ctx.held, ctx.held_drop = self.spec.name, bottom_drop
+
+    def _lift_height(self) -> float:
+        """How far to lift: ``APPROACH``, or more (up to ``MAX_LIFT``) until the held part's
+        bottom is ``LIFT_CLEARANCE`` above every perceived neighbour within ``NEIGHBOURS``: a
+        box lifted 10 cm beside a cup cleared its top by 5 mm in the model, and, swinging a
+        little in the fingers as the arm moved on, tipped it over (an order shift, seed 2)."""
+        ctx = self.ctx
+        wm = ctx.perception.world_model if ctx.perception else None
+        here = ctx.robot.tcp_pose()[0]
+        bottom = float(here[2]) - ctx.held_drop
+        tops = [float(o.position[2]) + believed_shape(ctx, o.name).height / 2
+                for o in (wm.objects.values() if wm else [])
+                if o.name != ctx.held and o.name in ctx.scene.objects.objects
+                and float(np.linalg.norm(o.position[:2] - here[:2])) < NEIGHBOURS]
+        need = max(tops, default=-np.inf) + LIFT_CLEARANCE - bottom
+        return float(min(MAX_LIFT, max(APPROACH, need)))
 
     def _held_height(self) -> float:
         """The held object's height for the collision model, from its top (where the fingers

@@ -158,3 +158,29 @@ def _run_with_skill_events(tree: str, seed: int):
     executive.world.events.subscribe(
         lambda e: events.append(e) if isinstance(e, SkillEvent) else None)
     return executive.run(), events
+
+
+def test_a_part_is_lifted_clear_of_a_taller_neighbour():
+    """Order shift seed 2: the green box lifted 10 cm beside the red cup cleared its top by
+    5 mm in the model, swung a little as the arm moved on and tipped the cup over: the lift
+    goes on until the part's bottom is 3 cm above the neighbours' tops."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from flexbt.builtin_skills.grasp import APPROACH, LIFT_CLEARANCE, Grasp
+    from flexbt.scene.spec import load_scene_spec
+
+    scene = load_scene_spec("fleet_cell")
+    cup = SimpleNamespace(name="red_cup", position=np.array([1.0, 0.587, 0.806]), lying=False)
+    box = SimpleNamespace(name="green_box", position=np.array([1.0, 0.5, 0.786]), lying=False)
+    wm = SimpleNamespace(objects={"red_cup": cup, "green_box": box})
+    ctx = SimpleNamespace(scene=scene, held="green_box", held_drop=0.03,
+                          perception=SimpleNamespace(world_model=wm),
+                          robot=SimpleNamespace(tcp_pose=lambda: (np.array([1.0, 0.5, 0.791]),
+                                                                  np.eye(3))))
+    lift = Grasp._lift_height(SimpleNamespace(ctx=ctx))
+    cup_top = 0.806 + 0.045
+    assert 0.791 - 0.03 + lift == pytest.approx(cup_top + LIFT_CLEARANCE)
+    cup.position = np.array([1.0, 0.9, 0.806])  # 40 cm away: the usual lift
+    assert Grasp._lift_height(SimpleNamespace(ctx=ctx)) == APPROACH
