@@ -167,8 +167,8 @@ def test_a_part_is_lifted_clear_of_a_taller_neighbour():
     from types import SimpleNamespace
 
     import numpy as np
-
     from flexbt.builtin_skills.grasp import APPROACH, LIFT_CLEARANCE, Grasp
+
     from flexbt.scene.spec import load_scene_spec
 
     scene = load_scene_spec("fleet_cell")
