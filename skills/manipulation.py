@@ -16,7 +16,7 @@ GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
 CLEARANCE = 0.012      # m of jaw opening beyond the object on each side
 JAW_SPARE = 0.004      # m the jaws must open beyond an object at least
 
-LIFT_AT_LEAST = 0.06   # m: a lift or retreat stopped past this has cleared what it left
+LIFT_AT_LEAST = 0.05   # m: a lift or retreat stopped past this has cleared what it left
 ALONG = (0.0, 0.02, -0.02)  # m along a lying round object's axis: off its middle, past a neighbour
 
 # tool rotation, jaw width, turned a quarter, where the TCP closes (x, y), and whether the
