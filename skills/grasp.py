@@ -23,7 +23,8 @@ APPROACH = 0.10      # m above the grasp for the approach and the lift
 SUPPORT_GAP = 0.002  # m: a held object's model ends this far above the surface it stood on
 SUPPORT_REACH = 0.03  # m: a surface this far above an object's modelled bottom is under it
 MOVED = 0.015        # m: seen this far from where it was perceived, it has moved
-NEIGHBOURS = 0.25    # m: objects this near the one grasped, moved less than this, are watched
+NEIGHBOURS = 0.25    # m: objects this near the one grasped are watched (moved less than
+#                      this) and lifted clear of
 LIFT_CLEARANCE = 0.03  # m the held part's bottom is lifted above its neighbours' tops
 MAX_LIFT = 0.2       # m: the highest lift
 GLANCE_MOVED = 0.03  # m: a glance with the arm in view misplaces a partly hidden object by ~2 cm

@@ -129,27 +129,29 @@ class MotionPipeline:
     # --- arm queries --------------------------------------------------------------------------
     @contextmanager
     def _with_others(self, state: RobotState | None = None, keep_touched: bool = False
-                     ) -> Iterator[None]:
+                     ) -> Iterator[set[str]]:
         """The other robots of a fleet and the perceived objects in the arm's collision scene,
-        for one query. A perceived object the robot already touches where it stands (``state``)
-        is left out (the query is how to move away from it), unless ``keep_touched``: a plan
-        then starts from a free state beside the contact (the planner's start fix) and keeps
-        clear of the object the rest of the way."""
+        for one query; yields the perceived objects the robot already touches where it stands
+        (``state``). They are left out (the query is how to move away from them), unless
+        ``keep_touched``: a plan then starts from a free state beside the contact (the
+        planner's start fix) and keeps clear of them the rest of the way. Nested in another
+        query, the outer one's scene holds and nothing is yielded as touched."""
         if self._among_others:
-            yield
+            yield set()
             return
         others = self.others() if self.others is not None else []
         perceived = self.scene.obstacles() if self.scene is not None else []
         if not others and not perceived:
-            yield
+            yield set()
             return
         self._among_others = True
         try:
-            if perceived and state is not None and not keep_touched:
-                touched = self._touched(state, perceived)
+            touched = self._touched(state, perceived) if perceived and state is not None \
+                else set()
+            if not keep_touched:
                 perceived = [o for o in perceived if o.name not in touched]
             with self.checker.with_obstacles([*others, *perceived]):
-                yield
+                yield touched
         finally:
             self._among_others = False
 
@@ -176,9 +178,9 @@ class MotionPipeline:
         start stays in the scene, the plan leaving the contact first: left out, a carry motion
         swept a held box through the cup it stood beside (an order shift, seed 2). Where no
         plan is found so, planned without what it touches, as a retreat is."""
-        with self._with_others(state, keep_touched=True):
+        with self._with_others(state, keep_touched=True) as touched:
             motion = self._plan_to_joints(state, goal, seed)
-        if motion.success or self._among_others:
+        if motion.success or not touched:  # the same query again would plan the same
             return motion
         with self._with_others(state):
             return self._plan_to_joints(state, goal, seed)

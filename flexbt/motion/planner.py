@@ -142,15 +142,14 @@ class ArmPlanner:
         if start.shape == self.lower.shape:  # a servo holds a joint at its limit within this
             near = (start >= self.lower - START_TOLERANCE) & (start <= self.upper + START_TOLERANCE)
             start = np.where(near, np.clip(start, self.lower, self.upper), start)
-        stuck = None
-        if self._check_endpoint(start, "start") == "start is in collision":
+        stuck, reason = None, self._check_endpoint(start, "start")
+        if reason == "start is in collision":
             free = self._free_near(start)
             if free is not None:  # planned from there; the path's first step leaves the contact
-                stuck, start = start, free
-        for q, what in ((start, "start"), (goal, "goal")):
-            reason = self._check_endpoint(q, what)
-            if reason:
-                return Plan(False, reason, planner=opts.planner)
+                stuck, start, reason = start, free, ""
+        reason = reason or self._check_endpoint(goal, "goal")
+        if reason:
+            return Plan(False, reason, planner=opts.planner)
         plan = self._reuse(cache, context, start, goal, scene, fixed) \
             if cache is not None else None
         if plan is None:

@@ -106,11 +106,10 @@ class AnyOrder(py_trees.composites.Composite):
         children are restartable), held in a protective stop for ``PATIENCE`` s, with someone
         near its place, and the other's place is clear."""
         k = self.children.index(child)
-        way, ctx = self.ways[k], self.context
-        monitor = ctx.robot.safety if ctx is not None else None
+        way, monitor = self.ways[k], self._monitor
         on_its_way = way is not None and way.status == Status.RUNNING
         if not (on_its_way or self.restartable) or monitor is None \
-                or monitor.zone != "stop" or ctx.time - monitor.zone_since < PATIENCE:
+                or monitor.zone != "stop" or self.context.time - monitor.zone_since < PATIENCE:
             return None
         if self._nearest_person(self.places[k]) > self.clear:
             return None  # held by someone on the way, not at the place: going elsewhere won't help
@@ -121,19 +120,21 @@ class AnyOrder(py_trees.composites.Composite):
                 return j
         return None
 
+    @property
+    def _monitor(self) -> Any:
+        """The robot's safety monitor (None: no safety layer, or not set up)."""
+        return self.context.robot.safety if self.context is not None else None
+
     def _scanned(self) -> bool:
-        monitor = self.context.robot.safety if self.context is not None else None
+        monitor = self._monitor
         return monitor is None or monitor.has_read
 
     def _nearest_person(self, place: str | None) -> float:
-        ctx = self.context
-        if ctx is None or place is None or place not in ctx.scene.locations:
+        monitor = self._monitor
+        loc = self.context.scene.locations.get(place) if monitor is not None and place else None
+        if loc is None or loc.base_pose is None:
             return math.inf
-        pose = ctx.scene.locations[place].base_pose
-        monitor = ctx.robot.safety
-        if pose is None or monitor is None:
-            return math.inf
-        return monitor.nearest_person(np.array(pose[:2], float))
+        return monitor.nearest_person(np.array(loc.base_pose[:2], float))
 
 
 def first_navigate(node: py_trees.behaviour.Behaviour) -> py_trees.behaviour.Behaviour | None:
