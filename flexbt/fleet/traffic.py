@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 
 import numpy as np
@@ -87,11 +87,11 @@ class TrafficGrid:
             out.append(a + (b - a) * (np.arange(1, n + 1)[:, None] / n))
         return np.concatenate(out)
 
-    def others(self, robot: str) -> np.ndarray:
-        """What every other robot holds."""
+    def others(self, robot: str, among: Collection[str] | None = None) -> np.ndarray:
+        """What every other robot holds (of ``among`` only, where given)."""
         out = np.zeros(self.shape, bool)
         for other, claim in self.claims.items():
-            if other != robot:
+            if other != robot and (among is None or other in among):
                 out |= claim
         return out
 
@@ -146,10 +146,11 @@ class TrafficGrid:
         return self.conflicts(robot, self.footprint_sweep(robot, path) if sweep is None
                               else sweep)
 
-    def free_check(self, robot: str) -> Callable[[float, float], bool]:
-        """Is the robot's footprint at (x, y) clear of every other robot's claim (with the
-        planner's margin)? Against the claims as they are now."""
-        blocked = self.others(robot)
+    def free_check(self, robot: str, among: Collection[str] | None = None
+                   ) -> Callable[[float, float], bool]:
+        """Is the robot's footprint at (x, y) clear of every other robot's claim (of ``among``
+        only, where given; with the planner's margin)? Against the claims as they are now."""
+        blocked = self.others(robot, among)
         if not blocked.any():
             return lambda x, y: True
         di, dj = self._plan_disks[robot]

@@ -5,7 +5,9 @@ or driving to their parking spot: a drive home gives way to work); a robot with 
 its parking spot, out of the others' way. A step runs as its type's template (``trees/tasks/``),
 with a tool change first where the robot's tool is not the step's. A failed step goes back to
 the queue, to another robot where there is one, up to ``max_attempts``; then its order fails with
-the reasons, and so do the orders that depend on it. A robot that breaks down gives its step back.
+the reasons, and so do the orders that depend on it. A robot that breaks down gives its step back;
+what it takes out of the cell (the one tool of a kind it holds, a place no robot in service can
+reach past it) fails the orders that need it, saying so.
 """
 
 from __future__ import annotations
@@ -89,6 +91,10 @@ class OrderCell:
         # the tick loop reads the database only when something changed
         self._read_at, self._pending = -1, True
         self._dispatched: tuple[int, tuple[str, ...]] | None = None
+        # the robots broken down or out of service, and what they took with them: a single
+        # tool mounted, a place no robot in service can reach (key: "tool:NAME", "place:NAME")
+        self._broken: frozenset[str] = frozenset()
+        self.lost: dict[str, str] = {}
         self.ex.work, self.ex.ended = self._work, self._ended
 
     # --- estimates -----------------------------------------------------------------------------
@@ -146,7 +152,12 @@ class OrderCell:
         now = ex.world.time
         while self.arrivals and self.arrivals[0][0] <= now:
             self.queue.submit(self.arrivals.pop(0)[1], now)
+        broken = frozenset(n for n, r in ex.robots.items() if r.status == "broken")
+        if broken != self._broken:
+            self._broken, self.lost = broken, self._lost_to(broken)
+            self._read_at = -1  # read the queue again: some orders may be lost with them
         if self.queue.version != self._read_at:
+            self._fail_lost(now)
             self._fail_orphans(now)
         free = [r for r in ex.robots.values() if r.status not in ("running", "broken")
                 or (r.status == "running" and self._interruptible(r.name))]
@@ -368,6 +379,75 @@ class OrderCell:
             self.recorder.decision({"time": round(now, 3), "kind": "out_of_service",
                                     "robot": robot.name, "reason": why})
         self.ex.break_down(robot.name)
+
+    def _lost_to(self, broken: frozenset[str]) -> dict[str, str]:
+        """What the ``broken`` robots take out of the cell, each with why: the single tools
+        they hold, the places no robot in service can reach past them (a robot stopped for
+        good holds the floor it stands on)."""
+        why = {r: self.log.out_of_service.get(r, f"{r} broke down") for r in sorted(broken)}
+        lost = {}
+        for r in why:
+            tool = self.ex.robots[r].context.tool
+            if tool in self.dispatcher.single_tools:
+                lost[f"tool:{tool}"] = f"the cell's one {tool} is on {r} ({why[r]})"
+        working = [n for n, r in self.ex.robots.items() if n not in broken]
+        if not working:
+            return {"all": f"no robot in service ({'; '.join(why.values())})"}
+        for name, loc in self.scene.locations.items():
+            if loc.base_pose is None:
+                continue
+            goal = np.array(loc.base_pose)
+            if all(self._cut_off(n, goal, broken) for n in working):
+                lost[f"place:{name}"] = (f"no robot in service can reach {name}: "
+                                         f"{', '.join(why)} in the way ({'; '.join(why.values())})")
+        return lost
+
+    def _cut_off(self, robot: str, goal: np.ndarray, broken: frozenset[str]) -> bool:
+        """Would ``robot`` find a way to ``goal`` without the ``broken`` robots, and none past
+        them? (A way it cannot find anyway is not theirs to block.)"""
+        fleet, state = self.ex.coordinator, self.ex.world.robots[robot].state()
+        motion = self.ex.robots[robot].context.motion
+        if not motion.plan_base(state, goal).success:
+            return False
+        # longer than a detour's search: a way missed here fails orders for good
+        return not motion.plan_base(state, goal, fleet.traffic.free_check(robot, among=broken),
+                                    max(1.0, fleet.options.detour_time)).success
+
+    def _fail_lost(self, now: float) -> None:
+        """Orders with a step that needs what a broken robot took (its tool, a place behind
+        it) fail now, saying so, rather than wait to the end of the shift. An order with a
+        step under way is left to it (it ends, and this is asked again)."""
+        if not self.lost:
+            return
+        busy = {job.assignment.order_id for job in self.jobs.values()
+                if job.assignment is not None}
+        pending = [(o, s) for o, s in self.queue.ready()] + \
+            [(o, s) for o, s, _ in self.queue.waiting()]
+        failed: set[str] = set()
+        for order, step in pending:
+            if order["id"] in busy or order["id"] in failed:
+                continue
+            reason = self._needs_lost(step)
+            if reason:
+                failed.add(order["id"])
+                self.queue.step_state(order["id"], step.seq, "failed", now, None,
+                                      f"step {step.seq} cannot be done: {reason}")
+                if self.recorder is not None:
+                    self.recorder.decision({"time": round(now, 3), "kind": "lost",
+                                            "order": order["id"], "seq": step.seq,
+                                            "reason": reason})
+
+    def _needs_lost(self, step: OrderStep) -> str:
+        """Why the step cannot be done with what the cell has left ("" where it can)."""
+        if "all" in self.lost:
+            return self.lost["all"]
+        tool = self.dispatcher._wanted_tool(step, None)
+        if f"tool:{tool}" in self.lost:
+            return self.lost[f"tool:{tool}"]
+        for place in (self._place_of(step), self._end_of(step)):
+            if f"place:{place}" in self.lost:
+                return self.lost[f"place:{place}"]
+        return ""
 
     def _fail_orphans(self, now: float) -> None:
         """Orders whose dependency failed or was cancelled fail, saying which."""

@@ -72,3 +72,32 @@ def test_a_robot_whose_steps_fail_as_they_start_is_taken_out_of_service(tmp_path
         "r1 out of service: 3 steps in a row failed as they started; last: ")
     attempts = sum(s["attempts"] for o in queue.orders() for s in o["steps"])
     assert attempts == 3  # the other orders' tries are left for a robot that can work
+
+
+def test_orders_that_need_what_a_broken_robot_took_fail_at_once_saying_so():
+    """A robot that stops for good at the tool stand with the cell's one suction takes both out
+    of the cell: the orders that need them fail when it stops, not at the end of the shift."""
+    queue = OrderQueue()
+    check = OrderChecker(load_scene_spec("fleet_cell"), load_tasks())
+    cell = OrderCell(queue, robots=2, time_limit=120)
+    cell.submit_at(0.0, check.check({"id": "A", "steps": [
+        {"seq": 1, "type": "tool_change", "end_effector": "suction"}]}))
+    broken: list[tuple[str, float]] = []
+
+    def break_it_at_the_stand(ex):
+        holder = next((n for n, r in ex.robots.items() if r.context.tool == "suction"), None)
+        if holder and not broken and queue.order("A")["state"] == "completed":
+            broken.append((holder, ex.world.time))
+            ex.break_down(holder)
+            for oid, tool in (("B", "suction"), ("C", "gripper")):
+                cell.submit_at(ex.world.time, check.check({"id": oid, "steps": [
+                    {"seq": 1, "type": "tool_change", "end_effector": tool}]}))
+
+    cell.ex.observers.append(break_it_at_the_stand)
+    cell.run()
+    (robot, when), = broken
+    b, c = queue.order("B"), queue.order("C")
+    assert b["state"] == c["state"] == "failed"
+    assert b["updated"] < when + 1.0 and c["updated"] < when + 1.0
+    assert f"the cell's one suction is on {robot} ({robot} broke down)" in b["reason"]
+    assert f"no robot in service can reach tool_stand: {robot} in the way" in c["reason"]
