@@ -210,7 +210,7 @@ class ArmPlanner:
             budget = opts.time_limit - spent / 1000
             if opts.planner in _ASYMPTOTIC and attempt < 2:
                 budget /= 2  # these use all the time they get: leave some for a finer retry
-            plan = _solve(self, start, goal, resolution, budget)
+            plan = _solve(self, start, goal, resolution, budget, dense=attempt == 2)
             t0 = time.perf_counter()
             bad = self._first_invalid(plan.waypoints) if plan.success else None
             validate_ms = (time.perf_counter() - t0) * 1000
@@ -261,7 +261,10 @@ def first_invalid_segment(waypoints: np.ndarray, is_valid: Callable[[np.ndarray]
 
 
 def _solve(planner: ArmPlanner, start: np.ndarray, goal: np.ndarray, resolution: float,
-           time_limit: float) -> Plan:
+           time_limit: float, dense: bool = False) -> Plan:
+    """OMPL's search. ``dense``: motions checked by the states the final check takes (every
+    ``resolution`` of the largest joint step), not OMPL's (by distance), which can step over a
+    sliver that the final check finds on every path it returns."""
     opts = planner.options
     n = planner.lower.size
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
@@ -287,8 +290,12 @@ def _solve(planner: ArmPlanner, start: np.ndarray, goal: np.ndarray, resolution:
     setup.setStateValidityChecker(valid)
     si = setup.getSpaceInformation()
     si.setStateValidityCheckingResolution(resolution / space.getMaximumExtent())
-    if planner.motion_valid is not None:
-        validator = _EdgeValidator(si, n, planner.motion_valid, resolution)
+    motion_valid = planner.motion_valid
+    if motion_valid is None and dense:
+        def motion_valid(a: np.ndarray, b: np.ndarray, step: float) -> bool:
+            return first_invalid_segment(np.array([a, b]), is_valid, step) is None
+    if motion_valid is not None:
+        validator = _EdgeValidator(si, n, motion_valid, resolution)
         si.setMotionValidator(validator)
     s, g = space.allocState(), space.allocState()
     for i in range(n):

@@ -154,3 +154,17 @@ def test_unreachable_goal_fails_within_the_time_limit(setup):
 def test_unknown_planner_lists_planners():
     with pytest.raises(FlexbtError, match="unknown planner 'A\\*'; planners are: RRTConnect"):
         PlannerOptions(planner="A*")
+
+
+def test_a_sliver_the_planners_steps_miss_is_planned_round_at_the_last_try():
+    """An obstacle thinner than OMPL's check step (it steps by distance, the final check by the
+    largest joint step, so their states differ) lies across the straight line: every search
+    returned that line and the dense check refused it (an arm beside its tool stand, order
+    shift seed 8). The last search checks motions as the dense check does."""
+    def valid(q):
+        return not (abs(q[0] - 0.37) < 0.001 and abs(q[1]) < 0.5)
+
+    planner = ArmPlanner(valid, np.array([-3.0, -3.0]), np.array([3.0, 3.0]), PlannerOptions())
+    plan = planner.plan(np.array([0.0, 0.0]), np.array([1.0, 0.3]))
+    assert plan.success, plan.reason
+    assert len(plan.waypoints) > 2 and planner._first_invalid(plan.waypoints) is None
