@@ -142,7 +142,14 @@ class Place(StepsSkill):
             grid.sort(key=lambda p: float(np.hypot(p[0] - cx, p[1] - cy)))
         else:
             grid.sort(key=lambda p: float(np.linalg.norm(p - base)))
-        return [p for p in grid if all(np.linalg.norm(p - o) >= room for o, room in others)]
+        free = [p for p in grid if all(np.linalg.norm(p - o) >= room for o, room in others)]
+        kept = wm.objects.get(keep) if wm and keep else None
+        if kept is None or keep not in db.objects:
+            return free
+        # a part set down between the robot and the object it makes room for hides it from the
+        # head camera (a lying cup behind it, seen in part, was not recognised): those last
+        sight = db.get(keep).footprint_radius + mine + GAP
+        return sorted(free, key=lambda p: _in_line(p, base, kept.position[:2], sight))
 
     def _plan_retreat(self) -> ArmMotion:
         """Straight up from the part just let go: the pads may start touching it (its believed
@@ -174,6 +181,16 @@ class Place(StepsSkill):
 
     def done(self) -> str:
         return f"placed on {self.params['on']}"
+
+
+def _in_line(p: np.ndarray, eye: np.ndarray, target: np.ndarray, width: float) -> bool:
+    """Is ``p`` within ``width`` of the line of sight from ``eye`` to ``target``, before it?"""
+    ray = target - eye
+    length = float(np.linalg.norm(ray))
+    if length < 1e-9:
+        return False
+    along = float(np.dot(p - eye, ray)) / length
+    return 0.0 < along < length and float(np.linalg.norm(p - eye - along * ray / length)) < width
 
 
 SKILLS = [Place]

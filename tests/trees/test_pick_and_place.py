@@ -66,3 +66,21 @@ def test_a_part_is_set_down_clear_of_what_the_robot_had_not_seen_there(pick):
         now = truth.object_pose(name).position
         assert np.linalg.norm(now - was) < 0.005
         assert np.linalg.norm(placed[:2] - now[:2]) > 0.06
+
+
+def test_a_part_set_down_to_make_room_leaves_the_object_in_sight(pick):
+    """Making room, a neighbour set down between the robot and the object hides it from the
+    head camera (fallen_cup seed 11: a lying cup, half hidden, was not recognised): the part
+    goes where the object stays in view, and it is perceived again from where the robot is."""
+    ex = pick("orange_cylinder", seed=4, then="    - place: {on: station_a, clear_of: red_cup}\n"
+              "    - perceive: {object: red_cup}\n")
+    result = ex.run()
+    assert result.status == "success", result.failures
+    truth = GroundTruth(ex.world)
+    placed = truth.object_pose("orange_cylinder").position[:2]
+    cup = truth.object_pose("red_cup").position[:2]
+    eye = ex.world.robot.base_pose()[:2]
+    ray = (cup - eye) / np.linalg.norm(cup - eye)
+    along = float(np.dot(placed - eye, ray))
+    off = float(np.linalg.norm(placed - eye - along * ray))
+    assert not (0 < along < np.linalg.norm(cup - eye) and off < 0.06), (placed, cup, eye)
