@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from contextlib import nullcontext
+from dataclasses import replace
+
 import numpy as np
 import pinocchio as pin
 
@@ -27,6 +30,8 @@ NEIGHBOURS = 0.25    # m: objects this near the one grasped are watched (moved l
 #                      this) and lifted clear of
 LIFT_CLEARANCE = 0.03  # m the held part's bottom is lifted above its neighbours' tops
 MAX_LIFT = 0.2       # m: the highest lift
+# rad: a round object's hand turned about the tool axis, where no listed grasp descends
+TURNS = (np.pi / 2, -np.pi / 2, np.pi, np.pi / 4, -np.pi / 4)
 GLANCE_MOVED = 0.03  # m: a glance with the arm in view misplaces a partly hidden object by ~2 cm
 
 
@@ -86,7 +91,8 @@ class Grasp(StepsSkill):
         self.pre, *self.alternatives = [pin.SE3(rot, at) for rot, w, *_ in grasps
                                         if w == width]
         s = Steps(ctx, [])
-        open_width = min(ctx.robot.spec.gripper.open_width, width + 2 * CLEARANCE)
+        open_width = self.open_width = min(ctx.robot.spec.gripper.open_width,
+                                           width + 2 * CLEARANCE)
         s.steps = [
             ("open", s.gripper(open_width)),
             ("approach", s.move(self._plan_approach, watch=self._watch)),
@@ -114,18 +120,36 @@ class Grasp(StepsSkill):
         super().terminate(new_status)
 
     def _plan_approach(self) -> ArmMotion:
-        """To above the object; the first of the equivalent grasps that plans."""
+        """To above the object: the first of the equivalent grasps that plans and from whose
+        end the straight descent goes all the way down (MoveIt's pick checks the approach
+        too); a round object's hand turned about the tool axis as well (a wrist near its limit
+        stops the descent: "the arm would jump"); else the first that plans, as before."""
         ctx = self.ctx
-        first = None
+        first = reachable = None
         tries = [(pose, self.approach_free) for pose in [self.pre, *self.alternatives]]
         if self.free_axis and not self.approach_free:  # the kept turn out of reach: any turn
             tries.append((self.pre, True))           # (the descent still stops short of a hit)
+        if self.free_axis:
+            tries += [(self.pre * pin.SE3(pin.utils.rotate("z", turn), np.zeros(3)), False)
+                      for turn in TURNS]
         for pose, free in tries:
             motion = ctx.motion.plan_to_pose(ctx.robot.state(), pose, free)
             if motion.success:
-                return motion
+                if self._descends_from(motion):
+                    return motion
+                reachable = reachable or motion
             first = first or motion
-        return first
+        return reachable or first
+
+    def _descends_from(self, motion: ArmMotion) -> bool:
+        """Does the straight descent from where ``motion`` ends reach the grasp (in the planning
+        scene, the object itself allowed: the hand closes around it)?"""
+        ctx = self.ctx
+        state = replace(ctx.robot.state(), q_arm=np.asarray(motion.goal, float),
+                        gripper_width=self.open_width)
+        scene = ctx.motion.scene
+        with scene.allowing(self.params["object"]) if scene is not None else nullcontext():
+            return ctx.motion.plan_cartesian(state, [0, 0, -1], APPROACH).success
 
     def _watch(self) -> str | None:
         """While the hand approaches, the head camera (which sees the station; the wrist

@@ -184,3 +184,13 @@ def test_a_part_is_lifted_clear_of_a_taller_neighbour():
     assert 0.791 - 0.03 + lift == pytest.approx(cup_top + LIFT_CLEARANCE)
     cup.position = np.array([1.0, 0.9, 0.806])  # 40 cm away: the usual lift
     assert Grasp._lift_height(SimpleNamespace(ctx=ctx)) == APPROACH
+
+
+def test_a_round_part_is_approached_with_a_turn_from_which_the_descent_goes_down(pick):
+    """Seed 187's orange cylinder, far to the side of station A: the hand's turn IK chose
+    above it left the wrist near a limit and the descent stopped after 3 cm ("the arm would
+    jump"). The approach is the first whose descent reaches the grasp; the cylinder is held."""
+    ex = pick("orange_cylinder", seed=187)
+    result = ex.run()
+    assert result.status == "success", result.failures
+    assert ex.context.held == "orange_cylinder"
