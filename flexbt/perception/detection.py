@@ -24,6 +24,7 @@ class Detection:
     pixel: tuple[int, int, int, int] = (0, 0, 0, 0)  # bounding box x, y, w, h
     rotation: np.ndarray | None = None  # full 3-D orientation (world), from the tag's solvePnP
     lying: bool = False       # a round object on its side (its axis along ``yaw``)
+    partial: bool = False     # cut by the image's border: seen in part
 
     def orientation(self) -> np.ndarray | None:
         """The object's rotation: the tag's full pose where seen, else the yaw about z."""

@@ -117,7 +117,7 @@ class Perceiver:
             colour=blob.colour, position=position, yaw=yaw,
             size=np.array([max(w, h), min(w, h), height]), confidence=float(confidence),
             camera=image.camera, time=image.time, tag=None if tag is None else tag.tag,
-            pixel=blob.bbox, rotation=rotation, lying=lying)
+            pixel=blob.bbox, rotation=rotation, lying=lying, partial=blob.touches_border)
 
     def _tag_on_end(self, blob: Blob, tag: TagObservation, entry: ObjectSpec,
                     image: CameraImage, cam_rot: np.ndarray,
@@ -137,7 +137,8 @@ class Perceiver:
             yaw=_wrap(float(np.arctan2(normal[1], normal[0]))),
             size=np.array(entry.on_its_side().size, float),
             confidence=0.9 * (0.8 if blob.touches_border else 1.0), camera=image.camera,
-            time=image.time, tag=tag.tag, pixel=blob.bbox, lying=True)
+            time=image.time, tag=tag.tag, pixel=blob.bbox, lying=True,
+            partial=blob.touches_border)
 
     def _handle_up(self, blob: Blob, pts: np.ndarray, tag: TagObservation | None,
                    top_z: float, image: CameraImage) -> Detection | None:
@@ -169,7 +170,8 @@ class Perceiver:
             position=np.array([cx, cy, body_top - entry.size[0] / 2]), yaw=_wrap(yaw),
             size=np.array([max(w, h), min(w, h), body]),
             confidence=confidence * (0.8 if blob.touches_border else 1.0), camera=image.camera,
-            time=image.time, tag=None, pixel=blob.bbox, lying=True)
+            time=image.time, tag=None, pixel=blob.bbox, lying=True,
+            partial=blob.touches_border)
 
     @staticmethod
     def _unidentified(blob: Blob, pts: np.ndarray, top_z: float, height: float,

@@ -4,7 +4,9 @@ Estimates are in the world frame and time-stamped; seeing an object again update
 found more than ``moved_threshold`` from where it was believed to be is marked as moved, so that
 skills can plan again. One that a look should have shown and did not (``in_view``) is no longer
 there: it is forgotten (and so leaves the planning scene), unless it is the held one or something
-of its colour that the perceiver could not name was seen near where it was.
+of its colour that the perceiver could not name was seen near where it was. An object cut by
+the image's border (seen in part) only confirms a belief within ``moved_threshold`` of it, and one
+seen in part where another object of its colour is believed is taken for that one.
 """
 
 from __future__ import annotations
@@ -42,6 +44,7 @@ class WorldModel:
         self.objects: dict[str, ObjectEstimate] = {}
         self.unknown: list[Detection] = []
         self.forgotten: list[str] = []  # by the last update: believed, in view, not seen
+        self._in_part: list[Detection] = []  # by the last update: taken for another, in part
 
     def update(self, detections: list[Detection],
                in_view: Callable[[ObjectEstimate], bool] | None = None,
@@ -55,8 +58,19 @@ class WorldModel:
         for d in detections:
             if d.known and (d.name not in best or d.confidence > best[d.name].confidence):
                 best[d.name] = d
+        self._in_part = []
         for name, d in best.items():
             old = self.objects.get(name)
+            if d.partial and old is not None and self._near(d, old, 0.0):
+                # seen in part where it is believed: it is there; a part's centre is no better
+                # than the belief (a box cut by the wrist image's edge came out 16 mm off)
+                self.objects[name] = replace(old, time=d.time, seen=old.seen + 1)
+                continue
+            if d.partial and any(o.name != name and o.colour == d.colour and
+                                 self._near(d, o, float(max(o.size)))
+                                 for o in self.objects.values()):
+                self._in_part.append(d)  # in part, where another of its colour is believed:
+                continue                 # that one, not told apart (a lying cup as a box)
             moved = old is not None and float(
                 np.linalg.norm(d.position - old.position)) > self.moved_threshold
             self.objects[name] = ObjectEstimate(
@@ -73,11 +87,16 @@ class WorldModel:
         return changed
 
     def _unnamed_near(self, o: ObjectEstimate) -> bool:
-        """Something of its colour that fits no database entry was seen near where it was (a
-        cup lying on its side, say): it may be there still, not told apart."""
-        return any(d.colour == o.colour and float(np.linalg.norm(
-            d.position[:2] - o.position[:2])) < self.moved_threshold + float(max(o.size))
-            for d in self.unknown)
+        """Something of its colour that fits no database entry (or was seen in part, named as
+        another) was seen near where it was (a cup lying on its side, say): it may be there
+        still, not told apart."""
+        return any(d.colour == o.colour and self._near(d, o, float(max(o.size)))
+                   for d in self.unknown + self._in_part)
+
+    def _near(self, d: Detection, o: ObjectEstimate, extra: float) -> bool:
+        """Is ``d`` within ``moved_threshold`` (plus ``extra``) of ``o``, across the floor?"""
+        return float(np.linalg.norm(d.position[:2] - o.position[:2])) < \
+            self.moved_threshold + extra
 
     def put(self, name: str, position: np.ndarray, time: float) -> None:
         """The robot itself put an object here (placed it): believe so until seen again."""
