@@ -6,6 +6,7 @@ reading stops at the first incomplete record (``complete`` is then false and ``p
 
 from __future__ import annotations
 
+import bisect
 import io
 import json
 import zlib
@@ -190,6 +191,13 @@ class Recording:
             raise FlexbtError(f"{self.path}: the recording holds no tree definition "
                               f"({self.problem or 'it was cut short'})")
         return tree
+
+    def tree_at(self, time: float) -> dict[str, Any]:
+        """The tree that ran at ``time``: the last one given before it (an orders shift gives
+        each robot a tree per step; a mission has one)."""
+        trees = self.topic("/flexbt/tree")
+        k = bisect.bisect_right([e.time for e in trees], time + 1e-9)
+        return trees[k - 1].data if k else self.tree
 
     @property
     def ticks(self) -> list[dict[str, Any]]:

@@ -125,7 +125,7 @@ def tick_index(rec: Recording, tick: int | None = None, time: float | None = Non
 def state_at(rec: Recording, index: int) -> dict[str, Any]:
     """The tree (statuses, feedback) and the robot (joints, frames) at the ``index``-th tick."""
     tick = rec.ticks[index]
-    nodes = rec.tree["nodes"]
+    nodes = rec.tree_at(tick["time"])["nodes"]
     statuses = tick["statuses"]
     tree = [{"id": n["id"], "parent": n["parent"], "name": n["name"], "kind": n["kind"],
              "status": STATUS_NAME[statuses[n["id"]]] if n["id"] < len(statuses) else "INVALID",
@@ -152,20 +152,25 @@ def _at(rec: Recording, topic: str, time: float) -> dict[str, Any] | None:
 
 
 def node_history(rec: Recording, name: str) -> list[dict[str, Any]]:
-    """Each change of one node's status or feedback, tick by tick."""
-    nodes = rec.tree["nodes"]
-    ids = [n["id"] for n in nodes if n["name"] == name]
-    if not ids:
-        names = ", ".join(n["name"] for n in nodes)
-        raise FlexbtError(f"unknown node '{name}'; nodes are: {names}")
-    i = ids[0]
+    """Each change of one node's status or feedback, tick by tick (in each tree that has it:
+    an orders shift gives a robot a tree per step)."""
+    seen: set[str] = set()
     out, last = [], None
     for t in rec.ticks:
+        nodes = rec.tree_at(t["time"])["nodes"]
+        seen.update(n["name"] for n in nodes)
+        i = next((n["id"] for n in nodes if n["name"] == name), None)
+        if i is None or i >= len(t["statuses"]):
+            last = None
+            continue
         now = (t["statuses"][i], t["feedback"].get(str(i), ""))
         if now != last:
             out.append({"tick": t["tick"], "time": t["time"], "status": STATUS_NAME[now[0]],
                         "feedback": now[1]})
             last = now
+    if not out and name not in seen:
+        names = ", ".join(n["name"] for n in rec.tree["nodes"])
+        raise FlexbtError(f"unknown node '{name}'; nodes are: {names}")
     return out
 
 
@@ -193,7 +198,7 @@ def describe_difference(rec_a: Recording, ticks_a: list[dict[str, Any]],
         return {"tick": k + 1, "time": (ticks_a if k < len(ticks_a) else ticks_b)[k]["time"],
                 "detail": f"the {shorter} run ends after {k} ticks"}
     x, y = ticks_a[k], ticks_b[k]
-    nodes = rec_a.tree["nodes"]
+    nodes = rec_a.tree_at(x["time"])["nodes"]
     differing = [f"{nodes[i]['name']}: {STATUS_NAME[s]} vs {STATUS_NAME[t]}"
                  for i, (s, t) in enumerate(zip(x["statuses"], y["statuses"], strict=False))
                  if s != t and i < len(nodes)]

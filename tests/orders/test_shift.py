@@ -69,9 +69,10 @@ def test_a_bad_shift_is_exit_2_with_one_line(tmp_path):
     assert proc.returncode == 2 and "priority" in proc.stderr and "Traceback" not in proc.stderr
 
 
-def test_a_rush_order_starts_on_a_free_robot_at_once_and_decisions_are_recorded(tmp_path):
-    from flexbt.record.recording import Recording
-
+@pytest.fixture(scope="module")
+def rush_shift(tmp_path_factory):
+    """A recorded shift: a routine order, a rush order 5 s in, another order on the same cup."""
+    tmp_path = tmp_path_factory.mktemp("rush")
     path = shift(tmp_path, "orders:\n  - {id: A, steps: [{seq: 1, type: pick_and_place, "
                  "object: red_cup, to: tray}]}\narrivals:\n  - {at_s: 5, order: {id: RUSH, "
                  "priority: 10, steps: [{seq: 1, type: quality_inspection, object: blue_cup}]}}"
@@ -82,7 +83,13 @@ def test_a_rush_order_starts_on_a_free_robot_at_once_and_decisions_are_recorded(
                            "--json", "--record", str(rec)], capture_output=True, text=True,
                           timeout=600)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    out = json.loads(proc.stdout)
+    return json.loads(proc.stdout), rec
+
+
+def test_a_rush_order_starts_on_a_free_robot_at_once_and_decisions_are_recorded(rush_shift):
+    from flexbt.record.recording import Recording
+
+    out, rec = rush_shift
     rush = next(a for a in out["assignments"] if a["order"] == "RUSH")
     first = next(a for a in out["assignments"] if a["order"] == "A")
     assert 5.0 <= rush["time"] < 5.2 and rush["robot"] != first["robot"]
@@ -92,3 +99,20 @@ def test_a_rush_order_starts_on_a_free_robot_at_once_and_decisions_are_recorded(
     ended_a = next(o for o in out["per_order"] if o["id"] == "A")["ended_s"]
     assert same["time"] >= ended_a  # the red cup was A's until A ended
     assert {"travel_s", "tool_s", "cost_s", "robot"} <= set(decisions[0])
+
+
+def test_a_shift_replays_each_robot_with_the_tree_of_its_step_then(rush_shift):
+    """Each step is a new tree for its robot: a replay at a moment of the step reads that tree
+    (it read the first, the robot's wait, and failed on the step's node numbers)."""
+    from flexbt.record import replay
+    from flexbt.record.recording import Recording
+
+    out, rec = rush_shift
+    first = next(a for a in out["assignments"] if a["order"] == "A")
+    view = Recording.open(rec).for_robot(first["robot"])
+    state = replay.state_at(view, replay.tick_index(view, time=first["time"] + 10.0))
+    names = [n["name"] for n in state["tree"]]
+    assert "pick red_cup" in names and state["active"]
+    assert set(state["active"]) <= set(names)
+    history = replay.node_history(view, "pick red_cup")
+    assert history and history[-1]["status"] == "SUCCESS"
