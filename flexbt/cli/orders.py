@@ -34,6 +34,8 @@ def cmd_orders_run(args: argparse.Namespace) -> int:
         from flexbt.record.fleet_recorder import FleetRecorder
 
         recorder = FleetRecorder(args.record)
+        recorder.shift = {"arrivals": [[at, order.body] for at, order in arrivals],
+                          "robots": args.robots, "time_limit": args.time_limit}
     out = cell.run(recorder)
     report = shift_report(queue, out["log"], list(cell.ex.robots))
     report["sim_time_s"] = round(out["result"].sim_time_s, 2)

@@ -92,6 +92,9 @@ class FleetRecorder:
         self.main = Recorder(path, options, command_line, live)
         self.path = self.main.path
         self.parts: dict[str, tuple[Recorder, _RobotRun]] = {}
+        # an orders shift run (``orders run --record``): its orders and cell, so that a replay
+        # can run the shift again (the robots' trees are the orchestrator's, step by step)
+        self.shift: dict[str, Any] | None = None
 
     @property
     def live(self) -> Any:
@@ -116,7 +119,8 @@ class FleetRecorder:
             "time_limit_s": f"{mission.time_limit:g}",
             "command_line": json.dumps(main.command_line),
             "started": datetime.now(UTC).isoformat(timespec="seconds"),
-            "versions": json.dumps(versions.installed())})
+            "versions": json.dumps(versions.installed()),
+            **({"shift": json.dumps(self.shift)} if self.shift is not None else {})})
         main._attach("scene config", Path(world.scene.config_path))
         for topic, schema_name in FLEET_TOPICS.items():
             main._channel(topic, schema_name)

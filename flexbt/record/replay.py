@@ -299,9 +299,29 @@ def _executive(rec: Recording, skills: tuple[Path, ...]) -> tuple[Any, str]:
     info = rec.info
     if not info:
         raise FlexbtError(f"{rec.path}: the recording has no flexbt metadata to re-simulate from")
+    if "shift" in info:
+        return _shift_as_recorded(info), ""
     registry = SkillRegistry.default(skills)
     mission = load_mission(Path(info["mission_path"]), registry, text=rec.tree["source"])
     return _start_as_recorded(rec, mission, registry)
+
+
+def _shift_as_recorded(info: dict[str, str]) -> Any:
+    """The fleet of a recorded orders shift, its orchestrator attached, at the shift's start."""
+    from flexbt.orders.cell import OrderCell
+    from flexbt.orders.order import OrderChecker
+    from flexbt.orders.queue import OrderQueue
+    from flexbt.orders.task import load_tasks
+    from flexbt.scene.spec import load_scene_spec
+
+    shift = json.loads(info["shift"])
+    tasks = load_tasks()
+    checker = OrderChecker(load_scene_spec(info["scene"]), tasks)
+    cell = OrderCell(OrderQueue(":memory:"), int(shift["robots"]), info["scene"],
+                     int(info["seed"]), tasks=tasks, time_limit=float(shift["time_limit"]))
+    for at, body in shift["arrivals"]:
+        cell.submit_at(float(at), checker.check(body))
+    return cell.ex
 
 
 def executive_as_recorded(rec: Recording, skills: tuple[Path, ...] = ()) -> Any:

@@ -80,6 +80,14 @@ def _draw(image: np.ndarray, executive: Any, rec: Recording, camera: str, t: flo
                             0.45, ESTIMATE, 1, cv2.LINE_AA)
 
 
+def _ticks_to(executive: Any, tick: dict[str, Any], index: int) -> int:
+    """Ticks to run to reach ``tick``: a robot of a fleet ticks only while it has work, the
+    fleet at its rate all along (a shift's robot waits parked between steps)."""
+    if hasattr(executive, "fleet"):
+        return round(tick["time"] * executive.rate) + 1
+    return index + 1
+
+
 def snapshot(rec: Recording, out: str | Path, index: int, camera: str = "overview",
              size: tuple[int, int] = (1280, 960), skills: tuple[Path, ...] = ()
              ) -> dict[str, Any]:
@@ -93,7 +101,7 @@ def snapshot(rec: Recording, out: str | Path, index: int, camera: str = "overvie
     executive = executive_as_recorded(rec, skills)
     try:
         executive.world._camera_id(camera)  # an unknown camera says so before the re-run
-        executive.run(max_ticks=index + 1)
+        executive.run(max_ticks=_ticks_to(executive, tick, index))
         world = executive.world
         image = world.render(camera, size[0], size[1], depth=False)
         path, feedback = running_path(executive.tree.root)

@@ -302,10 +302,15 @@ class RobotView:
         unit = fleet.robots[name]
         self.fleet, self.name = fleet, name
         self.world = RobotWorld(fleet.world, fleet.world.robots[name], unit.events)
-        self.context, self.tree, self.mission = unit.context, unit.tree, fleet.mission
+        self.context, self.mission = unit.context, fleet.mission
         self.rate, self.realtime = fleet.rate, fleet.realtime
         self.observers: list[Observer] = []
         fleet.observers.append(lambda _: [observer(self) for observer in list(self.observers)])
+
+    @property
+    def tree(self) -> Any:
+        """The robot's tree now (an orchestrator gives it a new one per step)."""
+        return self.fleet.robots[self.name].tree
 
     @property
     def ticks(self) -> int:

@@ -116,3 +116,19 @@ def test_a_shift_replays_each_robot_with_the_tree_of_its_step_then(rush_shift):
     assert set(state["active"]) <= set(names)
     history = replay.node_history(view, "pick red_cup")
     assert history and history[-1]["status"] == "SUCCESS"
+
+
+def test_a_shift_snapshot_runs_the_shift_again_to_that_moment(rush_shift, tmp_path):
+    """The recording keeps the shift's orders: a snapshot runs the orchestrated shift again to
+    the moment asked and matches the recorded state (it ran the robots' first tree, a wait,
+    and showed the start)."""
+    from flexbt.record import replay
+    from flexbt.record.recording import Recording
+    from flexbt.record.snapshot import snapshot
+
+    out, rec = rush_shift
+    first = next(a for a in out["assignments"] if a["order"] == "A")
+    view = Recording.open(rec).for_robot(first["robot"])
+    index = replay.tick_index(view, time=first["time"] + 10.0)
+    shot = snapshot(view, tmp_path / "shot.png", index, size=(320, 240))
+    assert shot["matches_recording"] and abs(shot["time"] - (first["time"] + 10.0)) < 0.05
