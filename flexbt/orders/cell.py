@@ -39,7 +39,8 @@ QUICK_FAIL = 2.0
 class Job:
     """What a robot is running: a step (with its assignment) or its drive home."""
 
-    kind: str                        # step | park | ahead (driving ahead of a step) | staged
+    kind: str  # step | park | ahead (driving ahead of a step) | staged | put_down (a failed
+    #            step's part, back where it was taken)
     assignment: Assignment | None = None
     started: float = 0.0
 
@@ -194,7 +195,7 @@ class OrderCell:
     def _dispatch(self, free: list[FleetRobot], now: float) -> None:
         # a part one robot is working on is no one else's until that step ends
         in_use = {job.assignment.step.values.get("object") for job in self.jobs.values()
-                  if job.assignment is not None and job.kind == "step"} - {None}
+                  if job.assignment is not None and job.kind in ("step", "put_down")} - {None}
         ready = [r for r in self.queue.ready() if r[1].values.get("object") not in in_use]
         waiting = [Waiting(o, st, frozenset(map(tuple, needs)))  # type: ignore[arg-type]
                    for o, st, needs in self.queue.waiting()]
@@ -342,6 +343,9 @@ class OrderCell:
         if job is not None and job.kind == "ahead" and robot.status == "success":
             self.jobs[robot.name] = Job("staged", job.assignment, job.started)  # it waits there
             return
+        if job is not None and job.kind == "put_down":
+            self._put_down_ended(robot, job)
+            return
         if job is None or job.kind != "step":
             return
         a, now = job.assignment, self.ex.world.time
@@ -368,12 +372,45 @@ class OrderCell:
             self.queue.step_state(a.order_id, a.seq, "failed", now, robot.name,
                                   f"step {a.seq} failed {attempts} times; last: {reason}")
         if self.quick_fails[robot.name] >= STUCK_AFTER:
-            self._out_of_service(robot, reason, now)
+            self._out_of_service(robot, f"{STUCK_AFTER} steps in a row failed as they started; "
+                                 f"last: {reason}", now)
+        elif robot.status != "broken" and robot.context.held is not None:
+            self._put_down(robot, a, now)
+
+    def _put_down(self, robot: FleetRobot, a: Assignment, now: float) -> None:
+        """A step failed with a part in the hand (a drive given up, say): the robot puts it
+        back where it took it from before anything else, so that the step's next try (on any
+        robot) finds it where the cell believes it is; until then no one else is given it."""
+        held, place = robot.context.held, self.object_at.get(robot.context.held or "")
+        if place is None or place not in self.scene.locations:
+            self._out_of_service(robot, f"holding {held}, with nowhere known to put it", now)
+            return
+        text = json.dumps({"mission": {"name": f"{robot.name} puts {held} back",
+                                       "scene": self.scene.name},
+                           "tree": {"sequence": [{"navigate": {"to": place}},
+                                                 {"place": {"on": place}}]}})
+        self.ex.assign(robot.name, load_mission(tasks_dir() / "step.tree", text=text).root)
+        self.jobs[robot.name] = Job("put_down", a, now)
+        if self.recorder is not None:
+            self.recorder.retree(robot.name, f"{robot.name} puts {held} back on {place}")
+            self.recorder.decision({"time": round(now, 3), "kind": "put_down",
+                                    "robot": robot.name, "object": held, "on": place,
+                                    "order": a.order_id, "seq": a.seq})
+
+    def _put_down_ended(self, robot: FleetRobot, job: Job) -> None:
+        """Put back: the part is where it was; else the robot holds it still and can take no
+        other work: out of service, saying so (the part's orders are lost with it)."""
+        if robot.status == "success" or robot.status == "broken":
+            return
+        skills = [f for f in robot.failures if "skill" in f]
+        why = (skills or robot.failures or [{"reason": "failed"}])[-1]["reason"]
+        self._out_of_service(robot, f"could not put {robot.context.held} back: {why}",
+                             self.ex.world.time)
 
     def _out_of_service(self, robot: FleetRobot, reason: str, now: float) -> None:
-        """A stuck robot stops for good, as a breakdown, with why (a person must look)."""
-        why = (f"{robot.name} out of service: {STUCK_AFTER} steps in a row failed as they "
-               f"started; last: {reason}")
+        """A robot that cannot go on (stuck, a part it cannot put down) stops for good, as a
+        breakdown, with why (a person must look)."""
+        why = f"{robot.name} out of service: {reason}"
         self.log.out_of_service[robot.name] = why
         if self.recorder is not None:
             self.recorder.decision({"time": round(now, 3), "kind": "out_of_service",
@@ -387,9 +424,11 @@ class OrderCell:
         why = {r: self.log.out_of_service.get(r, f"{r} broke down") for r in sorted(broken)}
         lost = {}
         for r in why:
-            tool = self.ex.robots[r].context.tool
-            if tool in self.dispatcher.single_tools:
-                lost[f"tool:{tool}"] = f"the cell's one {tool} is on {r} ({why[r]})"
+            ctx = self.ex.robots[r].context
+            if ctx.tool in self.dispatcher.single_tools:
+                lost[f"tool:{ctx.tool}"] = f"the cell's one {ctx.tool} is on {r} ({why[r]})"
+            if ctx.held is not None:
+                lost[f"object:{ctx.held}"] = f"{ctx.held} is in {r}'s hand ({why[r]})"
         working = [n for n, r in self.ex.robots.items() if n not in broken]
         if not working:
             return {"all": f"no robot in service ({'; '.join(why.values())})"}
@@ -444,6 +483,8 @@ class OrderCell:
         tool = self.dispatcher._wanted_tool(step, None)
         if f"tool:{tool}" in self.lost:
             return self.lost[f"tool:{tool}"]
+        if f"object:{step.values.get('object')}" in self.lost:
+            return self.lost[f"object:{step.values.get('object')}"]
         for place in (self._place_of(step), self._end_of(step)):
             if f"place:{place}" in self.lost:
                 return self.lost[f"place:{place}"]

@@ -101,3 +101,37 @@ def test_orders_that_need_what_a_broken_robot_took_fail_at_once_saying_so():
     assert b["updated"] < when + 1.0 and c["updated"] < when + 1.0
     assert f"the cell's one suction is on {robot} ({robot} broke down)" in b["reason"]
     assert f"no robot in service can reach tool_stand: {robot} in the way" in c["reason"]
+
+
+def test_a_part_in_the_hand_of_a_failed_step_is_put_back_for_the_next_try(tmp_path):
+    """A step that fails with the part in the hand (a drive to the place given up, order shift
+    seed 16) leaves it there: the robot puts it back where it took it, so the next try, on
+    another robot, finds it (it found "no red_cup in view", the cup parked in a hand)."""
+    import shutil
+
+    from flexbt.orders.dispatcher import DispatchOptions
+    from flexbt.orders.task import tasks_dir
+    from flexbt.sim.truth import GroundTruth
+
+    for task in tasks_dir().glob("*.tree"):
+        shutil.copy(task, tmp_path)
+    pick = (tasks_dir().parent / "idioms" / "pick.tree").resolve()
+    (tmp_path / "fumble.tree").write_text(
+        "task:\n  doc: picks the part up, then fails\n  params: {object: {names: object}}\n"
+        f"tree:\n  sequence:\n    - include: {{file: '{pick}', params: {{object: '${{object}}', "
+        "station: '${at}'}}\n    - inverter: {child: {say: {text: fumbled}}}\n")
+    tasks = load_tasks(tmp_path)
+    check = OrderChecker(load_scene_spec("fleet_cell"), tasks)
+    queue = OrderQueue()
+    cell = OrderCell(queue, robots=2, tasks=tasks, time_limit=240,
+                     options=DispatchOptions(max_attempts=2))
+    cell.submit_at(0.0, check.check({"id": "F", "steps": [
+        {"seq": 1, "type": "fumble", "object": "red_cup"}]}))
+    cell.run()
+    step = queue.order("F")["steps"][0]
+    assert step["attempts"] == 2
+    assert all("in view" not in r for r in step["reasons"]), step["reasons"]
+    assert not any(r.context.held for r in cell.ex.robots.values())
+    station = cell.ex.world.scene.locations["station_a"]
+    cup = GroundTruth(cell.ex.world).object_pose("red_cup").position
+    assert np.all(np.abs(cup[:2] - np.array(station.center[:2])) < np.array(station.half_extents))
