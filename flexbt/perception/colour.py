@@ -25,6 +25,7 @@ class Blob:
     bbox: tuple[int, int, int, int]
     points: np.ndarray        # N x 3 world points of the (eroded) blob
     touches_border: bool
+    pixels: np.ndarray | None = None  # N x 2 (u, v): the image pixel of each point
 
 
 def hue_of(rgb: tuple[float, float, float]) -> int:
@@ -84,5 +85,5 @@ class ColourSegmenter:
                 full[y:y + bh, x:x + bw] = region.astype(bool)
                 border = x <= 1 or y <= 1 or x + bw >= w - 1 or y + bh >= h - 1
                 blobs.append(Blob(name, full, (int(x), int(y), int(bw), int(bh)), points,
-                                  border))
+                                  border, np.stack([us, vs], axis=1)))
         return blobs

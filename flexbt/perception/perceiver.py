@@ -27,6 +27,7 @@ from flexbt.sim.state import CameraImage
 TOP_BAND = 0.006        # m: points this close to the highest one form the top face
 MAX_EXTENT = 0.16       # m: larger blobs are fixtures (bins, the robot), not objects
 MIN_SIZE = 0.012        # m: smaller blobs are slivers of a partly hidden object
+SPLIT_ABOVE = 0.01      # m: in a blob split by tags, points this far above a tag are another's
 SIDE_BAND = 0.03        # m: an object lying down shows its side this far below its top
 LYING_TOL = 0.015       # m: a lying round object's length and height within this of its own
 ROUND, RECT = np.pi / 4, 1.0
@@ -55,6 +56,7 @@ class Perceiver:
             if blob.colour in self._tagged_colours and self._tag_in(blob, tags) is None:
                 known = {t.tag for t in tags}
                 tags += [t for t in self.tags.detect_in(gray, blob.bbox) if t.tag not in known]
+        blobs = [part for blob in blobs for part in self._split(blob, tags, image, rot, pos)]
         detections = []
         for blob in blobs:
             det = self._fuse(blob, tags, image, rot, pos)
@@ -62,6 +64,47 @@ class Perceiver:
                 detections.append(det)
         self.last_timing_ms = (time.perf_counter() - t0) * 1000
         return detections
+
+    def _split(self, blob: Blob, tags: list[TagObservation], image: CameraImage,
+               cam_rot: np.ndarray, cam_pos: np.ndarray) -> list[Blob]:
+        """A blob with the tags of two or more objects of its colour is that many objects
+        touching (a red box set down against the red cup came out as the cup alone): each
+        point goes to the object whose side it is nearest across the floor (a tag sits at the
+        middle of its object's top: the distance to it less the object's half width), one blob
+        per tag, without the points above its tag (a taller neighbour's side)."""
+        x, y, w, h = blob.bbox
+        centres, owners, halves, tops = [], [], [], []
+        for t in tags:
+            entry = self.objects.by_tag(t.tag)
+            if entry is None or entry.colour != blob.colour or t.tag in owners or not (
+                    x - 2 <= t.center[0] <= x + w + 2 and y - 2 <= t.center[1] <= y + h + 2):
+                continue
+            corners = _lift(t.corners, image, cam_rot, cam_pos)
+            if corners is not None:
+                centres.append(corners.mean(axis=0)[:2])
+                tops.append(float(corners[:, 2].mean()))
+                halves.append(min(entry.size[0], entry.size[1]) / 2)
+                owners.append(t.tag)
+        if len(centres) < 2 or blob.pixels is None:
+            return [blob]
+        nearest = np.argmin(np.linalg.norm(
+            blob.points[:, None, :2] - np.array(centres)[None], axis=2) - np.array(halves),
+            axis=1)
+        height, width = blob.mask.shape
+        parts = []
+        for k in range(len(centres)):
+            own = (nearest == k) & (blob.points[:, 2] < tops[k] + SPLIT_ABOVE)
+            if own.sum() < 10:
+                continue
+            pu, pv = blob.pixels[own, 0], blob.pixels[own, 1]
+            mask = np.zeros_like(blob.mask)
+            mask[pv, pu] = True
+            bx, by = int(pu.min()), int(pv.min())
+            bw, bh = int(pu.max()) - bx + 1, int(pv.max()) - by + 1
+            border = bx <= 1 or by <= 1 or bx + bw >= width - 1 or by + bh >= height - 1
+            parts.append(Blob(blob.colour, mask, (bx, by, bw, bh), blob.points[own], border,
+                              blob.pixels[own]))
+        return parts or [blob]
 
     # --- one blob -----------------------------------------------------------------------------
     def _fuse(self, blob: Blob, tags: list[TagObservation], image: CameraImage,

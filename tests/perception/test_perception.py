@@ -261,3 +261,22 @@ def test_a_lying_cup_seen_in_part_is_posed_from_the_tag_on_its_end(cell_world):
     assert d.pixel[1] == 0, "the cup's blob should run off the image"
     assert d.lying and d.tag == 0
     assert float(np.linalg.norm(d.position - truth)) < 0.005
+
+
+def test_two_objects_of_one_colour_touching_are_told_apart_by_their_tags(cell_world):
+    """The red box set down against the red cup (order shift seed 23): one red blob, with both
+    tags on it. Split by the nearest tag, each is perceived where it is; it was the cup alone,
+    and every order on the box failed "no red_box in view"."""
+    base = cell_world.scene.location("station_a").base_pose
+    cell_world.reset(3, base_pose=base, arm_pose="look")
+    cup = GroundTruth(cell_world).object_pose("red_cup").position
+    joint = cell_world.model.body("red_box").jntadr[0]
+    adr = cell_world.model.jnt_qposadr[joint]
+    cell_world.data.qpos[adr:adr + 3] = [cup[0], cup[1] + 0.061, 0.776]  # side to side
+    cell_world.data.qpos[adr + 3:adr + 7] = [1.0, 0.0, 0.0, 0.0]
+    cell_world.robot.set_head(0.0, 0.8)
+    cell_world.step_for(1.0)
+    look = perception_session(cell_world).look("head")
+    errors = _errors(cell_world, look.detections)
+    assert {"red_cup", "red_box"} <= set(errors), [d.name for d in look.detections]
+    assert errors["red_cup"] < 0.01 and errors["red_box"] < 0.01
