@@ -28,6 +28,8 @@ TOP_BAND = 0.006        # m: points this close to the highest one form the top f
 MAX_EXTENT = 0.16       # m: larger blobs are fixtures (bins, the robot), not objects
 MIN_SIZE = 0.012        # m: smaller blobs are slivers of a partly hidden object
 SPLIT_ABOVE = 0.01      # m: in a blob split by tags, points this far above a tag are another's
+EXPLAINED = 0.008       # m past an object's footprint its blob's points are still its own
+BESIDE_SHARE = 0.25     # of a blob's points outside the object found in it: another beside it
 SIDE_BAND = 0.03        # m: an object lying down shows its side this far below its top
 LYING_TOL = 0.015       # m: a lying round object's length and height within this of its own
 ROUND, RECT = np.pi / 4, 1.0
@@ -62,6 +64,9 @@ class Perceiver:
             det = self._fuse(blob, tags, image, rot, pos)
             if det is not None:
                 detections.append(det)
+                other = self._beside(blob, det, tags, image, rot, pos)
+                if other is not None:
+                    detections.append(other)
         self.last_timing_ms = (time.perf_counter() - t0) * 1000
         return detections
 
@@ -90,21 +95,34 @@ class Perceiver:
         nearest = np.argmin(np.linalg.norm(
             blob.points[:, None, :2] - np.array(centres)[None], axis=2) - np.array(halves),
             axis=1)
-        height, width = blob.mask.shape
-        parts = []
-        for k in range(len(centres)):
-            own = (nearest == k) & (blob.points[:, 2] < tops[k] + SPLIT_ABOVE)
-            if own.sum() < 10:
-                continue
-            pu, pv = blob.pixels[own, 0], blob.pixels[own, 1]
-            mask = np.zeros_like(blob.mask)
-            mask[pv, pu] = True
-            bx, by = int(pu.min()), int(pv.min())
-            bw, bh = int(pu.max()) - bx + 1, int(pv.max()) - by + 1
-            border = bx <= 1 or by <= 1 or bx + bw >= width - 1 or by + bh >= height - 1
-            parts.append(Blob(blob.colour, mask, (bx, by, bw, bh), blob.points[own], border,
-                              blob.pixels[own]))
-        return parts or [blob]
+        parts = [_part(blob, (nearest == k) & (blob.points[:, 2] < tops[k] + SPLIT_ABOVE))
+                 for k in range(len(centres))]
+        return [p for p in parts if len(p.points) >= 10] or [blob]
+
+    def _beside(self, blob: Blob, det: Detection, tags: list[TagObservation],
+                image: CameraImage, cam_rot: np.ndarray, cam_pos: np.ndarray
+                ) -> Detection | None:
+        """Another object of the blob's colour beside the one found in it, untagged (a red box
+        in front of the red cup, one blob in the image, no tag read): the points outside the
+        found object's footprint, where they are a good part of the blob, perceived again; a
+        known object other than the first, or None (a cup's handle is a small part)."""
+        entry = self.objects.get(det.name) if det.known else None
+        if entry is None or det.lying or blob.pixels is None:
+            return None
+        off = blob.points[:, :2] - det.position[:2]
+        if entry.shape == "box" and det.yaw is not None:
+            c, s = np.cos(det.yaw), np.sin(det.yaw)
+            local = np.abs(off @ np.array([[c, -s], [s, c]]))
+            inside = (local[:, 0] < entry.size[0] / 2 + EXPLAINED) & \
+                (local[:, 1] < entry.size[1] / 2 + EXPLAINED)
+        else:
+            inside = np.linalg.norm(off, axis=1) < entry.footprint_radius + EXPLAINED
+        rest = ~inside
+        if rest.sum() < max(40, BESIDE_SHARE * len(rest)):
+            return None
+        others = [t for t in tags if t.tag != det.tag]
+        other = self._fuse(_part(blob, rest), others, image, cam_rot, cam_pos)
+        return other if other is not None and other.known and other.name != det.name else None
 
     # --- one blob -----------------------------------------------------------------------------
     def _fuse(self, blob: Blob, tags: list[TagObservation], image: CameraImage,
@@ -339,6 +357,21 @@ def _lying(entry: ObjectSpec, dims: tuple[float, float], height: float) -> bool:
     return (abs(meas_max - length) <= LYING_TOL and abs(height - diameter) <= LYING_TOL
             and meas_min <= diameter + LYING_TOL
             and abs(height - length) > abs(height - diameter))
+
+
+def _part(blob: Blob, keep: np.ndarray) -> Blob:
+    """The blob of ``blob``'s points where ``keep``: its mask, box and border from them."""
+    pu, pv = blob.pixels[keep, 0], blob.pixels[keep, 1]
+    height, width = blob.mask.shape
+    mask = np.zeros_like(blob.mask)
+    mask[pv, pu] = True
+    if len(pu) == 0:
+        return Blob(blob.colour, mask, (0, 0, 0, 0), blob.points[keep], False, blob.pixels[keep])
+    bx, by = int(pu.min()), int(pv.min())
+    bw, bh = int(pu.max()) - bx + 1, int(pv.max()) - by + 1
+    border = bx <= 1 or by <= 1 or bx + bw >= width - 1 or by + bh >= height - 1
+    return Blob(blob.colour, mask, (bx, by, bw, bh), blob.points[keep], border,
+                blob.pixels[keep])
 
 
 def _lift(pixels: np.ndarray, image: CameraImage, cam_rot: np.ndarray, cam_pos: np.ndarray,

@@ -280,3 +280,25 @@ def test_two_objects_of_one_colour_touching_are_told_apart_by_their_tags(cell_wo
     errors = _errors(cell_world, look.detections)
     assert {"red_cup", "red_box"} <= set(errors), [d.name for d in look.detections]
     assert errors["red_cup"] < 0.01 and errors["red_box"] < 0.01
+
+
+def test_an_untagged_object_beside_another_of_its_colour_is_found_in_their_blob(cell_world,
+                                                                                  monkeypatch):
+    """The same two, their tags unread (small, far: order shift seed 23's tray): the cup is
+    found in the blob, and what lies outside its footprint, a good part of the blob, is
+    perceived again as the box."""
+    base = cell_world.scene.location("station_a").base_pose
+    cell_world.reset(3, base_pose=base, arm_pose="look")
+    cup = GroundTruth(cell_world).object_pose("red_cup").position
+    joint = cell_world.model.body("red_box").jntadr[0]
+    adr = cell_world.model.jnt_qposadr[joint]
+    cell_world.data.qpos[adr:adr + 3] = [cup[0], cup[1] + 0.061, 0.776]
+    cell_world.data.qpos[adr + 3:adr + 7] = [1.0, 0.0, 0.0, 0.0]
+    cell_world.robot.set_head(0.0, 0.8)
+    cell_world.step_for(1.0)
+    session = perception_session(cell_world)
+    monkeypatch.setattr(session.perceiver.tags, "detect", lambda gray: [])
+    monkeypatch.setattr(session.perceiver.tags, "detect_in", lambda gray, box: [])
+    errors = _errors(cell_world, session.look("head").detections)
+    assert {"red_cup", "red_box"} <= set(errors)
+    assert errors["red_cup"] < 0.01 and errors["red_box"] < 0.015
