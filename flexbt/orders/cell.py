@@ -55,6 +55,9 @@ class ShiftLog:
     priority_inversions: int = 0
     allocation_ms: list[float] = field(default_factory=list)
     out_of_service: dict[str, str] = field(default_factory=dict)  # robot: why
+    # a rush order's first step: when it could start (ready, its part free), the robot that
+    # started it, and whether that robot was the first to free up from then on
+    rush: dict[str, dict[str, Any]] = field(default_factory=dict)
 
 
 class OrderCell:
@@ -95,6 +98,11 @@ class OrderCell:
         # the robots broken down or out of service, and what they took with them: a single
         # tool mounted, a place no robot in service can reach (key: "tool:NAME", "place:NAME")
         self._broken: frozenset[str] = frozenset()
+        # robots free for work (and since when), and a rush step's moment it could start
+        # with the robots free then: whether it went to the first robot to free up
+        self._free_since: dict[str, float] = {}
+        self._freed: list[tuple[float, str]] = []  # (when, robot) each time one frees up
+        self._rush_ready: dict[tuple[str, int], tuple[float, frozenset[str]]] = {}
         self.lost: dict[str, str] = {}
         self.ex.work, self.ex.ended = self._work, self._ended
 
@@ -162,6 +170,9 @@ class OrderCell:
             self._fail_orphans(now)
         free = [r for r in ex.robots.values() if r.status not in ("running", "broken")
                 or (r.status == "running" and self._interruptible(r.name))]
+        names = {r.name for r in free}
+        self._freed += [(now, n) for n in sorted(names - set(self._free_since))]
+        self._free_since = {n: self._free_since.get(n, now) for n in names}
         key = (self.queue.version, tuple(r.name for r in free))
         if free and key != self._dispatched:
             self._dispatch(free, now)
@@ -197,6 +208,9 @@ class OrderCell:
         in_use = {job.assignment.step.values.get("object") for job in self.jobs.values()
                   if job.assignment is not None and job.kind in ("step", "put_down")} - {None}
         ready = [r for r in self.queue.ready() if r[1].values.get("object") not in in_use]
+        for order, step in ready:
+            if order["priority"] >= 10 and (order["id"], step.seq) not in self._rush_ready:
+                self._rush_ready[(order["id"], step.seq)] = (now, frozenset(self._free_since))
         waiting = [Waiting(o, st, frozenset(map(tuple, needs)))  # type: ignore[arg-type]
                    for o, st, needs in self.queue.waiting()]
         if not ready and not waiting:
@@ -274,11 +288,25 @@ class OrderCell:
             return
         self.ex.assign(a.robot, self._tree(a))
         self.jobs[a.robot] = Job("step", a, now)
+        self._note_rush(a, now)
         self._logged(a, now, "assign", f"{a.order_id}/{a.seq} {a.step.type}")
         self.queue.step_state(a.order_id, a.seq, "dispatched", now, a.robot,
                               f"cost {a.cost_s:.1f} s (travel {a.travel_s:.1f}, tool "
                               f"{a.tool_s:.1f})")
         self.queue.step_state(a.order_id, a.seq, "running", now, a.robot)
+
+    def _note_rush(self, a: Assignment, now: float) -> None:
+        """A rush order's first step started: by the first robot to free up since it could
+        start? (One free then, or, none being free, the first to free up after.)"""
+        ready = self._rush_ready.get((a.order_id, a.seq))
+        if a.priority < 10 or ready is None or a.order_id in self.log.rush:
+            return
+        at, free_then = ready
+        later = [(t, n) for t, n in self._freed if t > at]
+        first = set(free_then) or ({later[0][1]} if later else set())
+        self.log.rush[a.order_id] = {"ready_s": round(at, 2), "robot": a.robot,
+                                     "first_free": a.robot in first or (
+                                         not free_then and not later)}
 
     def _ahead(self, a: Assignment, now: float) -> None:
         """Drive (and change tools) ahead of a step that waits for another to end."""

@@ -56,7 +56,8 @@ def shift_report(queue: OrderQueue, log: Any, robots: list[str]) -> dict[str, An
                           ("completed", "failed", "cancelled") else None,
                           "robots": sorted({s["robot"] for s in o["steps"] if s["robot"]}),
                           "attempts": sum(s["attempts"] for s in o["steps"])})
-    rush = [{"id": o["id"], "waited_s": round(o["started_s"] - o["submitted_s"], 2)}
+    rush = [{"id": o["id"], "waited_s": round(o["started_s"] - o["submitted_s"], 2),
+             **getattr(log, "rush", {}).get(o["id"], {})}
             for o in per_order if o["priority"] >= 10 and o["started_s"] is not None]
     return {"orders": len(orders), "rush": rush,
             "completed": sum(o["state"] == "completed" for o in orders),

@@ -4,7 +4,7 @@ puts the part into the bin."""
 import numpy as np
 
 from flexbt.orders.cell import OrderCell
-from flexbt.orders.order import OrderChecker
+from flexbt.orders.order import OrderChecker, OrderStep
 from flexbt.orders.queue import OrderQueue
 from flexbt.orders.task import load_tasks
 from flexbt.scene.spec import load_scene_spec
@@ -135,3 +135,19 @@ def test_a_part_in_the_hand_of_a_failed_step_is_put_back_for_the_next_try(tmp_pa
     station = cell.ex.world.scene.locations["station_a"]
     cup = GroundTruth(cell.ex.world).object_pose("red_cup").position
     assert np.all(np.abs(cup[:2] - np.array(station.center[:2])) < np.array(station.half_extents))
+
+
+def test_a_rush_step_given_to_a_robot_that_freed_up_later_is_not_first_free():
+    """The audit of `rush` in `orders run --json`: a rush step that could start at 10 s, when
+    no robot was free, goes first to the robot that frees up first after (r2 at 12 s); given to
+    r1, free at 15 s, it says so."""
+    from flexbt.orders.dispatcher import Assignment
+
+    cell = OrderCell(OrderQueue(), robots=2, time_limit=1)
+    step = OrderStep(1, "quality_inspection", {"object": "red_cup"}, None)
+    cell._rush_ready[("R", 1)] = (10.0, frozenset())
+    cell._freed = [(12.0, "r2"), (15.0, "r1")]
+    for robot, first in (("r1", False), ("r2", True)):
+        cell.log.rush.clear()
+        cell._note_rush(Assignment("R", 1, step, robot, 10, 0.0, 0.0, None), 15.0)
+        assert cell.log.rush["R"] == {"ready_s": 10.0, "robot": robot, "first_free": first}

@@ -93,6 +93,8 @@ def test_a_rush_order_starts_on_a_free_robot_at_once_and_decisions_are_recorded(
     rush = next(a for a in out["assignments"] if a["order"] == "RUSH")
     first = next(a for a in out["assignments"] if a["order"] == "A")
     assert 5.0 <= rush["time"] < 5.2 and rush["robot"] != first["robot"]
+    (audit,) = out["rush"]
+    assert audit["id"] == "RUSH" and audit["robot"] == rush["robot"] and audit["first_free"]
     decisions = [e.data for e in Recording.open(rec).topic("/orders/decisions")]
     assert [d["order"] for d in decisions] == ["A", "RUSH", "SAME"]
     same = next(a for a in out["assignments"] if a["order"] == "SAME")
