@@ -28,6 +28,7 @@ from flexbt.running import STATUS_MARKS
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
+    import flexbt.orders.cell  # noqa: F401  (how a recorded orders shift runs again)
     from flexbt.record import replay
     from flexbt.record.recording import Recording
 

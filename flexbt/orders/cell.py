@@ -24,6 +24,7 @@ from flexbt.orders.dispatcher import Assignment, Dispatcher, DispatchOptions, Fr
 from flexbt.orders.order import Order, OrderStep
 from flexbt.orders.queue import ENDED, OrderQueue
 from flexbt.orders.task import TaskType, load_tasks, tasks_dir
+from flexbt.record.replay import RERUNS
 from flexbt.trees.fleet_executive import FleetExecutive, FleetRobot
 from flexbt.trees.loader import load_mission
 
@@ -527,3 +528,22 @@ class OrderCell:
                 self.queue.step_state(order["id"], order["steps"][0]["seq"], "failed", now,
                                       None, f"depends on {', '.join(dead)}, which did not "
                                       "complete")
+
+
+def shift_as_recorded(info: dict[str, str]) -> FleetExecutive:
+    """The fleet of a recorded orders shift (``orders run --record``: the shift's orders and
+    cell in the recording's ``shift`` metadata), its orchestrator attached, at the start."""
+    from flexbt.orders.order import OrderChecker
+    from flexbt.scene.spec import load_scene_spec
+
+    shift = json.loads(info["shift"])
+    tasks = load_tasks()
+    checker = OrderChecker(load_scene_spec(info["scene"]), tasks)
+    cell = OrderCell(OrderQueue(":memory:"), int(shift["robots"]), info["scene"],
+                     int(info["seed"]), tasks=tasks, time_limit=float(shift["time_limit"]))
+    for at, body in shift["arrivals"]:
+        cell.submit_at(float(at), checker.check(body))
+    return cell.ex
+
+
+RERUNS["shift"] = shift_as_recorded

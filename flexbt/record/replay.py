@@ -6,12 +6,17 @@ from __future__ import annotations
 import base64
 import bisect
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from flexbt.errors import FlexbtError
 from flexbt.record import versions
 from flexbt.record.recording import Recording
+
+# How a recording that is not one mission's runs again, by the key of its metadata that says
+# so: ``RERUNS["shift"]`` (an orders shift) is filled in by ``flexbt.orders.cell``, a layer up.
+RERUNS: dict[str, Callable[[dict[str, str]], Any]] = {}
 
 STATUS_NAME = {"S": "SUCCESS", "F": "FAILURE", "R": "RUNNING", "-": "INVALID"}
 
@@ -299,29 +304,15 @@ def _executive(rec: Recording, skills: tuple[Path, ...]) -> tuple[Any, str]:
     info = rec.info
     if not info:
         raise FlexbtError(f"{rec.path}: the recording has no flexbt metadata to re-simulate from")
+    for key, rerun in RERUNS.items():  # a run that is not one mission's (an orders shift)
+        if key in info:
+            return rerun(info), ""
     if "shift" in info:
-        return _shift_as_recorded(info), ""
+        raise FlexbtError(f"{rec.path} records an orders shift: import flexbt.orders.cell to "
+                          "run it again")
     registry = SkillRegistry.default(skills)
     mission = load_mission(Path(info["mission_path"]), registry, text=rec.tree["source"])
     return _start_as_recorded(rec, mission, registry)
-
-
-def _shift_as_recorded(info: dict[str, str]) -> Any:
-    """The fleet of a recorded orders shift, its orchestrator attached, at the shift's start."""
-    from flexbt.orders.cell import OrderCell
-    from flexbt.orders.order import OrderChecker
-    from flexbt.orders.queue import OrderQueue
-    from flexbt.orders.task import load_tasks
-    from flexbt.scene.spec import load_scene_spec
-
-    shift = json.loads(info["shift"])
-    tasks = load_tasks()
-    checker = OrderChecker(load_scene_spec(info["scene"]), tasks)
-    cell = OrderCell(OrderQueue(":memory:"), int(shift["robots"]), info["scene"],
-                     int(info["seed"]), tasks=tasks, time_limit=float(shift["time_limit"]))
-    for at, body in shift["arrivals"]:
-        cell.submit_at(float(at), checker.check(body))
-    return cell.ex
 
 
 def executive_as_recorded(rec: Recording, skills: tuple[Path, ...] = ()) -> Any:

@@ -124,6 +124,7 @@ def test_a_shift_snapshot_runs_the_shift_again_to_that_moment(rush_shift, tmp_pa
     """The recording keeps the shift's orders: a snapshot runs the orchestrated shift again to
     the moment asked and matches the recorded state (it ran the robots' first tree, a wait,
     and showed the start)."""
+    import flexbt.orders.cell  # noqa: F401  (how a recorded orders shift runs again)
     from flexbt.record import replay
     from flexbt.record.recording import Recording
     from flexbt.record.snapshot import snapshot
