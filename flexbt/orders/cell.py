@@ -373,7 +373,7 @@ class OrderCell:
             self.jobs[robot.name] = Job("staged", job.assignment, job.started)  # it waits there
             return
         if job is not None and job.kind == "put_down":
-            self._put_down_ended(robot, job)
+            self._put_down_ended(robot)
             return
         if job is None or job.kind != "step":
             return
@@ -388,9 +388,7 @@ class OrderCell:
             if obj and to:
                 self.object_at[obj] = to
             return
-        # the last skill's reason (the idioms' own nodes only say that they gave up)
-        skills = [f for f in robot.failures if "skill" in f or f["reason"] == "broke down"]
-        reason = (skills or robot.failures or [{"reason": "failed"}])[-1]["reason"]
+        reason = _last_reason(robot)
         self.avoid[robot.name].add((a.order_id, a.seq))
         attempts = self.queue.retry(a.order_id, a.seq, now, reason, robot.name)
         if self.recorder is not None:
@@ -426,15 +424,13 @@ class OrderCell:
                                     "robot": robot.name, "object": held, "on": place,
                                     "order": a.order_id, "seq": a.seq})
 
-    def _put_down_ended(self, robot: FleetRobot, job: Job) -> None:
+    def _put_down_ended(self, robot: FleetRobot) -> None:
         """Put back: the part is where it was; else the robot holds it still and can take no
         other work: out of service, saying so (the part's orders are lost with it)."""
-        if robot.status == "success" or robot.status == "broken":
+        if robot.status in ("success", "broken"):
             return
-        skills = [f for f in robot.failures if "skill" in f]
-        why = (skills or robot.failures or [{"reason": "failed"}])[-1]["reason"]
-        self._out_of_service(robot, f"could not put {robot.context.held} back: {why}",
-                             self.ex.world.time)
+        self._out_of_service(robot, f"could not put {robot.context.held} back: "
+                             f"{_last_reason(robot)}", self.ex.world.time)
 
     def _out_of_service(self, robot: FleetRobot, reason: str, now: float) -> None:
         """A robot that cannot go on (stuck, a part it cannot put down) stops for good, as a
@@ -528,6 +524,13 @@ class OrderCell:
                 self.queue.step_state(order["id"], order["steps"][0]["seq"], "failed", now,
                                       None, f"depends on {', '.join(dead)}, which did not "
                                       "complete")
+
+
+def _last_reason(robot: FleetRobot) -> str:
+    """Why the robot's tree failed: its last skill's reason (the idioms' own nodes only say
+    that they gave up), or that it broke down."""
+    skills = [f for f in robot.failures if "skill" in f or f["reason"] == "broke down"]
+    return str((skills or robot.failures or [{"reason": "failed"}])[-1]["reason"])
 
 
 def shift_as_recorded(info: dict[str, str]) -> FleetExecutive:
