@@ -25,6 +25,9 @@ class Terminal:
     def __init__(self, *args: str, env: dict[str, str] | None = None) -> None:
         pid, fd = pty.fork()
         if pid == 0:  # the child: the program, in the terminal
+            # Ctrl-C as a user has it, even where the tests were started as a background job
+            # (those ignore SIGINT, and an ignored signal stays ignored across exec)
+            signal.signal(signal.SIGINT, signal.SIG_DFL)
             os.environ.update({"TERM": "xterm", "COLUMNS": "120", "LINES": "40",
                                "PROMPT_TOOLKIT_NO_CPR": "1", **(env or {})})
             os.execvp(sys.executable, [sys.executable, "-m", "flexbt", *args])

@@ -195,7 +195,9 @@ def test_ctrl_c_halts_the_mission_and_exits_130(tmp_path):
     # paced to the wall clock: still running when the signal comes, however fast the machine
     proc = subprocess.Popen([sys.executable, "-m", "flexbt", "run", str(tree), "--json",
                              "--realtime", "--record", str(rec)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            # SIGINT stops it, even where the tests run as a background job
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     # the signal once the mission ticks (its recording grows past its first ticks), however
     # slow the start: a fixed sleep came, on a loaded machine, before the run had begun, or while
     # numba compiled (whose callbacks swallow a KeyboardInterrupt)

@@ -13,13 +13,19 @@ import pytest
 websockets = pytest.importorskip("websockets.sync.client")
 
 
+def _sigint_default() -> None:
+    """In the child: SIGINT stops it, even where the tests run as a background job (those
+    ignore SIGINT, and an ignored signal stays ignored across exec)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(tmp_path, seconds=4):
     mission = tmp_path / "wait.tree"
     mission.write_text("tree:\n  sequence:\n    - move_arm: {pose: ready}\n"
                        f"    - wait: {{seconds: {seconds}}}\n")
     proc = subprocess.Popen([sys.executable, "-m", "flexbt", "run", str(mission), "--no-record",
                              "--live", "0", "--json"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=_sigint_default)
     line = proc.stderr.readline()
     found = re.search(r"ws://127\.0\.0\.1:(\d+)", line)
     assert found, line
@@ -124,7 +130,7 @@ def test_a_fleet_run_streams_each_robot_under_its_name(tmp_path):
                        "  r2: {tree: {wait: {seconds: 3}}}\n")
     proc = subprocess.Popen([sys.executable, "-m", "flexbt", "run", str(mission), "--no-record",
                              "--live", "0", "--json"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=_sigint_default)
     found = re.search(r"ws://127\.0\.0\.1:(\d+)", proc.stderr.readline())
     assert found
     try:
