@@ -40,8 +40,9 @@ QUICK_FAIL = 2.0
 class Job:
     """What a robot is running: a step (with its assignment) or its drive home."""
 
-    kind: str  # step | park | ahead (driving ahead of a step) | staged | put_down (a failed
-    #            step's part, back where it was taken)
+    # step | park | ahead (driving ahead of a step) | staged | put_down (a failed step's part
+    # taken back where it was)
+    kind: str
     assignment: Assignment | None = None
     started: float = 0.0
 
@@ -99,10 +100,10 @@ class OrderCell:
         # the robots broken down or out of service, and what they took with them: a single
         # tool mounted, a place no robot in service can reach (key: "tool:NAME", "place:NAME")
         self._broken: frozenset[str] = frozenset()
-        # robots free for work (and since when), and a rush step's moment it could start
-        # with the robots free then: whether it went to the first robot to free up
-        self._free_since: dict[str, float] = {}
-        self._freed: list[tuple[float, str]] = []  # (when, robot) each time one frees up
+        # the robots free for work now, each time one freed up, and a rush step's moment it
+        # could start with the robots free then: whether it went to the first robot to free up
+        self._free: frozenset[str] = frozenset()
+        self._freed: list[tuple[float, str]] = []  # (when, robot)
         self._rush_ready: dict[tuple[str, int], tuple[float, frozenset[str]]] = {}
         self.lost: dict[str, str] = {}
         self.ex.work, self.ex.ended = self._work, self._ended
@@ -171,9 +172,9 @@ class OrderCell:
             self._fail_orphans(now)
         free = [r for r in ex.robots.values() if r.status not in ("running", "broken")
                 or (r.status == "running" and self._interruptible(r.name))]
-        names = {r.name for r in free}
-        self._freed += [(now, n) for n in sorted(names - set(self._free_since))]
-        self._free_since = {n: self._free_since.get(n, now) for n in names}
+        names = frozenset(r.name for r in free)
+        self._freed += [(now, n) for n in sorted(names - self._free)]
+        self._free = names
         key = (self.queue.version, tuple(r.name for r in free))
         if free and key != self._dispatched:
             self._dispatch(free, now)
@@ -211,7 +212,7 @@ class OrderCell:
         ready = [r for r in self.queue.ready() if r[1].values.get("object") not in in_use]
         for order, step in ready:
             if order["priority"] >= 10 and (order["id"], step.seq) not in self._rush_ready:
-                self._rush_ready[(order["id"], step.seq)] = (now, frozenset(self._free_since))
+                self._rush_ready[(order["id"], step.seq)] = (now, self._free)
         waiting = [Waiting(o, st, frozenset(map(tuple, needs)))  # type: ignore[arg-type]
                    for o, st, needs in self.queue.waiting()]
         if not ready and not waiting:
@@ -303,11 +304,10 @@ class OrderCell:
         if a.priority < 10 or ready is None or a.order_id in self.log.rush:
             return
         at, free_then = ready
-        later = [(t, n) for t, n in self._freed if t > at]
-        first = set(free_then) or ({later[0][1]} if later else set())
+        later = [n for t, n in self._freed if t > at]  # in the order they freed up
+        first = free_then or frozenset(later[:1])
         self.log.rush[a.order_id] = {"ready_s": round(at, 2), "robot": a.robot,
-                                     "first_free": a.robot in first or (
-                                         not free_then and not later)}
+                                     "first_free": a.robot in first}
 
     def _ahead(self, a: Assignment, now: float) -> None:
         """Drive (and change tools) ahead of a step that waits for another to end."""
