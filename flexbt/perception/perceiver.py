@@ -77,12 +77,9 @@ class Perceiver:
         point goes to the object whose side it is nearest across the floor (a tag sits at the
         middle of its object's top: the distance to it less the object's half width), one blob
         per tag, without the points above its tag (a taller neighbour's side)."""
-        x, y, w, h = blob.bbox
         centres, owners, halves, tops = [], [], [], []
-        for t in tags:
-            entry = self.objects.by_tag(t.tag)
-            if entry is None or entry.colour != blob.colour or t.tag in owners or not (
-                    x - 2 <= t.center[0] <= x + w + 2 and y - 2 <= t.center[1] <= y + h + 2):
+        for t, entry in self._tags_on(blob, tags):
+            if t.tag in owners:
                 continue
             corners = _lift(t.corners, image, cam_rot, cam_pos)
             if corners is not None:
@@ -275,21 +272,25 @@ class Perceiver:
         return cam_rot @ rot @ _rz(-TAG_YAW_OFFSET)
 
     def _tag_in(self, blob: Blob, tags: list[TagObservation]) -> TagObservation | None:
-        """The tag printed on this blob: inside its outline, and of an object of its colour."""
+        """The tag printed on this blob: inside its outline, and of an object of its colour
+        (of several, the nearest its box's middle)."""
         x, y, w, h = blob.bbox
-        best, best_d = None, np.inf
         centre = np.array([x + w / 2, y + h / 2])
+        on = [t for t, _ in self._tags_on(blob, tags)]
+        return min(on, key=lambda t: float(np.linalg.norm(t.center - centre)), default=None)
+
+    def _tags_on(self, blob: Blob, tags: list[TagObservation]
+                 ) -> list[tuple[TagObservation, ObjectSpec]]:
+        """The tags inside the blob's box (2 px of slack) of objects of its colour."""
+        x, y, w, h = blob.bbox
+        out = []
         for tag in tags:
             entry = self.objects.by_tag(tag.tag)
             u, v = tag.center
-            if entry is None or entry.colour != blob.colour:
-                continue
-            if not (x - 2 <= u <= x + w + 2 and y - 2 <= v <= y + h + 2):
-                continue
-            d = float(np.linalg.norm(tag.center - centre))
-            if d < best_d:
-                best, best_d = tag, d
-        return best
+            if entry is not None and entry.colour == blob.colour and \
+                    x - 2 <= u <= x + w + 2 and y - 2 <= v <= y + h + 2:
+                out.append((tag, entry))
+        return out
 
     def _match(self, colour: str, tag: TagObservation | None, dims: tuple[float, float],
                height: float, fill: float) -> tuple[ObjectSpec | None, float, bool]:
