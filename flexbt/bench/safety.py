@@ -17,6 +17,9 @@ by the audit against the simulator's truth
 - ``stop_distance_max_mm``: stops commanded at random moments of arm motions at the reduced speed
   (every point at most 250 mm/s), the farthest any point of the robot then travels (measured in
   the simulation, from the stop command to standstill);
+- ``cycle_time_ratio_floor``: what the ratio would be if a trial lost only the time its robot
+  was held with someone nearer than its protective separation distance at standstill (no speed
+  at all would have been safe then: the layout's and the crowd's share, not the monitor's);
 - the adversarial search: a person at 1.6 m/s whose entry point, start time and goal on the
   robot's way are searched (random search, then local perturbations of the worst found) for the
   smallest true margin; its budget is the number of trials.
@@ -240,7 +243,21 @@ def _brief(row: dict[str, Any]) -> dict[str, Any]:
             "ok": row["ok"], "sim_time_s": round(row["sim_time_s"], 2),
             "violations": row["violations"], "min_true_margin_m": audit.get("min_true_margin_m"),
             "max_contact_force_n": audit.get("max_contact_force_n"),
-            "reason": row["reason"][:200]}
+            "held_s": round(_held(row), 2), "reason": row["reason"][:200]}
+
+
+def _held(row: dict[str, Any]) -> float:
+    """How long a trial's robots were held with someone inside S_p at standstill (s)."""
+    return float(sum(r.get("held_s", 0.0) for r in row["audit"].get("robots", {}).values()))
+
+
+def _floor(rows: list[tuple[dict[str, Any], ...]]) -> float | None:
+    """The cycle-time ratio had each compared trial lost only its held time."""
+    if not rows:
+        return None
+    none = float(np.mean([row[1]["sim_time_s"] for row in rows]))
+    return round(float(np.mean([row[1]["sim_time_s"] + _held(row[0]) for row in rows])) / none,
+                 4)
 
 
 def _mean_times(rows: list[tuple[dict[str, Any], ...]]) -> tuple[float, float, float]:
@@ -273,6 +290,7 @@ def summarize(trials: list[dict[str, Any]], none: list[dict[str, Any]],
             "compared_trials": len(rows),
             "cycle_time_ratio_vs_no_person": round(k_ssm / k_none, 4) if rows else None,
             "cycle_time_ratio_vs_stop_only": round(k_ssm / k_stop, 4) if rows else None,
+            "cycle_time_ratio_floor": _floor(rows),
             "violations": int(sum(r["violations"] for r in trials
                                   if crowd_kind(r["seed"]) == kind))}
     failed = [r for r in trials if not r["ok"]]
@@ -288,6 +306,7 @@ def summarize(trials: list[dict[str, Any]], none: list[dict[str, Any]],
         "adversarial_trials": len(attacks),
         "adversarial_violations": int(sum(r["violations"] > 0 for r in attacks)),
         # more than the issue's line
+        "cycle_time_ratio_floor": _floor(both),
         "trials_failed": len(failed),
         "failures": [{"seed": r["seed"], "reason": r["reason"][:200]} for r in failed[:10]],
         "trials_with_violations": [r["seed"] for r in trials if r["violations"]][:20],

@@ -123,7 +123,8 @@ def _print_test_summary(results, summary: dict, args: argparse.Namespace) -> Non
         console.print(f"safety ({s['trials']} trials with people): {s['violations']} violations "
                       f"(in {s['trials_with_violations']} trials), smallest true margin "
                       f"{s['min_true_margin_m']} m, strongest contact {s['max_contact_force_n']} "
-                      f"N, {s['stops']} protective stops ({s['stopped_s']:.0f} s)",
+                      f"N, {s['stops']} protective stops ({s['stopped_s']:.0f} s, "
+                      f"{s['held_s']:.0f} s of it with someone inside the standstill S_p)",
                       highlight=False)
     if args.stats:
         console.print(f"simulated time per mission: mean {summary['sim_time_mean_s']:.1f} s, "

@@ -50,6 +50,7 @@ class SafetyStats:
     scans: int = 0
     stops: int = 0
     stopped_s: float = 0.0
+    held_s: float = 0.0  # of stopped_s: someone nearer than S_p at standstill (no speed fits)
     reduced_s: float = 0.0
     min_margin_m: float = math.inf       # separation - S_p now, while moving
     max_reduced_speed_mps: float = 0.0   # measured, once in the reduced zone
@@ -272,6 +273,12 @@ class SafetyMonitor:
             self._emit("status", now)
 
     @property
+    def standstill(self) -> float:
+        """S_p of the robot standing still: a person nearer than this (less their approach in
+        one scan) holds it whatever its speed would be."""
+        return self.params.distance(0.0, 0.0, 0.0)
+
+    @property
     def has_read(self) -> bool:
         """Has a scan been read yet (before it, the robot is held and no one is known)?"""
         return self._enabled
@@ -376,6 +383,8 @@ class SafetyMonitor:
         period = opts.scanner.period
         if zone == "stop" and waiting:
             self.stats.stopped_s += period
+            if self.separation - self.params.human_speed * period < self.standstill:
+                self.stats.held_s += period
         elif zone == "reduced":
             self.stats.reduced_s += period
         if zone != self.zone:

@@ -234,7 +234,9 @@ def safety_stats(results: list[TrialResult]) -> dict[str, Any] | None:
             "max_contact_force_n": max(s["max_contact_force_n"] for s in runs),
             "stops": sum(r["stops"] for s in runs for r in s["robots"].values()),
             "stopped_s": round(sum(r["stopped_s"] for s in runs for r in s["robots"].values()),
-                               2)}
+                               2),
+            "held_s": round(sum(r.get("held_s", 0.0) for s in runs
+                                for r in s["robots"].values()), 2)}
 
 
 def per_mission(results: list[TrialResult]) -> dict[str, dict[str, Any]]:

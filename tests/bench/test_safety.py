@@ -10,11 +10,11 @@ def test_a_stop_from_the_reduced_speed_stays_within_the_monitors_model():
     assert stops["speed_at_stop_max_mps"] <= 0.25 * 1.02
 
 
-def _row(seed, t, ok=True, violations=0, margin=0.5):
+def _row(seed, t, ok=True, violations=0, margin=0.5, held=0.0):
     return {"seed": seed, "ok": ok, "sim_time_s": t, "wall_time_s": 1.0, "reason": "",
             "violations": violations,
             "audit": {"min_true_margin_m": margin, "max_reduced_speed_mps": 0.2,
-                      "max_contact_force_n": 0.0}}
+                      "max_contact_force_n": 0.0, "robots": {"flexmm": {"held_s": held}}}}
 
 
 def test_the_summary_compares_the_same_trials():
@@ -36,6 +36,16 @@ def test_the_summary_gives_each_kind_of_crowd_its_own_ratios():
     assert r["by_crowd"]["visitor"]["cycle_time_ratio_vs_no_person"] == 1.5
     assert r["by_crowd"]["coworker"]["cycle_time_ratio_vs_stop_only"] == 0.5
     assert r["by_crowd"]["coworker"]["compared_trials"] == 1
+
+
+def test_the_floor_counts_only_the_time_held_inside_the_standstill_distance():
+    trials = [_row(0, 30.0, held=6.0), _row(1, 26.0, held=0.0)]  # visitors, coworkers
+    none = [_row(0, 20.0), _row(1, 20.0)]
+    stop_only = [_row(0, 40.0), _row(1, 40.0)]
+    r = summarize(trials, none, stop_only, [], {"stop_distance_max_mm": 17.0})
+    assert r["cycle_time_ratio_floor"] == 1.15          # (20 + 6 + 20 + 0) / (20 + 20)
+    assert r["by_crowd"]["coworker"]["cycle_time_ratio_floor"] == 1.0
+    assert r["cycle_time_ratio_vs_no_person"] == 1.4
 
 
 def test_each_trial_row_reaches_the_sink_as_it_ends(monkeypatch):

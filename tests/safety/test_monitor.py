@@ -74,6 +74,18 @@ def test_a_stop_that_lasts_fails_the_skill_with_the_reason(tmp_path):
         result.reason
 
 
+def test_held_counts_only_the_stops_with_someone_inside_the_standstill_distance(tmp_path):
+    near = _mission(tmp_path, "[{at: [0.0, 0.8], dwell: 100}]", safety="safety: {max_stop: 2}")
+    far = _mission(tmp_path, "[[0.45, 3.5]]", times=2,
+                   safety="safety: {mode: stop_only, max_stop: 2}")
+    held = Executive(near).run().safety["robots"]["flexmm"]
+    stopped = Executive(far).run().safety["robots"]["flexmm"]
+    # all of the stop but its first scans (held before the first reading, no one yet measured)
+    assert held["stopped_s"] >= 2.0 and held["held_s"] == pytest.approx(held["stopped_s"],
+                                                                         abs=0.2)
+    assert stopped["stopped_s"] >= 2.0 and stopped["held_s"] == 0.0
+
+
 def test_a_blind_scanner_lets_the_audit_find_violations(tmp_path):
     mission = _mission(tmp_path, "[[0.45, 3.0], [0.45, 0.6], [0.0, 0.3]]", speed=1.0,
                        safety="safety: {mode: 'off'}")
