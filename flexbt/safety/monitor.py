@@ -37,7 +37,9 @@ from flexbt.sim.speed_override import SpeedOverride, rate_limits
 from flexbt.sim.world import World
 
 ZONES = ("clear", "full", "scaled", "reduced", "stop")
-_REDUCED_BAND = 0.3  # m of separation held at the reduced speed before scaling up
+# m of separation above S_p at the reduced speed held at that speed before scaling up (a band,
+# not a margin: the full zone and the scaled speeds fit S_p itself)
+_REDUCED_BAND = 0.3
 _CREEP = 0.05       # the slowest override worth moving at, rather than stopping
 _NO_ACTUATORS = np.zeros(0, int)
 BASE_REACH = 1.0   # m: the radius the base's top speed is reckoned at (its turn times this)
@@ -328,11 +330,10 @@ class SafetyMonitor:
             return 0.0, "stop"
         # kept beyond S_p: how far a person comes before the next decision (S_h has the rest)
         room = sep - self.params.human_speed * self.options.scanner.period
-        if room >= self._sp(1.0, arm1, base) + _REDUCED_BAND:
+        if room >= self._sp(1.0, arm1, base):
             want, zone = 1.0, "full"
         elif room >= self._sp(s_red, arm1, base) + _REDUCED_BAND:
-            want = self._fastest(s_red, 1.0, room - _REDUCED_BAND, arm1, base)
-            zone = "scaled"
+            want, zone = self._fastest(s_red, 1.0, room, arm1, base), "scaled"
         elif room >= self._sp(s_red, arm1, base):
             want, zone = s_red, "reduced"
         else:  # slower than the reduced speed where S_p fits at all, else a stop

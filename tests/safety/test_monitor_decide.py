@@ -27,6 +27,19 @@ def test_between_the_stop_and_the_reduced_speed_it_creeps_rather_than_stops(moni
     assert monitor._decide(lo - 0.01, True, 0.0, arm1, base, s_red) == (0.0, "stop")
 
 
+def test_room_for_s_p_at_full_speed_is_full_speed_and_scaled_speeds_fit_s_p_itself(monitor):
+    # the reduced speed's band once padded every threshold above it: 0.3 m more for full speed
+    arm1, base = monitor._plan
+    s_red = 0.25 / arm1
+    gap = monitor.params.human_speed * monitor.options.scanner.period
+    full = monitor._sp(1.0, arm1, base)
+    assert monitor._decide(full + gap + 0.01, True, 1.0, arm1, base, s_red) == (1.0, "full")
+    room = monitor._sp(0.9, arm1, base)  # above the reduced speed's band
+    want, zone = monitor._decide(room + gap, True, 1.0, arm1, base, s_red)
+    assert zone == "scaled" and want == pytest.approx(0.9, abs=0.01)
+    assert monitor._sp(want, arm1, base) <= room + 1e-9
+
+
 def test_the_override_inferred_from_a_speed_moves_the_robot_at_that_speed(monitor):
     for plan in [(0.6, (0.0, 0.0, 0.0)), (0.0, (0.8, 0.0, 0.75)), (0.3, (0.5, 0.4, 0.8))]:
         monitor._plan = plan
