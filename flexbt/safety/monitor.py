@@ -102,7 +102,8 @@ class SafetyMonitor:
         m = world.model
         self._geoms = np.array(robot.geoms())
         self._rbound = m.geom_rbound[self._geoms]
-        self._bodies, self._geom_body = np.unique(m.geom_bodyid[self._geoms], return_inverse=True)
+        self._bodies, self._geom_body = np.unique(_carriers(m, robot, self._geoms),
+                                                  return_inverse=True)
         acc = robot.spec.base.acceleration_limits
         self._a_lin, self._a_yaw = float(min(acc[:2])), float(acc[2])
         vmax = robot.spec.base.velocity_limits
@@ -408,6 +409,20 @@ class SafetyMonitor:
         self.world.events.emit(SafetyEvent(
             now, self.robot.instance, kind, self.zone, self.override.target,
             self.separation, self.protective, self.speed, scan=scan))
+
+
+def _carriers(model: mujoco.MjModel, robot: RobotHandle, geoms: np.ndarray) -> np.ndarray:
+    """The body whose motion each of the robot's shapes is measured by: its own, but for the
+    fingers, measured as the hand carries them. The jaws' own travel is the gripper's, force
+    limited (140 N) and checked against people by the contact audit; counted as the robot's
+    speed, a grip's contact chatter (the fingers trembling 1.5 mm at 0.1 m/s about a held cup)
+    was the robot moving beside a person throughout a protective stop."""
+    bodies = model.geom_bodyid[geoms].copy()
+    for joint in robot.spec.gripper.joints if robot.spec.gripper is not None else ():
+        j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, robot.mj_name(joint))
+        finger = model.jnt_bodyid[j]
+        bodies[bodies == finger] = model.body_parentid[finger]
+    return bodies
 
 
 def install_safety(world: World, options: SafetyOptions | None = None

@@ -40,6 +40,23 @@ def test_room_for_s_p_at_full_speed_is_full_speed_and_scaled_speeds_fit_s_p_itse
     assert monitor._sp(want, arm1, base) <= room + 1e-9
 
 
+def test_the_fingers_own_travel_is_not_the_robots_speed(monitor):
+    # visitors seed 94: a grip's chatter in a protective stop counted as the robot moving
+    import mujoco
+
+    m, d = monitor.world.model, monitor.world.data
+    dofs = [m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT,
+                                           monitor.robot.mj_name(j))]
+            for j in monitor.robot.spec.gripper.joints]
+    saved = d.qvel.copy()
+    d.qvel[:] = 0.0
+    d.qvel[dofs] = 0.1  # the jaws at 0.1 m/s, the arm and base still
+    mujoco.mj_forward(m, d)
+    assert monitor._shapes()[1].max() < 1e-6
+    d.qvel[:] = saved
+    mujoco.mj_forward(m, d)
+
+
 def test_the_override_inferred_from_a_speed_moves_the_robot_at_that_speed(monitor):
     for plan in [(0.6, (0.0, 0.0, 0.0)), (0.0, (0.8, 0.0, 0.75)), (0.3, (0.5, 0.4, 0.8))]:
         monitor._plan = plan
