@@ -10,7 +10,7 @@ import numpy as np
 
 from flexbt.skill import Param, Skill, Status
 
-from .manipulation import believed_shape, clear_grasps, grasp_height
+from .manipulation import believed_shape, clear_grasps, grasp_height, hold_lost
 
 
 class Holding(Skill):
@@ -26,9 +26,8 @@ class Holding(Skill):
         if held is None or (want and held != want):
             return self.fail(f"not holding {want or 'anything'}"
                              + (f" (holding {held})" if held else ""))
-        gap = self.ctx.robot.gripper_width()
-        width = self.ctx.scene.objects.get(held).grasp.width
-        if not 0.3 * width <= gap <= width + 0.005:  # closed on nothing, or open
+        if hold_lost(self.ctx) is not None:
+            gap = self.ctx.robot.gripper_width()
             return self.fail(f"{held} is no longer between the fingers (gap {gap * 1000:.0f} mm)")
         return Status.SUCCESS
 

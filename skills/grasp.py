@@ -14,6 +14,8 @@ from flexbt.skill import Param, Steps, StepsSkill
 
 from .manipulation import (
     CLEARANCE,
+    GRIP_LOOSE,
+    GRIP_LOST,
     LIFT_AT_LEAST,
     believed_shape,
     clear_grasps,
@@ -200,10 +202,10 @@ class Grasp(StepsSkill):
         """Something is between the fingers, about as wide as the object."""
         gap = self.ctx.robot.gripper_width()
         expect = self.jaw_width
-        if gap < 0.3 * expect:
+        if gap < GRIP_LOST * expect:
             return f"the fingers closed to {gap * 1000:.0f} mm: nothing held (expected about " \
                    f"{expect * 1000:.0f} mm)"
-        if gap > expect + 0.01:
+        if gap > expect + GRIP_LOOSE:
             return f"the fingers stopped at {gap * 1000:.0f} mm: not a firm hold"
         if self.ctx.held is None:
             self._attach()
@@ -227,6 +229,7 @@ class Grasp(StepsSkill):
         ctx.motion.checker.attach(self.spec.name, shape, ctx.robot.spec.tcp, centre,
                                   touching=jaw_geometries(ctx))
         ctx.held, ctx.held_drop = self.spec.name, bottom_drop
+        ctx.held_width = ctx.robot.gripper_width()  # the hold, measured
 
     def _lift_height(self) -> float:
         """How far to lift: ``APPROACH``, or more (up to ``MAX_LIFT``) until the held part's

@@ -16,6 +16,9 @@ GRIP_BELOW_TOP = 0.02  # m: the TCP sits this far below the object's top
 CLEARANCE = 0.012      # m of jaw opening beyond the object on each side
 JAW_SPARE = 0.004      # m the jaws must open beyond an object at least
 
+GRIP_LOST = 0.3        # jaws closed below this share of the part's width: nothing between them
+GRIP_LOOSE = 0.01      # m: jaws open this much wider than the part: not a firm hold
+GRIP_SLACK = 0.005     # m: jaws open this much wider than when they took it: it is not held
 LIFT_AT_LEAST = 0.05   # m: a lift or retreat stopped past this has cleared what it left
 ALONG = (0.0, 0.02, -0.02)  # m along a lying round object's axis: off its middle, past a neighbour
 
@@ -32,6 +35,19 @@ def jaw_geometries(ctx: SkillContext) -> tuple[str, ...]:
     links, pads = set(gripper.links), set(gripper.pads)
     return tuple(o.name for o in model.collision_model.geometryObjects
                  if model.model.frames[o.parentFrame].name in links or o.name in pads)
+
+
+def hold_lost(ctx: SkillContext) -> str | None:
+    """Why the held part is no longer between the jaws (they closed on nothing, or opened
+    beyond the hold measured when they took it), or None: it is, or the jaws did not take it."""
+    width, gap = ctx.held_width, ctx.robot.gripper_width()
+    if ctx.held is None or width <= 0:
+        return None
+    if gap < GRIP_LOST * width:
+        return f"the fingers have closed to {gap * 1000:.0f} mm"
+    if gap > width + GRIP_SLACK:
+        return f"the fingers are open at {gap * 1000:.0f} mm"
+    return None
 
 
 def believed_shape(ctx: SkillContext, name: str) -> ObjectSpec:

@@ -10,7 +10,7 @@ from flexbt.motion.frames import DOWN
 from flexbt.motion.pipeline import ArmMotion
 from flexbt.skill import MotionStatus, Param, Steps, StepsSkill
 
-from .manipulation import LIFT_AT_LEAST, believed_shape
+from .manipulation import LIFT_AT_LEAST, believed_shape, hold_lost
 
 APPROACH = 0.10   # m above the place pose for the approach and the retreat
 DROP = 0.01       # m above the surface at release, as perceived
@@ -58,6 +58,7 @@ class Place(StepsSkill):
             ctx.robot.set_head(0.0, LOOK_TILT)
         s = Steps(ctx, [])
         s.steps = [
+            ("check the hold", self._still_held),
             ("look", self._look),
             ("choose a spot", self._choose),
             ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre))),
@@ -68,12 +69,28 @@ class Place(StepsSkill):
             ("touch down", s.move(lambda: ctx.motion.plan_cartesian(
                 ctx.robot.state(), [0, 0, -1], TOUCH, TOUCH_SPEED),
                 guard=TOUCH_FORCE)),
+            ("check the hold at touch-down", self._still_held),
             ("release", s.gripper(self._release_width())),
             ("detach", self._detach),
             ("retreat", s.move(self._plan_retreat)),
         ]
         self.steps = s
         self.feedback_message = f"placing {ctx.held} on {target}"
+
+    def _still_held(self) -> str | None:
+        """Is the part still between the jaws? One that slipped out on the way (the fingers
+        closed on nothing) is no longer held, and the place fails saying so: before, it
+        went through the motions and reported the part placed (visitors seed 94 at 554dbcf:
+        the cup lay on the floor)."""
+        ctx = self.ctx
+        why = hold_lost(ctx)
+        if why is None:
+            return None
+        name = ctx.held
+        ctx.motion.checker.detach(name)
+        ctx.held = None
+        return f"{name} is no longer in the hand: {why} (it was held at " \
+               f"{ctx.held_width * 1000:.0f} mm)"
 
     def _looks(self) -> bool:
         """A robot with a head looks at the place first: what stands there, and what the

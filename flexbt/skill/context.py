@@ -30,6 +30,7 @@ class SkillContext:
     log: list[tuple[float, str]] = field(default_factory=list)
     held: str | None = None          # the object in the gripper
     held_drop: float = 0.0           # TCP height above the held object's bottom (m)
+    held_width: float = 0.0          # the jaws' opening about it, measured when taken (m)
     tool: str | None = None          # the quick-change tool mounted on the flange
     fleet: FleetCoordinator | None = None  # the cell's resources and traffic, in a fleet
 

@@ -48,6 +48,23 @@ def test_place_without_holding_says_so(tmp_path):
     assert result.failures[0]["reason"] == "not holding anything"
 
 
+def test_a_part_lost_on_the_way_is_not_reported_placed(tmp_path):
+    """The jaws forced open on the way to the tray drop the cup: place fails saying so (it went
+    through the motions and reported the cup placed; visitors seed 94 left it on the floor)."""
+    path = tmp_path / "drop.tree"
+    path.write_text("mission: {time_limit: 60}\ntree:\n  sequence:\n"
+                    "    - navigate: {to: station_a}\n    - perceive: {object: red_cup}\n"
+                    "    - grasp: {object: red_cup}\n    - navigate: {to: tray}\n"
+                    "    - place: {on: tray}\n"
+                    "faults:\n  - {gripper_open: {}, when: navigate2}\n")
+    ex = Executive(load_mission(path))
+    result = ex.run()
+    assert result.status == "failure"
+    assert "red_cup is no longer in the hand: the fingers are open at" in \
+        result.failures[-1]["reason"]
+    assert ex.context.held is None
+
+
 def test_a_part_is_set_down_clear_of_what_the_robot_had_not_seen_there(pick):
     """Station B holds a blue cup and a red box the robot never perceived: place looks first,
     so they are in its world model, the part stands clear of them and they stand where they
