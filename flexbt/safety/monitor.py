@@ -413,10 +413,10 @@ class SafetyMonitor:
 
 def _carriers(model: mujoco.MjModel, robot: RobotHandle, geoms: np.ndarray) -> np.ndarray:
     """The body whose motion each of the robot's shapes is measured by: its own, but for the
-    fingers, measured as the hand carries them. The jaws' own travel is the gripper's, force
-    limited (140 N) and checked against people by the contact audit; counted as the robot's
-    speed, a grip's contact chatter (the fingers trembling 1.5 mm at 0.1 m/s about a held cup)
-    was the robot moving beside a person throughout a protective stop."""
+    fingers, measured as the hand carries them. The jaws' own travel is the gripper's, limited
+    by its force (``gripper.max_force``) and checked against people by the contact audit;
+    counted as the robot's speed, a grip's contact chatter (the fingers trembling 1.5 mm at 0.1
+    m/s about a held cup) was the robot moving beside a person throughout a protective stop."""
     bodies = model.geom_bodyid[geoms].copy()
     for joint in robot.spec.gripper.joints if robot.spec.gripper is not None else ():
         j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, robot.mj_name(joint))
