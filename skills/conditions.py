@@ -26,9 +26,9 @@ class Holding(Skill):
         if held is None or (want and held != want):
             return self.fail(f"not holding {want or 'anything'}"
                              + (f" (holding {held})" if held else ""))
-        if hold_lost(self.ctx) is not None:
-            gap = self.ctx.robot.gripper_width()
-            return self.fail(f"{held} is no longer between the fingers (gap {gap * 1000:.0f} mm)")
+        why = hold_lost(self.ctx)
+        if why is not None:
+            return self.fail(f"{held} is no longer between the fingers: {why}")
         return Status.SUCCESS
 
 

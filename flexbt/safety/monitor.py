@@ -329,8 +329,7 @@ class SafetyMonitor:
             return 1.0, "clear"
         if self.options.mode == "stop_only":
             return 0.0, "stop"
-        # kept beyond S_p: how far a person comes before the next decision (S_h has the rest)
-        room = sep - self.params.human_speed * self.options.scanner.period
+        room = self._room(sep)
         if room >= self._sp(1.0, arm1, base):
             want, zone = 1.0, "full"
         elif room >= self._sp(s_red, arm1, base) + _REDUCED_BAND:
@@ -345,6 +344,11 @@ class SafetyMonitor:
         if want < s_now - 1e-9 and sep < self.protective:
             return 0.0, "stop"  # no room to stop from the speed now: stop, do not just slow
         return want, zone
+
+    def _room(self, sep: float) -> float:
+        """The separation that S_p must fit in: ``sep`` less how far a person comes before the
+        next decision (S_h has the rest)."""
+        return sep - self.params.human_speed * self.options.scanner.period
 
     def _fastest(self, lo: float, hi: float, room: float, arm1: float,
                  base: tuple[float, float, float]) -> float:
@@ -385,7 +389,7 @@ class SafetyMonitor:
         period = opts.scanner.period
         if zone == "stop" and waiting:
             self.stats.stopped_s += period
-            if self.separation - self.params.human_speed * period < self.standstill:
+            if self._room(self.separation) < self.standstill:
                 self.stats.held_s += period
         elif zone == "reduced":
             self.stats.reduced_s += period
