@@ -40,6 +40,8 @@ def test_wilson_interval():
 @pytest.mark.parametrize(("reason", "cls"), [
     ("no red cup in view of the head camera", "perception miss"),
     ("grasp red_cup: close: the fingers closed to 2 mm: nothing held", "grasp slip"),
+    ("check the hold: red_cup is no longer in the hand: the fingers are open at 80 mm (it was "
+     "held at 70 mm)", "grasp slip"),
     ("IK: no solution within tolerance", "IK / planning failure"),
     ("no collision-free path found within 1 s (RRTConnect)", "IK / planning failure"),
     ("the base is blocked at (1.00, 2.00): no progress", "collision"),
