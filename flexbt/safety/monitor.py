@@ -33,7 +33,7 @@ from flexbt.safety.options import SafetyOptions
 from flexbt.safety.separation import SeparationParams, intrusion_distance
 from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.scanner import CELL_SCANNER_RANGE, LaserScanner, Scan
-from flexbt.sim.speed_override import SpeedOverride, rate_limits
+from flexbt.sim.speed_override import BaseStop, SpeedOverride, rate_limits
 from flexbt.sim.world import World
 
 ZONES = ("clear", "full", "scaled", "reduced", "stop")
@@ -104,8 +104,7 @@ class SafetyMonitor:
         self._rbound = m.geom_rbound[self._geoms]
         self._bodies, self._geom_body = np.unique(_carriers(m, robot, self._geoms),
                                                   return_inverse=True)
-        acc = robot.spec.base.acceleration_limits
-        self._a_lin, self._a_yaw = float(min(acc[:2])), float(acc[2])
+        self._accel = np.array(robot.spec.base.acceleration_limits, float)
         vmax = robot.spec.base.velocity_limits
         self.override.base_speed = float(np.hypot(vmax[0], vmax[1]) + BASE_REACH * vmax[2])
         self._next = world.time
@@ -118,7 +117,8 @@ class SafetyMonitor:
         self._stop_since: float | None = None
         self.zone = "clear"
         self.zone_since, self.transition = world.time, 0.0
-        self._plan: tuple[float, tuple[float, float, float]] = (0.0, (0.0, 0.0, 0.0))
+        self._plan: tuple[float, BaseStop] = (0.0, self.override.base_stop(
+            np.zeros(3), np.zeros(3), self._accel, 0.0, np.zeros(3)))
         self.separation = math.inf
         self.protective = 0.0
         self.speed = 0.0
@@ -185,34 +185,24 @@ class SafetyMonitor:
             found = found[~inside]
         return found
 
-    def _base_plan(self, centres: np.ndarray) -> tuple[float, float, float]:
-        """The base's linear and turn speeds at full override, as it is told to drive now,
-        and the radius its shapes sweep when it turns. At override ``s`` the base's ramp holds
-        every point of the robot to ``s`` times the base's top point speed (a constant: the
-        share stays the same whatever the base is told next)."""
+    def _base_plan(self, centres: np.ndarray) -> BaseStop:
+        """How the base would stop from each override, as it drives and is told to drive now
+        (and the radius its shapes sweep when it turns, for its ramp). At override ``s`` the
+        ramp holds every point of the robot to ``s`` times the base's top point speed (a
+        constant: the share stays the same whatever the base is told next)."""
         xy = self.robot.base_pose()[:2]
         radius = float(np.max(np.hypot(*(centres[:, :2] - xy).T) + self._rbound))
-        want = self.robot.base_wanted_twist()
-        lin, yaw = float(np.hypot(want[0], want[1])), abs(float(want[2]))
         self.override.radius = radius
-        return lin, yaw, radius
+        return self.override.base_stop(self.robot.base_velocity, self.robot.base_wanted_twist(),
+                                       self._accel, radius, self.robot.base_lag())
 
     # --- deciding ---------------------------------------------------------------------------
-    def _stopping(self, s: float, arm1: float, base: tuple[float, float, float]
-                  ) -> tuple[float, float, float]:
+    def _stopping(self, s: float, arm1: float, base: BaseStop) -> tuple[float, float, float]:
         """At override ``s``: the robot's top point speed, its stopping time and distance."""
         t_ov, dtau = self.override.stop(s)
-        lin, yaw, radius = base
-        told = lin + radius * yaw
-        if told > 0:  # the ramp's cap: at most s times the base's top, at most what it is told
-            share = min(1.0, s * self.override.base_speed / told)
-            lin, yaw = share * lin, share * yaw
+        v_base, t_base, s_base = self.override.base_at(base, s)
         t_arm = t_ov if arm1 > 0 else 0.0
-        # the base's ramp decelerates it, once the override has come down
-        t_base = max(lin / self._a_lin, yaw / self._a_yaw) + t_ov if lin + yaw > 0 else 0.0
-        s_base = lin ** 2 / (2 * self._a_lin) + radius * yaw ** 2 / (2 * self._a_yaw) + \
-            (lin + radius * yaw) * t_ov
-        return s * arm1 + lin + radius * yaw, max(t_arm, t_base), dtau * arm1 + s_base
+        return s * arm1 + v_base, max(t_arm, t_base), dtau * arm1 + s_base
 
     def override_at(self, speed: float) -> float:
         """The override at which the motions planned now move the robot's top point at
@@ -231,7 +221,7 @@ class SafetyMonitor:
         _, t, dist = self._stopping(s, *self._plan)
         return t, dist
 
-    def _sp(self, s: float, arm1: float, base: tuple[float, float, float],
+    def _sp(self, s: float, arm1: float, base: BaseStop,
             floor: float = 0.0) -> float:
         v, t, dist = self._stopping(s, arm1, base)
         return self.params.distance(max(v, floor), t, dist)
@@ -253,7 +243,7 @@ class SafetyMonitor:
         self._plan = arm1, base
         s_now = self.override.state(now)[0]
         self.protective = self._sp(s_now, arm1, base, self.speed)
-        total1 = arm1 + (self.override.base_speed if base[0] + base[1] > 0 else 0.0)
+        total1 = arm1 + (self.override.base_speed if base.speed > 0 else 0.0)
         s_red = min(1.0, self.options.reduced_speed / total1) if total1 > 0 else 1.0
         if reading is None:  # nothing measured yet: held, as a safety controller starts
             want, zone = 0.0, "stop"
@@ -323,7 +313,7 @@ class SafetyMonitor:
         return math.inf, False
 
     def _decide(self, sep: float, seen: bool, s_now: float, arm1: float,
-                base: tuple[float, float, float], s_red: float) -> tuple[float, str]:
+                base: BaseStop, s_red: float) -> tuple[float, str]:
         """The override wanted for a nearest intrusion ``sep`` away, and its zone."""
         if not seen:
             return 1.0, "clear"
@@ -351,7 +341,7 @@ class SafetyMonitor:
         return sep - self.params.human_speed * self.options.scanner.period
 
     def _fastest(self, lo: float, hi: float, room: float, arm1: float,
-                 base: tuple[float, float, float]) -> float:
+                 base: BaseStop) -> float:
         """The fastest override in [lo, hi] with S_p inside ``room`` (S_p rises with s; S_p at
         ``lo`` is taken to fit: the caller checked, or ``lo`` is 0 and the answer is checked)."""
         for _ in range(12):

@@ -154,6 +154,21 @@ class RobotHandle:
             want = np.array([c * cmd[0] - s * cmd[1], s * cmd[0] + c * cmd[1], cmd[2]])
         return np.clip(want, -self._base_vmax, self._base_vmax)
 
+    @property
+    def base_velocity(self) -> np.ndarray:
+        """The world-frame twist the base's ramp commands now (its servos follow it)."""
+        return self._base_vel.copy() if self.spec.base is not None else np.zeros(3)
+
+    def base_lag(self) -> np.ndarray:
+        """How far (s) each base axis's velocity servo runs behind its command: its inertia
+        as the robot stands now over the servo's gain (a first-order lag)."""
+        if self.spec.base is None:
+            return np.zeros(3)
+        m = self._m
+        dofs = self.base_dadr  # the diagonal ends each row of MuJoCo's sparse inertia
+        inertia = self._d.M[m.M_rowadr[dofs] + m.M_rownnz[dofs] - 1]
+        return inertia / m.actuator_gainprm[self.base_act, 0]
+
     def base_commands(self, n: int) -> np.ndarray | None:
         """The ramp's servo commands for the next ``n`` steps (None when standing still), from
         where the base is and where those commands will take it (the servos follow them

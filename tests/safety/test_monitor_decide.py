@@ -1,17 +1,24 @@
 """SafetyMonitor's decision from one reading: the speed it allows at a separation, and the
 override it infers from a measured speed (the base's share is capped, not scaled)."""
 
+import numpy as np
 import pytest
 
 from flexbt.safety import install_safety
 from flexbt.sim import World
 
 
+def _driving(mon, lin: float, yaw: float, radius: float):
+    """The base told to drive at ``lin`` m/s and turn at ``yaw`` rad/s, already doing so."""
+    want = np.array([lin, 0.0, yaw])
+    return mon.override.base_stop(want, want, mon._accel, radius, mon.robot.base_lag())
+
+
 @pytest.fixture(scope="module")
 def monitor():
     world = World()
     mon = install_safety(world)["flexmm"]
-    mon._plan = (0.6, (0.0, 0.0, 0.0))  # the arm planned at 0.6 m/s, the base standing
+    mon._plan = (0.6, _driving(mon, 0.0, 0.0, 0.0))  # the arm planned at 0.6 m/s, base standing
     return mon
 
 
@@ -58,13 +65,15 @@ def test_the_fingers_own_travel_is_not_the_robots_speed(monitor):
 
 
 def test_the_override_inferred_from_a_speed_moves_the_robot_at_that_speed(monitor):
-    for plan in [(0.6, (0.0, 0.0, 0.0)), (0.0, (0.8, 0.0, 0.75)), (0.3, (0.5, 0.4, 0.8))]:
+    standing = monitor._plan
+    for arm1, base in [(0.6, (0.0, 0.0, 0.0)), (0.0, (0.8, 0.0, 0.75)), (0.3, (0.5, 0.4, 0.8))]:
+        plan = (arm1, _driving(monitor, *base))
         monitor._plan = plan
         for speed in (0.05, 0.25, 0.5):
             s = monitor.override_at(speed)
             if s < 1.0:
                 assert monitor._stopping(s, *plan)[0] == pytest.approx(speed, rel=1e-4)
-    monitor._plan = (0.6, (0.0, 0.0, 0.0))
+    monitor._plan = standing
 
 
 def test_a_person_missed_by_the_next_scans_is_kept_nearing_until_the_hold_ends(monitor):

@@ -41,3 +41,56 @@ def test_rate_limits_leave_the_joints_within_their_limits():
     assert np.all(0.5 * v * rate <= 0.5 * a + 1e-9)
     with pytest.raises(FlexbtError, match="acceleration_scaling < 1"):
         rate_limits(v, a, j, 0.5, 1.0)
+
+
+def _stop_measured(world, monitor, s0, twist):
+    """Drive the base at ``twist`` (world frame) under override ``s0``, stop it: the model's
+    stopping time and distance, and the measured ones (the time until every shape is within 3
+    mm of where it comes to rest; the farthest travel of any shape's surface)."""
+    robot, ov = world.robot, monitor.override
+    geoms = robot.geoms()
+    rbound = world.model.geom_rbound[geoms]
+    ov.set_target(s0, world.time)
+    ov.settle(world.time)
+    robot.set_base_velocity(*twist, frame="world")
+    world.step(int(1.2 / world.timestep))
+    plan = (0.0, monitor._base_plan(monitor._shapes()[0]))
+    _, t_model, d_model = monitor._stopping(s0, *plan)
+    ov.set_target(0.0, world.time)
+    t0, first, yaw0 = world.time, world.data.geom_xpos[geoms].copy(), robot.base_pose()[2]
+    path = []
+    for _ in range(int(1.8 / world.timestep)):
+        world.step(1)
+        path.append((world.time - t0, world.data.geom_xpos[geoms].copy()))
+    rest = path[-1][1]
+    t_meas = max([t for t, p in path if np.max(np.linalg.norm(p - rest, axis=1)) > 0.003],
+                 default=0.0)
+    travel = np.max([np.linalg.norm(p - first, axis=1) for _, p in path], axis=0)
+    d_meas = float(np.max(travel + rbound * abs(robot.base_pose()[2] - yaw0)))
+    robot.set_base_velocity(0.0, 0.0, 0.0)
+    world.step(int(0.5 / world.timestep))
+    return t_model, d_model, t_meas, d_meas
+
+
+def test_the_bases_measured_stops_are_within_the_model_and_close_to_it():
+    from flexbt.safety import install_safety
+    from flexbt.sim import World
+
+    world = World(scene="empty")
+    monitor = install_safety(world)["flexmm"]
+    world.remove_batch_controller(monitor)  # the override is commanded here, not decided
+    start, q0 = world.robot.base_pose().copy(), world.robot.arm_q().copy()
+    rng = np.random.default_rng(3)
+    cases = [(1.0, (0.8, 0.0, 0.0)), (1.0, (0.8, 0.8, 0.0)), (1.0, (0.0, 0.0, 1.2))] + [
+        (float(rng.uniform(0.2, 1.0)), tuple(rng.uniform(-1, 1, 3) * (0.8, 0.8, 1.2)))
+        for _ in range(3)]
+    for s0, twist in cases:
+        world.robot.reset_to(start, q0)
+        t_model, d_model, t_meas, d_meas = _stop_measured(world, monitor, s0, twist)
+        assert t_meas <= t_model and d_meas <= d_model + 0.002, (s0, twist)
+        if twist[2] == 0.0:  # driving straight the model is the measured stop, no more
+            assert d_model - d_meas < 0.01 and t_model - t_meas < 0.15, (s0, twist)
+    # the stop begins as the falling cap meets the base's speed, not once the override is 0
+    world.robot.reset_to(start, q0)
+    t_model = _stop_measured(world, monitor, 1.0, (0.8, 0.0, 0.0))[0]
+    assert t_model < 0.8 / 1.0 + monitor.override.stop(1.0)[0] - 0.03
