@@ -29,6 +29,7 @@ import numpy as np
 from flexbt.errors import FlexbtError
 from flexbt.events import SafetyEvent
 from flexbt.motion.config import load_motion_config
+from flexbt.safety.floor_outlines import FloorOutlines
 from flexbt.safety.options import SafetyOptions
 from flexbt.safety.separation import SeparationParams, intrusion_distance
 from flexbt.sim.robot_handle import RobotHandle
@@ -102,6 +103,7 @@ class SafetyMonitor:
         m = world.model
         self._geoms = np.array(robot.geoms())
         self._rbound = m.geom_rbound[self._geoms]
+        self._outlines = FloorOutlines(m, self._geoms)
         self._bodies, self._geom_body = np.unique(_carriers(m, robot, self._geoms),
                                                   return_inverse=True)
         self._accel = np.array(robot.spec.base.acceleration_limits, float)
@@ -289,11 +291,10 @@ class SafetyMonitor:
         return max(0.0, gap - self.params.human_speed * age)
 
     def _nearest(self, points: np.ndarray, centres: np.ndarray) -> float:
-        """The horizontal distance from intrusion ``points`` to the robot's nearest shape."""
-        if not len(points):
-            return math.inf
-        gap = np.linalg.norm(points[:, None, :] - centres[None, :, :2], axis=2)
-        return float(np.min(gap - self._rbound[None, :]))
+        """The horizontal distance from intrusion ``points`` to the robot's nearest shape's
+        outline on the floor (the shapes at ``centres``, turned as they are now)."""
+        return self._outlines.distance(points, centres,
+                                       self.world.data.geom_xmat[self._geoms])
 
     def _held(self, measured: float, points: np.ndarray, centres: np.ndarray, now: float
               ) -> tuple[float, bool]:

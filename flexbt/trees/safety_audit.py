@@ -77,7 +77,8 @@ class SafetyAudit:
         self._contacts()
 
     def _gap(self, monitor: SafetyMonitor) -> float:
-        """The smallest gap between a person's capsule and the robot's shapes (a lower bound)."""
+        """The smallest gap between a person's shapes and the robot's, exact (MuJoCo's geom
+        distance), for the pairs whose bounding spheres could hold it, nearest first."""
         m, d = self.world.model, self.world.data
         geoms = monitor.robot.geoms()
         centres, rb = d.geom_xpos[geoms], m.geom_rbound[geoms]
@@ -88,7 +89,15 @@ class SafetyAudit:
         t = np.clip(np.einsum("pgk,pk->pg", rel, ab) /
                     np.maximum(np.einsum("pk,pk->p", ab, ab), 1e-12)[:, None], 0.0, 1.0)
         gap = np.linalg.norm(rel - t[:, :, None] * ab[:, None, :], axis=2)
-        return float(np.min(gap - rb[None, :] - self._radius[:, None]))
+        bound = gap - rb[None, :] - self._radius[:, None]             # a lower bound per pair
+        best = math.inf
+        for flat in np.argsort(bound, axis=None):
+            i, j = divmod(int(flat), len(geoms))
+            if bound[i, j] >= best:
+                break
+            best = min(best, mujoco.mj_geomDistance(m, d, self._person[i], geoms[j],
+                                                    min(best, 10.0), None))
+        return float(best)
 
     def _separation(self, name: str, monitor: SafetyMonitor) -> None:
         if monitor.speed <= MOVING:
