@@ -23,6 +23,7 @@ from flexbt.errors import FlexbtError
 from flexbt.motion.status import MotionStatus
 from flexbt.motion.trajectory import JointTrajectory, Limits
 from flexbt.sim.robot_handle import RobotHandle
+from flexbt.sim.shape_extents import ShapeExtents
 from flexbt.sim.world import World
 
 
@@ -119,25 +120,32 @@ class TrajectoryExecutor:
 
     # --- under a speed override -------------------------------------------------------------
     def _speed_table(self) -> None:
-        """The arm's top point speed along the plan at full speed, every 10 ms: each
-        collision geom's centre speed plus its bounding radius times a bound on its links'
-        turn rate (the sum of the joint rates)."""
+        """The arm's top point speed along the plan at full speed, every 10 ms: each collision
+        shape's centre speed and turn rate between the rows (its own, from the kinematics),
+        and the speeds of its points from those (:class:`ShapeExtents`), the faster of the
+        two intervals about each row."""
         m, scratch = self.world.model, self.world.scratch()
         scratch.qpos[:] = self._data.qpos
         geoms = self.robot.arm_geoms()
         stride = max(1, round(0.01 / self._play_dt))
         rows = np.append(np.arange(0, len(self._q_tab) - 1, stride), len(self._q_tab) - 1)
         pos = np.empty((len(rows), len(geoms), 3))
+        mat = np.empty((len(rows), len(geoms), 3, 3))
         for i, r in enumerate(rows):
             scratch.qpos[self._qadr] = self._q_tab[r]
             mujoco.mj_kinematics(m, scratch)
             pos[i] = scratch.geom_xpos[geoms]
-        step = np.maximum(np.diff(rows), 1)[:, None] * self._play_dt
-        lin = np.linalg.norm(np.diff(pos, axis=0), axis=2) / step
-        spin = np.abs(self._dq_tab[rows]).sum(1)
-        spin = np.maximum(spin[:-1], spin[1:])
-        self._v1 = np.max(lin + m.geom_rbound[geoms][None, :] * spin[:, None], axis=1) \
-            if len(rows) > 1 else np.zeros(1)
+            mat[i] = scratch.geom_xmat[geoms].reshape(-1, 3, 3)
+        if len(rows) < 2:
+            self._v1, self._v1_dt = np.zeros(1), stride * self._play_dt
+            return
+        step = (np.maximum(np.diff(rows), 1) * self._play_dt)[:, None]
+        lin = np.diff(pos, axis=0) / step[:, :, None]
+        turn = _rotation_vectors(mat[1:] @ np.swapaxes(mat[:-1], 2, 3)) / step[:, :, None]
+        extents = ShapeExtents(m, np.array(geoms))  # each interval at its either end's turn
+        top = np.maximum(extents.point_speeds(lin, turn, mat[:-1]),
+                         extents.point_speeds(lin, turn, mat[1:])).max(axis=1)
+        self._v1 = np.maximum(np.append(top, top[-1]), np.insert(top, 0, top[0]))
         self._v1_dt = stride * self._play_dt
 
     def speed_ahead(self, window: float) -> float:
@@ -331,3 +339,14 @@ def _first_event(qpos, qadr, q_tab, first, t, duration, tracking_tol, goal_tol, 
             if t[k] >= duration + settle:
                 return k, _LATE, worst, joint, peak
     return qpos.shape[0] - 1, _NONE, 0.0, 0, peak
+
+
+def _rotation_vectors(rel: np.ndarray) -> np.ndarray:
+    """The rotation vectors (axis times angle, ... x 3) of rotation matrices ``rel``."""
+    skew = np.stack([rel[..., 2, 1] - rel[..., 1, 2], rel[..., 0, 2] - rel[..., 2, 0],
+                     rel[..., 1, 0] - rel[..., 0, 1]], -1)
+    cos = np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0)
+    angle = np.arccos(cos)
+    sin = np.sin(angle)
+    scale = np.where(sin > 1e-9, angle / np.maximum(2 * sin, 1e-12), 0.5)
+    return skew * scale[..., None]

@@ -29,11 +29,11 @@ import numpy as np
 from flexbt.errors import FlexbtError
 from flexbt.events import SafetyEvent
 from flexbt.motion.config import load_motion_config
-from flexbt.safety.floor_outlines import FloorOutlines
 from flexbt.safety.options import SafetyOptions
 from flexbt.safety.separation import SeparationParams, intrusion_distance
 from flexbt.sim.robot_handle import RobotHandle
 from flexbt.sim.scanner import CELL_SCANNER_RANGE, LaserScanner, Scan
+from flexbt.sim.shape_extents import ShapeExtents
 from flexbt.sim.speed_override import BaseStop, SpeedOverride, rate_limits
 from flexbt.sim.world import World
 
@@ -102,8 +102,7 @@ class SafetyMonitor:
             robot_uncertainty=options.robot_uncertainty)
         m = world.model
         self._geoms = np.array(robot.geoms())
-        self._rbound = m.geom_rbound[self._geoms]
-        self._outlines = FloorOutlines(m, self._geoms)
+        self._extents = ShapeExtents(m, self._geoms)
         self._bodies, self._geom_body = np.unique(_carriers(m, robot, self._geoms),
                                                   return_inverse=True)
         self._accel = np.array(robot.spec.base.acceleration_limits, float)
@@ -162,8 +161,7 @@ class SafetyMonitor:
         centres = d.geom_xpos[self._geoms]
         w, v = vel[self._geom_body, :3], vel[self._geom_body, 3:]
         arm = centres - d.xipos[self._bodies][self._geom_body]  # its velocity is the body's CoM's
-        speed = np.linalg.norm(v + np.cross(w, arm), axis=1) + self._rbound * np.linalg.norm(
-            w, axis=1)
+        speed = self._extents.point_speeds(v + np.cross(w, arm), w, d.geom_xmat[self._geoms])
         return centres, speed
 
     def _intrusions(self, reading: Scan | None, now: float) -> np.ndarray:
@@ -192,8 +190,8 @@ class SafetyMonitor:
         (and the radius its shapes sweep when it turns, for its ramp). At override ``s`` the
         ramp holds every point of the robot to ``s`` times the base's top point speed (a
         constant: the share stays the same whatever the base is told next)."""
-        xy = self.robot.base_pose()[:2]
-        radius = float(np.max(np.hypot(*(centres[:, :2] - xy).T) + self._rbound))
+        radius = self._extents.floor_reach(self.robot.base_pose()[:2], centres,
+                                           self.world.data.geom_xmat[self._geoms])
         self.override.radius = radius
         return self.override.base_stop(self.robot.base_velocity, self.robot.base_wanted_twist(),
                                        self._accel, radius, self.robot.base_lag())
@@ -246,7 +244,8 @@ class SafetyMonitor:
         s_now = self.override.state(now)[0]
         self.protective = self._sp(s_now, arm1, base, self.speed)
         total1 = arm1 + (self.override.base_speed if base.speed > 0 else 0.0)
-        s_red = min(1.0, self.options.reduced_speed / total1) if total1 > 0 else 1.0
+        aim = self.options.reduced_speed * (1.0 - self.options.tracking_margin)
+        s_red = min(1.0, aim / total1) if total1 > 0 else 1.0
         if reading is None:  # nothing measured yet: held, as a safety controller starts
             want, zone = 0.0, "stop"
         else:
@@ -293,8 +292,8 @@ class SafetyMonitor:
     def _nearest(self, points: np.ndarray, centres: np.ndarray) -> float:
         """The horizontal distance from intrusion ``points`` to the robot's nearest shape's
         outline on the floor (the shapes at ``centres``, turned as they are now)."""
-        return self._outlines.distance(points, centres,
-                                       self.world.data.geom_xmat[self._geoms])
+        return self._extents.floor_distance(points, centres,
+                                            self.world.data.geom_xmat[self._geoms])
 
     def _held(self, measured: float, points: np.ndarray, centres: np.ndarray, now: float
               ) -> tuple[float, bool]:

@@ -18,6 +18,7 @@ class SafetyOptions:
 
     mode: str = "ssm"              # ssm, stop_only (the baseline), off
     reduced_speed: float = 0.25    # m/s, ISO 10218-1: every point of the robot
+    tracking_margin: float = 0.05  # under the reduced speed the plan aims: servos overshoot it
     processing_time: float = 0.02  # s from a reading to the override changing (one tick)
     robot_uncertainty: float = 0.02  # Z_r, m
     resume_margin: float = 0.1     # m more than S_p before speeding up again
@@ -35,6 +36,9 @@ class SafetyOptions:
             if getattr(self, name) <= 0:
                 raise FlexbtError(f"safety option {name} must be positive, got "
                                   f"{getattr(self, name)}")
+        if not 0 <= self.tracking_margin < 1:
+            raise FlexbtError(f"safety option tracking_margin must be in [0, 1), got "
+                              f"{self.tracking_margin}")
 
 
 def read_safety(raw: Any, source: str) -> SafetyOptions:

@@ -43,13 +43,32 @@ def test_rate_limits_leave_the_joints_within_their_limits():
         rate_limits(v, a, j, 0.5, 1.0)
 
 
+def _extremes(world, geoms):
+    """Each shape's extreme points (a box's corners, a capsule's axis ends) and the radius
+    round them, where the shapes are now: their farthest travel bounds every point's."""
+    import mujoco
+
+    m, d = world.model, world.data
+    out = []
+    for g in geoms:
+        size, rot = m.geom_size[g], d.geom_xmat[g].reshape(3, 3)
+        kind = int(m.geom_type[g])
+        if kind == int(mujoco.mjtGeom.mjGEOM_BOX):
+            local, radius = np.array(np.meshgrid(*[[-1, 1]] * 3)).reshape(3, -1).T * size, 0.0
+        elif kind in (int(mujoco.mjtGeom.mjGEOM_CAPSULE), int(mujoco.mjtGeom.mjGEOM_CYLINDER)):
+            local, radius = np.array([[0, 0, -size[1]], [0, 0, size[1]]]), size[0]
+        else:
+            local, radius = np.zeros((1, 3)), m.geom_rbound[g]
+        out.append((local @ rot.T + d.geom_xpos[g], radius, rot.copy()))
+    return out
+
+
 def _stop_measured(world, monitor, s0, twist):
     """Drive the base at ``twist`` (world frame) under override ``s0``, stop it: the model's
     stopping time and distance, and the measured ones (the time until every shape is within 3
-    mm of where it comes to rest; the farthest travel of any shape's surface)."""
+    mm of where it comes to rest; the farthest travel of any point of any shape)."""
     robot, ov = world.robot, monitor.override
     geoms = robot.geoms()
-    rbound = world.model.geom_rbound[geoms]
     ov.set_target(s0, world.time)
     ov.settle(world.time)
     robot.set_base_velocity(*twist, frame="world")
@@ -57,16 +76,18 @@ def _stop_measured(world, monitor, s0, twist):
     plan = (0.0, monitor._base_plan(monitor._shapes()[0]))
     _, t_model, d_model = monitor._stopping(s0, *plan)
     ov.set_target(0.0, world.time)
-    t0, first, yaw0 = world.time, world.data.geom_xpos[geoms].copy(), robot.base_pose()[2]
-    path = []
+    t0, first = world.time, _extremes(world, geoms)
+    path, d_meas = [], 0.0
     for _ in range(int(1.8 / world.timestep)):
         world.step(1)
         path.append((world.time - t0, world.data.geom_xpos[geoms].copy()))
+        for (p0, radius, r0), (p1, _, r1) in zip(first, _extremes(world, geoms), strict=True):
+            turn = np.arccos(np.clip((np.trace(r1 @ r0.T) - 1) / 2, -1, 1))
+            travel = np.max(np.linalg.norm(p1 - p0, axis=1)) + radius * 2 * np.sin(turn / 2)
+            d_meas = max(d_meas, float(travel))
     rest = path[-1][1]
     t_meas = max([t for t, p in path if np.max(np.linalg.norm(p - rest, axis=1)) > 0.003],
                  default=0.0)
-    travel = np.max([np.linalg.norm(p - first, axis=1) for _, p in path], axis=0)
-    d_meas = float(np.max(travel + rbound * abs(robot.base_pose()[2] - yaw0)))
     robot.set_base_velocity(0.0, 0.0, 0.0)
     world.step(int(0.5 / world.timestep))
     return t_model, d_model, t_meas, d_meas
