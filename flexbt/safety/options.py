@@ -22,7 +22,7 @@ class SafetyOptions:
     processing_time: float = 0.02  # s from a reading to the override changing (one tick)
     robot_uncertainty: float = 0.02  # Z_r, m
     resume_margin: float = 0.1     # m more than S_p before speeding up again
-    resume_delay: float = 0.5      # s the room must last before speeding up again
+    resume_delay: float = 0.25     # s the room must last before speeding up again
     intrusion_hold: float = 1.0    # s a person no longer seen is kept, nearing at 1.6 m/s
     max_stop: float = 60.0         # s a motion may wait in a protective stop, then it fails
     status_period: float = 0.2     # s between status records
