@@ -1,4 +1,4 @@
-"""ShapeExtents: horizontal distances to shapes' outlines on the floor, the farthest reach and the
+"""ShapeExtents: horizontal distances to shapes' extents on the floor, the farthest reach and the
 points' speeds, never better than the truth and close to it (brute force over points filling
 each shape)."""
 
@@ -44,9 +44,9 @@ def test_the_outline_distance_is_never_longer_than_the_true_one_and_close_to_it(
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     g = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, kind)
-    outlines = ShapeExtents(model, np.array([g]))
+    extents = ShapeExtents(model, np.array([g]))
     point = np.array([[reach * math.cos(bearing), reach * math.sin(bearing)]])
-    got = outlines.floor_distance(point, data.geom_xpos[[g]], data.geom_xmat[[g]])
+    got = extents.floor_distance(point, data.geom_xpos[[g]], data.geom_xmat[[g]])
     rng = np.random.default_rng(0)
     world = _filled(kind, rng) @ data.geom_xmat[g].reshape(3, 3).T + data.geom_xpos[g]
     brute = max(0.0, float(np.min(np.linalg.norm(world[:, :2] - point, axis=1))))
@@ -61,12 +61,12 @@ def test_a_vertical_capsule_is_as_wide_as_its_radius_not_its_length():
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     g = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "cap")
-    outlines = ShapeExtents(model, np.array([g]))
-    got = outlines.floor_distance(np.array([[1.0, 0.0]]), data.geom_xpos[[g]], data.geom_xmat[[g]])
-    spin = outlines.point_speeds(np.zeros((1, 3)), np.array([[0.0, 0.0, 1.0]]),
+    extents = ShapeExtents(model, np.array([g]))
+    got = extents.floor_distance(np.array([[1.0, 0.0]]), data.geom_xpos[[g]], data.geom_xmat[[g]])
+    spin = extents.point_speeds(np.zeros((1, 3)), np.array([[0.0, 0.0, 1.0]]),
                                  data.geom_xmat[[g]])[0]
     assert spin == pytest.approx(0.04)
-    assert abs(got - 0.96) < 1e-3 and outlines.floor_distance(np.zeros((0, 2)), data.geom_xpos[[g]],
+    assert abs(got - 0.96) < 1e-3 and extents.floor_distance(np.zeros((0, 2)), data.geom_xpos[[g]],
                                                         data.geom_xmat[[g]]) == math.inf
 
 
