@@ -1,4 +1,4 @@
-"""ShapeExtents: horizontal distances to shapes' extents on the floor, the farthest reach and the
+"""ShapeExtents: horizontal distances to shapes' outlines on the floor, the farthest reach and the
 points' speeds, never better than the truth and close to it (brute force over points filling
 each shape)."""
 
