@@ -9,6 +9,7 @@ from flexbt.events import WorldModelEvent
 from flexbt.motion.frames import DOWN
 from flexbt.motion.pipeline import ArmMotion
 from flexbt.skill import MotionStatus, Param, Steps, StepsSkill
+from flexbt.skill.steps import Step
 
 from .manipulation import LIFT_AT_LEAST, believed_shape, hold_lost
 
@@ -56,26 +57,58 @@ class Place(StepsSkill):
         self.looked_at = ctx.time
         if self._looks():
             ctx.robot.set_head(0.0, LOOK_TILT)
+        self.tried: list[np.ndarray] = []   # spots whose way down could not be planned
+        self.unplanned = ""
+        self.steps = self._steps()
+        self.feedback_message = f"placing {ctx.held} on {target}"
+
+    def _steps(self, first: str = "") -> Steps:
+        """The place's steps, from ``first`` on (all of them by default)."""
+        ctx = self.ctx
         s = Steps(ctx, [])
         s.steps = [
             ("check the hold", self._still_held),
             ("look", self._look),
             ("choose a spot", self._choose),
             ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre))),
-            ("descend", s.move(lambda: ctx.motion.plan_cartesian(ctx.robot.state(),
-                                                                 [0, 0, -1], APPROACH - TOUCH))),
+            ("descend", self._or_next_spot(s.move(lambda: self._planned(
+                ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, -1], APPROACH - TOUCH))))),
             # the last part slowly, stopping where the part touches down (a force-guarded
             # place: a surface higher than perceived is met gently, not pushed into)
-            ("touch down", s.move(lambda: ctx.motion.plan_cartesian(
-                ctx.robot.state(), [0, 0, -1], TOUCH, TOUCH_SPEED),
-                guard=TOUCH_FORCE)),
+            ("touch down", self._or_next_spot(s.move(lambda: self._planned(
+                ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, -1], TOUCH, TOUCH_SPEED)),
+                guard=TOUCH_FORCE))),
             ("check the hold at touch-down", self._still_held),
             ("release", s.gripper(self._release_width())),
             ("detach", self._detach),
             ("retreat", s.move(self._plan_retreat)),
         ]
-        self.steps = s
-        self.feedback_message = f"placing {ctx.held} on {target}"
+        if first:
+            s.index = [name for name, _ in s.steps].index(first)
+        return s
+
+    def _planned(self, motion: ArmMotion) -> ArmMotion:
+        self.unplanned = "" if motion.success else motion.reason
+        return motion
+
+    def _or_next_spot(self, move: Step) -> Step:
+        """``move`` down to the spot, or, where its straight line cannot be planned from where
+        the arm is, the next free spot (as MoveIt's place tries its place locations in turn):
+        the spot is chosen with the hand clear at the planned pose, and the arm, tracking its
+        path a millimetre off it, can start the line down where the hand would brush a
+        neighbour (crowded_station seed 55: the touch-down met a cup beside the spot)."""
+
+        def step() -> MotionStatus | str | None:
+            self.unplanned = ""
+            outcome = move()
+            if not (isinstance(outcome, str) and self.unplanned) or \
+                    len(self.tried) + 1 >= MAX_SPOTS:
+                return outcome
+            self.tried.append(self.pre.translation[:2].copy())
+            self.steps = self._steps("choose a spot")
+            return MotionStatus.RUNNING
+
+        return step
 
     def _still_held(self) -> str | None:
         """Is the part still between the jaws? One that slipped out on the way (the fingers
@@ -159,7 +192,8 @@ class Place(StepsSkill):
             grid.sort(key=lambda p: float(np.hypot(p[0] - cx, p[1] - cy)))
         else:
             grid.sort(key=lambda p: float(np.linalg.norm(p - base)))
-        free = [p for p in grid if all(np.linalg.norm(p - o) >= room for o, room in others)]
+        free = [p for p in grid if all(np.linalg.norm(p - o) >= room for o, room in others)
+                and all(np.linalg.norm(p - t) > 1e-6 for t in self.tried)]
         kept = wm.objects.get(keep) if wm and keep else None
         if kept is None or keep not in db.objects:
             return free

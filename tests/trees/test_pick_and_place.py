@@ -101,3 +101,28 @@ def test_a_part_set_down_to_make_room_leaves_the_object_in_sight(pick):
     along = float(np.dot(placed - eye, ray))
     off = float(np.linalg.norm(placed - eye - along * ray))
     assert not (0 < along < np.linalg.norm(cup - eye) and off < 0.06), (placed, cup, eye)
+
+
+def test_a_spot_whose_way_down_cannot_be_planned_gives_way_to_the_next(pick, monkeypatch):
+    """The touch-down's straight line, planned from where the arm has got to, can meet a
+    neighbour the spot was chosen clear of (crowded_station seed 55): place tries the next
+    free spot instead of failing. Here the first spot's touch-down is refused."""
+    from flexbt.motion.pipeline import ArmMotion, MotionPipeline
+    from skills.place import TOUCH
+
+    plan, refused = MotionPipeline.plan_cartesian, []
+
+    def refuse_first_touch_down(self, state, direction, distance, *args, **kwargs):
+        if distance == TOUCH and not refused:
+            refused.append(self.model.tcp_pose(self.configuration(state)).translation.copy())
+            return ArmMotion(False, "straight-line move stops after 0.015 m: collision")
+        return plan(self, state, direction, distance, *args, **kwargs)
+
+    monkeypatch.setattr(MotionPipeline, "plan_cartesian", refuse_first_touch_down)
+    ex = pick("orange_cylinder", seed=24, then="    - navigate: {to: station_b}\n"
+              "    - place: {on: station_b}\n")
+    result = ex.run()
+    assert result.status == "success", result.failures
+    assert len(refused) == 1
+    placed = GroundTruth(ex.world).object_pose("orange_cylinder").position
+    assert np.linalg.norm(placed[:2] - refused[0][:2]) > 0.03   # set down at another spot
