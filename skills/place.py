@@ -9,7 +9,6 @@ from flexbt.events import WorldModelEvent
 from flexbt.motion.frames import DOWN
 from flexbt.motion.pipeline import ArmMotion
 from flexbt.skill import MotionStatus, Param, Steps, StepsSkill
-from flexbt.skill.steps import Step
 
 from .manipulation import LIFT_AT_LEAST, believed_shape, hold_lost
 
@@ -58,7 +57,6 @@ class Place(StepsSkill):
         if self._looks():
             ctx.robot.set_head(0.0, LOOK_TILT)
         self.tried: list[np.ndarray] = []   # spots whose way down could not be planned
-        self.unplanned = ""
         self.steps = self._steps()
         self.feedback_message = f"placing {ctx.held} on {target}"
 
@@ -71,13 +69,13 @@ class Place(StepsSkill):
             ("look", self._look),
             ("choose a spot", self._choose),
             ("approach", s.move(lambda: ctx.motion.plan_to_pose(ctx.robot.state(), self.pre))),
-            ("descend", self._or_next_spot(s.move(lambda: self._planned(
-                ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, -1], APPROACH - TOUCH))))),
+            ("descend", s.move(lambda: ctx.motion.plan_cartesian(
+                ctx.robot.state(), [0, 0, -1], APPROACH - TOUCH), unplanned=self._next_spot)),
             # the last part slowly, stopping where the part touches down (a force-guarded
             # place: a surface higher than perceived is met gently, not pushed into)
-            ("touch down", self._or_next_spot(s.move(lambda: self._planned(
-                ctx.motion.plan_cartesian(ctx.robot.state(), [0, 0, -1], TOUCH, TOUCH_SPEED)),
-                guard=TOUCH_FORCE))),
+            ("touch down", s.move(lambda: ctx.motion.plan_cartesian(
+                ctx.robot.state(), [0, 0, -1], TOUCH, TOUCH_SPEED),
+                guard=TOUCH_FORCE, unplanned=self._next_spot)),
             ("check the hold at touch-down", self._still_held),
             ("release", s.gripper(self._release_width())),
             ("detach", self._detach),
@@ -87,28 +85,17 @@ class Place(StepsSkill):
             s.index = [name for name, _ in s.steps].index(first)
         return s
 
-    def _planned(self, motion: ArmMotion) -> ArmMotion:
-        self.unplanned = "" if motion.success else motion.reason
-        return motion
-
-    def _or_next_spot(self, move: Step) -> Step:
-        """``move`` down to the spot, or, where its straight line cannot be planned from where
-        the arm is, the next free spot (as MoveIt's place tries its place locations in turn):
-        the spot is chosen with the hand clear at the planned pose, and the arm, tracking its
-        path a millimetre off it, can start the line down where the hand would brush a
-        neighbour (crowded_station seed 55: the touch-down met a cup beside the spot)."""
-
-        def step() -> MotionStatus | str | None:
-            self.unplanned = ""
-            outcome = move()
-            if not (isinstance(outcome, str) and self.unplanned) or \
-                    len(self.tried) + 1 >= MAX_SPOTS:
-                return outcome
-            self.tried.append(self.pre.translation[:2].copy())
-            self.steps = self._steps("choose a spot")
-            return MotionStatus.RUNNING
-
-        return step
+    def _next_spot(self, reason: str) -> MotionStatus | str:
+        """Where the way down to the spot cannot be planned from where the arm is, the next
+        free spot (as MoveIt's place tries its place locations in turn): the spot is chosen
+        with the hand clear at the planned pose, and the arm, tracking its path a millimetre
+        off it, can start the line down where the hand would brush a neighbour
+        (crowded_station seed 55: the touch-down met a cup beside the spot)."""
+        if len(self.tried) + 1 >= MAX_SPOTS:
+            return reason
+        self.tried.append(self.pre.translation[:2].copy())
+        self.steps = self._steps("choose a spot")
+        return MotionStatus.RUNNING
 
     def _still_held(self) -> str | None:
         """Is the part still between the jaws? One that slipped out on the way (the fingers

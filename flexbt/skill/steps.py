@@ -74,13 +74,16 @@ class Steps:
 
     # --- building blocks ----------------------------------------------------------------------
     def move(self, plan: Callable[[], ArmMotion], guard: float | None = None,
-             watch: Callable[[], str | None] | None = None) -> Step:
+             watch: Callable[[], str | None] | None = None,
+             unplanned: Callable[[str], MotionStatus | str] | None = None) -> Step:
         """Plan when first reached (from the state then), then wait for the execution. With
         ``guard`` (N) and a wrist force/torque sensor, a push at the wrist beyond it (from its
         reading when the motion starts) stops the arm and ends the step: a guarded move, done
         on contact or at its end. ``watch``, called every ``WATCH_PERIOD`` s while the arm
         moves, returns why to stop (something seen to have changed): the arm halts within its
-        limits and the step fails with that reason."""
+        limits and the step fails with that reason. ``unplanned``, given why the plan failed,
+        says what the step returns instead of that reason (RUNNING: the skill goes on another
+        way)."""
         started = [False]
         watched = [0.0]
 
@@ -88,7 +91,7 @@ class Steps:
             if not started[0]:
                 motion = plan()
                 if not motion.success:
-                    return motion.reason
+                    return motion.reason if unplanned is None else unplanned(motion.reason)
                 self.executor = self.ctx.motion.executor(motion)
                 if guard is not None and self.ctx.robot.wrist_force() is not None:
                     self.executor.guard(guard)
