@@ -31,7 +31,7 @@
       </default>
       <default class="pad">
         <!-- High friction, stiff contact: a grasp holds by friction alone. The time constant is
-             4 time steps: at 2 (0.004 s, the least MuJoCo allows) a saturated grip could fall
+             4 time steps: at 2 (0.004 s, the least MuJoCo recommends) a saturated grip could fall
              into a 33 Hz chatter that let a held cup creep out (visitors seed 138); at 5, boxes
              held at a tilt turned in the grip (restock_shelf seed 35, inspection_loop seed 0). -->
         <geom type="box" friction="1.5 0.05 0.002" solref="0.008 1" solimp="0.95 0.99 0.001"
