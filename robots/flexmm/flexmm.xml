@@ -31,10 +31,10 @@
       </default>
       <default class="pad">
         <!-- High friction, stiff contact: a grasp holds by friction alone. The time constant is
-             4 time steps: at 2 (0.004 s, the least MuJoCo recommends) a saturated grip could fall
-             into a 33 Hz chatter that let a held cup creep out (visitors seed 138); at 5, boxes
-             held at a tilt turned in the grip (restock_shelf seed 35, inspection_loop seed 0). -->
-        <geom type="box" friction="1.5 0.05 0.002" solref="0.008 1" solimp="0.95 0.99 0.001"
+             3 time steps: at 2 (0.004 s, the least MuJoCo recommends) a saturated grip could fall
+             into a 33 Hz chatter that let a held cup creep out (visitors seed 138); softer, boxes
+             turned in the grip (at 4: crowded_station seed 37, at 5: restock_shelf seed 35). -->
+        <geom type="box" friction="1.5 0.05 0.002" solref="0.006 1" solimp="0.95 0.99 0.001"
               condim="6" priority="1" rgba="0.1 0.1 0.1 1"/>
       </default>
       <default class="head">
