@@ -19,43 +19,36 @@ STEPS = 1000  # 2 s
 
 
 @pytest.fixture(scope="module")
-def held():
+def world():
     world = Executive(load_mission(ROOT / "trees" / "visitors.tree"), seed=138).world
-    state = np.loadtxt(CHATTER)
-    kind = mujoco.mjtState.mjSTATE_INTEGRATION
-    assert state.size == mujoco.mj_stateSize(world.model, kind), (
-        "visitors.tree's world has changed: save the state again as this file's header says")
-    yield world, state, kind
+    yield world
     world.close()
 
 
-def _restore(world, state, kind) -> tuple[int, int, int, int]:
-    world.robot.set_gripper(0.0, force=GRIP_FORCE)  # the force limit is the model's, not state
-    mujoco.mj_setState(world.model, world.data, state, kind)
-    mujoco.mj_forward(world.model, world.data)
-    m = world.model
-    left, right = m.joint("flexmm/finger_left"), m.joint("flexmm/finger_right")
-    return (int(left.qposadr[0]), int(left.dofadr[0]), int(right.dofadr[0]),
-            int(m.body("red_cup").id))
-
-
-def _hold(world, state, kind, knock: float) -> tuple[float, float]:
-    """The fingers' peak-to-peak travel over the last 0.3 s and the cup's slip in the hand (m)
-    over 2 s, after the fingers are knocked open at ``knock`` m/s."""
-    q, left, right, cup = _restore(world, state, kind)
-    m, d = world.model, world.data
-    hand = m.body("flexmm/hand").id
+def _hold(world, knock: float) -> tuple[float, float]:
+    """From the saved state, the fingers' largest peak-to-peak travel over the last 0.3 s and the
+    cup's slip in the hand (m) over 2 s, after the fingers are knocked open at ``knock`` m/s."""
+    m, d, robot = world.model, world.data, world.robot
+    kind = mujoco.mjtState.mjSTATE_INTEGRATION
+    state = np.loadtxt(CHATTER)
+    # Made by running the mission to 19.8 s and saving `mj_getState(..., kind)`.
+    assert state.size == mujoco.mj_stateSize(m, kind), "visitors.tree's world has changed"
+    robot.set_gripper(0.0, force=GRIP_FORCE)  # the force limit is the model's, not the state's
+    mujoco.mj_setState(m, d, state, kind)
+    mujoco.mj_forward(m, d)
+    cup, hand = m.body("red_cup").id, m.body("flexmm/hand").id
     start = d.xpos[cup][2] - d.xpos[hand][2]
-    d.qvel[[left, right]] += knock
+    d.qvel[[m.joint(f"flexmm/{j}").dofadr[0] for j in robot.spec.gripper.joints]] += knock
     travel = []
     for _ in range(STEPS):
         mujoco.mj_step(m, d)
-        travel.append(float(d.qpos[q]))
-    return float(np.ptp(travel[-150:])), float(abs(d.xpos[cup][2] - d.xpos[hand][2] - start))
+        travel.append(d.qpos[robot.grip_qadr].copy())
+    chatter = float(np.ptp(np.array(travel[-150:]), axis=0).max())
+    return chatter, float(abs(d.xpos[cup][2] - d.xpos[hand][2] - start))
 
 
 @pytest.mark.parametrize("knock", [0.0, 0.5])
-def test_a_grip_that_chattered_holds_still(held, knock):
-    chatter, slip = _hold(*held, knock=knock)
+def test_a_grip_that_chattered_holds_still(world, knock):
+    chatter, slip = _hold(world, knock)
     assert chatter < 1e-5
     assert slip < 5e-4
