@@ -20,6 +20,9 @@ by the audit against the simulator's truth
 - ``cycle_time_ratio_floor``: what the ratio would be if a trial lost only the time its robot
   was held with someone nearer than its protective separation distance at standstill (no speed
   at all would have been safe then: the layout's and the crowd's share, not the monitor's);
+- ``all_trials``: the same two ratios over every randomized trial (not only the compared ones),
+  each over the compared seeds' mean cycle with nobody: right where that cycle is the same on
+  every seed, as ``no_person_spread_s`` shows;
 - the adversarial search: a person at 1.6 m/s whose entry point, start time and goal on the
   robot's way are searched (random search, then local perturbations of the worst found) for the
   smallest true margin; its budget is the number of trials.
@@ -268,6 +271,28 @@ def _mean_times(rows: list[tuple[dict[str, Any], ...]]) -> tuple[float, float, f
     return float(t[0]), float(t[1]), float(t[2])
 
 
+def _all_trials(trials: list[dict[str, Any]], none: list[dict[str, Any]]) -> dict[str, Any]:
+    """Every completed trial's cycle over the mean cycle with nobody (the compared seeds'): the
+    ratio over all trials where the cycle with nobody is the same on every seed, as the spread
+    of the compared ones shows (0 s for ``safety_cycle``)."""
+    base = [n["sim_time_s"] for n in none if n["ok"]]
+    t_none = float(np.mean(base)) if base else math.nan
+
+    def figures(rows: list[dict[str, Any]]) -> dict[str, Any]:
+        ok = [r for r in rows if r["ok"]]
+        known = bool(ok) and bool(base)
+        mean = float(np.mean([r["sim_time_s"] for r in ok])) if ok else math.nan
+        floor = float(np.mean([_held(r) for r in ok])) if ok else math.nan
+        return {"trials": len(ok),
+                "cycle_time_ratio_vs_no_person": round(mean / t_none, 4) if known else None,
+                "cycle_time_ratio_floor": round((t_none + floor) / t_none, 4) if known else None}
+
+    return {**figures(trials),
+            "no_person_spread_s": round(max(base) - min(base), 3) if base else None,
+            "by_crowd": {kind: figures([r for r in trials if crowd_kind(r["seed"]) == kind])
+                         for kind in KINDS}}
+
+
 def summarize(trials: list[dict[str, Any]], none: list[dict[str, Any]],
               stop_only: list[dict[str, Any]], attacks: list[dict[str, Any]],
               stops: dict[str, float]) -> dict[str, Any]:
@@ -315,6 +340,7 @@ def summarize(trials: list[dict[str, Any]], none: list[dict[str, Any]],
                          "stop_only": round(t_stop, 2) if both else None,
                          "compared_trials": len(both)},
         "by_crowd": by_crowd,
+        "all_trials": _all_trials(trials, none),
         "adversarial_min_margin_m": audit_min(attacks, "min_true_margin_m"),
         "stops": stops,
         "wall_time_s": round(sum(r["wall_time_s"] for r in trials + none + stop_only + attacks),

@@ -208,7 +208,9 @@ def cmd_bench_safety(args: argparse.Namespace) -> int:
           f"{r['max_link_speed_reduced_mps']} m/s; strongest contact {r['max_contact_force_n']} N")
     print(f"stopping from the reduced speed: at most {r['stop_distance_max_mm']} mm")
     print(f"cycle time: {r['cycle_time_ratio_vs_no_person']}x the cycle with nobody, "
-          f"{r['cycle_time_ratio_vs_stop_only']}x the stop-only baseline")
+          f"{r['cycle_time_ratio_vs_stop_only']}x the stop-only baseline "
+          f"({r['cycle_time_s']['compared_trials']} compared); over all "
+          f"{r['all_trials']['trials']} trials {r['all_trials']['cycle_time_ratio_vs_no_person']}x")
     print(f"adversarial search: {r['adversarial_trials']} trials, "
           f"{r['adversarial_violations']} with violations (smallest margin "
           f"{r['adversarial_min_margin_m']} m)")

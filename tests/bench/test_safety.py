@@ -48,6 +48,19 @@ def test_the_floor_counts_only_the_time_held_inside_the_standstill_distance():
     assert r["cycle_time_ratio_vs_no_person"] == 1.4
 
 
+def test_all_trials_are_taken_over_the_cycle_with_nobody_of_the_compared_seeds():
+    trials = [_row(0, 30.0, held=2.0), _row(1, 22.0), _row(2, 26.0), _row(3, 24.0),
+              _row(4, 99.0, ok=False)]  # even seeds bring visitors, odd coworkers
+    none = [_row(0, 20.0)]
+    stop_only = [_row(0, 40.0)]
+    r = summarize(trials, none, stop_only, [], {"stop_distance_max_mm": 17.0})["all_trials"]
+    assert r["trials"] == 4 and r["no_person_spread_s"] == 0.0
+    assert r["cycle_time_ratio_vs_no_person"] == 1.275   # (30 + 22 + 26 + 24) / 4 / 20
+    assert r["cycle_time_ratio_floor"] == 1.025          # (20 + 2 / 4) / 20
+    assert r["by_crowd"]["visitor"]["cycle_time_ratio_vs_no_person"] == 1.4
+    assert r["by_crowd"]["coworker"]["cycle_time_ratio_vs_no_person"] == 1.15
+
+
 def test_each_trial_row_reaches_the_sink_as_it_ends(monkeypatch):
     from flexbt.bench import safety
 
@@ -66,4 +79,5 @@ def test_with_no_trials_compared_the_cycle_times_are_none_and_the_line_is_json()
 
     r = summarize([_row(0, 30.0)], [], [], [], {"stop_distance_max_mm": 17.0})
     assert r["cycle_time_ratio_vs_no_person"] is None and r["cycle_time_s"]["ssm"] is None
+    assert r["all_trials"]["cycle_time_ratio_vs_no_person"] is None
     json.dumps(r, allow_nan=False)  # no NaN in what --json prints
