@@ -3,11 +3,10 @@ replaced (a sensitivity study, not a setting: C belongs to the sensing, ISO 1385
 
     python3 examples/intrusion_sensitivity.py 0.85 --seeds 0..399 -j 2 [--rows R.jsonl]
 
-prints one JSON line: the cycle time over the cycle with nobody (run once, on the first seed: it
-is the same on every seed of `safety_cycle`) for all trials and for each crowd, the floor (the
-cycle with nobody plus the time someone stood inside S_p at standstill), and the trials with
-violations. The audit takes its S_p from the
-monitor, so it judges each trial against the replaced C.
+prints one JSON line: the trials with violations and the smallest true margin, and the bench's
+``all_trials`` figures (the cycle time over the cycle with nobody, run once on the first seed,
+and the floor, over all trials and per crowd). The audit takes its S_p from the monitor, so it
+judges each trial against the replaced C.
 """
 
 from __future__ import annotations
@@ -15,7 +14,6 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing
-from collections import defaultdict
 from typing import Any
 
 import flexbt.safety.monitor as monitor
@@ -31,35 +29,8 @@ def _trial(args: tuple[float, int, bool]) -> dict[str, Any]:
     monitor.intrusion_distance = lambda height: c  # the one term replaced
     mission = load_mission(bench.CYCLE)
     crowd = Crowd(load_scene_spec(mission.scene))
-    row = bench.run_trial(mission, seed,
-                          crowd.people(seed, kind=bench.crowd_kind(seed)) if people else ())
-    audit = row["audit"]
-    return {"seed": seed, "crowd": bench.crowd_kind(seed), "ok": row["ok"],
-            "sim_time_s": row["sim_time_s"], "violations": row["violations"],
-            "min_true_margin_m": audit.get("min_true_margin_m"),
-            "held_s": sum(r.get("held_s", 0.0) for r in audit.get("robots", {}).values())}
-
-
-def summarize(rows: list[dict[str, Any]], nobody_s: float) -> dict[str, Any]:
-    by: dict[str, list[dict[str, Any]]] = defaultdict(list)
-    for r in rows:
-        by[r["crowd"]].append(r)
-
-    def ratio(rs: list[dict[str, Any]], key: str) -> float:
-        return round(sum(r[key] for r in rs) / len(rs) / nobody_s, 4)
-
-    out: dict[str, Any] = {"nobody_s": round(nobody_s, 3), "trials": len(rows),
-                           "ratio": ratio(rows, "sim_time_s"),
-                           "trials_failed": sum(not r["ok"] for r in rows),
-                           "trials_with_violations": sum(r["violations"] > 0 for r in rows),
-                           "min_true_margin_m": min((r["min_true_margin_m"] for r in rows
-                                                     if r["min_true_margin_m"] is not None),
-                                                    default=None)}
-    for crowd, rs in sorted(by.items()):
-        floor = [{"t": nobody_s + r["held_s"]} for r in rs]
-        out[crowd] = {"trials": len(rs), "ratio": ratio(rs, "sim_time_s"),
-                      "floor": ratio(floor, "t")}
-    return out
+    return bench.run_trial(mission, seed,
+                           crowd.people(seed, kind=bench.crowd_kind(seed)) if people else ())
 
 
 def main() -> None:
@@ -67,7 +38,7 @@ def main() -> None:
     ap.add_argument("c", type=float, help="the intrusion distance C to use (m)")
     ap.add_argument("--seeds", default="0..39")
     ap.add_argument("-j", type=int, default=1)
-    ap.add_argument("--rows", help="append each trial's row to this JSON-lines file")
+    ap.add_argument("--rows", help="append each trial's seed, time and audit to this file")
     a = ap.parse_args()
     seeds = parse_seeds(a.seeds)
     jobs = [(a.c, seeds[0], False)] + [(a.c, s, True) for s in seeds]
@@ -81,7 +52,12 @@ def main() -> None:
             if a.rows:
                 with open(a.rows, "a") as f:
                     f.write(json.dumps(row) + "\n")
-    print(json.dumps({"intrusion_distance_m": a.c, **summarize(rows, nobody["sim_time_s"])}))
+    margins = [r["audit"]["min_true_margin_m"] for r in rows
+               if r["audit"].get("min_true_margin_m") is not None]
+    print(json.dumps({"intrusion_distance_m": a.c,
+                      "trials_with_violations": sum(r["violations"] > 0 for r in rows),
+                      "min_true_margin_m": min(margins, default=None),
+                      "all_trials": bench.all_trials(rows, [nobody])}))
 
 
 if __name__ == "__main__":

@@ -271,7 +271,7 @@ def _mean_times(rows: list[tuple[dict[str, Any], ...]]) -> tuple[float, float, f
     return float(t[0]), float(t[1]), float(t[2])
 
 
-def _all_trials(trials: list[dict[str, Any]], none: list[dict[str, Any]]) -> dict[str, Any]:
+def all_trials(trials: list[dict[str, Any]], none: list[dict[str, Any]]) -> dict[str, Any]:
     """Every completed trial's cycle over the mean cycle with nobody (the compared seeds'): the
     ratio over all trials where the cycle with nobody is the same on every seed, as the spread
     of the compared ones shows (0 s for ``safety_cycle``)."""
@@ -340,7 +340,7 @@ def summarize(trials: list[dict[str, Any]], none: list[dict[str, Any]],
                          "stop_only": round(t_stop, 2) if both else None,
                          "compared_trials": len(both)},
         "by_crowd": by_crowd,
-        "all_trials": _all_trials(trials, none),
+        "all_trials": all_trials(trials, none),
         "adversarial_min_margin_m": audit_min(attacks, "min_true_margin_m"),
         "stops": stops,
         "wall_time_s": round(sum(r["wall_time_s"] for r in trials + none + stop_only + attacks),
